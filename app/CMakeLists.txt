@@ -1,0 +1,12 @@
+# Thin mains: the CLI and the GUI both drive the engine's Pipeline.
+add_executable(perch perch_main.cc config_command.cc)
+target_link_libraries(perch PRIVATE perch::pipeline CLI11::CLI11)
+perch_set_warnings(perch)
+install(TARGETS perch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(PERCH_BUILD_GUI)
+  add_executable(perch-gui perch_gui_main.cc)
+  target_link_libraries(perch-gui PRIVATE perch_ui Qt6::Widgets)
+  perch_set_warnings(perch-gui)
+  install(TARGETS perch-gui RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,26 @@
+// The subcommands of the `perch` CLI. Each registers its CLI11 options and returns the function
+// that runs it; the exit code convention is 0 success, 1 the input or the run failed (the
+// message says why), 2 the command line was wrong.
+#pragma once
+
+#include <functional>
+
+namespace CLI {
+class App;
+}
+
+namespace perch::cli {
+
+// A registered subcommand: its CLI11 node (to ask whether it was given) and what runs it.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+Command AddConfigCommand(CLI::App& app);
+
+}  // namespace perch::cli

@@ -1,0 +1,113 @@
+// perch-gui [SESSION] [--screenshot FILE]: the analyst's desktop front end.
+#include <cstdio>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QPixmap>
+#include <QSurfaceFormat>
+#include <QTimer>
+
+#include "engine/core/log.h"
+#include "engine/core/version.h"
+#include "ui/main_window.h"
+#include "ui/vtk_view.h"
+
+namespace {
+
+// VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication
+// exists so every QOpenGLWidget (and the shared context) gets it.
+void SetDefaultSurfaceFormat() {
+  QSurfaceFormat format;
+  format.setRenderableType(QSurfaceFormat::OpenGL);
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(format);
+}
+
+// Waits for the 3D view's first completed frame, then for the event loop to settle, grabs the
+// whole window and quits with 0 (1 when the file cannot be written or nothing rendered).
+void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
+  constexpr int kTimeoutMs = 60000;  // software OpenGL on a loaded 2-core machine can be slow
+  auto* timeout = new QTimer(window);
+  timeout->setSingleShot(true);
+  QObject::connect(timeout, &QTimer::timeout, window, [] {
+    std::fprintf(stderr, "perch-gui: the 3D view did not render within %d s\n", kTimeoutMs / 1000);
+    QApplication::exit(1);
+  });
+  timeout->start(kTimeoutMs);
+  QObject::connect(
+      window->scene_view(), &perch::ui::VtkView::FrameRendered, window,
+      [window, path, timeout] {
+        timeout->stop();
+        QTimer::singleShot(300, window, [window, path] {
+          const QPixmap shot = window->grab();
+          if (shot.isNull() || !shot.save(path, "PNG")) {
+            std::fprintf(stderr, "perch-gui: cannot write the screenshot %s\n", qPrintable(path));
+            QApplication::exit(1);
+            return;
+          }
+          std::printf("wrote %s (%dx%d)\n", qPrintable(path), shot.width(), shot.height());
+          QApplication::exit(0);
+        });
+      },
+      Qt::SingleShotConnection);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SetDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Perch");
+  QApplication::setApplicationName("perch-gui");
+  QApplication::setApplicationVersion(perch::kVersion);
+  QApplication::setStyle("Fusion");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Perch ground station: vision-based rooftop landing site evaluation and trajectory "
+      "generation for micro air vehicles.");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("session", "A flight session folder (holding session.json).",
+                               "[SESSION]");
+  QCommandLineOption screenshot_option(
+      "screenshot", "Show the window, render it once, save a PNG of the whole window to FILE, exit.",
+      "FILE");
+  parser.addOption(screenshot_option);
+  parser.process(app);  // --help, --version and unknown options exit here (code 0 / 1)
+
+  const QStringList positional = parser.positionalArguments();
+  if (positional.size() > 1) {
+    std::fprintf(stderr, "perch-gui: expected at most one SESSION, got %lld\n",
+                 static_cast<long long>(positional.size()));
+    return 2;
+  }
+  QString session;
+  if (!positional.isEmpty()) {
+    const QFileInfo info(positional.front());
+    if (!info.isDir() || !QFileInfo(QDir(info.filePath()), "session.json").isFile()) {
+      std::fprintf(stderr, "perch-gui: %s: not a session folder (no session.json in it)\n",
+                   qPrintable(positional.front()));
+      return 2;
+    }
+    session = info.absoluteFilePath();
+  }
+
+  const bool screenshot = parser.isSet(screenshot_option);
+  perch::ui::MainWindow window(/*persist_layout=*/!screenshot);
+  if (!session.isEmpty()) {
+    window.setWindowTitle(QString("Perch — %1").arg(QFileInfo(session).fileName()));
+    PERCH_LOG(kWarning, "gui") << "session " << session.toStdString()
+                               << ": this build cannot load sessions yet (the session module "
+                                  "is the next issue); showing the empty scene";
+  }
+  window.show();
+  if (screenshot) ScheduleScreenshot(&window, parser.value(screenshot_option));
+  return app.exec();
+}

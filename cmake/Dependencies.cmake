@@ -1,0 +1,25 @@
+# Every third-party library comes from Debian 12 packages (packaging/install-deps.sh).
+# Only the components Perch uses are requested: Debian's VTK Qt modules and OpenCV's highgui are
+# Qt 5 builds and must never end up in a Qt 6 process.
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.0 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(PERCH_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)
+  if(PERCH_BUILD_TESTS)
+    find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+  endif()
+  # Rendering only: no GUISupportQt / RenderingQt (Qt 5 builds in Debian).
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonDataModel FiltersSources InteractionStyle
+    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType)
+endif()
+
+if(PERCH_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  include(GoogleTest)
+endif()

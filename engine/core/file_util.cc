@@ -1,0 +1,85 @@
+#include "engine/core/file_util.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace perch {
+namespace {
+
+std::string ErrnoText() { return std::strerror(errno); }
+
+// A name no other writer picks: the target's name, the process id and a random suffix.
+std::string TemporaryNameFor(const std::filesystem::path& target) {
+  static thread_local std::mt19937_64 random{std::random_device{}()};
+  char suffix[40];
+  std::snprintf(suffix, sizeof suffix, ".tmp-%d-%08llx", static_cast<int>(getpid()),
+                static_cast<unsigned long long>(random() & 0xffffffffULL));
+  return target.string() + suffix;
+}
+
+}  // namespace
+
+Status ReadFileToString(const std::string& path, std::string* out, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return NotFound(path + ": no such file");
+  if (std::filesystem::is_directory(status)) return InvalidArgument(path + ": is a folder, not a file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return IoError(path + ": cannot read its size: " + ec.message());
+  if (size > max_bytes) {
+    return InvalidArgument(path + ": " + std::to_string(size) + " bytes, more than the " +
+                           std::to_string(max_bytes) + " this reader accepts");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return IoError(path + ": cannot open: " + ErrnoText());
+  std::string data(static_cast<std::size_t>(size), '\0');
+  in.read(data.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size) {
+    return IoError(path + ": read " + std::to_string(in.gcount()) + " of " +
+                   std::to_string(size) + " bytes");
+  }
+  *out = std::move(data);
+  return Status::Ok();
+}
+
+Status WriteFileAtomically(const std::string& path, std::string_view contents) {
+  const std::filesystem::path target(path);
+  const std::string temporary = TemporaryNameFor(target);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return IoError(path + ": cannot create a temporary file beside it: " + ErrnoText());
+  const char* data = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = ErrnoText();
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      return IoError(path + ": write failed: " + why);
+    }
+    data += written;
+    left -= static_cast<std::size_t>(written);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string why = ErrnoText();
+    ::unlink(temporary.c_str());
+    return IoError(path + ": flush failed: " + why);
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string why = ErrnoText();
+    ::unlink(temporary.c_str());
+    return IoError(path + ": cannot replace it: " + why);
+  }
+  return Status::Ok();
+}
+
+}  // namespace perch

@@ -1,0 +1,21 @@
+// Whole-file reads with a size limit and atomic writes (temporary file in the same folder,
+// flushed to disk, then renamed over the target), so a crash or a full disk never leaves a
+// half-written file where a good one was.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "engine/core/status.h"
+
+namespace perch {
+
+// Fails with NotFound, IoError, or InvalidArgument when the file is larger than `max_bytes`
+// (a guard against reading a multi-gigabyte file named by mistake).
+Status ReadFileToString(const std::string& path, std::string* out,
+                        std::size_t max_bytes = std::size_t{64} << 20);
+
+Status WriteFileAtomically(const std::string& path, std::string_view contents);
+
+}  // namespace perch

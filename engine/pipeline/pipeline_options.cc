@@ -1,0 +1,27 @@
+#include "engine/pipeline/pipeline_options.h"
+
+namespace perch {
+
+void RunOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("threads", threads, {"", "Worker threads for the parallel stages; 0 uses every core", 0, 256});
+  v.Field("log_level", log_level,
+          FieldSpec::OneOf("Lowest level of log messages shown",
+                           {"debug", "info", "warning", "error", "off"}));
+}
+
+bool RunOptions::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
+
+void PipelineOptions::VisitFields(OptionsVisitor& v) {
+  v.Section("run", "How the run itself behaves: threads and logging", VisitSection(run));
+}
+
+bool PipelineOptions::Check(std::string* error) const {
+  std::string section_error;
+  if (!run.Check(&section_error)) {
+    if (error) *error = "run." + section_error;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace perch

@@ -1,0 +1,3 @@
+perch_test(perch_cli_test SOURCES perch_cli_test.cc LIBS perch::core)
+target_compile_definitions(perch_cli_test PRIVATE PERCH_CLI_PATH="$<TARGET_FILE:perch>")
+add_dependencies(perch_cli_test perch)

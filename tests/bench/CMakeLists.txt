@@ -1,0 +1,8 @@
+# Google Benchmark programs: run by hand or by the evaluation scripts, never as timed asserts.
+#   build/bin/perch_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+add_executable(perch_bench core_bench.cc)
+target_link_libraries(perch_bench PRIVATE perch::pipeline benchmark::benchmark benchmark::benchmark_main)
+perch_set_warnings(perch_bench)
+# A smoke run keeps the benchmarks compiling and working; it measures nothing.
+add_test(NAME bench.smoke COMMAND perch_bench --benchmark_min_time=0.001)
+set_tests_properties(bench.smoke PROPERTIES LABELS "bench")

@@ -1,0 +1,34 @@
+# GUI tests run in a real window under a virtual X server (xvfb-run -a picks a free display).
+# A 24-bit screen: Mesa's software OpenGL needs a TrueColor visual.
+find_program(PERCH_XVFB_RUN xvfb-run)
+if(PERCH_XVFB_RUN)
+  set(PERCH_GUI_TEST_WRAPPER ${PERCH_XVFB_RUN} -a -s "-screen 0 1920x1200x24")
+else()
+  message(STATUS "xvfb-run not found: GUI tests need an existing DISPLAY")
+  set(PERCH_GUI_TEST_WRAPPER "")
+endif()
+
+# perch_gui_test(NAME SOURCES ...): one CTest test per GoogleTest case, each under its own Xvfb.
+function(perch_gui_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  perch_set_warnings(${name})
+  # GoogleTest's discovery and every test it adds run through the target's emulator: here the
+  # xvfb-run wrapper. Discovery at test time, so building needs no X server.
+  set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${PERCH_GUI_TEST_WRAPPER}")
+  # One X server at a time: two `xvfb-run -a` started together can pick the same display.
+  gtest_discover_tests(${name}
+    TEST_PREFIX "gui."
+    PROPERTIES LABELS "gui" TIMEOUT 180 RESOURCE_LOCK x_display
+    DISCOVERY_TIMEOUT 60
+    DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+perch_gui_test(gui_smoke_test SOURCES gui_smoke_test.cc LIBS Qt6::Gui GTest::gtest_main)
+target_compile_definitions(gui_smoke_test PRIVATE PERCH_GUI_PATH="$<TARGET_FILE:perch-gui>")
+add_dependencies(gui_smoke_test perch-gui)
+
+perch_gui_test(main_window_test SOURCES main_window_test.cc gui_test_main.cc LIBS perch_ui Qt6::Test)

@@ -1,0 +1,84 @@
+// Starts the real perch-gui with --screenshot in a real window (the test runs under xvfb-run)
+// and checks the picture: the right size, not blank, and the 3D ground grid drawn in the view.
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <QColor>
+#include <QImage>
+
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace perch {
+namespace {
+
+int RunGui(const std::string& args, std::string* output) {
+  testing::CommandResult result = testing::RunCommand(std::string(PERCH_GUI_PATH) + " " + args);
+  *output = result.output;
+  return result.exit_code;
+}
+
+// Grid pixels are light, cool grey lines over a dark blue-grey gradient (ui/vtk_view.cc): bright
+// (value > 90) with blue at least red. The background never gets that bright.
+bool LooksLikeGrid(QRgb p) {
+  return qGray(p) > 90 && qBlue(p) >= qRed(p) && qBlue(p) - qRed(p) < 80;
+}
+
+TEST(GuiSmokeTest, ScreenshotShowsTheWindowWithTheGroundGrid) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  testing::TempDir dir;
+  const std::string png = dir.File("window.png");
+  std::string output;
+  ASSERT_EQ(RunGui("--screenshot " + png, &output), 0) << output;
+
+  QImage image(QString::fromStdString(png));
+  ASSERT_FALSE(image.isNull()) << "not a readable PNG: " << png;
+  EXPECT_GE(image.width(), 1280);
+  EXPECT_GE(image.height(), 720);
+
+  // The central 3D view sits between the docks: sample the middle third of the window.
+  const QRect centre(image.width() / 3, image.height() / 4, image.width() / 3, image.height() / 3);
+  int grid = 0, dark = 0, total = 0;
+  int row_crossings = 0;  // background-to-grid transitions along the middle row
+  bool previous_grid = false;
+  for (int y = centre.top(); y <= centre.bottom(); ++y) {
+    for (int x = centre.left(); x <= centre.right(); ++x) {
+      const QRgb p = image.pixel(x, y);
+      const bool is_grid = LooksLikeGrid(p);
+      grid += is_grid;
+      dark += qGray(p) < 80;
+      ++total;
+      if (y == centre.center().y()) {
+        row_crossings += is_grid && !previous_grid;
+        previous_grid = is_grid;
+      }
+    }
+  }
+  const double grid_share = static_cast<double>(grid) / total;
+  const double dark_share = static_cast<double>(dark) / total;
+  EXPECT_GT(dark_share, 0.4) << "the view's dark background is missing (blank or white window?)";
+  EXPECT_GT(grid_share, 0.01) << "too few grid pixels in the 3D view";
+  EXPECT_LT(grid_share, 0.5) << "the view is mostly light: not a grid";
+  EXPECT_GE(row_crossings, 4) << "the middle row crosses fewer than 4 grid lines";
+}
+
+TEST(GuiSmokeTest, ScreenshotIntoAMissingFolderFailsWithAMessage) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  testing::TempDir dir;
+  std::string output;
+  EXPECT_EQ(RunGui("--screenshot " + dir.File("missing/window.png"), &output), 1);
+  EXPECT_NE(output.find("cannot write the screenshot"), std::string::npos) << output;
+}
+
+TEST(GuiSmokeTest, ANonSessionFolderIsRefused) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  testing::TempDir dir;
+  std::string output;
+  EXPECT_EQ(RunGui(dir.path().string() + " --screenshot " + dir.File("w.png"), &output), 2);
+  EXPECT_NE(output.find("not a session folder"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,21 @@
+// main() for in-process GUI tests: one QApplication (with the OpenGL format VTK needs) for all
+// cases, and QStandardPaths' test mode so QSettings never touches the user's real settings.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  QSurfaceFormat format;
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QStandardPaths::setTestModeEnabled(true);
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("PerchTest");
+  QApplication::setApplicationName("perch-gui-test");
+  return RUN_ALL_TESTS();
+}
