@@ -22,5 +22,7 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
 Command AddConfigCommand(CLI::App& app);
+Command AddValidateCommand(CLI::App& app);
+Command AddSimulateCommand(CLI::App& app);
 
 }  // namespace perch::cli

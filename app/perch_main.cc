@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"debug", "info", "warning", "error", "off"}))
       ->capture_default_str();
 
-  const std::vector<Command> commands = {AddConfigCommand(app)};
+  const std::vector<Command> commands = {AddConfigCommand(app), AddValidateCommand(app),
+                                         AddSimulateCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -6,6 +6,13 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.0 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Image I/O and processing only: never highgui (a Qt 5 build in Debian).
+find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(yaml-cpp REQUIRED)  # EuRoC/ASL sensor.yaml
+find_package(exiv2 REQUIRED)     # EXIF and XMP of geotagged drone photos
+# GeographicLib ships no CMake config in Debian 12, only a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET geographiclib)
 
 if(PERCH_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)

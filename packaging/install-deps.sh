@@ -17,7 +17,7 @@ packages=(
   libvtk9-dev libopencv-dev libopencv-contrib-dev libeigen3-dev libpcl-dev
   libnlopt-cxx-dev liboctomap-dev
   # formats, CLI, geodesy and photo metadata (session importers)
-  nlohmann-json3-dev libcli11-dev libgeographiclib-dev libexiv2-dev
+  nlohmann-json3-dev libcli11-dev libgeographiclib-dev libexiv2-dev libyaml-cpp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # headless GUI tests: a virtual X server with Mesa's software OpenGL

@@ -82,4 +82,13 @@ Status WriteFileAtomically(const std::string& path, std::string_view contents) {
   return Status::Ok();
 }
 
+Status WriteFileDirect(const std::string& path, std::string_view contents) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return IoError(path + ": cannot create: " + ErrnoText());
+  out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  out.close();
+  if (!out) return IoError(path + ": write failed: " + ErrnoText());
+  return Status::Ok();
+}
+
 }  // namespace perch

@@ -18,4 +18,8 @@ Status ReadFileToString(const std::string& path, std::string* out,
 
 Status WriteFileAtomically(const std::string& path, std::string_view contents);
 
+// Plain write, no temporary file and no fsync: for files inside a staging folder that is renamed
+// into place as a whole (see engine/session/session_writer.h).
+Status WriteFileDirect(const std::string& path, std::string_view contents);
+
 }  // namespace perch

@@ -181,7 +181,7 @@ void FromJson(std::string_view json_text, const OptionsVisitor::SectionFn& root,
   ordered_json parsed;
   try {
     parsed = ordered_json::parse(json_text.begin(), json_text.end());
-  } catch (const ordered_json::parse_error& e) {
+  } catch (const ordered_json::exception& e) {  // parse errors and number overflow (1e999)
     // nlohmann's message carries the line and column; drop its "[json.exception...]" prefix.
     std::string what = e.what();
     const auto pos = what.find("] ");

@@ -121,7 +121,8 @@ TEST(OptionsTest, BadValuesFailCheckAndLeaveTheTargetUntouched) {
 
 TEST(OptionsTest, MalformedJsonIsAnErrorWithItsPosition) {
   OuterOptions o;
-  for (const char* text : {"", "{", "{\"count\": 3,}", "[1, 2]", "\xff\xfe", "{\"count\": NaN}"}) {
+  for (const char* text : {"", "{", "{\"count\": 3,}", "[1, 2]", "\xff\xfe", "{\"count\": NaN}",
+                           "{\"inner\": {\"radius_m\": 1e999}}"}) {
     Status s = OptionsFromJson(text, &o, "bad.json");
     ASSERT_FALSE(s.ok()) << text;
     EXPECT_THAT(s.message(), HasSubstr("bad.json: ")) << text;

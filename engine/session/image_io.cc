@@ -1,0 +1,266 @@
+#include "engine/session/image_io.h"
+
+#include <cctype>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/file_util.h"
+#include "engine/session/session.h"
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kMaxImageFileBytes = std::size_t{1} << 30;  // 1 GiB
+
+uint32_t ReadBigEndian32(const unsigned char* p) {
+  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
+}
+
+uint32_t Crc32(const unsigned char* data, std::size_t n) {
+  static uint32_t table[256];
+  static bool ready = false;
+  if (!ready) {
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      table[i] = c;
+    }
+    ready = true;
+  }
+  uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  return crc ^ 0xFFFFFFFFu;
+}
+
+Status Bad(const std::string& path, const std::string& what) {
+  return DataLoss(path + ": " + what);
+}
+
+Status ProbePng(const std::string& path, const std::string& bytes, ImageInfo* info) {
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::size_t pos = 8;
+  bool seen_header = false, seen_end = false;
+  while (pos + 12 <= bytes.size()) {
+    const uint32_t length = ReadBigEndian32(p + pos);
+    if (length > bytes.size() - pos - 12) return Bad(path, "PNG truncated inside a chunk");
+    const std::string type(bytes.data() + pos + 4, 4);
+    const uint32_t stored_crc = ReadBigEndian32(p + pos + 8 + length);
+    if (Crc32(p + pos + 4, length + 4) != stored_crc) {
+      return Bad(path, "PNG chunk " + type + " is corrupt (CRC mismatch)");
+    }
+    if (!seen_header) {
+      if (type != "IHDR" || length != 13) return Bad(path, "PNG without an IHDR header chunk");
+      info->width = static_cast<int>(ReadBigEndian32(p + pos + 8));
+      info->height = static_cast<int>(ReadBigEndian32(p + pos + 12));
+      const int colour = p[pos + 17];
+      info->channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+      seen_header = true;
+    }
+    pos += 12 + length;
+    if (type == "IEND") {
+      seen_end = true;
+      break;
+    }
+  }
+  if (!seen_header) return Bad(path, "PNG truncated before its header");
+  if (!seen_end) return Bad(path, "PNG truncated (no IEND chunk)");
+  info->format = "png";
+  return Status::Ok();
+}
+
+Status ProbeJpeg(const std::string& path, const std::string& bytes, ImageInfo* info) {
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::size_t pos = 2;
+  bool have_size = false;
+  while (pos + 4 <= bytes.size()) {
+    if (p[pos] != 0xFF) return Bad(path, "JPEG marker expected at byte " + std::to_string(pos));
+    const unsigned char marker = p[pos + 1];
+    if (marker == 0xFF) { ++pos; continue; }  // fill byte
+    if (marker == 0xD9) break;
+    if (marker >= 0xD0 && marker <= 0xD7) { pos += 2; continue; }
+    const std::size_t length = (std::size_t{p[pos + 2]} << 8) | p[pos + 3];
+    if (length < 2 || pos + 2 + length > bytes.size()) return Bad(path, "JPEG truncated inside a segment");
+    const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (sof && length >= 8) {
+      info->height = (p[pos + 5] << 8) | p[pos + 6];
+      info->width = (p[pos + 7] << 8) | p[pos + 8];
+      info->channels = p[pos + 9];
+      have_size = true;
+    }
+    pos += 2 + length;
+    if (marker == 0xDA) {
+      // Entropy-coded data follows up to the next marker that is not a stuffed 0xFF00 or a restart:
+      // the image is complete only if an end-of-image marker closes it.
+      const unsigned char* end = p + bytes.size();
+      const unsigned char* q = p + pos;
+      while (q + 1 < end && !(q[0] == 0xFF && q[1] != 0x00 && !(q[1] >= 0xD0 && q[1] <= 0xD7))) ++q;
+      if (q + 1 >= end) return Bad(path, "JPEG truncated (no end-of-image marker)");
+      pos = static_cast<std::size_t>(q - p);
+    }
+  }
+  if (pos + 2 > bytes.size() || p[pos] != 0xFF || p[pos + 1] != 0xD9) {
+    return Bad(path, "JPEG truncated (no end-of-image marker)");
+  }
+  if (!have_size) return Bad(path, "JPEG without a frame header");
+  info->format = "jpeg";
+  return Status::Ok();
+}
+
+// PFM: "Pf" (grey) or "PF" (colour), width height, scale (negative: little endian), then rows
+// bottom to top.
+Status ParsePfmHeader(const std::string& path, const std::string& bytes, ImageInfo* info,
+                      std::size_t* data_offset, bool* little_endian) {
+  std::size_t pos = 0;
+  auto token = [&]() {
+    while (pos < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
+    const std::size_t start = pos;
+    while (pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
+    return bytes.substr(start, pos - start);
+  };
+  const std::string magic = token();
+  if (magic != "Pf" && magic != "PF") return Bad(path, "not a PFM file");
+  try {
+    info->width = std::stoi(token());
+    info->height = std::stoi(token());
+    const double scale = std::stod(token());
+    *little_endian = scale < 0;
+  } catch (const std::exception&) {
+    return Bad(path, "PFM header is malformed");
+  }
+  if (pos >= bytes.size()) return Bad(path, "PFM truncated after its header");
+  *data_offset = pos + 1;  // exactly one whitespace byte ends the header
+  info->channels = magic == "PF" ? 3 : 1;
+  info->format = "pfm";
+  if (info->width <= 0 || info->height <= 0) return Bad(path, "PFM has no pixels");
+  const std::size_t needed = static_cast<std::size_t>(info->width) * info->height * info->channels * 4;
+  if (bytes.size() - *data_offset < needed) return Bad(path, "PFM truncated (pixels missing)");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ProbeImage(const std::string& path, ImageInfo* info) {
+  std::string bytes;
+  Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  if (!s.ok()) return s;
+  if (bytes.empty()) return Bad(path, "empty image file");
+  static const unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0) {
+    s = ProbePng(path, bytes, info);
+  } else if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+             static_cast<unsigned char>(bytes[1]) == 0xD8) {
+    s = ProbeJpeg(path, bytes, info);
+  } else if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'f' || bytes[1] == 'F')) {
+    std::size_t offset;
+    bool little;
+    s = ParsePfmHeader(path, bytes, info, &offset, &little);
+  } else {
+    return Bad(path, "not a PNG, JPEG or PFM image");
+  }
+  if (!s.ok()) return s;
+  if (info->width <= 0 || info->height <= 0) return Bad(path, "image has no pixels");
+  if (static_cast<long long>(info->width) * info->height > kMaxImagePixels) {
+    return Bad(path, "image of " + std::to_string(info->width) + "x" + std::to_string(info->height) +
+                         " pixels is larger than 2^28 pixels");
+  }
+  return Status::Ok();
+}
+
+Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image) {
+  ImageInfo info;
+  Status s = ProbeImage(path, &info);
+  if (!s.ok()) return s;
+  if (info.format == "pfm") return ReadPfm(path, image);
+  std::string bytes;
+  s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  if (!s.ok()) return s;
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());
+  cv::Mat decoded;
+  try {
+    decoded = cv::imdecode(buffer, grayscale ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    return Bad(path, std::string("cannot decode: ") + e.what());
+  }
+  if (decoded.empty()) return Bad(path, "cannot decode the " + info.format + " data");
+  if (decoded.cols != info.width || decoded.rows != info.height) {
+    return Bad(path, "decoded size differs from the header");
+  }
+  *image = decoded;
+  return Status::Ok();
+}
+
+Status WritePfm(const std::string& path, const cv::Mat& image) {
+  if (image.depth() != CV_32F || (image.channels() != 1 && image.channels() != 3)) {
+    return InvalidArgument(path + ": PFM holds 32-bit float images with 1 or 3 channels");
+  }
+  std::string out = (image.channels() == 1 ? "Pf\n" : "PF\n") + std::to_string(image.cols) + " " +
+                    std::to_string(image.rows) + "\n-1\n";
+  const std::size_t row_bytes = static_cast<std::size_t>(image.cols) * image.channels() * 4;
+  for (int y = image.rows - 1; y >= 0; --y) {  // PFM stores the bottom row first
+    out.append(reinterpret_cast<const char*>(image.ptr(y)), row_bytes);
+  }
+  return WriteFileDirect(path, out);
+}
+
+Status ReadPfm(const std::string& path, cv::Mat* image) {
+  std::string bytes;
+  Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  if (!s.ok()) return s;
+  ImageInfo info;
+  std::size_t offset;
+  bool little;
+  s = ParsePfmHeader(path, bytes, &info, &offset, &little);
+  if (!s.ok()) return s;
+  if (!little) return Bad(path, "big-endian PFM is not supported");
+  cv::Mat out(info.height, info.width, info.channels == 1 ? CV_32FC1 : CV_32FC3);
+  const std::size_t row_bytes = static_cast<std::size_t>(info.width) * info.channels * 4;
+  for (int y = 0; y < info.height; ++y) {
+    std::memcpy(out.ptr(info.height - 1 - y), bytes.data() + offset + y * row_bytes, row_bytes);
+  }
+  *image = out;
+  return Status::Ok();
+}
+
+Status WritePng(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> encoded;
+  // Level 1: sessions hold hundreds of frames; speed matters more than a few percent of size.
+  if (!cv::imencode(".png", image, encoded, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+    return IoError(path + ": cannot encode PNG");
+  }
+  return WriteFileDirect(
+      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
+
+Status ResolveInsideFolder(const std::string& folder, const std::string& relative,
+                           std::string* absolute) {
+  if (relative.empty()) return InvalidArgument("empty path");
+  const fs::path rel(relative);
+  if (rel.is_absolute()) return InvalidArgument("absolute path '" + relative + "' (must be relative to the session folder)");
+  for (const auto& part : rel) {
+    if (part == "..") return InvalidArgument("path '" + relative + "' leaves the session folder ('..')");
+  }
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder), ec);
+  if (ec) return IoError(folder + ": cannot resolve: " + ec.message());
+  const fs::path resolved = fs::weakly_canonical(root / rel, ec);
+  if (ec) return IoError(relative + ": cannot resolve: " + ec.message());
+  // A symbolic link anywhere on the way may lead out: compare the resolved prefix.
+  auto r = root.begin();
+  auto p = resolved.begin();
+  for (; r != root.end(); ++r, ++p) {
+    if (p == resolved.end() || *p != *r) {
+      return InvalidArgument("path '" + relative + "' leads out of the session folder (symbolic link)");
+    }
+  }
+  *absolute = resolved.string();
+  return Status::Ok();
+}
+
+}  // namespace perch

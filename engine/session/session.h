@@ -1,0 +1,118 @@
+// A flight session: what an analyst loads. The frames of one down-looking camera with their
+// timestamps and the onboard estimator's poses, the camera model, the camera-to-body extrinsics,
+// optionally the geodetic origin of the local frame, a suggested interest point and, for simulated
+// flights, ground truth. The on-disk format is documented in engine/session/FORMAT.md.
+//
+//   ValidationReport report;
+//   std::optional<Session> session = LoadSession("flights/box", &report);
+//   for (const Problem& p : report.problems) std::cerr << p.ToString() << "\n";
+//   if (!session) return 1;
+//   cv::Mat image = LoadFrameImage(*session, 0);
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/geometry.h"
+#include "engine/core/status.h"
+#include "engine/session/camera.h"
+
+namespace perch {
+
+inline constexpr int kSessionSchemaVersion = 1;
+inline constexpr const char* kSessionFileName = "session.json";
+
+struct GeodeticOrigin {
+  double latitude_deg = 0;   // WGS84
+  double longitude_deg = 0;  // WGS84
+  double altitude_m = 0;     // above the WGS84 ellipsoid
+};
+
+struct Frame {
+  std::string id;
+  double timestamp_s = 0;  // strictly increasing along the session
+  std::string image;       // relative to the session folder, '/' separated
+  Pose world_from_camera;  // the onboard estimator's pose
+  // Row-major 6x6 covariance of (position x, y, z in m; rotation vector in rad), optional.
+  std::optional<std::array<double, 36>> covariance;
+};
+
+// Ground truth of a simulated session (ground_truth/ground_truth.json).
+struct GroundTruthFrame {
+  Pose world_from_camera;  // the true pose
+  std::string depth;       // PFM, 32-bit float z-depth in metres along the optical axis; 0 = no hit
+  std::string safe_mask;   // PNG, 255 where the pixel sees a safe landing point, else 0
+};
+
+struct GroundTruth {
+  std::vector<GroundTruthFrame> frames;  // one per session frame, same order
+  std::string scene;                     // the scene description the frames were rendered from
+  double vehicle_radius_m = 0;           // the safe mask's parameters
+  double ground_cutoff_m = 0;
+  double planarity_tolerance_m = 0;
+  double ground_level_m = 0;             // world z of the ground plane
+};
+
+struct Session {
+  int schema_version = kSessionSchemaVersion;
+  std::string name;
+  std::string source;  // how it was made: "simulate box seed 1", "import euroc ...", free text
+  CameraModel camera;
+  bool intrinsics_calibrated = true;  // false when the focal length came from EXIF metadata
+  Pose camera_from_body;
+  std::optional<GeodeticOrigin> geodetic_origin;
+  std::optional<Eigen::Vector3d> suggested_interest_point_m;
+  std::vector<Frame> frames;
+  std::optional<GroundTruth> ground_truth;
+
+  std::string folder;  // where it was loaded from (not written)
+};
+
+enum class Severity { kWarning, kError };
+
+// One finding of the validator: "FILE: FIELD: what is wrong".
+struct Problem {
+  Severity severity = Severity::kError;
+  std::string file;   // as given by the caller, e.g. "flights/box/session.json"
+  std::string field;  // JSON path, "frames[3].world_from_camera.quaternion_wxyz"; or "" for the file
+  std::string message;
+  std::string ToString() const;
+};
+
+struct ValidationReport {
+  std::vector<Problem> problems;
+  bool ok() const;  // no errors (warnings allowed)
+  int errors() const;
+  int warnings() const;
+};
+
+struct LoadOptions {
+  // Decode every image completely (perch validate). Otherwise only headers and the file's
+  // structure are checked (size, format, truncation): the pipeline decodes frames as it goes.
+  bool decode_images = false;
+  bool check_images = true;
+};
+
+// Reads and validates `folder`/session.json (and ground truth when present). Returns the session
+// when there is no error; every problem found is appended to `report`.
+std::optional<Session> LoadSession(const std::string& folder, ValidationReport* report,
+                                   const LoadOptions& options = {});
+
+// Writes the session's JSON (and its ground_truth.json when present) into `folder`, which must
+// already hold the images. Atomic per file.
+Status WriteSessionJson(const Session& session, const std::string& folder);
+
+std::string SessionToJson(const Session& session);
+std::string GroundTruthToJson(const GroundTruth& truth);
+
+// Validation limits (issue 3): absurd sizes are refused before anything large is allocated.
+inline constexpr long long kMaxImagePixels = 1LL << 28;
+inline constexpr long long kMaxFrames = 1000000;
+inline constexpr double kQuaternionNormTolerance = 1e-4;
+inline constexpr double kPoseJumpWarningM = 10.0;
+
+}  // namespace perch
