@@ -24,5 +24,6 @@ inline constexpr int kExitUsage = 2;
 Command AddConfigCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
+Command AddImportCommand(CLI::App& app);
 
 }  // namespace perch::cli

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   const std::vector<Command> commands = {AddConfigCommand(app), AddValidateCommand(app),
-                                         AddSimulateCommand(app)};
+                                         AddSimulateCommand(app), AddImportCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -1,4 +1,6 @@
 perch_engine_module(session
   SOURCES camera.cc session.cc json_reader.cc image_io.cc session_writer.cc
+          import_euroc.cc import_images.cc
   PUBLIC_DEPS perch::core opencv_core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgcodecs)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgcodecs yaml-cpp exiv2lib
+               PkgConfig::GeographicLib)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -177,6 +178,10 @@ void ReadOptionalTop(JsonReader& r, const Json& doc, Session* s) {
                r.Number(*geo, "altitude_m", "geodetic_origin", &o.altitude_m)) {
       if (std::fabs(o.latitude_deg) > 90) r.Error("geodetic_origin.latitude_deg", "outside [-90, 90]");
       if (std::fabs(o.longitude_deg) > 180) r.Error("geodetic_origin.longitude_deg", "outside [-180, 180]");
+      if (r.String(*geo, "altitude_reference", "geodetic_origin", &o.altitude_reference, false) &&
+          o.altitude_reference != "ellipsoid" && o.altitude_reference != "msl") {
+        r.Error("geodetic_origin.altitude_reference", "must be 'ellipsoid' or 'msl'");
+      }
       s->geodetic_origin = o;
     }
   }
@@ -225,6 +230,10 @@ void ReadFrames(JsonReader& r, const Json& doc, const LoadOptions& options, Sess
   }
   std::set<std::string> ids, images;
   s->frames.reserve(frames->size());
+  // Pose jumps are summarised in one warning: a photo survey has one between every pair.
+  int jumps = 0;
+  double largest_jump = 0;
+  std::string first_jump;
   for (std::size_t i = 0; i < frames->size(); ++i) {
     const Json& f = (*frames)[i];
     const std::string path = Index("frames", i);
@@ -255,12 +264,19 @@ void ReadFrames(JsonReader& r, const Json& doc, const LoadOptions& options, Sess
       }
       const double jump = (frame.world_from_camera.translation - prev.world_from_camera.translation).norm();
       if (jump > kPoseJumpWarningM) {
-        r.Warning(Join(path, "world_from_camera"),
-                  "pose jumps " + std::to_string(jump) + " m from the previous frame");
+        if (jumps == 0) first_jump = path;
+        ++jumps;
+        largest_jump = std::max(largest_jump, jump);
       }
     }
     CheckImage(r, s->folder, Join(path, "image"), frame.image, s->camera, options);
     s->frames.push_back(std::move(frame));
+  }
+  if (jumps > 0) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the pose jumps more than %.0f m from the previous frame %d time%s (largest %.1f m)",
+                  kPoseJumpWarningM, jumps, jumps == 1 ? "" : "s", largest_jump);
+    r.Warning(Join(first_jump, "world_from_camera"), text);
   }
 }
 
@@ -395,7 +411,8 @@ std::string SessionToJson(const Session& s) {
   if (s.geodetic_origin) {
     doc["geodetic_origin"] = {{"latitude_deg", s.geodetic_origin->latitude_deg},
                               {"longitude_deg", s.geodetic_origin->longitude_deg},
-                              {"altitude_m", s.geodetic_origin->altitude_m}};
+                              {"altitude_m", s.geodetic_origin->altitude_m},
+                              {"altitude_reference", s.geodetic_origin->altitude_reference}};
   }
   if (s.suggested_interest_point_m) {
     doc["suggested_interest_point_m"] = VectorToJson(*s.suggested_interest_point_m);

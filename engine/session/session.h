@@ -29,7 +29,10 @@ inline constexpr const char* kSessionFileName = "session.json";
 struct GeodeticOrigin {
   double latitude_deg = 0;   // WGS84
   double longitude_deg = 0;  // WGS84
-  double altitude_m = 0;     // above the WGS84 ellipsoid
+  double altitude_m = 0;
+  // What altitude_m is measured from: "ellipsoid" (WGS84) or "msl" (mean sea level as a drone
+  // reports it; converting needs a geoid model Perch does not ship).
+  std::string altitude_reference = "ellipsoid";
 };
 
 struct Frame {

@@ -1,4 +1,6 @@
 // The `perch` executable as a user meets it: exit codes, one-line errors, the config command.
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -112,6 +114,57 @@ TEST(PerchCliTest, DumpIntoAMissingFolderFailsCleanly) {
   CommandResult r = Perch("config --dump-defaults " + dir.File("no/such/dir/o.json"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("no/such/dir/o.json"));
+}
+
+TEST(PerchCliTest, SimulateThenValidateAndADamagedCopy) {
+  testing::TempDir dir;
+  const std::string session = dir.File("box");
+  CommandResult sim = Perch("simulate box --frames 2 --out " + session);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  CommandResult ok = Perch("validate " + session);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_THAT(ok.output, HasSubstr("valid session 'box', 2 frames, 752x480 pinhole, with ground truth"));
+  // A damaged copy: one frame cut short, as a full disk or an interrupted copy leaves it.
+  const std::string image = session + "/images/000001.png";
+  const std::string bytes = testing::ReadAll(image);
+  std::ofstream(image, std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  CommandResult bad = Perch("validate " + session);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr(session + "/session.json: frames[1].image: images/000001.png: PNG truncated"));
+  EXPECT_THAT(bad.output, HasSubstr("invalid (1 error)"));
+}
+
+TEST(PerchCliTest, SimulateRefusesUnknownScenariosExistingFoldersAndBadLenses) {
+  testing::TempDir dir;
+  CommandResult unknown = Perch("simulate castle --out " + dir.File("x"));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_THAT(unknown.output, HasSubstr("no scenario 'castle' (known: box, building, rooftop)"));
+  CommandResult exists = Perch("simulate box --frames 1 --out " + dir.path().string());
+  EXPECT_EQ(exists.exit_code, 1);
+  EXPECT_THAT(exists.output, HasSubstr("exists already (pass --force to replace it)"));
+  CommandResult lens = Perch("simulate box --distortion fisheye:1 --out " + dir.File("y"));
+  EXPECT_EQ(lens.exit_code, 2);
+  EXPECT_THAT(lens.output, HasSubstr("distortion"));
+}
+
+TEST(PerchCliTest, ValidateRefusesAFolderThatIsNoSession) {
+  testing::TempDir dir;
+  CommandResult r = Perch("validate " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr(dir.path().string() + "/session.json: missing"));
+}
+
+TEST(PerchCliTest, ImportBrightonBeachThenValidate) {
+  const std::string images = std::string(PERCH_SHARED_DATA_DIR) + "/brighton_beach/images";
+  if (!std::filesystem::is_directory(images)) GTEST_SKIP() << "skipped: ../shared/data not found";
+  testing::TempDir dir;
+  const std::string out = dir.File("brighton");
+  CommandResult r = Perch("import images " + images + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("(18 frames)"));
+  CommandResult v = Perch("validate " + out);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_THAT(v.output, HasSubstr("18 frames, 4000x2250"));
 }
 
 }  // namespace

@@ -289,7 +289,8 @@ TEST_F(SessionTest, PoseJumpIsAWarningNotAnError) {
   ASSERT_TRUE(LoadSession(folder_, &report).has_value());
   ASSERT_EQ(report.warnings(), 1);
   EXPECT_THAT(report.problems[0].ToString(),
-              HasSubstr("frames[2].world_from_camera: warning: pose jumps"));
+              HasSubstr("frames[2].world_from_camera: warning: the pose jumps more than 10 m from the "
+                        "previous frame 1 time (largest 39.5 m)"));
 }
 
 TEST_F(SessionTest, EveryProblemIsListedInOnePass) {
