@@ -3,13 +3,10 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QDir>
-#include <QFileInfo>
 #include <QPixmap>
 #include <QSurfaceFormat>
 #include <QTimer>
 
-#include "engine/core/log.h"
 #include "engine/core/version.h"
 #include "ui/main_window.h"
 #include "ui/vtk_view.h"
@@ -88,24 +85,15 @@ int main(int argc, char** argv) {
                  static_cast<long long>(positional.size()));
     return 2;
   }
-  QString session;
+  const bool screenshot = parser.isSet(screenshot_option);
+  perch::ui::MainWindow window(/*persist_layout=*/!screenshot);
   if (!positional.isEmpty()) {
-    const QFileInfo info(positional.front());
-    if (!info.isDir() || !QFileInfo(QDir(info.filePath()), "session.json").isFile()) {
-      std::fprintf(stderr, "perch-gui: %s: not a session folder (no session.json in it)\n",
+    QString problems;
+    if (!window.OpenSession(positional.front(), &problems)) {
+      std::fprintf(stderr, "%s\nperch-gui: %s: not a valid session\n", qPrintable(problems),
                    qPrintable(positional.front()));
       return 2;
     }
-    session = info.absoluteFilePath();
-  }
-
-  const bool screenshot = parser.isSet(screenshot_option);
-  perch::ui::MainWindow window(/*persist_layout=*/!screenshot);
-  if (!session.isEmpty()) {
-    window.setWindowTitle(QString("Perch — %1").arg(QFileInfo(session).fileName()));
-    PERCH_LOG(kWarning, "gui") << "session " << session.toStdString()
-                               << ": this build cannot load sessions yet (the session module "
-                                  "is the next issue); showing the empty scene";
   }
   window.show();
   if (screenshot) ScheduleScreenshot(&window, parser.value(screenshot_option));

@@ -26,10 +26,17 @@ if [[ $mode == test ]]; then
   exec ctest --test-dir "$build" --output-on-failure -j "$jobs"
 fi
 
-# The main job. Until `perch replay` exists (the stereo issue), the GUI shell when there is a
-# display, and otherwise the CLI's version banner.
-if [[ -n "${DISPLAY:-}" ]]; then
-  exec "$build/bin/perch-gui"
+# The main job on the bundled default session: the building overflight at 6.51 m (see
+# sessions/README.md), simulated once; bit-identical for its seed, so it is not stored.
+session="$build/sessions/building-6.51"
+if [[ ! -f "$session/session.json" ]]; then
+  mkdir -p "$build/sessions"
+  "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session"
 fi
-"$build/bin/perch" --version
-echo "No display: perch-gui needs one (try: xvfb-run -a $build/bin/perch-gui --screenshot window.png)."
+"$build/bin/perch" validate --quick "$session"
+# Until `perch replay` exists (the stereo issue): the GUI on the session when there is a display,
+# and otherwise the validated session is the result.
+if [[ -n "${DISPLAY:-}" ]]; then
+  exec "$build/bin/perch-gui" "$session"
+fi
+echo "No display: the session is at $session (perch-gui $session opens it on a desktop)."

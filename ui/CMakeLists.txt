@@ -11,7 +11,7 @@ add_library(perch_ui STATIC
   perch.qrc)
 target_include_directories(perch_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(perch_ui
-  PUBLIC perch::pipeline Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC perch::pipeline perch::session Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE Qt6::OpenGL ${VTK_LIBRARIES})
 perch_set_warnings(perch_ui)
 # VTK's module system needs to see every target that includes VTK headers.

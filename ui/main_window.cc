@@ -12,7 +12,12 @@
 #include <QSettings>
 #include <QStatusBar>
 
+#include <QFileDialog>
+#include <QFileInfo>
+
 #include "engine/core/log.h"
+#include "engine/session/image_io.h"
+#include "engine/session/session.h"
 #include "engine/core/version.h"
 #include "ui/image_view.h"
 #include "ui/log_panel.h"
@@ -80,6 +85,9 @@ void MainWindow::BuildDocks() {
 
 void MainWindow::BuildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open Session…"), this, &MainWindow::OpenSessionDialog);
+  open->setShortcut(QKeySequence::Open);
+  file->addSeparator();
   QAction* load_options = file->addAction(tr("&Load Options…"), parameters_panel_,
                                           &ParametersPanel::LoadFromFile);
   load_options->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
@@ -123,6 +131,54 @@ void MainWindow::BuildStatusBar() {
   progress_->hide();
   statusBar()->addWidget(stage_label_, 1);
   statusBar()->addPermanentWidget(progress_);
+}
+
+bool MainWindow::OpenSession(const QString& folder, QString* problems) {
+  ValidationReport report;
+  LoadOptions options;  // headers and structure: frames are decoded as they are shown
+  const std::optional<Session> session = LoadSession(folder.toStdString(), &report, options);
+  QStringList lines;
+  for (const Problem& p : report.problems) lines << QString::fromStdString(p.ToString());
+  if (problems) *problems = lines.join('\n');
+  if (!session) {
+    PERCH_LOG(kError, "gui") << folder.toStdString() << ": not opened (" << report.errors() << " errors)";
+    return false;
+  }
+  for (const QString& warning : lines) PERCH_LOG(kWarning, "gui") << warning.toStdString();
+  session_folder_ = folder;
+  setWindowTitle(QString("Perch — %1").arg(QFileInfo(folder).fileName()));
+
+  std::vector<std::array<double, 3>> centres;
+  for (const Frame& f : session->frames) {
+    const Eigen::Vector3d& c = f.world_from_camera.translation;
+    centres.push_back({c.x(), c.y(), c.z()});
+  }
+  scene_view_->ShowFlightPath(centres);
+  cv::Mat first;
+  const Status s = DecodeImage(folder.toStdString() + "/" + session->frames.front().image, true, &first);
+  if (s.ok()) {
+    image_view_->SetImage(QImage(first.data, first.cols, first.rows, static_cast<int>(first.step),
+                                 QImage::Format_Grayscale8).copy());
+  } else {
+    PERCH_LOG(kWarning, "gui") << s.message();
+  }
+  PERCH_LOG(kInfo, "gui") << "opened " << folder.toStdString() << ": " << session->frames.size()
+                          << " frames, " << session->camera.width << "x" << session->camera.height
+                          << (session->ground_truth ? ", with ground truth" : "");
+  return true;
+}
+
+void MainWindow::OpenSessionDialog() {
+  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open flight session"));
+  if (folder.isEmpty()) return;
+  QString problems;
+  if (!OpenSession(folder, &problems)) {
+    QMessageBox box(QMessageBox::Warning, tr("Not a valid session"),
+                    tr("%1 cannot be opened. The session stays as it was.").arg(folder),
+                    QMessageBox::Ok, this);
+    box.setDetailedText(problems);
+    box.exec();
+  }
 }
 
 void MainWindow::ShowProgress(double fraction, const QString& stage) {

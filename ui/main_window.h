@@ -31,6 +31,13 @@ class MainWindow : public QMainWindow {
   ImageView* image_view() const { return image_view_; }
   LogPanel* log_panel() const { return log_panel_; }
   ParametersPanel* parameters_panel() const { return parameters_panel_; }
+  // The folder of the open session; empty when none is open.
+  const QString& session_folder() const { return session_folder_; }
+
+  // Validates and opens a session folder: the first frame in the image dock, the flown path in
+  // the scene. On failure the previous session stays open and `problems` lists the validator's
+  // messages (one per line).
+  bool OpenSession(const QString& folder, QString* problems);
 
  public slots:
   // `fraction` in [0, 1] of the current run, or negative when idle (hides the bar).
@@ -48,6 +55,7 @@ class MainWindow : public QMainWindow {
   void RestoreLayout();
   void ShowAbout();
   void ShowShortcuts();
+  void OpenSessionDialog();
 
   bool persist_layout_;
   QByteArray default_state_;  // the layout before any restore, for View > Reset Layout
@@ -60,6 +68,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* log_dock_ = nullptr;
   QLabel* stage_label_ = nullptr;
   QProgressBar* progress_ = nullptr;
+  QString session_folder_;
 };
 
 }  // namespace perch::ui

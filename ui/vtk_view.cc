@@ -1,5 +1,7 @@
 #include "ui/vtk_view.h"
 
+#include <cmath>
+
 #include <QMouseEvent>
 #include <QWheelEvent>
 
@@ -70,6 +72,7 @@ struct VtkView::Impl {
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   vtkNew<vtkActor> grid;
   vtkNew<vtkAxesActor> axes;
+  vtkNew<vtkActor> path;
   int frames_rendered = 0;
 };
 
@@ -120,6 +123,14 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_uniqu
   }
   d.renderer->AddActor(d.axes);
 
+  d.path->GetProperty()->SetColor(1.0, 0.75, 0.2);  // amber: the flown path
+  d.path->GetProperty()->SetLineWidth(2.0);
+  d.path->GetProperty()->SetPointSize(4.0);
+  d.path->GetProperty()->SetRenderPointsAsSpheres(true);
+  d.path->GetProperty()->LightingOff();
+  d.path->VisibilityOff();
+  d.renderer->AddActor(d.path);
+
   ResetView();
 }
 
@@ -149,6 +160,53 @@ void VtkView::TopView() {
 }
 
 int VtkView::frames_rendered() const { return impl_->frames_rendered; }
+
+void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> line;
+  vtkNew<vtkCellArray> dots;
+  std::vector<vtkIdType> ids;
+  for (const auto& c : centres) {
+    const vtkIdType id = points->InsertNextPoint(c[0], c[1], c[2]);
+    ids.push_back(id);
+    dots->InsertNextCell(1, &id);
+  }
+  if (ids.size() >= 2) line->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetLines(line);
+  data->SetVerts(dots);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data);
+  impl_->path->SetMapper(mapper);
+  impl_->path->SetVisibility(!centres.empty());
+  FitAll();
+}
+
+void VtkView::FitAll() {
+  Impl& d = *impl_;
+  d.grid->VisibilityOff();  // the grid is a reference, not content: keep it out of the bounds
+  d.axes->VisibilityOff();
+  const bool content = d.path->GetVisibility();
+  if (content) d.renderer->ResetCamera();
+  d.grid->VisibilityOn();
+  d.axes->VisibilityOn();
+  if (!content) return ResetView();
+  // Keep the oblique look from the south-east, a little further out than VTK's tight fit.
+  vtkCamera* camera = d.renderer->GetActiveCamera();
+  double focal[3], position[3];
+  camera->GetFocalPoint(focal);
+  camera->GetPosition(position);
+  const double distance = std::sqrt(std::pow(position[0] - focal[0], 2) + std::pow(position[1] - focal[1], 2) +
+                                    std::pow(position[2] - focal[2], 2));
+  const double dir[3] = {0.55, -0.7, 0.45};
+  const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  camera->SetPosition(focal[0] + 1.2 * distance * dir[0] / norm, focal[1] + 1.2 * distance * dir[1] / norm,
+                      focal[2] + 1.2 * distance * dir[2] / norm);
+  camera->SetViewUp(0, 0, 1);
+  d.renderer->ResetCameraClippingRange();
+  update();
+}
 
 void VtkView::initializeGL() {
   vtkGenericOpenGLRenderWindow* w = impl_->window;

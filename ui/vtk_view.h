@@ -9,7 +9,9 @@
 //   view->ResetView();
 #pragma once
 
+#include <array>
 #include <memory>
+#include <vector>
 
 #include <QOpenGLWidget>
 
@@ -28,6 +30,11 @@ class VtkView : public QOpenGLWidget {
   void TopView();
   // Number of completed renders; 0 until the first frame is on screen.
   int frames_rendered() const;
+  // The flown path of the camera (world frame, metres) as a line with a dot per frame; empty
+  // clears it. Frames the view on it.
+  void ShowFlightPath(const std::vector<std::array<double, 3>>& camera_centres_m);
+  // Frames every visible layer (the grid stays out of the bounds: it is only a reference).
+  void FitAll();
 
  signals:
   void FrameRendered();

@@ -1,7 +1,10 @@
 # Google Benchmark programs: run by hand or by the evaluation scripts, never as timed asserts.
 #   build/bin/perch_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
-add_executable(perch_bench core_bench.cc)
-target_link_libraries(perch_bench PRIVATE perch::pipeline benchmark::benchmark benchmark::benchmark_main)
+add_executable(perch_bench core_bench.cc sim_bench.cc)
+target_link_libraries(perch_bench PRIVATE perch::pipeline perch::sim opencv_imgcodecs
+  benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(perch_bench PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")
 perch_set_warnings(perch_bench)
 # A smoke run keeps the benchmarks compiling and working; it measures nothing.
 add_test(NAME bench.smoke COMMAND perch_bench --benchmark_min_time=0.001)

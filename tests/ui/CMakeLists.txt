@@ -31,4 +31,7 @@ perch_gui_test(gui_smoke_test SOURCES gui_smoke_test.cc LIBS Qt6::Gui GTest::gte
 target_compile_definitions(gui_smoke_test PRIVATE PERCH_GUI_PATH="$<TARGET_FILE:perch-gui>")
 add_dependencies(gui_smoke_test perch-gui)
 
-perch_gui_test(main_window_test SOURCES main_window_test.cc gui_test_main.cc LIBS perch_ui Qt6::Test)
+perch_gui_test(main_window_test SOURCES main_window_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim Qt6::Test)
+target_compile_definitions(main_window_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")

@@ -77,7 +77,8 @@ TEST(GuiSmokeTest, ANonSessionFolderIsRefused) {
   testing::TempDir dir;
   std::string output;
   EXPECT_EQ(RunGui(dir.path().string() + " --screenshot " + dir.File("w.png"), &output), 2);
-  EXPECT_NE(output.find("not a session folder"), std::string::npos) << output;
+  EXPECT_NE(output.find("session.json: missing"), std::string::npos) << output;
+  EXPECT_NE(output.find("not a valid session"), std::string::npos) << output;
 }
 
 }  // namespace

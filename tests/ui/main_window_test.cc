@@ -12,7 +12,11 @@
 #include <QTest>
 #include <QWheelEvent>
 
+#include <filesystem>
+
 #include "engine/core/log.h"
+#include "engine/sim/simulator.h"
+#include "tests/support/temp_dir.h"
 #include "ui/image_view.h"
 #include "ui/log_panel.h"
 #include "ui/main_window.h"
@@ -128,6 +132,30 @@ TEST_F(MainWindowTest, ProgressBarFollowsTheRunAndHidesWhenIdle) {
   EXPECT_EQ(bar->value(), 500);
   window.ShowProgress(-1, QString());
   EXPECT_FALSE(bar->isVisible());
+}
+
+TEST_F(MainWindowTest, OpensAValidSessionAndKeepsItWhenTheNextIsInvalid) {
+  testing::TempDir dir;
+  std::string path;
+  ASSERT_TRUE(sim::FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok());
+  sim::Scenario box;
+  ASSERT_TRUE(sim::LoadScenario(path, &box).ok());
+  sim::SimulateOptions options;
+  options.frames = 2;
+  ASSERT_TRUE(sim::SimulateSession(box, options, dir.File("box"), false, nullptr, CancelToken()).ok());
+  MainWindow window(false);
+  window.show();
+  QString problems;
+  ASSERT_TRUE(window.OpenSession(QString::fromStdString(dir.File("box")), &problems)) << problems.toStdString();
+  EXPECT_TRUE(window.image_view()->has_image());
+  EXPECT_THAT(window.windowTitle().toStdString(), HasSubstr("box"));
+  // A damaged session is refused with the validator's words; the open one stays.
+  std::filesystem::create_directories(dir.File("broken"));
+  dir.Write("broken/session.json", "{\"schema_version\": 7}");
+  EXPECT_FALSE(window.OpenSession(QString::fromStdString(dir.File("broken")), &problems));
+  EXPECT_THAT(problems.toStdString(), HasSubstr("unknown schema_version 7"));
+  EXPECT_EQ(window.session_folder().toStdString(), dir.File("box"));
+  EXPECT_TRUE(window.image_view()->has_image());
 }
 
 TEST_F(MainWindowTest, ImageViewFitsAndZoomsWithTheWheel) {
