@@ -26,6 +26,7 @@ void ReadMaterial(JsonReader& r, const Json& j, const std::string& path, Materia
   r.Number(j, "grain_size_m", path, &m->grain_size_m, false);
   r.Number(j, "stripe_period_m", path, &m->stripe_period_m, false);
   r.Number(j, "stripe_contrast", path, &m->stripe_contrast, false);
+  r.Boolean(j, "landable", path, &m->landable, false);
   if (m->albedo < 0) r.Error(Join(path, "albedo"), "must not be negative");
   if (m->octaves < 1 || m->octaves > 12) r.Error(Join(path, "octaves"), "must be in [1, 12]");
   if (m->frequency_per_m <= 0) r.Error(Join(path, "frequency_per_m"), "must be positive");
@@ -104,12 +105,17 @@ bool Shape::TopAt(double x, double y, double* z) const {
   return false;
 }
 
-double Scene::TopAt(double x, double y) const {
+double Scene::TopAt(double x, double y, int* material) const {
   double top = ground_z;
+  int top_material = ground_material;
   for (const Shape& s : shapes) {
     double z;
-    if (s.TopAt(x, y, &z)) top = std::max(top, z);
+    if (s.TopAt(x, y, &z) && z > top) {
+      top = z;
+      top_material = s.material;
+    }
   }
+  if (material) *material = top_material;
   return top;
 }
 
@@ -185,10 +191,13 @@ SafeMap::SafeMap(const Scene& scene, double vehicle_radius_m, double ground_cuto
   nx_ = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * margin) / cell_m_));
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * margin) / cell_m_));
   top_.resize(static_cast<std::size_t>(nx_) * ny_);
+  landable_.resize(top_.size());
   for (int iy = 0; iy < ny_; ++iy) {
     for (int ix = 0; ix < nx_; ++ix) {
+      int material = 0;
       top_[iy * nx_ + ix] = static_cast<float>(
-          scene.TopAt(origin_.x() + (ix + 0.5) * cell_m_, origin_.y() + (iy + 0.5) * cell_m_));
+          scene.TopAt(origin_.x() + (ix + 0.5) * cell_m_, origin_.y() + (iy + 0.5) * cell_m_, &material));
+      landable_[iy * nx_ + ix] = scene.materials[material].landable;
     }
   }
   // The disc as row half-widths, so the min/max scan is a loop over rows of contiguous cells.
@@ -202,7 +211,7 @@ SafeMap::SafeMap(const Scene& scene, double vehicle_radius_m, double ground_cuto
   for (int iy = rc; iy < ny_ - rc; ++iy) {
     for (int ix = rc; ix < nx_ - rc; ++ix) {
       const float centre = top_[iy * nx_ + ix];
-      if (centre - scene.ground_z <= ground_cutoff_m) continue;
+      if (centre - scene.ground_z <= ground_cutoff_m || !landable_[iy * nx_ + ix]) continue;
       float lo_z = centre, hi_z = centre;
       bool flat = true;
       for (int dy = -rc; dy <= rc && flat; ++dy) {

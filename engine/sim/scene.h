@@ -26,6 +26,9 @@ struct Material {
   double grain_size_m = 0.02;    // cell size of the grain
   double stripe_period_m = 0.0;  // > 0: stripes along x (rows of grass, planks); 0: none
   double stripe_contrast = 0.0;
+  // Whether a vehicle may land on it at all: false for foliage, glass, vehicles — surfaces that
+  // can be flat enough but are no landing site. The safe mask honours it.
+  bool landable = true;
 };
 
 enum class ShapeKind { kBox, kCylinder, kSphere };
@@ -55,8 +58,9 @@ struct Scene {
   Eigen::Vector3d sun_direction = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();  // towards the sun
   double ambient = 0.45;  // share of light that does not depend on the surface's orientation
 
-  // Highest surface z at (x, y): the ground or the top of a shape.
-  double TopAt(double x, double y) const;
+  // Highest surface z at (x, y): the ground or the top of a shape; `material` (optional) gets
+  // that surface's material index.
+  double TopAt(double x, double y, int* material = nullptr) const;
 };
 
 // Parses the "scene" object of a scenario (JSON text of that object). Errors name the field.
@@ -85,6 +89,7 @@ class SafeMap {
   Eigen::Vector2d origin_;
   int nx_ = 0, ny_ = 0;
   std::vector<float> top_;         // top surface height per cell
+  std::vector<unsigned char> landable_;  // the top surface's material allows landing
   std::vector<unsigned char> safe_;
 };
 

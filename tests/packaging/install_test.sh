@@ -10,7 +10,9 @@ trap 'rm -rf "$scratch"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
-expected=(bin/perch share/perch/default_options.json share/icons/hicolor/scalable/apps/perch.svg)
+expected=(bin/perch share/perch/default_options.json share/icons/hicolor/scalable/apps/perch.svg
+          share/perch/scenarios/box.json share/perch/scenarios/building.json
+          share/perch/scenarios/rooftop.json)
 if [[ $gui == ON ]]; then expected+=(bin/perch-gui share/applications/perch.desktop); fi
 for f in "${expected[@]}"; do
   [[ -e "$scratch/prefix/$f" ]] || fail "cmake --install did not install $f"

@@ -66,5 +66,16 @@ TEST(SafeMapTest, ObstaclesAndLowRoofsAreUnsafe) {
   EXPECT_FALSE(high_cutoff.IsSafe({1.0, 1.0, 3.0}));  // a 3 m roof under a 3.5 m cut-off
 }
 
+TEST(SafeMapTest, SurfacesThatAreNoLandingSiteAreNeverSafe) {
+  // A flat car roof or a dense tree crown passes the geometric test; the material forbids it.
+  Scene scene = BoxScene(2.0, 1.5);
+  const SafeMap before(scene, 0.35, 1.0, 0.05);
+  EXPECT_TRUE(before.IsSafe({0, 0, 1.5}));
+  scene.materials[0].landable = false;
+  const SafeMap after(scene, 0.35, 1.0, 0.05);
+  EXPECT_FALSE(after.IsSafe({0, 0, 1.5}));
+  EXPECT_EQ(after.SafeAreaM2(), 0.0);
+}
+
 }  // namespace
 }  // namespace perch::sim
