@@ -3,4 +3,5 @@ configure_file(core/version.h.in "${PROJECT_BINARY_DIR}/generated/engine/core/ve
 add_subdirectory(core)
 add_subdirectory(session)
 add_subdirectory(sim)
+add_subdirectory(stereo)
 add_subdirectory(pipeline)

@@ -134,6 +134,8 @@ Status LoadScenario(const std::string& path, Scenario* out) {
     sc.height = static_cast<int>(h);
     r.Number(*cam, "hfov_deg", "camera", &sc.hfov_deg);
     r.Number(*cam, "rate_hz", "camera", &sc.rate_hz);
+    r.Number(*cam, "exposure_dn", "camera", &sc.exposure_dn, false);
+    if (sc.exposure_dn <= 0) r.Error("camera.exposure_dn", "must be positive");
     if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) r.Error("camera", "bad image size");
     if (sc.hfov_deg <= 0 || sc.hfov_deg >= 170) r.Error("camera.hfov_deg", "must be in (0, 170)");
     if (sc.rate_hz <= 0) r.Error("camera.rate_hz", "must be positive");
@@ -263,6 +265,7 @@ Status SimulateSession(const Scenario& scenario_in, const SimulateOptions& optio
   SessionFolderWriter& writer = **writer_or;
 
   RenderOptions render;
+  render.exposure_dn = sc.exposure_dn;
   render.noise_sigma_dn = options.sensor_noise_dn;
   render.vignetting = options.vignetting;
   render.antialias = options.antialias;

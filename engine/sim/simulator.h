@@ -32,6 +32,7 @@ struct Scenario {
   int width = 752, height = 480;
   double hfov_deg = 100;  // the paper's camera: 752 x 480, 100 degrees, 30 Hz
   double rate_hz = 30;
+  double exposure_dn = 200;  // grey level of a fully lit albedo-1 surface (auto-exposure's result)
   double altitude_m = 2.0;  // camera height above the ground
   int frames = 300;  // the default frame count; with rate_hz it sets the speed along the path
   std::vector<Eigen::Vector2d> waypoints_m;  // the flown polyline (x, y), constant speed

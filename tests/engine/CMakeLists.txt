@@ -1,4 +1,5 @@
 add_subdirectory(core)
 add_subdirectory(session)
 add_subdirectory(sim)
+add_subdirectory(stereo)
 add_subdirectory(pipeline)

@@ -1,0 +1,213 @@
+#include "engine/stereo/block_matcher.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace perch {
+namespace {
+
+constexpr uint16_t kNoCost = std::numeric_limits<uint16_t>::max();
+
+}  // namespace
+
+void BlockMatcherOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("num_disparities", num_disparities, {"px", "Disparities searched, from 0", 16, 512});
+  v.Field("window", window, {"px", "Odd width of the square SAD window (the paper's SAD5: 5)", 3, 21});
+  v.Field("prefilter", prefilter, FieldSpec::OneOf("Image prefilter before SAD: xsobel (as StereoBM) or none", {"xsobel", "none"}));
+  v.Field("prefilter_cap", prefilter_cap, {"", "Clip of the x-Sobel response", 1, 127});
+  v.Field("uniqueness_percent", uniqueness_percent, {"%", "Margin by which the best cost must beat the others", 0, 100});
+  v.Field("texture_threshold", texture_threshold, {"", "Minimum prefiltered texture in the window; 0 off", 0, 100000});
+  v.Field("lr_max_diff_px", lr_max_diff_px, {"px", "Left-right consistency tolerance; negative: off", -1, 16});
+  v.Field("speckle_window_px", speckle_window_px, {"px", "Smaller disparity regions are removed; 0: off", 0, 100000});
+  v.Field("speckle_range_px", speckle_range_px, {"px", "Disparity variation within one region", 0, 16});
+  v.Field("edge_guard", edge_guard, {"", "Disable pixels within half a window of a disparity edge (the paper's border-fattening guard)"});
+  v.Field("edge_jump_px", edge_jump_px, {"px", "A disparity step larger than this is an edge", 0.1, 64});
+}
+
+bool BlockMatcherOptions::Check(std::string* error) const {
+  if (!CheckFieldSpecs(*this, error)) return false;
+  if (window % 2 == 0) {
+    *error = "window: must be odd, got " + std::to_string(window);
+    return false;
+  }
+  return true;
+}
+
+cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& options) {
+  CV_Assert(image.type() == CV_8UC1);
+  if (options.prefilter == "none") return image;
+  cv::Mat sobel;
+  cv::Sobel(image, sobel, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Mat out(image.size(), CV_8UC1);
+  const int cap = options.prefilter_cap;
+  for (int y = 0; y < image.rows; ++y) {
+    const int16_t* s = sobel.ptr<int16_t>(y);
+    uint8_t* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x) o[x] = static_cast<uint8_t>(std::clamp<int>(s[x], -cap, cap) + cap);
+  }
+  return out;
+}
+
+void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const {
+  CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == right.size());
+  MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), disparity);
+  if (options_.speckle_window_px > 0) {
+    cv::Mat fixed;
+    disparity->convertTo(fixed, CV_16S, 16.0);
+    cv::filterSpeckles(fixed, 0, options_.speckle_window_px, options_.speckle_range_px * 16.0);
+    fixed.convertTo(*disparity, CV_32F, 1.0 / 16.0);
+  }
+  if (options_.edge_guard) ApplyEdgeGuard(options_.window / 2, options_.edge_jump_px, disparity);
+}
+
+// Row by row, with per-column window sums kept for every disparity ([x][d], d contiguous, so
+// the inner loops over d vectorise): each new row adds one row of absolute differences and
+// drops the row that left the window; a running sum over x completes the 2D window.
+void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const {
+  const int width = left.cols, height = left.rows;
+  const int nd = options_.num_disparities;
+  const int r = options_.window / 2;
+  *disparity = cv::Mat(height, width, CV_32FC1, cv::Scalar(0));
+  if (width <= 2 * r || height <= 2 * r) return;
+
+  // Right rows reversed, so R(x - d) for d = 0, 1, ... is contiguous: reversed[width-1-x+d].
+  cv::Mat reversed;
+  cv::flip(right, reversed, 1);
+  std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);
+  std::vector<uint16_t> cost(nd);
+  std::vector<uint16_t> right_cost(width);
+  std::vector<int16_t> right_disp(width);
+  std::vector<int16_t> best_disp(width);
+  std::vector<int> texture(width);
+
+  // |a - b| of bytes, written so the compiler emits saturated subtractions (psubusb/por).
+  auto absdiff = [](uint8_t a, uint8_t b) -> uint16_t {
+    return static_cast<uint16_t>(static_cast<uint8_t>(a - b > 0 ? a - b : 0) |
+                                 static_cast<uint8_t>(b - a > 0 ? b - a : 0));
+  };
+  auto add_row = [&](int y) {
+    const uint8_t* l = left.ptr<uint8_t>(y);
+    const uint8_t* rr = reversed.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) {
+      const uint8_t lv = l[x];
+      const uint8_t* rd = rr + (width - 1 - x);  // rd[d] = R(y, x - d)
+      uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
+      const int dmax = std::min(nd, x + 1);
+      for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(lv, rd[d]));
+    }
+  };
+  // The window moves down one row: add the entering row, drop the leaving one, in one pass.
+  auto slide_row = [&](int entering, int leaving) {
+    const uint8_t* l_in = left.ptr<uint8_t>(entering);
+    const uint8_t* r_in = reversed.ptr<uint8_t>(entering);
+    const uint8_t* l_out = left.ptr<uint8_t>(leaving);
+    const uint8_t* r_out = reversed.ptr<uint8_t>(leaving);
+    for (int x = 0; x < width; ++x) {
+      const uint8_t a = l_in[x], b = l_out[x];
+      const uint8_t* ri = r_in + (width - 1 - x);
+      const uint8_t* ro = r_out + (width - 1 - x);
+      uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
+      const int dmax = std::min(nd, x + 1);
+      for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(a, ri[d]) - absdiff(b, ro[d]));
+    }
+  };
+  for (int y = 0; y < 2 * r + 1; ++y) add_row(y);
+
+  const int cap = options_.prefilter_cap;
+  for (int y = r; y < height - r; ++y) {
+    if (y > r) slide_row(y + r, y - r - 1);
+    if (options_.texture_threshold > 0) {
+      // Window texture: the sum of |prefiltered - cap| over the window, by column sums.
+      for (int x = 0; x < width; ++x) {
+        int t = 0;
+        for (int dy = -r; dy <= r; ++dy) t += std::abs(left.at<uint8_t>(y + dy, x) - cap);
+        texture[x] = t;
+      }
+    }
+    std::fill(cost.begin(), cost.end(), 0);
+    for (int x = 0; x < 2 * r + 1; ++x) {
+      const uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
+      for (int d = 0; d < nd; ++d) cost[d] = static_cast<uint16_t>(cost[d] + c[d]);
+    }
+    std::fill(right_cost.begin(), right_cost.end(), kNoCost);
+    std::fill(right_disp.begin(), right_disp.end(), -1);
+    std::fill(best_disp.begin(), best_disp.end(), -1);
+    float* out = disparity->ptr<float>(y);
+    int window_texture = 0;
+    if (options_.texture_threshold > 0) {
+      for (int x = 0; x < 2 * r + 1; ++x) window_texture += texture[x];
+    }
+    for (int x = r; x < width - r; ++x) {
+      if (x > r) {
+        const uint16_t* in = &column[static_cast<std::size_t>(x + r) * nd];
+        const uint16_t* outgoing = &column[static_cast<std::size_t>(x - r - 1) * nd];
+        for (int d = 0; d < nd; ++d) cost[d] = static_cast<uint16_t>(cost[d] + in[d] - outgoing[d]);
+        if (options_.texture_threshold > 0) window_texture += texture[x + r] - texture[x - r - 1];
+      }
+      // The window's leftmost column x - r must see the right image: d <= x - r.
+      const int valid = std::min(nd, x - r + 1);
+      if (valid < 3) continue;
+      if (options_.texture_threshold > 0 && window_texture < options_.texture_threshold) continue;
+      uint16_t best_cost = kNoCost;
+      for (int d = 0; d < valid; ++d) best_cost = std::min(best_cost, cost[d]);
+      int best = 0;
+      while (cost[best] != best_cost) ++best;
+      if (best == 0 || best >= valid - 1) continue;
+      // Uniqueness: every disparity beyond best +- 1 must cost uniqueness% more, i.e. no cost
+      // below `threshold` = ceil(best (100 + u) / 100) but the three around the best.
+      const uint32_t threshold =
+          (static_cast<uint32_t>(best_cost) * (100 + options_.uniqueness_percent) + 99) / 100;
+      int below = 0;
+      for (int d = 0; d < valid; ++d) below += cost[d] < threshold;
+      const int near_best = (cost[best - 1] < threshold) + 1 + (cost[best + 1] < threshold);
+      if (below > near_best) continue;
+      best_disp[x] = static_cast<int16_t>(best);
+      const int xr = x - best;
+      if (best_cost < right_cost[xr]) {
+        right_cost[xr] = best_cost;
+        right_disp[xr] = static_cast<int16_t>(best);
+      }
+      // Sub-pixel: the vertex of the parabola through the costs at best - 1, best, best + 1.
+      const double c_minus = cost[best - 1], c0 = best_cost, c_plus = cost[best + 1];
+      const double curvature = c_minus - 2 * c0 + c_plus;
+      const double offset = curvature > 0 ? std::clamp(0.5 * (c_minus - c_plus) / curvature, -0.5, 0.5) : 0.0;
+      out[x] = static_cast<float>(best + offset);
+    }
+    if (options_.lr_max_diff_px >= 0) {
+      // StereoBM's left-right check: the right view's winner at x - d must agree with d.
+      for (int x = r; x < width - r; ++x) {
+        if (best_disp[x] < 0) continue;
+        const int xr = x - best_disp[x];
+        if (right_disp[xr] >= 0 && std::abs(right_disp[xr] - best_disp[x]) > options_.lr_max_diff_px) out[x] = 0;
+      }
+    }
+  }
+}
+
+void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {
+  const int width = disparity->cols, height = disparity->rows;
+  cv::Mat edge(height, width, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < height; ++y) {
+    const float* d = disparity->ptr<float>(y);
+    const float* below = y + 1 < height ? disparity->ptr<float>(y + 1) : nullptr;
+    uint8_t* e = edge.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) {
+      if (d[x] <= 0) continue;
+      if (x + 1 < width && d[x + 1] > 0 && std::fabs(d[x] - d[x + 1]) > jump_px) e[x] = e[x + 1] = 255;
+      if (below && below[x] > 0 && std::fabs(d[x] - below[x]) > jump_px) {
+        e[x] = 255;
+        edge.at<uint8_t>(y + 1, x) = 255;
+      }
+    }
+  }
+  cv::Mat fattened;
+  cv::dilate(edge, fattened, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  disparity->setTo(0, fattened);
+}
+
+}  // namespace perch

@@ -1,0 +1,65 @@
+// Dense disparity by block matching: the paper's SAD5 (Sect. II-A) — the sum of absolute
+// differences over a 5 x 5 window — on a rectified pair, for the left view (x_right = x_left - d).
+//
+// The cost is SAD of the prefiltered images. With prefilter "xsobel" (default) each image is first
+// replaced by its horizontal Sobel response clipped to +-prefilter_cap, as OpenCV's StereoBM does
+// with PREFILTER_XSOBEL: the cost is then insensitive to brightness offsets between the two
+// frames (vignetting moves with the camera in motion stereo). With "none" it is SAD of raw
+// intensities.
+//
+// After the winner-take-all search: sub-pixel refinement (a parabola through the three costs
+// around the minimum), a uniqueness test, a left-right consistency check, speckle removal, and
+// the paper's border-fattening guard: pixels within half a window of a disparity edge are
+// disabled. Invalid pixels are 0.
+//
+//   BlockMatcher matcher(BlockMatcherOptions{});
+//   cv::Mat disparity;  // CV_32FC1
+//   matcher.Compute(left, right, &disparity);
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "engine/core/options.h"
+
+namespace perch {
+
+struct BlockMatcherOptions {
+  int num_disparities = 64;    // searched disparities: 0 .. num_disparities - 1, pixels
+  int window = 5;              // odd window width, pixels (the paper's SAD5)
+  std::string prefilter = "xsobel";
+  int prefilter_cap = 63;      // clip of the prefiltered response (31 clips most of a fine texture)
+  int uniqueness_percent = 10;  // the best cost must beat every other (beyond +-1) by this much
+  int texture_threshold = 0;    // minimum sum of prefiltered |response| in the window; 0: off
+  int lr_max_diff_px = 1;       // left-right consistency; negative: off
+  int speckle_window_px = 100;  // regions of fewer pixels are removed; 0: off
+  double speckle_range_px = 1.0;  // a region's disparities vary by at most this
+  bool edge_guard = true;       // disable pixels within half a window of a disparity edge
+  double edge_jump_px = 1.0;    // a disparity step larger than this is an edge
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const;
+};
+
+class BlockMatcher {
+ public:
+  explicit BlockMatcher(const BlockMatcherOptions& options) : options_(options) {}
+  // left, right: CV_8UC1 of one size. disparity: CV_32FC1, 0 where invalid.
+  void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
+  const BlockMatcherOptions& options() const { return options_; }
+
+ private:
+  void MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
+  BlockMatcherOptions options_;
+};
+
+// The prefilter alone (for tests and the GUI's diagnostics): CV_8UC1 centred on prefilter_cap.
+cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& options);
+
+// Disables pixels within `radius` pixels of a disparity edge: a jump over `jump_px` between
+// valid 4-neighbours. (Invalid pixels are no edge: isolated holes would otherwise erase their
+// surroundings.)
+void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity);
+
+}  // namespace perch

@@ -1,0 +1,2 @@
+perch_test(stereo_test SOURCES block_matcher_test.cc LIBS perch::stereo perch::sim opencv_calib3d)
+target_compile_definitions(stereo_test PRIVATE PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")

@@ -1,0 +1,95 @@
+#include "engine/stereo/block_matcher.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "tests/support/rectified_pair.h"
+
+namespace perch {
+namespace {
+
+struct Score {
+  double valid_fraction = 0;   // of the pixels both views see, inside the search range
+  double median_error_px = 0;  // |estimated - true| over valid pixels
+  double bad_fraction = 0;     // valid pixels off by more than 1 px
+};
+
+Score Evaluate(const cv::Mat& estimate, const cv::Mat& truth, int num_disparities) {
+  std::vector<double> errors;
+  int considered = 0, bad = 0;
+  for (int y = 0; y < truth.rows; ++y) {
+    for (int x = num_disparities; x < truth.cols; ++x) {  // the right view sees x - d
+      const float t = truth.at<float>(y, x);
+      if (t <= 1 || t >= num_disparities - 1) continue;
+      ++considered;
+      const float e = estimate.at<float>(y, x);
+      if (e <= 0) continue;
+      errors.push_back(std::fabs(e - t));
+      bad += std::fabs(e - t) > 1.0;
+    }
+  }
+  Score s;
+  if (considered == 0 || errors.empty()) return s;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  s.valid_fraction = static_cast<double>(errors.size()) / considered;
+  s.median_error_px = errors[errors.size() / 2];
+  s.bad_fraction = static_cast<double>(bad) / errors.size();
+  return s;
+}
+
+TEST(BlockMatcherTest, DefaultsAreValidAndRoundTrip) {
+  std::string error;
+  EXPECT_TRUE(BlockMatcherOptions{}.Check(&error)) << error;
+  BlockMatcherOptions a;
+  a.window = 7;
+  a.prefilter = "none";
+  BlockMatcherOptions b;
+  ASSERT_TRUE(OptionsFromJson(OptionsToJson(a), &b).ok());
+  EXPECT_EQ(OptionsToJson(a), OptionsToJson(b));
+  a.window = 6;
+  EXPECT_FALSE(a.Check(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("window: must be odd"));
+}
+
+TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
+  // The box at 2.19 m with a 0.3 m baseline: the floor at about 43 px, the box top at 49 px.
+  const testing::RectifiedPair pair =
+      testing::RenderRectifiedPair(PERCH_SCENARIO_DIR, "box", 2.19, 0.3, 5.0);
+  ASSERT_FALSE(pair.left.empty());
+  BlockMatcher matcher(BlockMatcherOptions{});
+  cv::Mat disparity;
+  matcher.Compute(pair.left, pair.right, &disparity);
+  const Score s = Evaluate(disparity, pair.disparity, 64);
+  // Of every pixel both views see (textured or not): the uniqueness, left-right, speckle and
+  // edge filters trade coverage for few wrong matches.
+  EXPECT_GT(s.valid_fraction, 0.85);
+  EXPECT_LT(s.median_error_px, 0.25);
+  EXPECT_LT(s.bad_fraction, 0.01);
+}
+
+TEST(BlockMatcherTest, EdgeGuardDisablesHalfAWindowAroundDisparityEdges) {
+  cv::Mat d(20, 40, CV_32FC1, cv::Scalar(10));
+  d(cv::Rect(20, 0, 20, 20)).setTo(20);  // a step at x = 20
+  ApplyEdgeGuard(2, 1.0, &d);
+  for (int x = 0; x < 40; ++x) {
+    const bool near_edge = x >= 17 && x <= 22;
+    EXPECT_EQ(d.at<float>(10, x) == 0, near_edge) << x;
+  }
+}
+
+TEST(BlockMatcherTest, UniquenessRejectsRepetitiveTexture) {
+  // Vertical stripes of period 8 px: every 8th disparity matches equally well.
+  cv::Mat stripes(60, 200, CV_8UC1);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 200; ++x) stripes.at<uint8_t>(y, x) = (x / 4) % 2 ? 200 : 50;
+  BlockMatcher matcher(BlockMatcherOptions{});
+  cv::Mat disparity;
+  matcher.Compute(stripes, stripes, &disparity);
+  EXPECT_EQ(cv::countNonZero(disparity), 0);
+}
+
+}  // namespace
+}  // namespace perch
