@@ -25,5 +25,6 @@ Command AddConfigCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
 Command AddImportCommand(CLI::App& app);
+Command AddStereoCommand(CLI::App& app);
 
 }  // namespace perch::cli

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   const std::vector<Command> commands = {AddConfigCommand(app), AddValidateCommand(app),
-                                         AddSimulateCommand(app), AddImportCommand(app)};
+                                         AddSimulateCommand(app), AddImportCommand(app),
+                                         AddStereoCommand(app)};
 
   try {
     app.parse(argc, argv);

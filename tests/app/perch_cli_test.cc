@@ -6,7 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "engine/core/version.h"
+#include "engine/session/image_io.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -152,6 +155,29 @@ TEST(PerchCliTest, ValidateRefusesAFolderThatIsNoSession) {
   CommandResult r = Perch("validate " + dir.path().string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr(dir.path().string() + "/session.json: missing"));
+}
+
+TEST(PerchCliTest, StereoWritesAPfmOfTheLeftView) {
+  testing::TempDir dir;
+  // A random texture shifted by 7 px: x_right = x_left - 7.
+  cv::Mat left(60, 120, CV_8UC1);
+  cv::randu(left, 0, 255);
+  cv::Mat right(60, 120, CV_8UC1, cv::Scalar(0));
+  left(cv::Rect(7, 0, 113, 60)).copyTo(right(cv::Rect(0, 0, 113, 60)));
+  cv::imwrite(dir.File("l.png"), left);
+  cv::imwrite(dir.File("r.png"), right);
+  CommandResult r = Perch("stereo " + dir.File("l.png") + " " + dir.File("r.png") + " --out " +
+                          dir.File("d.pfm") + " --max-disparity 16");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  cv::Mat d;
+  ASSERT_TRUE(ReadPfm(dir.File("d.pfm"), &d).ok());
+  EXPECT_NEAR(d.at<float>(30, 60), 7.0, 0.1);
+  EXPECT_EQ(d.at<float>(30, 3), 0.0f);  // no match possible at the left border: invalid = 0
+  CommandResult bad = Perch("stereo " + dir.File("l.png") + " " + dir.File("missing.png") + " --out " + dir.File("e.pfm"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("missing.png: no such file"));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("e.pfm")));
+  EXPECT_EQ(Perch("stereo a b --out c --window 4").exit_code, 2);
 }
 
 TEST(PerchCliTest, ImportBrightonBeachThenValidate) {
