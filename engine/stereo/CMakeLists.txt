@@ -1,4 +1,4 @@
 perch_engine_module(stereo
-  SOURCES block_matcher.cc
+  SOURCES block_matcher.cc motion_estimator.cc
   PUBLIC_DEPS perch::session opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_calib3d)

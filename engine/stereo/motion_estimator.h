@@ -1,0 +1,70 @@
+// Image-based relative motion between two views of one calibrated camera (Sect. II-A): the
+// estimator's poses are not accurate enough for dense stereo, so rotation and translation
+// direction come from the correspondences, and only the translation's length — the baseline —
+// from the vehicle's pose.
+//
+// Essential matrix by the five-point algorithm in RANSAC (OpenCV's findEssentialMat), the
+// cheirality test (recoverPose), then a Gauss-Newton refinement of the rotation and the
+// translation direction that minimises the Sampson error over the inliers. Where one plane
+// explains the correspondences as well (the essential matrix is then ambiguous), the plane's
+// homography is decomposed instead — the paper aligns (multi-)planar homographies. The pair is rejected
+// when the mean reprojection error of the triangulated inliers exceeds the threshold (the
+// paper's "average 3D reprojection error", default 0.5 px).
+//
+//   MotionEstimator estimator(MotionOptions{});
+//   StatusOr<RelativeMotion> m = estimator.Estimate(ref_points, cur_points, K, baseline_m);
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "engine/core/options.h"
+#include "engine/core/status.h"
+
+namespace perch {
+
+struct MotionOptions {
+  double ransac_threshold_px = 1.0;        // inlier distance to the epipolar line
+  double ransac_confidence = 0.999;
+  int min_inliers = 40;                    // the paper's "more than 40 feature matches"
+  double max_reprojection_error_px = 0.5;  // mean over the inliers, both views
+  int refinement_iterations = 10;
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
+};
+
+struct RelativeMotion {
+  // cur_from_ref: X_cur = rotation * X_ref + translation, metres (scaled by the baseline).
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  int inliers = 0;
+  double reprojection_error_px = 0;  // mean over the inliers and both views
+  bool planar = false;               // from the dominant plane's homography
+  std::vector<unsigned char> inlier_mask;
+};
+
+class MotionEstimator {
+ public:
+  explicit MotionEstimator(const MotionOptions& options) : options_(options) {}
+  // Pixels of undistorted (ideal pinhole K) images; `baseline_m` scales the unit translation.
+  // FailedPrecondition when there are too few inliers or the reprojection error is too large.
+  StatusOr<RelativeMotion> Estimate(const std::vector<cv::Point2f>& ref,
+                                    const std::vector<cv::Point2f>& cur, const Eigen::Matrix3d& K,
+                                    double baseline_m) const;
+
+ private:
+  MotionOptions options_;
+};
+
+// Mean reprojection error (pixels, both views) of the points triangulated from the
+// correspondences with the motion cur_from_ref; `mask` selects the points (empty: all).
+double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,
+                             const Eigen::Matrix3d& K, const Eigen::Quaterniond& rotation,
+                             const Eigen::Vector3d& translation,
+                             const std::vector<unsigned char>& mask);
+
+}  // namespace perch
