@@ -26,5 +26,6 @@ Command AddValidateCommand(CLI::App& app);
 Command AddSimulateCommand(CLI::App& app);
 Command AddImportCommand(CLI::App& app);
 Command AddStereoCommand(CLI::App& app);
+Command AddReplayCommand(CLI::App& app);
 
 }  // namespace perch::cli

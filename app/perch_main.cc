@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
 
   const std::vector<Command> commands = {AddConfigCommand(app), AddValidateCommand(app),
                                          AddSimulateCommand(app), AddImportCommand(app),
-                                         AddStereoCommand(app)};
+                                         AddStereoCommand(app), AddReplayCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -7,7 +7,20 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.0 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Image I/O and processing only: never highgui (a Qt 5 build in Debian).
-find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs calib3d video)
+# Point clouds: voxel filtering and PLY output only (keep PCL headers in .cc files). Not
+# find_package(PCL): its config finds VTK with its Qt 5 modules, whose versionless Qt::Core
+# target then collides with Qt 6's. The three libraries themselves link no Qt.
+find_path(PERCH_PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 REQUIRED)
+set(PERCH_PCL_LIBRARIES)
+foreach(component common filters io)
+  find_library(PERCH_PCL_${component} pcl_${component} REQUIRED)
+  list(APPEND PERCH_PCL_LIBRARIES ${PERCH_PCL_${component}})
+endforeach()
+add_library(perch_pcl INTERFACE)
+target_include_directories(perch_pcl SYSTEM INTERFACE ${PERCH_PCL_INCLUDE_DIR})
+target_link_libraries(perch_pcl INTERFACE ${PERCH_PCL_LIBRARIES} Eigen3::Eigen)
+add_library(perch::pcl ALIAS perch_pcl)
 find_package(yaml-cpp REQUIRED)  # EuRoC/ASL sensor.yaml
 find_package(exiv2 REQUIRED)     # EXIF and XMP of geotagged drone photos
 # GeographicLib ships no CMake config in Debian 12, only a pkg-config file.

@@ -14,6 +14,7 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(app)
+add_subdirectory(replay)
 if(PERCH_BUILD_GUI)
   add_subdirectory(ui)
 endif()

@@ -13,12 +13,17 @@ bool RunOptions::Check(std::string* error) const { return CheckFieldSpecs(*this,
 
 void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("run", "How the run itself behaves: threads and logging", VisitSection(run));
+  v.Section("stereo", "Dense motion stereo (Sect. II-A): frame list, tracking, pair selection, motion, matching", VisitSection(stereo));
 }
 
 bool PipelineOptions::Check(std::string* error) const {
   std::string section_error;
   if (!run.Check(&section_error)) {
     if (error) *error = "run." + section_error;
+    return false;
+  }
+  if (!stereo.Check(&section_error)) {
+    if (error) *error = "stereo." + section_error;
     return false;
   }
   return true;

@@ -87,12 +87,12 @@ TEST(PerchCliTest, DumpToStdoutIsPlainJson) {
 TEST(PerchCliTest, CheckReportsEveryProblemWithFileAndKey) {
   testing::TempDir dir;
   const std::string file =
-      dir.Write("bad.json", R"({"run": {"threads": "many", "log_levle": "info"}, "stereo": {}})");
+      dir.Write("bad.json", R"({"run": {"threads": "many", "log_levle": "info"}, "stero": {}})");
   CommandResult r = Perch("config --check " + file);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr(file + ": run.threads: expected an integer, got a string"));
   EXPECT_THAT(r.output, HasSubstr(file + ": run.log_levle: unknown key"));
-  EXPECT_THAT(r.output, HasSubstr(file + ": stereo: unknown key"));
+  EXPECT_THAT(r.output, HasSubstr(file + ": stero: unknown key"));
 }
 
 TEST(PerchCliTest, CheckRejectsMissingGarbageAndOutOfRangeFiles) {

@@ -1,0 +1,128 @@
+#include "engine/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/file_util.h"
+#include "engine/core/log.h"
+#include "engine/pipeline/stereo_evaluation.h"
+#include "engine/session/image_io.h"
+
+namespace perch {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// JSON has no NaN: a quantity that could not be measured is written as null.
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+Pipeline::Pipeline(PipelineOptions options)
+    : options_(std::move(options)), cloud_(std::make_unique<PointCloudAccumulator>(options_.stereo.cloud_voxel_m)) {}
+
+Pipeline::~Pipeline() = default;
+
+Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
+                        ReplayReport* report) {
+  std::string error;
+  if (!options_.Check(&error)) return InvalidArgument(error);
+  report->session = session.folder;
+  report->session_name = session.name;
+  StereoFrontEnd front(session.camera, options_.stereo);
+  StereoEvaluator evaluator(session);
+  StereoReport& stereo = report->stereo;
+  double baseline_sum = 0, reprojection_sum = 0;
+  const int n = static_cast<int>(session.frames.size());
+  for (int i = 0; i < n; ++i) {
+    if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
+    const Frame& frame = session.frames[i];
+    cv::Mat image;
+    const auto read_start = std::chrono::steady_clock::now();
+    Status s = DecodeImage((std::filesystem::path(session.folder) / frame.image).string(), true, &image);
+    if (!s.ok()) return s;
+    report->timings_ms["decode"].push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start).count());
+    const StereoPair pair = front.Process(i, image, frame.world_from_camera);
+    ++stereo.frames;
+    report->timings_ms["stereo_front_end"].push_back(pair.timings.total_ms());
+    if (pair.valid) {
+      ++stereo.pairs_used;
+      baseline_sum += pair.baseline_m;
+      reprojection_sum += pair.motion.reprojection_error_px;
+      cloud_->Add(pair.points_world);
+      evaluator.Add(pair);
+      report->timings_ms["track"].push_back(pair.timings.track_ms);
+      report->timings_ms["motion"].push_back(pair.timings.motion_ms);
+      report->timings_ms["rectify"].push_back(pair.timings.rectify_ms);
+      report->timings_ms["match"].push_back(pair.timings.match_ms);
+      report->timings_ms["triangulate"].push_back(pair.timings.triangulate_ms);
+    } else {
+      ++stereo.rejected[pair.reject_stage];
+      PERCH_LOG(kDebug, "stereo") << "frame " << i << ": no pair: " << pair.reject_reason;
+    }
+    if (observer) {
+      observer->OnFrame(FrameResult{i, frame.timestamp_s, &pair});
+      observer->OnProgress((i + 1.0) / n, "stereo");
+    }
+  }
+  stereo.baseline_m_mean = stereo.pairs_used ? baseline_sum / stereo.pairs_used : std::nan("");
+  stereo.reprojection_error_px_mean = stereo.pairs_used ? reprojection_sum / stereo.pairs_used : std::nan("");
+  evaluator.Summarise(&stereo);
+  report->cloud_points = cloud_->size();
+  return Status::Ok();
+}
+
+std::string ReplayReportToJson(const ReplayReport& r) {
+  const StereoReport& s = r.stereo;
+  Json stereo{{"frames", s.frames},
+              {"pairs_used", s.pairs_used},
+              {"pairs_rejected", Json(s.rejected)},
+              {"valid_fraction", Number(s.has_ground_truth ? s.valid_fraction : std::nan(""))},
+              {"baseline_m_mean", Number(s.baseline_m_mean)},
+              {"reprojection_error_px_mean", Number(s.reprojection_error_px_mean)}};
+  if (s.has_ground_truth) {
+    stereo["depth_error_median_m"] = Number(s.depth_error_median_m);
+    stereo["expected_depth_accuracy_m"] = Number(s.expected_depth_accuracy_m);
+    stereo["rotation_error_deg_median"] = Number(s.rotation_error_deg_median);
+    stereo["translation_direction_error_deg_median"] = Number(s.translation_direction_error_deg_median);
+    stereo["session_poses"] = {
+        {"rotation_error_deg_median", Number(s.session_rotation_error_deg_median)},
+        {"translation_direction_error_deg_median", Number(s.session_translation_direction_error_deg_median)}};
+  }
+  Json timing = Json::object();
+  for (const auto& [stage, samples] : r.timings_ms) {
+    timing[stage] = {{"median", Number(Median(samples))}, {"samples", samples.size()}};
+  }
+  Json doc{{"session", r.session}, {"session_name", r.session_name}, {"stereo", stereo},
+           {"cloud_points", r.cloud_points}, {"timing_ms", timing}};
+  return doc.dump(2) + "\n";
+}
+
+Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& options, const Pipeline& pipeline,
+                          const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return IoError(dir + ": cannot create: " + ec.message());
+  const std::filesystem::path out(dir);
+  Status s = WriteOptionsFile((out / "options.json").string(), options);
+  if (!s.ok()) return s;
+  if (pipeline.cloud().size() > 0) {  // a session without a single stereo pair has no cloud
+    s = pipeline.cloud().WritePly((out / "cloud.ply").string());
+    if (!s.ok()) return s;
+  }
+  // The report last: its presence says the run's outputs are complete.
+  return WriteFileAtomically((out / "report.json").string(), ReplayReportToJson(report));
+}
+
+}  // namespace perch

@@ -1,0 +1,121 @@
+#include "engine/pipeline/stereo_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/log.h"
+#include "engine/session/image_io.h"
+
+namespace perch {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr int kSampleStridePx = 2;
+// A pixel is textured when its 5 x 5 grey-level standard deviation exceeds this (3x the
+// simulator's default sensor noise of 1 grey level).
+constexpr double kTexturedSigmaDn = 3.0;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * kRadToDeg;
+}
+
+// current_from_reference of two world_from_camera poses.
+Pose Relative(const Pose& world_from_reference, const Pose& world_from_current) {
+  return world_from_current.Inverse() * world_from_reference;
+}
+
+}  // namespace
+
+StereoEvaluator::StereoEvaluator(const Session& session) : session_(session) {}
+
+const cv::Mat& StereoEvaluator::TrueDepth(int frame) {
+  for (const auto& [index, depth] : depth_cache_) {
+    if (index == frame) return depth;
+  }
+  cv::Mat depth;
+  const std::string path = (std::filesystem::path(session_.folder) / session_.ground_truth->frames[frame].depth).string();
+  const Status s = ReadPfm(path, &depth);
+  if (!s.ok()) PERCH_LOG(kWarning, "eval") << s.message();
+  depth_cache_.emplace_back(frame, depth);
+  if (depth_cache_.size() > 16) depth_cache_.pop_front();
+  return depth_cache_.back().second;
+}
+
+void StereoEvaluator::Add(const StereoPair& pair) {
+  if (!pair.valid || !session_.ground_truth) return;
+  const CameraModel& camera = session_.camera;
+  const Pose& true_ref = session_.ground_truth->frames[pair.reference].world_from_camera;
+  const Pose& true_cur = session_.ground_truth->frames[pair.current].world_from_camera;
+  const Pose truth = Relative(true_ref, true_cur);
+  const Pose noisy = Relative(session_.frames[pair.reference].world_from_camera,
+                              session_.frames[pair.current].world_from_camera);
+  rotation_errors_deg_.push_back(RotationAngleDeg(pair.motion.rotation, truth.rotation));
+  direction_errors_deg_.push_back(AngleDeg(pair.motion.translation, truth.translation));
+  session_rotation_errors_deg_.push_back(RotationAngleDeg(noisy.rotation, truth.rotation));
+  session_direction_errors_deg_.push_back(AngleDeg(noisy.translation, truth.translation));
+  accuracies_m_.push_back(pair.expected_depth_accuracy_m);
+
+  const cv::Mat& depth = TrueDepth(pair.reference);
+  if (depth.empty()) return;
+  auto true_depth_at = [&](const Eigen::Vector3d& point_in_reference, double* z) {
+    Eigen::Vector2d raw;
+    if (!camera.Project(point_in_reference, &raw)) return false;
+    const int u = static_cast<int>(std::lround(raw.x())), v = static_cast<int>(std::lround(raw.y()));
+    if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return false;
+    *z = depth.at<float>(v, u);
+    return *z > 0;
+  };
+  // Depth of every triangulated point against the true depth along the reference's axis.
+  for (std::size_t i = 0; i < pair.points_reference.size(); i += 4) {
+    const Eigen::Vector3d p = pair.points_reference[i].cast<double>();
+    double z;
+    if (true_depth_at(p, &z)) depth_errors_m_.push_back(std::fabs(p.z() - z));
+  }
+  // Coverage: rectified-left pixels that are textured and whose true match lies in the right
+  // view and the search range.
+  cv::Mat grey, mean, mean_sq;
+  pair.left.convertTo(grey, CV_32F);
+  cv::boxFilter(grey, mean, CV_32F, cv::Size(5, 5));
+  cv::boxFilter(grey.mul(grey), mean_sq, CV_32F, cv::Size(5, 5));
+  const Eigen::Matrix3d rect_to_ideal = camera.K() * pair.rect_from_reference.transpose() * pair.K_rect.inverse();
+  const double fb = pair.K_rect(0, 0) * pair.baseline_m;
+  const int nd = 64;  // as the matcher's default search range
+  for (int v = 0; v < pair.left.rows; v += kSampleStridePx) {
+    for (int u = 0; u < pair.left.cols; u += kSampleStridePx) {
+      const double variance = mean_sq.at<float>(v, u) - std::pow(mean.at<float>(v, u), 2);
+      if (variance < kTexturedSigmaDn * kTexturedSigmaDn || pair.left.at<uint8_t>(v, u) == 0) continue;
+      const Eigen::Vector3d ideal = rect_to_ideal * Eigen::Vector3d(u, v, 1);
+      const Eigen::Vector3d ray = camera.K().inverse() * (ideal / ideal.z());  // z = 1
+      double z;
+      if (!true_depth_at(ray, &z)) continue;
+      const Eigen::Vector3d in_rect = pair.rect_from_reference * (z * ray);
+      const double d = fb / in_rect.z();
+      const int ur = static_cast<int>(std::lround(u - d));
+      if (d < 1 || d > nd - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
+      ++textured_seen_;
+      textured_valid_ += pair.disparity.at<float>(v, u) > 0;
+    }
+  }
+}
+
+void StereoEvaluator::Summarise(StereoReport* report) const {
+  report->has_ground_truth = session_.ground_truth.has_value();
+  report->valid_fraction = textured_seen_ ? static_cast<double>(textured_valid_) / textured_seen_ : std::nan("");
+  report->depth_error_median_m = Median(depth_errors_m_);
+  report->expected_depth_accuracy_m = Median(accuracies_m_);
+  report->rotation_error_deg_median = Median(rotation_errors_deg_);
+  report->translation_direction_error_deg_median = Median(direction_errors_deg_);
+  report->session_rotation_error_deg_median = Median(session_rotation_errors_deg_);
+  report->session_translation_direction_error_deg_median = Median(session_direction_errors_deg_);
+}
+
+}  // namespace perch

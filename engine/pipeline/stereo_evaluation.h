@@ -1,0 +1,34 @@
+// The stereo front end against a simulated session's ground truth (Sect. II-A's claims, issue 4):
+// the depth of the triangulated points against the true depth of the reference frame, the share
+// of textured pixels seen by both views that got a disparity, and the image-based relative
+// motion (and, for comparison, the session's own noisy poses) against the true relative motion.
+#pragma once
+
+#include <deque>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/pipeline/pipeline.h"
+
+namespace perch {
+
+class StereoEvaluator {
+ public:
+  explicit StereoEvaluator(const Session& session);
+  void Add(const StereoPair& pair);
+  void Summarise(StereoReport* report) const;
+
+ private:
+  const cv::Mat& TrueDepth(int frame);
+
+  const Session& session_;
+  std::deque<std::pair<int, cv::Mat>> depth_cache_;  // recent reference frames' true depth
+  std::vector<double> depth_errors_m_, accuracies_m_;
+  std::vector<double> rotation_errors_deg_, direction_errors_deg_;
+  std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;
+  long long textured_seen_ = 0, textured_valid_ = 0;
+};
+
+}  // namespace perch

@@ -1,0 +1,201 @@
+#include "engine/stereo/stereo_frontend.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace perch {
+namespace {
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string Format(const char* format, double a, double b) {
+  char text[128];
+  std::snprintf(text, sizeof text, format, a, b);
+  return text;
+}
+
+}  // namespace
+
+void StereoOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("frame_list_length", frame_list_length, {"", "Frames kept in the frame list (the time window)", 2, 10000});
+  v.Field("target_depth_accuracy_m", target_depth_accuracy_m,
+          {"m", "Depth accuracy wanted at ground level (z_acc); 0: 2 % of the altitude", 0, 100});
+  v.Field("disparity_resolution_px", disparity_resolution_px, {"px", "Disparity step in z_acc = h^2 dd / (f b)", 0.01, 10});
+  v.Field("ground_level_m", ground_level_m, {"m", "World z of the ground, for the altitude in the pair selection", -10000, 10000});
+  v.Field("min_shared_tracks", min_shared_tracks, {"", "Tracks the reference must share with the current frame", 8, 100000});
+  v.Field("disparity_sigma_px", disparity_sigma_px, {"px", "Matching noise behind each point's depth sigma", 0.01, 10});
+  v.Field("point_stride_px", point_stride_px, {"px", "Triangulate every n-th pixel in x and y", 1, 64});
+  v.Field("cloud_voxel_m", cloud_voxel_m, {"m", "Voxel size of the accumulated point cloud", 0.001, 10});
+  v.Section("tracker", "Feature tracking (Shi-Tomasi corners, pyramidal Lucas-Kanade)", VisitSection(tracker));
+  v.Section("motion", "Image-based relative motion and its reprojection-error gate", VisitSection(motion));
+  v.Section("matcher", "SAD block matching on the rectified pair", VisitSection(matcher));
+}
+
+bool StereoOptions::Check(std::string* error) const {
+  if (!CheckFieldSpecs(*this, error)) return false;
+  std::string e;
+  if (!matcher.Check(&e)) {
+    *error = "matcher." + e;
+    return false;
+  }
+  return true;
+}
+
+double StereoOptions::DepthAccuracyAt(double altitude_m) const {
+  return target_depth_accuracy_m > 0 ? target_depth_accuracy_m : 0.02 * std::max(altitude_m, 0.1);
+}
+
+StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options)
+    : camera_(camera), options_(options), K_(camera.K()), tracker_(options.tracker),
+      matcher_(options.matcher), motion_(options.motion) {
+  if (camera.HasDistortion()) {
+    std::vector<float> mx, my;
+    camera.UndistortMaps(&mx, &my);
+    map_x_ = cv::Mat(camera.height, camera.width, CV_32FC1, mx.data()).clone();
+    map_y_ = cv::Mat(camera.height, camera.width, CV_32FC1, my.data()).clone();
+  }
+}
+
+StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& world_from_camera) {
+  StereoPair pair;
+  pair.current = index;
+  auto start = std::chrono::steady_clock::now();
+  Entry entry{index, world_from_camera, {}, {}};
+  if (map_x_.empty()) entry.undistorted = image;
+  else cv::remap(image, entry.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  pair.timings.undistort_ms = MillisecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  entry.tracks = tracker_.Track(entry.undistorted);
+  pair.timings.track_ms = MillisecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  const Entry* reference = nullptr;
+  const bool selected = SelectReference(entry, &pair, &reference);
+  pair.timings.select_ms = MillisecondsSince(start);
+  if (selected) {
+    start = std::chrono::steady_clock::now();
+    auto motion = motion_.Estimate(pair.reference_points, pair.current_points, K_, pair.baseline_m);
+    pair.timings.motion_ms = MillisecondsSince(start);
+    if (!motion.ok()) {
+      pair.reject_reason = motion.status().message();
+      pair.reject_stage = "motion";
+    } else {
+      pair.motion = *motion;
+      start = std::chrono::steady_clock::now();
+      Rectify(*reference, entry, &pair);
+      pair.timings.rectify_ms = MillisecondsSince(start);
+      start = std::chrono::steady_clock::now();
+      matcher_.Compute(pair.left, pair.right, &pair.disparity);
+      pair.timings.match_ms = MillisecondsSince(start);
+      start = std::chrono::steady_clock::now();
+      Triangulate(&pair);
+      pair.timings.triangulate_ms = MillisecondsSince(start);
+      pair.valid = true;
+    }
+  }
+  frames_.push_back(std::move(entry));
+  while (static_cast<int>(frames_.size()) > options_.frame_list_length) frames_.pop_front();
+  return pair;
+}
+
+bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
+  const Eigen::Vector3d& c = current.world_from_camera.translation;
+  pair->altitude_m = c.z() - options_.ground_level_m;
+  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(pair->altitude_m);
+  // b_min = h^2 dd / (f z_acc)
+  pair->required_baseline_m = pair->altitude_m * pair->altitude_m * options_.disparity_resolution_px /
+                              (K_(0, 0) * pair->expected_depth_accuracy_m);
+  double longest = 0;
+  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
+    const double baseline = (it->world_from_camera.translation - c).norm();
+    longest = std::max(longest, baseline);
+    if (baseline < pair->required_baseline_m) continue;
+    pair->reference = it->index;
+    pair->baseline_m = baseline;
+    pair->reference_points.clear();
+    pair->current_points.clear();
+    for (const auto& [id, p] : current.tracks.points) {
+      auto ref = it->tracks.points.find(id);
+      if (ref == it->tracks.points.end()) continue;
+      pair->reference_points.push_back(ref->second);
+      pair->current_points.push_back(p);
+    }
+    pair->shared_tracks = static_cast<int>(pair->current_points.size());
+    if (pair->shared_tracks < options_.min_shared_tracks) {
+      pair->reject_reason = std::to_string(pair->shared_tracks) + " tracks shared with frame " +
+                            std::to_string(it->index) + ", fewer than " + std::to_string(options_.min_shared_tracks);
+      pair->reject_stage = "tracks";
+      return false;
+    }
+    *reference = &*it;
+    return true;
+  }
+  pair->reject_reason = Format("baseline %.3f m in the frame list, %.3f m needed", longest, pair->required_baseline_m);
+  pair->reject_stage = "baseline";
+  return false;
+}
+
+// Rectification (Fusiello, Trucco and Verri 2000): both views are turned to one orientation whose
+// x axis is the baseline, so epipolar lines are image rows and the reference is the left view.
+void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const {
+  const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();  // current_from_reference
+  const Eigen::Vector3d centre_current = -R.transpose() * pair->motion.translation;  // in the reference frame
+  const Eigen::Vector3d x = centre_current.normalized();
+  const Eigen::Vector3d axis = (Eigen::Vector3d::UnitZ() + R.transpose() * Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = axis.cross(x).normalized();
+  const Eigen::Vector3d z = x.cross(y);
+  Eigen::Matrix3d rect_from_reference;
+  rect_from_reference.row(0) = x;
+  rect_from_reference.row(1) = y;
+  rect_from_reference.row(2) = z;
+  const Eigen::Matrix3d rect_from_current = rect_from_reference * R.transpose();
+  // One principal point for both views (so disparity stays f b / Z): where the reference's
+  // image centre lands.
+  Eigen::Matrix3d K_rect = K_;
+  const Eigen::Vector3d centre_ray = rect_from_reference * K_.inverse() * Eigen::Vector3d(K_(0, 2), K_(1, 2), 1);
+  K_rect(0, 2) = K_(0, 2) - K_(0, 0) * centre_ray.x() / centre_ray.z();
+  K_rect(1, 2) = K_(1, 2) - K_(1, 1) * centre_ray.y() / centre_ray.z();
+  const Eigen::Matrix3d H_ref = K_rect * rect_from_reference * K_.inverse();
+  const Eigen::Matrix3d H_cur = K_rect * rect_from_current * K_.inverse();
+  cv::Mat h_ref, h_cur;
+  cv::eigen2cv(H_ref, h_ref);
+  cv::eigen2cv(H_cur, h_cur);
+  const cv::Size size(camera_.width, camera_.height);
+  cv::warpPerspective(reference.undistorted, pair->left, h_ref, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpPerspective(current.undistorted, pair->right, h_cur, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  pair->K_rect = K_rect;
+  pair->rect_from_reference = rect_from_reference;
+  pair->world_from_reference = reference.world_from_camera;
+}
+
+void StereoFrontEnd::Triangulate(StereoPair* pair) const {
+  const double f = pair->K_rect(0, 0), cx = pair->K_rect(0, 2), cy = pair->K_rect(1, 2);
+  const double b = pair->baseline_m;
+  const Eigen::Matrix3d reference_from_rect = pair->rect_from_reference.transpose();
+  const Eigen::Matrix3d world_rotation = pair->world_from_reference.rotation.toRotationMatrix();
+  const Eigen::Vector3d world_origin = pair->world_from_reference.translation;
+  const int stride = options_.point_stride_px;
+  for (int v = 0; v < pair->disparity.rows; v += stride) {
+    const float* row = pair->disparity.ptr<float>(v);
+    for (int u = 0; u < pair->disparity.cols; u += stride) {
+      const double d = row[u];
+      if (d <= 0) continue;
+      const double Z = f * b / d;
+      const Eigen::Vector3d rect((u - cx) * Z / f, (v - cy) * Z / f, Z);
+      const Eigen::Vector3d in_reference = reference_from_rect * rect;
+      pair->points_reference.push_back(in_reference.cast<float>());
+      pair->points_world.push_back((world_rotation * in_reference + world_origin).cast<float>());
+      // dZ = Z^2 / (f b) dd
+      pair->depth_sigma_m.push_back(static_cast<float>(Z * Z / (f * b) * options_.disparity_sigma_px));
+    }
+  }
+}
+
+}  // namespace perch

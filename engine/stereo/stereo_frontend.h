@@ -1,0 +1,111 @@
+// The dense motion stereo front end of Sect. II-A, one frame at a time: undistort, track,
+// keep a fixed-length frame list, select the reference frame, estimate the relative motion,
+// rectify, match (SAD 5x5) and triangulate into world points with their depth uncertainty.
+//
+// Pair selection: the depth accuracy wanted at ground level, z_acc = h^2 dd / (f b), gives the
+// minimum baseline b_min = h^2 dd / (f z_acc) for the altitude h above the ground, the focal
+// length f and the disparity resolution dd; the reference is the most recent frame at least
+// b_min away (by the estimator's poses) that still shares min_shared_tracks tracks.
+//
+//   StereoFrontEnd front(session.camera, options.stereo);
+//   for (int i = 0; i < n; ++i) {
+//     StereoPair pair = front.Process(i, image_i, session.frames[i].world_from_camera);
+//     if (pair.valid) { ... pair.points_world ... }
+//   }
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "engine/core/geometry.h"
+#include "engine/core/options.h"
+#include "engine/session/camera.h"
+#include "engine/stereo/block_matcher.h"
+#include "engine/stereo/motion_estimator.h"
+#include "engine/stereo/tracker.h"
+
+namespace perch {
+
+struct StereoOptions {
+  int frame_list_length = 120;            // frames kept: 4 s at 30 Hz
+  // Depth accuracy wanted at ground level (the paper's z_acc); 0: 2 % of the altitude, which puts
+  // the ground at 50 px of disparity (z_acc = h dd / d), inside the default 64-disparity search.
+  double target_depth_accuracy_m = 0.0;
+  double disparity_resolution_px = 1.0;   // dd in z_acc = h^2 dd / (f b)
+  double ground_level_m = 0.0;            // world z of the ground, for the altitude h
+  int min_shared_tracks = 40;             // the paper: more than 40 feature matches
+  double disparity_sigma_px = 0.25;       // matching noise behind each point's depth sigma
+  int point_stride_px = 4;                // triangulate every n-th pixel in x and y
+  double cloud_voxel_m = 0.02;            // voxel size of the accumulated point cloud
+  TrackerOptions tracker;
+  MotionOptions motion;
+  BlockMatcherOptions matcher;
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const;
+  // z_acc for a camera at `altitude_m` above the ground.
+  double DepthAccuracyAt(double altitude_m) const;
+};
+
+struct StereoTimings {
+  double undistort_ms = 0, track_ms = 0, select_ms = 0, motion_ms = 0, rectify_ms = 0,
+         match_ms = 0, triangulate_ms = 0;
+  double total_ms() const {
+    return undistort_ms + track_ms + select_ms + motion_ms + rectify_ms + match_ms + triangulate_ms;
+  }
+};
+
+// One processed frame. The reference is the left view of the rectified pair.
+struct StereoPair {
+  bool valid = false;
+  std::string reject_reason;  // why there is no pair ("baseline 0.31 m in the frame list, ...")
+  std::string reject_stage;   // "baseline", "tracks" or "motion"
+  int current = -1, reference = -1;  // session frame indices
+  double altitude_m = 0, required_baseline_m = 0, baseline_m = 0, expected_depth_accuracy_m = 0;
+  int shared_tracks = 0;
+  RelativeMotion motion;  // current_from_reference (metric)
+  std::vector<cv::Point2f> reference_points, current_points;  // the shared tracks (undistorted px)
+  cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
+  Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
+  Pose world_from_reference;  // the estimator's pose of the reference camera
+  std::vector<Eigen::Vector3f> points_world;
+  std::vector<float> depth_sigma_m;
+  std::vector<Eigen::Vector3f> points_reference;  // the same points in the reference camera
+  StereoTimings timings;
+};
+
+class StereoFrontEnd {
+ public:
+  StereoFrontEnd(const CameraModel& camera, const StereoOptions& options);
+  // `image`: the raw 8-bit grey frame; `world_from_camera`: the estimator's pose.
+  StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
+  // The ideal pinhole of the undistorted frames.
+  const Eigen::Matrix3d& K() const { return K_; }
+
+ private:
+  struct Entry {
+    int index;
+    Pose world_from_camera;
+    cv::Mat undistorted;
+    TrackedFrame tracks;
+  };
+  bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
+  void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
+  void Triangulate(StereoPair* pair) const;
+
+  CameraModel camera_;
+  StereoOptions options_;
+  Eigen::Matrix3d K_;
+  cv::Mat map_x_, map_y_;  // undistortion, empty without distortion
+  FeatureTracker tracker_;
+  BlockMatcher matcher_;
+  MotionEstimator motion_;
+  std::deque<Entry> frames_;
+};
+
+}  // namespace perch

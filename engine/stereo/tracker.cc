@@ -1,0 +1,71 @@
+#include "engine/stereo/tracker.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace perch {
+
+void TrackerOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("max_features", max_features, {"", "Corners kept per frame", 16, 10000});
+  v.Field("quality_level", quality_level, {"", "Shi-Tomasi quality relative to the strongest corner", 1e-5, 0.5});
+  v.Field("min_distance_px", min_distance_px, {"px", "Minimum distance between corners", 1, 200});
+  v.Field("klt_window_px", klt_window_px, {"px", "Lucas-Kanade window", 5, 101});
+  v.Field("pyramid_levels", pyramid_levels, {"", "Lucas-Kanade pyramid levels above the image", 0, 8});
+  v.Field("max_forward_backward_px", max_forward_backward_px, {"px", "Forward-backward tracking tolerance", 0.01, 10});
+}
+
+void FeatureTracker::Reset() {
+  previous_.release();
+  previous_points_.clear();
+  previous_ids_.clear();
+}
+
+TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
+  TrackedFrame out;
+  std::vector<cv::Point2f> points;
+  std::vector<long long> ids;
+  if (!previous_.empty() && !previous_points_.empty()) {
+    std::vector<cv::Point2f> forward, backward;
+    std::vector<unsigned char> ok_f, ok_b;
+    std::vector<float> err;
+    const cv::Size window(options_.klt_window_px, options_.klt_window_px);
+    const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+    cv::calcOpticalFlowPyrLK(previous_, image, previous_points_, forward, ok_f, err, window,
+                             options_.pyramid_levels, stop);
+    cv::calcOpticalFlowPyrLK(image, previous_, forward, backward, ok_b, err, window,
+                             options_.pyramid_levels, stop);
+    const double max_fb2 = options_.max_forward_backward_px * options_.max_forward_backward_px;
+    for (std::size_t i = 0; i < forward.size(); ++i) {
+      if (!ok_f[i] || !ok_b[i]) continue;
+      const cv::Point2f d = backward[i] - previous_points_[i];
+      if (d.dot(d) > max_fb2) continue;
+      const cv::Point2f& p = forward[i];
+      if (p.x < 0 || p.y < 0 || p.x > image.cols - 1 || p.y > image.rows - 1) continue;
+      points.push_back(p);
+      ids.push_back(previous_ids_[i]);
+    }
+  }
+  // Replenish: new corners away from the surviving tracks.
+  if (static_cast<int>(points.size()) < options_.max_features) {
+    cv::Mat mask(image.size(), CV_8UC1, cv::Scalar(255));
+    for (const cv::Point2f& p : points) cv::circle(mask, p, static_cast<int>(options_.min_distance_px), 0, -1);
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(image, corners, options_.max_features - static_cast<int>(points.size()),
+                            options_.quality_level, options_.min_distance_px, mask, 3, false);
+    if (!corners.empty()) {
+      cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01));
+    }
+    for (const cv::Point2f& c : corners) {
+      points.push_back(c);
+      ids.push_back(next_id_++);
+    }
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) out.points.emplace(ids[i], points[i]);
+  previous_ = image.clone();
+  previous_points_ = std::move(points);
+  previous_ids_ = std::move(ids);
+  return out;
+}
+
+}  // namespace perch
