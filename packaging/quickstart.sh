@@ -33,10 +33,8 @@ if [[ ! -f "$session/session.json" ]]; then
   mkdir -p "$build/sessions"
   "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session"
 fi
-"$build/bin/perch" validate --quick "$session"
-# Until `perch replay` exists (the stereo issue): the GUI on the session when there is a display,
-# and otherwise the validated session is the result.
+# The GUI on the session when there is a display; otherwise the headless replay.
 if [[ -n "${DISPLAY:-}" ]]; then
   exec "$build/bin/perch-gui" "$session"
 fi
-echo "No display: the session is at $session (perch-gui $session opens it on a desktop)."
+"$build/bin/perch" replay "$session" --out "$build/replay/building-6.51"

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 #include <opencv2/core/eigen.hpp>
@@ -25,7 +26,9 @@ std::string Format(const char* format, double a, double b) {
 void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Field("frame_list_length", frame_list_length, {"", "Frames kept in the frame list (the time window)", 2, 10000});
   v.Field("target_depth_accuracy_m", target_depth_accuracy_m,
-          {"m", "Depth accuracy wanted at ground level (z_acc); 0: 2 % of the altitude", 0, 100});
+          {"m", "Depth accuracy wanted at ground level (z_acc); 0: the finest the disparity range allows for the measured relief", 0, 100});
+  v.Field("initial_relief_fraction", initial_relief_fraction,
+          {"", "Nearest surface's height over the altitude assumed before the first pair (automatic z_acc)", 0, 0.9});
   v.Field("disparity_resolution_px", disparity_resolution_px, {"px", "Disparity step in z_acc = h^2 dd / (f b)", 0.01, 10});
   v.Field("ground_level_m", ground_level_m, {"m", "World z of the ground, for the altitude in the pair selection", -10000, 10000});
   v.Field("min_shared_tracks", min_shared_tracks, {"", "Tracks the reference must share with the current frame", 8, 100000});
@@ -47,13 +50,15 @@ bool StereoOptions::Check(std::string* error) const {
   return true;
 }
 
-double StereoOptions::DepthAccuracyAt(double altitude_m) const {
-  return target_depth_accuracy_m > 0 ? target_depth_accuracy_m : 0.02 * std::max(altitude_m, 0.1);
+double StereoOptions::DepthAccuracyAt(double altitude_m, double relief_fraction) const {
+  if (target_depth_accuracy_m > 0) return target_depth_accuracy_m;
+  const double ground_disparity_px = 0.9 * matcher.num_disparities * (1.0 - relief_fraction);
+  return std::max(altitude_m, 0.1) * disparity_resolution_px / ground_disparity_px;
 }
 
 StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options)
     : camera_(camera), options_(options), K_(camera.K()), tracker_(options.tracker),
-      matcher_(options.matcher), motion_(options.motion) {
+      matcher_(options.matcher), motion_(options.motion), relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
     camera.UndistortMaps(&mx, &my);
@@ -98,6 +103,7 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
       Triangulate(&pair);
       pair.timings.triangulate_ms = MillisecondsSince(start);
       pair.valid = true;
+      UpdateRelief(pair);
     }
   }
   frames_.push_back(std::move(entry));
@@ -108,7 +114,7 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
 bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
   const Eigen::Vector3d& c = current.world_from_camera.translation;
   pair->altitude_m = c.z() - options_.ground_level_m;
-  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(pair->altitude_m);
+  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(pair->altitude_m, relief_fraction_);
   // b_min = h^2 dd / (f z_acc)
   pair->required_baseline_m = pair->altitude_m * pair->altitude_m * options_.disparity_resolution_px /
                               (K_(0, 0) * pair->expected_depth_accuracy_m);
@@ -173,6 +179,20 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   pair->K_rect = K_rect;
   pair->rect_from_reference = rect_from_reference;
   pair->world_from_reference = reference.world_from_camera;
+}
+
+// The relief: the nearest surface (the 2nd percentile of the pair's depths, robust to stray
+// matches) as a share of the reference's altitude, capped at 0.8.
+void StereoFrontEnd::UpdateRelief(const StereoPair& pair) {
+  if (pair.points_reference.size() < 100) return;
+  std::vector<float> depths;
+  depths.reserve(pair.points_reference.size());
+  for (const Eigen::Vector3f& p : pair.points_reference) depths.push_back(p.z());
+  const std::size_t k = depths.size() / 50;
+  std::nth_element(depths.begin(), depths.begin() + k, depths.end());
+  const double altitude = pair.world_from_reference.translation.z() - options_.ground_level_m;
+  if (altitude <= 0) return;
+  relief_fraction_ = std::clamp(1.0 - depths[k] / altitude, 0.0, 0.8);
 }
 
 void StereoFrontEnd::Triangulate(StereoPair* pair) const {

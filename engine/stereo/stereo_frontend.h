@@ -32,9 +32,13 @@ namespace perch {
 
 struct StereoOptions {
   int frame_list_length = 120;            // frames kept: 4 s at 30 Hz
-  // Depth accuracy wanted at ground level (the paper's z_acc); 0: 2 % of the altitude, which puts
-  // the ground at 50 px of disparity (z_acc = h dd / d), inside the default 64-disparity search.
+  // Depth accuracy wanted at ground level (the paper's z_acc). 0: automatic — the finest the
+  // search range allows: the nearest surface (a roof) must stay within 90 % of num_disparities,
+  // so the ground gets d = 0.9 n (1 - q) with q the relief (the nearest surface's height as a
+  // share of the altitude, measured on every pair, initial_relief_fraction before the first),
+  // and z_acc = h dd / d.
   double target_depth_accuracy_m = 0.0;
+  double initial_relief_fraction = 0.6;
   double disparity_resolution_px = 1.0;   // dd in z_acc = h^2 dd / (f b)
   double ground_level_m = 0.0;            // world z of the ground, for the altitude h
   int min_shared_tracks = 40;             // the paper: more than 40 feature matches
@@ -47,8 +51,8 @@ struct StereoOptions {
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
-  // z_acc for a camera at `altitude_m` above the ground.
-  double DepthAccuracyAt(double altitude_m) const;
+  // z_acc for a camera at `altitude_m` above the ground, the scene's relief `relief_fraction`.
+  double DepthAccuracyAt(double altitude_m, double relief_fraction) const;
 };
 
 struct StereoTimings {
@@ -86,6 +90,8 @@ class StereoFrontEnd {
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
   // The ideal pinhole of the undistorted frames.
   const Eigen::Matrix3d& K() const { return K_; }
+  // The scene's relief as last measured (see StereoOptions::target_depth_accuracy_m).
+  double relief_fraction() const { return relief_fraction_; }
 
  private:
   struct Entry {
@@ -97,6 +103,7 @@ class StereoFrontEnd {
   bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
   void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;
+  void UpdateRelief(const StereoPair& pair);
 
   CameraModel camera_;
   StereoOptions options_;
@@ -106,6 +113,7 @@ class StereoFrontEnd {
   BlockMatcher matcher_;
   MotionEstimator motion_;
   std::deque<Entry> frames_;
+  double relief_fraction_;
 };
 
 }  // namespace perch

@@ -39,18 +39,19 @@ void RenderFrame(benchmark::State& state, const char* name, double altitude_m) {
 BENCHMARK_CAPTURE(RenderFrame, box_2_19m, "box", 2.19)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RenderFrame, building_6_51m, "building", 6.51)->Unit(benchmark::kMillisecond);
 
-void BM_EncodePngLevel1(benchmark::State& state) {
+void BM_EncodePng(benchmark::State& state, int strategy) {
   const Scenario sc = LoadOrDie("box");
   const CameraModel camera = CameraModel::FromHorizontalFov(sc.width, sc.height, sc.hfov_deg);
   cv::Mat image;
   Renderer(sc.scene, camera, RenderOptions{}).Render(TrueCameraPose(sc, 2.19, 5.0), 1, &image, nullptr);
   std::vector<unsigned char> out;
   for (auto _ : state) {
-    cv::imencode(".png", image, out, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    cv::imencode(".png", image, out, {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, strategy});
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_EncodePngLevel1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EncodePng, level1_default, cv::IMWRITE_PNG_STRATEGY_DEFAULT)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EncodePng, level1_huffman_only, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace perch::sim
