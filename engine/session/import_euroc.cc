@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -33,7 +34,10 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return out;
 }
 
-Status ReadCameraList(const fs::path& csv, std::vector<std::pair<long long, std::string>>* frames) {
+// Calls `row` with the cells of every data line (neither empty nor a '#' header); anything
+// `row` throws becomes an error naming the file, the line and the `expected` layout.
+Status ForEachCsvRow(const fs::path& csv, const std::string& expected,
+                     const std::function<void(const std::vector<std::string>&)>& row) {
   std::ifstream in(csv);
   if (!in) return NotFound(csv.string() + ": missing");
   std::string line;
@@ -41,45 +45,39 @@ Status ReadCameraList(const fs::path& csv, std::vector<std::pair<long long, std:
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> cells = SplitCsv(line);
     try {
-      if (cells.size() < 2) throw std::invalid_argument("too few columns");
-      frames->emplace_back(std::stoll(cells[0]), cells[1]);
-    } catch (const std::exception&) {
-      return InvalidArgument(csv.string() + ": line " + std::to_string(number) +
-                             ": expected 'timestamp_ns,filename'");
+      row(SplitCsv(line));
+    } catch (const std::exception& e) {
+      return InvalidArgument(csv.string() + ": line " + std::to_string(number) + ": " + e.what() +
+                             " (expected " + expected + ")");
     }
   }
-  if (frames->empty()) return InvalidArgument(csv.string() + ": no frames");
   return Status::Ok();
 }
 
+Status ReadCameraList(const fs::path& csv, std::vector<std::pair<long long, std::string>>* frames) {
+  Status s = ForEachCsvRow(csv, "timestamp_ns, filename", [&](const std::vector<std::string>& c) {
+    if (c.size() < 2) throw std::invalid_argument("too few columns");
+    frames->emplace_back(std::stoll(c[0]), c[1]);
+  });
+  if (s.ok() && frames->empty()) return InvalidArgument(csv.string() + ": no frames");
+  return s;
+}
+
 Status ReadPoses(const fs::path& csv, std::vector<TimedPose>* poses) {
-  std::ifstream in(csv);
-  if (!in) return NotFound(csv.string() + ": missing");
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> c = SplitCsv(line);
-    try {
-      if (c.size() < 8) throw std::invalid_argument("too few columns");
-      TimedPose p;
-      p.t_ns = std::stoll(c[0]);
-      p.pose.translation = Eigen::Vector3d(std::stod(c[1]), std::stod(c[2]), std::stod(c[3]));
-      Eigen::Quaterniond q(std::stod(c[4]), std::stod(c[5]), std::stod(c[6]), std::stod(c[7]));
-      if (std::fabs(q.norm() - 1) > 1e-3) throw std::invalid_argument("not a unit quaternion");
-      p.pose.rotation = q.normalized();
-      if (!poses->empty() && p.t_ns <= poses->back().t_ns) throw std::invalid_argument("time goes backwards");
-      poses->push_back(p);
-    } catch (const std::exception& e) {
-      return InvalidArgument(csv.string() + ": line " + std::to_string(number) + ": " + e.what() +
-                             " (expected timestamp_ns, p x y z, q w x y z, ...)");
-    }
-  }
-  if (poses->size() < 2) return InvalidArgument(csv.string() + ": fewer than two poses");
-  return Status::Ok();
+  Status s = ForEachCsvRow(csv, "timestamp_ns, p x y z, q w x y z, ...", [&](const std::vector<std::string>& c) {
+    if (c.size() < 8) throw std::invalid_argument("too few columns");
+    TimedPose p;
+    p.t_ns = std::stoll(c[0]);
+    p.pose.translation = Eigen::Vector3d(std::stod(c[1]), std::stod(c[2]), std::stod(c[3]));
+    Eigen::Quaterniond q(std::stod(c[4]), std::stod(c[5]), std::stod(c[6]), std::stod(c[7]));
+    if (std::fabs(q.norm() - 1) > 1e-3) throw std::invalid_argument("not a unit quaternion");
+    p.pose.rotation = q.normalized();
+    if (!poses->empty() && p.t_ns <= poses->back().t_ns) throw std::invalid_argument("time goes backwards");
+    poses->push_back(p);
+  });
+  if (s.ok() && poses->size() < 2) return InvalidArgument(csv.string() + ": fewer than two poses");
+  return s;
 }
 
 // The body pose at t, interpolated between the bracketing records; false outside the record.

@@ -367,6 +367,13 @@ int ValidationReport::errors() const {
   return n;
 }
 
+Status ValidationReport::ToStatus() const {
+  if (ok()) return Status::Ok();
+  std::string message;
+  for (const Problem& p : problems) message += (message.empty() ? "" : "\n") + p.ToString();
+  return InvalidArgument(message);
+}
+
 int ValidationReport::warnings() const {
   return static_cast<int>(problems.size()) - errors();
 }

@@ -91,6 +91,8 @@ struct ValidationReport {
   bool ok() const;  // no errors (warnings allowed)
   int errors() const;
   int warnings() const;
+  // InvalidArgument with every problem on its own line; Ok when there is no error.
+  Status ToStatus() const;
 };
 
 struct LoadOptions {

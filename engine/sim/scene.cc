@@ -161,11 +161,7 @@ Status ParseScene(const std::string& json_text, Scene* scene) {
       out.shapes.push_back(s);
     }
   }
-  if (!report.ok()) {
-    std::string message;
-    for (const Problem& p : report.problems) message += (message.empty() ? "" : "\n") + p.ToString();
-    return InvalidArgument(message);
-  }
+  if (!report.ok()) return report.ToStatus();
   *scene = std::move(out);
   return Status::Ok();
 }

@@ -21,12 +21,6 @@ using session_internal::JsonReader;
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-Status ProblemsToStatus(const ValidationReport& report) {
-  std::string message;
-  for (const Problem& p : report.problems) message += (message.empty() ? "" : "\n") + p.ToString();
-  return InvalidArgument(message);
-}
-
 bool ParseNumberList(const std::string& text, std::vector<double>* out) {
   std::stringstream in(text);
   std::string item;
@@ -165,9 +159,9 @@ Status LoadScenario(const std::string& path, Scenario* out) {
     r.Number(*mask, "ground_cutoff_m", "safe_mask", &sc.ground_cutoff_m);
     r.Number(*mask, "planarity_tolerance_m", "safe_mask", &sc.planarity_tolerance_m);
   }
-  if (!report.ok()) return ProblemsToStatus(report);
+  if (!report.ok()) return report.ToStatus();
   const Json* scene = r.Member(j, "scene", "", true);
-  if (!scene) return ProblemsToStatus(report);
+  if (!scene) return report.ToStatus();
   s = ParseScene(scene->dump(), &sc.scene);
   if (!s.ok()) return InvalidArgument(path + ": " + s.message());
   if (const Json* patches = r.Member(j, "saturated_patches", "", false)) {
