@@ -34,18 +34,25 @@ struct LatticeTable {
   }
 };
 
+// Built once at start-up: a function-local static would cost a guard check per lookup.
+const LatticeTable kLattice;
+
 inline double Lattice(int64_t ix, int64_t iy, uint32_t salt) {
-  static const LatticeTable table;
   const uint32_t x = (static_cast<uint32_t>(ix) + salt) & 255u;
   const uint32_t y = (static_cast<uint32_t>(iy) + (salt >> 8)) & 255u;
-  return table.values[y * LatticeTable::kSize + x];
+  return kLattice.values[y * LatticeTable::kSize + x];
+}
+
+// floor() for the lattice: the library call does not inline.
+inline int64_t FloorToInt(double v) {
+  const int64_t i = static_cast<int64_t>(v);
+  return i - (v < static_cast<double>(i));
 }
 
 // Value noise in [0, 1): smooth interpolation of hashed lattice values.
 double ValueNoise(double x, double y, uint32_t salt) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const int64_t ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy);
-  const double tx = x - fx, ty = y - fy;
+  const int64_t ix = FloorToInt(x), iy = FloorToInt(y);
+  const double tx = x - static_cast<double>(ix), ty = y - static_cast<double>(iy);
   const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
   const double a = Lattice(ix, iy, salt), b = Lattice(ix + 1, iy, salt);
   const double c = Lattice(ix, iy + 1, salt), d = Lattice(ix + 1, iy + 1, salt);
@@ -264,10 +271,20 @@ void Renderer::Render(const Pose& world_from_camera, uint64_t noise_seed, cv::Ma
   const int w = camera_.width, h = camera_.height;
   const Eigen::Matrix3d R = world_from_camera.rotation.toRotationMatrix();
   const Eigen::Vector3d origin = world_from_camera.translation;
-  std::vector<double> radiance(static_cast<std::size_t>(w) * h, 0.0);
-  std::vector<int> surface(radiance.size(), -2);
-  if (depth) *depth = cv::Mat(h, w, CV_32FC1, cv::Scalar(0));
-  if (safe) *safe = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
+  // Buffers are reused from frame to frame: fresh multi-megabyte allocations fault in every page
+  // again, which on a virtual machine costs more than rendering the frame's edges.
+  thread_local std::vector<double> radiance;
+  thread_local std::vector<int> surface;
+  radiance.assign(static_cast<std::size_t>(w) * h, 0.0);
+  surface.assign(radiance.size(), -2);
+  if (depth) {
+    depth->create(h, w, CV_32FC1);
+    depth->setTo(0);
+  }
+  if (safe) {
+    safe->create(h, w, CV_8UC1);
+    safe->setTo(0);
+  }
 
   std::vector<int> candidates;
   std::vector<std::vector<int>> tile_candidates(tiles_.size());
@@ -305,7 +322,7 @@ void Renderer::Render(const Pose& world_from_camera, uint64_t noise_seed, cv::Ma
   // sub-pixel samples (a rotated grid) instead of the centre sample.
   if (options_.antialias) {
     static const double kOffsets[4][2] = {{-0.375, -0.125}, {0.125, -0.375}, {0.375, 0.125}, {-0.125, 0.375}};
-    std::vector<double> smoothed = radiance;
+    // Edge pixels are found from `surface` alone, so their new values can be written in place.
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -326,13 +343,12 @@ void Renderer::Render(const Pose& world_from_camera, uint64_t noise_seed, cv::Ma
           const double cos_incidence = std::max(0.2, std::fabs(hit.normal.dot(d)));
           sum += Shade(hit, p, hit.t * pixel_angle_rad_ / cos_incidence);
         }
-        smoothed[i] = sum / 4;
+        radiance[i] = sum / 4;
       }
     }
-    radiance.swap(smoothed);
   }
 
-  *image = cv::Mat(h, w, CV_8UC1);
+  image->create(h, w, CV_8UC1);
   Random noise(noise_seed);
   for (int y = 0; y < h; ++y) {
     uint8_t* row = image->ptr<uint8_t>(y);

@@ -298,11 +298,11 @@ Status SimulateSession(const Scenario& scenario_in, const SimulateOptions& optio
     covariance[(a + 3) * 7] = sigma_r * sigma_r;
   }
 
+  cv::Mat image, depth, safe;  // reused: the renderer writes into the same buffers every frame
   for (int i = 0; i < frame_count; ++i) {
     if (cancel.cancelled()) return Cancelled("simulation cancelled at frame " + std::to_string(i));
     const double t = i * dt;
     const Pose truth_pose = TrueCameraPose(sc, altitude, t);
-    cv::Mat image, depth, safe;
     renderer.Render(truth_pose, static_cast<uint64_t>(options.seed) * 1000003ULL + i, &image, &depth,
                     &safe_map, &safe);
     const std::string name = FrameName(i);
