@@ -45,8 +45,9 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
       ids.push_back(previous_ids_[i]);
     }
   }
-  // Replenish: new corners away from the surviving tracks.
-  if (static_cast<int>(points.size()) < options_.max_features) {
+  // Replenish when the tracks thin out (below 80 % of max_features): new corners away from the
+  // surviving tracks. Detecting on every frame would cost more than tracking itself.
+  if (points.size() < 0.8 * options_.max_features) {
     cv::Mat mask(image.size(), CV_8UC1, cv::Scalar(255));
     for (const cv::Point2f& p : points) cv::circle(mask, p, static_cast<int>(options_.min_distance_px), 0, -1);
     std::vector<cv::Point2f> corners;
