@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace perch {
@@ -69,15 +70,30 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
 // the inner loops over d vectorise): each new row adds one row of absolute differences and
 // drops the row that left the window; a running sum over x completes the 2D window.
 void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const {
-  const int width = left.cols, height = left.rows;
-  const int nd = options_.num_disparities;
+  const int height = left.rows;
   const int r = options_.window / 2;
-  *disparity = cv::Mat(height, width, CV_32FC1, cv::Scalar(0));
-  if (width <= 2 * r || height <= 2 * r) return;
-
+  *disparity = cv::Mat(left.size(), CV_32FC1, cv::Scalar(0));
+  if (left.cols <= 2 * r || height <= 2 * r) return;
   // Right rows reversed, so R(x - d) for d = 0, 1, ... is contiguous: reversed[width-1-x+d].
   cv::Mat reversed;
   cv::flip(right, reversed, 1);
+  // Horizontal bands, one per OpenCV worker thread (cv::setNumThreads(1): one band). Each band
+  // starts its own column sums, so the result does not depend on the number of bands.
+  const int rows = height - 2 * r;
+  const int bands = std::max(1, std::min(cv::getNumThreads(), rows / 32));
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+    for (int b = range.start; b < range.end; ++b) {
+      MatchBand(left, reversed, r + rows * b / bands, r + rows * (b + 1) / bands, disparity);
+    }
+  });
+}
+
+// Output rows [y_first, y_last), with r <= y_first and y_last <= height - r.
+void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last,
+                             cv::Mat* disparity) const {
+  const int width = left.cols;
+  const int nd = options_.num_disparities;
+  const int r = options_.window / 2;
   std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);
   std::vector<uint16_t> cost(nd);
   std::vector<uint16_t> right_cost(width);
@@ -116,11 +132,11 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat*
       for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(a, ri[d]) - absdiff(b, ro[d]));
     }
   };
-  for (int y = 0; y < 2 * r + 1; ++y) add_row(y);
+  for (int y = y_first - r; y <= y_first + r; ++y) add_row(y);
 
   const int cap = options_.prefilter_cap;
-  for (int y = r; y < height - r; ++y) {
-    if (y > r) slide_row(y + r, y - r - 1);
+  for (int y = y_first; y < y_last; ++y) {
+    if (y > y_first) slide_row(y + r, y - r - 1);
     if (options_.texture_threshold > 0) {
       // Window texture: the sum of |prefiltered - cap| over the window, by column sums.
       for (int x = 0; x < width; ++x) {

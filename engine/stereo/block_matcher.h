@@ -51,6 +51,8 @@ class BlockMatcher {
 
  private:
   void MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
+  void MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last,
+                 cv::Mat* disparity) const;
   BlockMatcherOptions options_;
 };
 

@@ -1,5 +1,5 @@
 // The SAD 5x5 matcher against OpenCV's StereoBM on the same 752 x 480 pair, 64 disparities, in
-// the same run, single thread (cv::setNumThreads(1)), configured alike: x-Sobel prefilter
+// the same run, on 1 thread and on every core (the argument: cv::setNumThreads), configured alike: x-Sobel prefilter
 // clipped at 63, uniqueness 10 %, left-right check 1 px, no speckle filter, no texture threshold
 // (the edge guard, which StereoBM lacks, is off here and measured on its own).
 #include <benchmark/benchmark.h>
@@ -32,7 +32,7 @@ BlockMatcherOptions LikeStereoBm() {
 }
 
 void BM_PerchSad5(benchmark::State& state) {
-  cv::setNumThreads(1);
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   const BlockMatcher matcher(LikeStereoBm());
   cv::Mat disparity;
   for (auto _ : state) {
@@ -40,10 +40,10 @@ void BM_PerchSad5(benchmark::State& state) {
     benchmark::DoNotOptimize(disparity.data);
   }
 }
-BENCHMARK(BM_PerchSad5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerchSad5)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
 
 void BM_OpenCvStereoBm(benchmark::State& state) {
-  cv::setNumThreads(1);
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(64, 5);
   bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
   bm->setPreFilterCap(63);
@@ -57,10 +57,10 @@ void BM_OpenCvStereoBm(benchmark::State& state) {
     benchmark::DoNotOptimize(disparity.data);
   }
 }
-BENCHMARK(BM_OpenCvStereoBm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvStereoBm)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
 
 void BM_PerchSad5Full(benchmark::State& state) {
-  cv::setNumThreads(1);
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   const BlockMatcher matcher(BlockMatcherOptions{});  // with speckle removal and the edge guard
   cv::Mat disparity;
   for (auto _ : state) {
@@ -68,7 +68,7 @@ void BM_PerchSad5Full(benchmark::State& state) {
     benchmark::DoNotOptimize(disparity.data);
   }
 }
-BENCHMARK(BM_PerchSad5Full)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerchSad5Full)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace perch

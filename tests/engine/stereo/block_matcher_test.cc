@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
+
 #include "tests/support/rectified_pair.h"
 
 namespace perch {
@@ -68,6 +70,20 @@ TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
   EXPECT_GT(s.valid_fraction, 0.85);
   EXPECT_LT(s.median_error_px, 0.25);
   EXPECT_LT(s.bad_fraction, 0.01);
+}
+
+TEST(BlockMatcherTest, ResultDoesNotDependOnTheNumberOfThreads) {
+  const testing::RectifiedPair pair =
+      testing::RenderRectifiedPair(PERCH_SCENARIO_DIR, "box", 2.19, 0.3, 5.0);
+  BlockMatcher matcher(BlockMatcherOptions{});
+  cv::Mat one, many;
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  matcher.Compute(pair.left, pair.right, &one);
+  cv::setNumThreads(4);
+  matcher.Compute(pair.left, pair.right, &many);
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cv::norm(one, many, cv::NORM_INF), 0.0);
 }
 
 TEST(BlockMatcherTest, EdgeGuardDisablesHalfAWindowAroundDisparityEdges) {
