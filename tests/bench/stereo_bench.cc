@@ -7,7 +7,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "engine/sim/simulator.h"
 #include "engine/stereo/block_matcher.h"
+#include "engine/stereo/stereo_frontend.h"
 #include "tests/support/rectified_pair.h"
 
 namespace perch {
@@ -69,6 +71,50 @@ void BM_PerchSad5Full(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PerchSad5Full)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace perch
+
+namespace perch {
+namespace {
+
+// The whole per-frame front end (undistort, track, select, motion, rectify, match,
+// triangulate) on the box flight at 2.19 m: 150 frames rendered once, replayed through one
+// StereoFrontEnd so the frame list is warm; one iteration is one frame.
+void BM_StereoFrontEnd(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  std::string path;
+  sim::Scenario box;
+  if (!sim::FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok() || !sim::LoadScenario(path, &box).ok()) {
+    state.SkipWithError("no box scenario");
+    return;
+  }
+  const CameraModel camera = CameraModel::FromHorizontalFov(box.width, box.height, box.hfov_deg);
+  sim::RenderOptions render;
+  render.exposure_dn = box.exposure_dn;
+  const sim::Renderer renderer(box.scene, camera, render);
+  static std::vector<cv::Mat> frames;
+  static std::vector<Pose> poses;
+  if (frames.empty()) {
+    for (int i = 0; i < 150; ++i) {
+      const Pose pose = sim::TrueCameraPose(box, 2.19, (75 + i) / box.rate_hz);
+      cv::Mat image;
+      renderer.Render(pose, i, &image, nullptr);
+      frames.push_back(image);
+      poses.push_back(pose);
+    }
+  }
+  StereoFrontEnd front(camera, StereoOptions{});
+  std::size_t i = 0;
+  int pairs = 0;
+  for (auto _ : state) {
+    const StereoPair pair = front.Process(static_cast<int>(i), frames[i % frames.size()], poses[i % poses.size()]);
+    pairs += pair.valid;
+    if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{});
+  }
+  state.counters["pair_share"] = static_cast<double>(pairs) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_StereoFrontEnd)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond)->Iterations(150);
 
 }  // namespace
 }  // namespace perch
