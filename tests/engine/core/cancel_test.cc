@@ -10,17 +10,12 @@ namespace {
 TEST(CancelTokenTest, CopiesShareOneFlagAcrossThreads) {
   CancelToken token;
   EXPECT_FALSE(token.cancelled());
-  int iterations = 0;
-  std::thread worker([copy = token, &iterations] {
-    while (!copy.cancelled()) {
-      ++iterations;
-      std::this_thread::yield();
-    }
+  std::thread worker([copy = token] {
+    while (!copy.cancelled()) std::this_thread::yield();
   });
   token.Cancel();
-  worker.join();  // would hang if the copy did not see the flag
+  worker.join();  // would hang (and time out) if the copy did not see the flag
   EXPECT_TRUE(token.cancelled());
-  EXPECT_GE(iterations, 0);
 }
 
 TEST(CancelTokenTest, SeparateTokensAreIndependent) {
