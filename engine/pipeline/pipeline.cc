@@ -40,7 +40,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   report->session = session.folder;
   report->session_name = session.name;
   StereoFrontEnd front(session.camera, options_.stereo);
-  StereoEvaluator evaluator(session);
+  StereoEvaluator evaluator(session, options_.stereo.matcher.num_disparities);
   StereoReport& stereo = report->stereo;
   double baseline_sum = 0, reprojection_sum = 0;
   const int n = static_cast<int>(session.frames.size());

@@ -35,7 +35,8 @@ Pose Relative(const Pose& world_from_reference, const Pose& world_from_current) 
 
 }  // namespace
 
-StereoEvaluator::StereoEvaluator(const Session& session) : session_(session) {}
+StereoEvaluator::StereoEvaluator(const Session& session, int num_disparities)
+    : session_(session), num_disparities_(num_disparities) {}
 
 const cv::Mat& StereoEvaluator::TrueDepth(int frame) {
   for (const auto& [index, depth] : depth_cache_) {
@@ -88,7 +89,6 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   cv::boxFilter(grey.mul(grey), mean_sq, CV_32F, cv::Size(5, 5));
   const Eigen::Matrix3d rect_to_ideal = camera.K() * pair.rect_from_reference.transpose() * pair.K_rect.inverse();
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
-  const int nd = 64;  // as the matcher's default search range
   for (int v = 0; v < pair.left.rows; v += kSampleStridePx) {
     for (int u = 0; u < pair.left.cols; u += kSampleStridePx) {
       const double variance = mean_sq.at<float>(v, u) - std::pow(mean.at<float>(v, u), 2);
@@ -100,7 +100,7 @@ void StereoEvaluator::Add(const StereoPair& pair) {
       const Eigen::Vector3d in_rect = pair.rect_from_reference * (z * ray);
       const double d = fb / in_rect.z();
       const int ur = static_cast<int>(std::lround(u - d));
-      if (d < 1 || d > nd - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
+      if (d < 1 || d > num_disparities_ - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
       ++textured_seen_;
       textured_valid_ += pair.disparity.at<float>(v, u) > 0;
     }

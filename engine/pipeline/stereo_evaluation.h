@@ -16,7 +16,8 @@ namespace perch {
 
 class StereoEvaluator {
  public:
-  explicit StereoEvaluator(const Session& session);
+  // `num_disparities`: the matcher's search range; true matches outside it are not counted.
+  StereoEvaluator(const Session& session, int num_disparities);
   void Add(const StereoPair& pair);
   void Summarise(StereoReport* report) const;
 
@@ -24,6 +25,7 @@ class StereoEvaluator {
   const cv::Mat& TrueDepth(int frame);
 
   const Session& session_;
+  int num_disparities_;
   std::deque<std::pair<int, cv::Mat>> depth_cache_;  // recent reference frames' true depth
   std::vector<double> depth_errors_m_, accuracies_m_;
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;

@@ -144,12 +144,14 @@ Status ParsePfmHeader(const std::string& path, const std::string& bytes, ImageIn
   return Status::Ok();
 }
 
+Status DecodePfmBytes(const std::string& path, const std::string& bytes, cv::Mat* image);
+
 }  // namespace
 
-Status ProbeImage(const std::string& path, ImageInfo* info) {
-  std::string bytes;
-  Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
-  if (!s.ok()) return s;
+namespace {
+// The checks of ProbeImage on bytes already read (`path` names them in messages).
+Status ProbeBytes(const std::string& path, const std::string& bytes, ImageInfo* info) {
+  Status s;
   if (bytes.empty()) return Bad(path, "empty image file");
   static const unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0) {
@@ -172,15 +174,25 @@ Status ProbeImage(const std::string& path, ImageInfo* info) {
   }
   return Status::Ok();
 }
+}  // namespace
 
-Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image) {
-  ImageInfo info;
-  Status s = ProbeImage(path, &info);
-  if (!s.ok()) return s;
-  if (info.format == "pfm") return ReadPfm(path, image);
+Status ProbeImage(const std::string& path, ImageInfo* info) {
   std::string bytes;
-  s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  const Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
   if (!s.ok()) return s;
+  return ProbeBytes(path, bytes, info);
+}
+
+Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image, ImageInfo* info_out) {
+  // One read: the probe and the decoder work on the same bytes.
+  std::string bytes;
+  Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  if (!s.ok()) return s;
+  ImageInfo info;
+  s = ProbeBytes(path, bytes, &info);
+  if (!s.ok()) return s;
+  if (info_out) *info_out = info;
+  if (info.format == "pfm") return DecodePfmBytes(path, bytes, image);
   const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());
   cv::Mat decoded;
   try {
@@ -211,8 +223,14 @@ Status WritePfm(const std::string& path, const cv::Mat& image) {
 
 Status ReadPfm(const std::string& path, cv::Mat* image) {
   std::string bytes;
-  Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
+  const Status s = ReadFileToString(path, &bytes, kMaxImageFileBytes);
   if (!s.ok()) return s;
+  return DecodePfmBytes(path, bytes, image);
+}
+
+namespace {
+Status DecodePfmBytes(const std::string& path, const std::string& bytes, cv::Mat* image) {
+  Status s;
   ImageInfo info;
   std::size_t offset;
   bool little;
@@ -227,6 +245,7 @@ Status ReadPfm(const std::string& path, cv::Mat* image) {
   *image = out;
   return Status::Ok();
 }
+}  // namespace
 
 Status WritePng(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> encoded;

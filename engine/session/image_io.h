@@ -23,9 +23,10 @@ struct ImageInfo {
 // Errors name the file. Never decodes the pixels.
 Status ProbeImage(const std::string& path, ImageInfo* info);
 
-// Decodes after ProbeImage succeeded (so a truncated file is never half-decoded).
-// `grayscale`: 8-bit single channel; otherwise as stored.
-Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image);
+// Probes (as ProbeImage) and decodes, reading the file once; a truncated file is refused before
+// it could be half-decoded. `grayscale`: 8-bit single channel; otherwise as stored. `info`
+// (optional) receives what the probe found.
+Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image, ImageInfo* info = nullptr);
 
 // Writers go straight to `path` (no temporary file, no fsync): sessions are written into a
 // staging folder that SessionFolderWriter renames into place, which is what makes them atomic.

@@ -199,8 +199,10 @@ void CheckImage(JsonReader& r, const std::string& folder, const std::string& fie
   Status s = ResolveInsideFolder(folder, relative, &absolute);
   if (!s.ok()) return r.Error(field, s.message());
   if (!options.check_images) return;
+  // Decoding probes too: either way the file is read once.
   ImageInfo info;
-  s = ProbeImage(absolute, &info);
+  cv::Mat decoded;
+  s = options.decode_images ? DecodeImage(absolute, false, &decoded, &info) : ProbeImage(absolute, &info);
   if (!s.ok()) {
     const std::string why = StripPathPrefix(s.message(), absolute);
     return r.Error(field, relative + ": " + (s.code() == StatusCode::kNotFound ? "missing" : why));
@@ -212,11 +214,6 @@ void CheckImage(JsonReader& r, const std::string& folder, const std::string& fie
     return r.Error(field, relative + ": image is " + std::to_string(info.width) + "x" +
                               std::to_string(info.height) + ", the camera is " +
                               std::to_string(cam.width) + "x" + std::to_string(cam.height));
-  }
-  if (options.decode_images) {
-    cv::Mat decoded;
-    s = DecodeImage(absolute, false, &decoded);
-    if (!s.ok()) r.Error(field, relative + ": " + StripPathPrefix(s.message(), absolute));
   }
 }
 
