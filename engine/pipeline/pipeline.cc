@@ -96,9 +96,11 @@ std::string ReplayReportToJson(const ReplayReport& r) {
     stereo["expected_depth_accuracy_m"] = Number(s.expected_depth_accuracy_m);
     stereo["rotation_error_deg_median"] = Number(s.rotation_error_deg_median);
     stereo["translation_direction_error_deg_median"] = Number(s.translation_direction_error_deg_median);
+    stereo["baseline_error_median_m"] = Number(s.baseline_error_median_m);
     stereo["session_poses"] = {
         {"rotation_error_deg_median", Number(s.session_rotation_error_deg_median)},
-        {"translation_direction_error_deg_median", Number(s.session_translation_direction_error_deg_median)}};
+        {"translation_direction_error_deg_median", Number(s.session_translation_direction_error_deg_median)},
+        {"baseline_error_median_m", Number(s.session_baseline_error_median_m)}};
   }
   Json timing = Json::object();
   for (const auto& [stage, samples] : r.timings_ms) {

@@ -51,6 +51,8 @@ struct StereoReport {
   double translation_direction_error_deg_median = 0;
   double session_rotation_error_deg_median = 0;  // the session's own (estimator) poses
   double session_translation_direction_error_deg_median = 0;
+  double baseline_error_median_m = 0;          // the (filtered) scale against the true baseline
+  double session_baseline_error_median_m = 0;  // the estimator's baseline against the truth
 };
 
 struct ReplayReport {

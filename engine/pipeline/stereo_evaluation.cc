@@ -64,9 +64,24 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   session_rotation_errors_deg_.push_back(RotationAngleDeg(noisy.rotation, truth.rotation));
   session_direction_errors_deg_.push_back(AngleDeg(noisy.translation, truth.translation));
   accuracies_m_.push_back(pair.expected_depth_accuracy_m);
+  const double true_baseline = truth.translation.norm();
+  baseline_errors_m_.push_back(std::fabs(pair.baseline_m - true_baseline));
+  session_baseline_errors_m_.push_back(std::fabs(pair.estimator_baseline_m - true_baseline));
 
-  const cv::Mat& depth = TrueDepth(pair.reference);
-  if (depth.empty()) return;
+  // Headers, not references: the cache may drop a frame when the next one is read.
+  const cv::Mat depth = TrueDepth(pair.reference);
+  const cv::Mat current_depth = TrueDepth(pair.current);
+  if (depth.empty() || current_depth.empty()) return;
+  // Whether the current view sees a point of the reference camera (true geometry): nothing in
+  // front of it along the current camera's ray, within 2 % of its depth.
+  auto seen_by_current = [&](const Eigen::Vector3d& point_in_reference) {
+    const Eigen::Vector3d p = truth * point_in_reference;  // truth: current_from_reference
+    Eigen::Vector2d raw;
+    if (!camera.Project(p, &raw)) return false;
+    const int u = static_cast<int>(std::lround(raw.x())), v = static_cast<int>(std::lround(raw.y()));
+    if (u < 0 || v < 0 || u >= current_depth.cols || v >= current_depth.rows) return false;
+    return current_depth.at<float>(v, u) > 0.98 * p.z();
+  };
   auto true_depth_at = [&](const Eigen::Vector3d& point_in_reference, double* z) {
     Eigen::Vector2d raw;
     if (!camera.Project(point_in_reference, &raw)) return false;
@@ -81,8 +96,8 @@ void StereoEvaluator::Add(const StereoPair& pair) {
     double z;
     if (true_depth_at(p, &z)) depth_errors_m_.push_back(std::fabs(p.z() - z));
   }
-  // Coverage: rectified-left pixels that are textured and whose true match lies in the right
-  // view and the search range.
+  // Coverage: rectified-left pixels that are textured, whose true match lies in the right view
+  // and the search range, and that the current view is not occluded from.
   cv::Mat grey, mean, mean_sq;
   pair.left.convertTo(grey, CV_32F);
   cv::boxFilter(grey, mean, CV_32F, cv::Size(5, 5));
@@ -101,6 +116,7 @@ void StereoEvaluator::Add(const StereoPair& pair) {
       const double d = fb / in_rect.z();
       const int ur = static_cast<int>(std::lround(u - d));
       if (d < 1 || d > num_disparities_ - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
+      if (!seen_by_current(z * ray)) continue;
       ++textured_seen_;
       textured_valid_ += pair.disparity.at<float>(v, u) > 0;
     }
@@ -116,6 +132,8 @@ void StereoEvaluator::Summarise(StereoReport* report) const {
   report->translation_direction_error_deg_median = Median(direction_errors_deg_);
   report->session_rotation_error_deg_median = Median(session_rotation_errors_deg_);
   report->session_translation_direction_error_deg_median = Median(session_direction_errors_deg_);
+  report->baseline_error_median_m = Median(baseline_errors_m_);
+  report->session_baseline_error_median_m = Median(session_baseline_errors_m_);
 }
 
 }  // namespace perch

@@ -30,6 +30,7 @@ class StereoEvaluator {
   std::vector<double> depth_errors_m_, accuracies_m_;
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;
+  std::vector<double> baseline_errors_m_, session_baseline_errors_m_;
   long long textured_seen_ = 0, textured_valid_ = 0;
 };
 

@@ -141,6 +141,22 @@ void MotionOptions::VisitFields(OptionsVisitor& v) {
   v.Field("refinement_iterations", refinement_iterations, {"", "Gauss-Newton iterations on the Sampson error", 0, 100});
 }
 
+bool TriangulateCorrespondence(const Eigen::Matrix3d& k_inv, const Eigen::Matrix3d& R,
+                               const Eigen::Vector3d& translation, const cv::Point2f& ref,
+                               const cv::Point2f& cur, Eigen::Vector3d* X_ref) {
+  // X = s a (reference frame); in the current frame R s a + t = u b, so [R a, -b] [s; u] = -t,
+  // solved in the least-squares sense for the two depths along the rays.
+  const Eigen::Vector3d a = k_inv * Eigen::Vector3d(ref.x, ref.y, 1);
+  const Eigen::Vector3d b = k_inv * Eigen::Vector3d(cur.x, cur.y, 1);
+  Eigen::Matrix<double, 3, 2> A;
+  A.col(0) = R * a;
+  A.col(1) = -b;
+  const Eigen::Vector2d su = A.colPivHouseholderQr().solve(-translation);
+  if (su[0] <= 0 || su[1] <= 0) return false;
+  *X_ref = su[0] * a;
+  return true;
+}
+
 double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,
                              const Eigen::Matrix3d& K, const Eigen::Quaterniond& rotation,
                              const Eigen::Vector3d& translation, const std::vector<unsigned char>& mask) {
@@ -150,26 +166,16 @@ double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vec
   int n = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     if (!mask.empty() && !mask[i]) continue;
-    // Midpoint-free linear triangulation: solve z_r * a' = z_c * R^T (b' ... ) via least squares
-    // on the two depths along the rays.
-    const Eigen::Vector3d a = k_inv * Eigen::Vector3d(ref[i].x, ref[i].y, 1);
-    const Eigen::Vector3d b = k_inv * Eigen::Vector3d(cur[i].x, cur[i].y, 1);
-    // X = s a (ref frame); in cur: R s a + t = u b  ->  [R a, -b] [s; u] = -t
-    Eigen::Matrix<double, 3, 2> A;
-    A.col(0) = R * a;
-    A.col(1) = -b;
-    const Eigen::Vector2d su = A.colPivHouseholderQr().solve(-translation);
-    if (su[0] <= 0 || su[1] <= 0) {
+    ++n;
+    Eigen::Vector3d X;
+    if (!TriangulateCorrespondence(k_inv, R, translation, ref[i], cur[i], &X)) {
       sum += 100;  // behind a camera: a gross error
-      ++n;
       continue;
     }
-    const Eigen::Vector3d X = su[0] * a;
     const Eigen::Vector3d pr = K * X;
     const Eigen::Vector3d pc = K * (R * X + translation);
     sum += 0.5 * (std::hypot(pr.x() / pr.z() - ref[i].x, pr.y() / pr.z() - ref[i].y) +
                   std::hypot(pc.x() / pc.z() - cur[i].x, pc.y() / pc.z() - cur[i].y));
-    ++n;
   }
   return n ? sum / n : 0;
 }

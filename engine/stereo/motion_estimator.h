@@ -60,6 +60,13 @@ class MotionEstimator {
   MotionOptions options_;
 };
 
+// Linear triangulation of one correspondence (pixels of the ideal pinhole, k_inv = K^-1) under
+// cur_from_ref = (R, translation): the point in the reference frame, false when it falls
+// behind either camera.
+bool TriangulateCorrespondence(const Eigen::Matrix3d& k_inv, const Eigen::Matrix3d& R,
+                               const Eigen::Vector3d& translation, const cv::Point2f& ref,
+                               const cv::Point2f& cur, Eigen::Vector3d* X_ref);
+
 // Mean reprojection error (pixels, both views) of the points triangulated from the
 // correspondences with the motion cur_from_ref; `mask` selects the points (empty: all).
 double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,

@@ -29,6 +29,8 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
           {"m", "Depth accuracy wanted at ground level (z_acc); 0: the finest the disparity range allows for the measured relief", 0, 100});
   v.Field("initial_relief_fraction", initial_relief_fraction,
           {"", "Nearest surface's height over the altitude assumed before the first pair (automatic z_acc)", 0, 0.9});
+  v.Field("nearest_surface_range_fraction", nearest_surface_range_fraction,
+          {"", "Automatic z_acc: the share of the disparity range the nearest surface may use (the rest is margin for surfaces not yet measured)", 0.1, 1});
   v.Field("disparity_resolution_px", disparity_resolution_px, {"px", "Disparity step in z_acc = h^2 dd / (f b)", 0.01, 10});
   v.Field("ground_level_m", ground_level_m, {"m", "World z of the ground, for the altitude in the pair selection", -10000, 10000});
   v.Field("min_shared_tracks", min_shared_tracks, {"", "Tracks the reference must share with the current frame", 8, 100000});
@@ -37,6 +39,7 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Field("cloud_voxel_m", cloud_voxel_m, {"m", "Voxel size of the accumulated point cloud", 0.001, 10});
   v.Section("tracker", "Feature tracking (Shi-Tomasi corners, pyramidal Lucas-Kanade)", VisitSection(tracker));
   v.Section("motion", "Image-based relative motion and its reprojection-error gate", VisitSection(motion));
+  v.Section("scale", "The metric scale, filtered along the pair sequence", VisitSection(scale));
   v.Section("matcher", "SAD block matching on the rectified pair", VisitSection(matcher));
 }
 
@@ -52,13 +55,13 @@ bool StereoOptions::Check(std::string* error) const {
 
 double StereoOptions::DepthAccuracyAt(double altitude_m, double relief_fraction) const {
   if (target_depth_accuracy_m > 0) return target_depth_accuracy_m;
-  const double ground_disparity_px = 0.9 * matcher.num_disparities * (1.0 - relief_fraction);
+  const double ground_disparity_px = nearest_surface_range_fraction * matcher.num_disparities * (1.0 - relief_fraction);
   return std::max(altitude_m, 0.1) * disparity_resolution_px / ground_disparity_px;
 }
 
 StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options)
     : camera_(camera), options_(options), K_(camera.K()), tracker_(options.tracker),
-      matcher_(options.matcher), motion_(options.motion), relief_fraction_(options.initial_relief_fraction) {
+      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
     camera.UndistortMaps(&mx, &my);
@@ -93,6 +96,7 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
       pair.reject_stage = "motion";
     } else {
       pair.motion = *motion;
+      UpdateScale(&pair);
       start = std::chrono::steady_clock::now();
       Rectify(*reference, entry, &pair);
       pair.timings.rectify_ms = MillisecondsSince(start);
@@ -124,12 +128,14 @@ bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, con
     longest = std::max(longest, baseline);
     if (baseline < pair->required_baseline_m) continue;
     pair->reference = it->index;
-    pair->baseline_m = baseline;
+    pair->estimator_baseline_m = pair->baseline_m = baseline;
+    pair->track_ids.clear();
     pair->reference_points.clear();
     pair->current_points.clear();
     for (const auto& [id, p] : current.tracks.points) {
       auto ref = it->tracks.points.find(id);
       if (ref == it->tracks.points.end()) continue;
+      pair->track_ids.push_back(id);
       pair->reference_points.push_back(ref->second);
       pair->current_points.push_back(p);
     }
@@ -181,18 +187,47 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   pair->world_from_reference = reference.world_from_camera;
 }
 
-// The relief: the nearest surface (the 2nd percentile of the pair's depths, robust to stray
-// matches) as a share of the reference's altitude, capped at 0.8.
+// The pair's inlier tracks triangulated at unit baseline, in the current camera, go to the scale
+// filter; its baseline replaces the estimator's.
+void StereoFrontEnd::UpdateScale(StereoPair* pair) {
+  const Eigen::Matrix3d k_inv = K_.inverse();
+  const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();
+  const Eigen::Vector3d unit_t = pair->motion.translation.normalized();
+  std::vector<long long> ids;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> unit_depths;
+  for (std::size_t i = 0; i < pair->track_ids.size(); ++i) {
+    if (!pair->motion.inlier_mask[i]) continue;
+    Eigen::Vector3d X;
+    if (!TriangulateCorrespondence(k_inv, R, unit_t, pair->reference_points[i], pair->current_points[i], &X)) continue;
+    ids.push_back(pair->track_ids[i]);
+    points.push_back(R * X + unit_t);
+    unit_depths.push_back(X.z());
+  }
+  pair->scale = scale_.Update(ids, points, pair->estimator_baseline_m);
+  pair->baseline_m = pair->scale.baseline_m;
+  pair->track_depths_m.clear();
+  for (double z : unit_depths) pair->track_depths_m.push_back(z * pair->baseline_m);
+  pair->motion.translation = unit_t * pair->baseline_m;
+}
+
+// The relief: the nearest surface (the third-nearest of the pair's sparse inlier tracks: a
+// small roof holds only a few per cent of them, and one stray track does not decide) as a share of the reference's altitude, capped at 0.8.
+// The tracks, unlike the dense disparities, are not limited by the search range, so a roof
+// that has come too close to be matched still raises the relief. The largest relief measured
+// within the frame list's time window is kept: a roof that leaves the view for a moment is
+// still in range when it returns.
 void StereoFrontEnd::UpdateRelief(const StereoPair& pair) {
-  if (pair.points_reference.size() < 100) return;
-  std::vector<float> depths;
-  depths.reserve(pair.points_reference.size());
-  for (const Eigen::Vector3f& p : pair.points_reference) depths.push_back(p.z());
-  const std::size_t k = depths.size() / 50;
+  if (pair.track_depths_m.size() < 20) return;
+  std::vector<double> depths = pair.track_depths_m;
+  const std::size_t k = 2;
   std::nth_element(depths.begin(), depths.begin() + k, depths.end());
   const double altitude = pair.world_from_reference.translation.z() - options_.ground_level_m;
   if (altitude <= 0) return;
-  relief_fraction_ = std::clamp(1.0 - depths[k] / altitude, 0.0, 0.8);
+  reliefs_.emplace_back(pair.current, std::clamp(1.0 - depths[k] / altitude, 0.0, 0.8));
+  while (reliefs_.front().first <= pair.current - options_.frame_list_length) reliefs_.pop_front();
+  relief_fraction_ = 0;
+  for (const auto& [frame, relief] : reliefs_) relief_fraction_ = std::max(relief_fraction_, relief);
 }
 
 void StereoFrontEnd::Triangulate(StereoPair* pair) const {

@@ -26,6 +26,7 @@
 #include "engine/session/camera.h"
 #include "engine/stereo/block_matcher.h"
 #include "engine/stereo/motion_estimator.h"
+#include "engine/stereo/scale_filter.h"
 #include "engine/stereo/tracker.h"
 
 namespace perch {
@@ -33,12 +34,14 @@ namespace perch {
 struct StereoOptions {
   int frame_list_length = 120;            // frames kept: 4 s at 30 Hz
   // Depth accuracy wanted at ground level (the paper's z_acc). 0: automatic — the finest the
-  // search range allows: the nearest surface (a roof) must stay within 90 % of num_disparities,
-  // so the ground gets d = 0.9 n (1 - q) with q the relief (the nearest surface's height as a
-  // share of the altitude, measured on every pair, initial_relief_fraction before the first),
+  // search range allows: the nearest surface (a roof) must stay within a share p of the range
+  // (nearest_surface_range_fraction), so the ground gets d = p n (1 - q) with q the relief (the nearest surface's height as a
+  // share of the altitude, from the sparse tracks of every pair, the largest within the frame
+  // list's window; initial_relief_fraction before the first),
   // and z_acc = h dd / d.
   double target_depth_accuracy_m = 0.0;
   double initial_relief_fraction = 0.6;
+  double nearest_surface_range_fraction = 0.8;
   double disparity_resolution_px = 1.0;   // dd in z_acc = h^2 dd / (f b)
   double ground_level_m = 0.0;            // world z of the ground, for the altitude h
   int min_shared_tracks = 40;             // the paper: more than 40 feature matches
@@ -47,6 +50,7 @@ struct StereoOptions {
   double cloud_voxel_m = 0.02;            // voxel size of the accumulated point cloud
   TrackerOptions tracker;
   MotionOptions motion;
+  ScaleOptions scale;
   BlockMatcherOptions matcher;
 
   void VisitFields(OptionsVisitor& v);
@@ -69,10 +73,15 @@ struct StereoPair {
   std::string reject_reason;  // why there is no pair ("baseline 0.31 m in the frame list, ...")
   std::string reject_stage;   // "baseline", "tracks" or "motion"
   int current = -1, reference = -1;  // session frame indices
-  double altitude_m = 0, required_baseline_m = 0, baseline_m = 0, expected_depth_accuracy_m = 0;
+  double altitude_m = 0, required_baseline_m = 0, expected_depth_accuracy_m = 0;
+  double estimator_baseline_m = 0;  // |c_current - c_reference| by the estimator's poses
+  double baseline_m = 0;            // the metric scale the pair is triangulated with
+  ScaleEstimate scale;
   int shared_tracks = 0;
   RelativeMotion motion;  // current_from_reference (metric)
-  std::vector<cv::Point2f> reference_points, current_points;  // the shared tracks (undistorted px)
+  std::vector<long long> track_ids;  // the shared tracks: ids and undistorted pixels
+  std::vector<cv::Point2f> reference_points, current_points;
+  std::vector<double> track_depths_m;  // the inlier tracks' depths in the reference camera
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
@@ -104,6 +113,7 @@ class StereoFrontEnd {
   void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;
   void UpdateRelief(const StereoPair& pair);
+  void UpdateScale(StereoPair* pair);
 
   CameraModel camera_;
   StereoOptions options_;
@@ -112,8 +122,10 @@ class StereoFrontEnd {
   FeatureTracker tracker_;
   BlockMatcher matcher_;
   MotionEstimator motion_;
+  ScaleFilter scale_;
   std::deque<Entry> frames_;
   double relief_fraction_;
+  std::deque<std::pair<int, double>> reliefs_;  // (frame, relief) within the frame list's window
 };
 
 }  // namespace perch

@@ -51,7 +51,11 @@ TEST_F(ReplayTest, StereoFrontEndMeetsItsFiguresOnAShortBoxFlight) {
   EXPECT_LT(s.translation_direction_error_deg_median, s.session_translation_direction_error_deg_median);
   EXPECT_LT(s.reprojection_error_px_mean, 0.5);
   EXPECT_GT(s.valid_fraction, 0.6);
-  EXPECT_LT(s.depth_error_median_m, 0.15);  // scale comes from the noisy estimator baseline
+  // The scale filter beats the estimator's own baselines. On 3 s of flight it has had little
+  // time to average them (the whole 10 s pass meets z_acc: see the README's figures), so the
+  // depth is held to twice the accuracy the pair selection aimed for.
+  EXPECT_LT(s.baseline_error_median_m, 0.6 * s.session_baseline_error_median_m);
+  EXPECT_LE(s.depth_error_median_m, 2 * s.expected_depth_accuracy_m);
   EXPECT_GT(report.cloud_points, 1000u);
 }
 
@@ -71,6 +75,7 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
                           "rotation_error_deg_median", "translation_direction_error_deg_median", "session_poses"}) {
     EXPECT_TRUE(doc["stereo"].contains(key)) << key;
   }
+  EXPECT_TRUE(doc["stereo"]["session_poses"].contains("baseline_error_median_m"));
   EXPECT_TRUE(doc["timing_ms"]["stereo_front_end"]["median"].is_number());
   PipelineOptions again;
   EXPECT_TRUE(ReadOptionsFile(out + "/options.json", &again).ok());  // the run can be repeated
