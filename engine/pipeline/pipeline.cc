@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "engine/core/file_util.h"
 #include "engine/core/log.h"
@@ -26,6 +27,19 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// OpenCV's worker pool is process-wide (the matcher's bands, the warps): sized for the run from
+// run.threads (0: every core) and restored afterwards.
+class ScopedThreadCount {
+ public:
+  explicit ScopedThreadCount(int threads) : previous_(cv::getNumThreads()) {
+    cv::setNumThreads(threads > 0 ? threads : cv::getNumberOfCPUs());
+  }
+  ~ScopedThreadCount() { cv::setNumThreads(previous_); }
+
+ private:
+  int previous_;
+};
+
 }  // namespace
 
 Pipeline::Pipeline(PipelineOptions options)
@@ -37,6 +51,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
                         ReplayReport* report) {
   std::string error;
   if (!options_.Check(&error)) return InvalidArgument(error);
+  const ScopedThreadCount threads(options_.run.threads);
   report->session = session.folder;
   report->session_name = session.name;
   StereoFrontEnd front(session.camera, options_.stereo);

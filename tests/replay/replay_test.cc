@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "engine/core/log.h"
 #include "engine/pipeline/pipeline.h"
@@ -90,6 +91,26 @@ TEST_F(ReplayTest, CancelStopsTheRun) {
   Pipeline pipeline(PipelineOptions{});
   ReplayReport report;
   EXPECT_EQ(pipeline.Replay(*session, nullptr, cancel, &report).code(), StatusCode::kCancelled);
+}
+
+TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
+  ValidationReport validation;
+  std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
+  ASSERT_TRUE(session.has_value());
+  session->frames.resize(3);
+  struct Threads : PipelineObserver {
+    std::vector<int> seen;
+    void OnFrame(const FrameResult&) override { seen.push_back(cv::getNumThreads()); }
+  } observer;
+  cv::setNumThreads(2);
+  PipelineOptions options;
+  options.run.threads = 1;
+  Pipeline pipeline(options);
+  ReplayReport report;
+  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &report).ok());
+  EXPECT_THAT(observer.seen, ::testing::Each(1));
+  EXPECT_EQ(observer.seen.size(), 3u);
+  EXPECT_EQ(cv::getNumThreads(), 2) << "restored after the run";
 }
 
 }  // namespace
