@@ -15,7 +15,7 @@ void TrackerOptions::VisitFields(OptionsVisitor& v) {
 }
 
 void FeatureTracker::Reset() {
-  previous_.release();
+  previous_pyramid_.clear();
   previous_points_.clear();
   previous_ids_.clear();
 }
@@ -24,15 +24,19 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
   TrackedFrame out;
   std::vector<cv::Point2f> points;
   std::vector<long long> ids;
-  if (!previous_.empty() && !previous_points_.empty()) {
+  // One pyramid (with its derivatives) per frame, used forward now and backward by the next
+  // frame: calcOpticalFlowPyrLK would otherwise build four per frame.
+  const cv::Size window(options_.klt_window_px, options_.klt_window_px);
+  std::vector<cv::Mat> pyramid;
+  cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
+  if (!previous_pyramid_.empty() && !previous_points_.empty()) {
     std::vector<cv::Point2f> forward, backward;
     std::vector<unsigned char> ok_f, ok_b;
     std::vector<float> err;
-    const cv::Size window(options_.klt_window_px, options_.klt_window_px);
     const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-    cv::calcOpticalFlowPyrLK(previous_, image, previous_points_, forward, ok_f, err, window,
+    cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, previous_points_, forward, ok_f, err, window,
                              options_.pyramid_levels, stop);
-    cv::calcOpticalFlowPyrLK(image, previous_, forward, backward, ok_b, err, window,
+    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, window,
                              options_.pyramid_levels, stop);
     const double max_fb2 = options_.max_forward_backward_px * options_.max_forward_backward_px;
     for (std::size_t i = 0; i < forward.size(); ++i) {
@@ -63,7 +67,7 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
     }
   }
   for (std::size_t i = 0; i < points.size(); ++i) out.points.emplace(ids[i], points[i]);
-  previous_ = image.clone();
+  previous_pyramid_ = std::move(pyramid);
   previous_points_ = std::move(points);
   previous_ids_ = std::move(ids);
   return out;

@@ -42,7 +42,7 @@ class FeatureTracker {
 
  private:
   TrackerOptions options_;
-  cv::Mat previous_;
+  std::vector<cv::Mat> previous_pyramid_;  // the last frame's pyramid, for the next frame
   std::vector<cv::Point2f> previous_points_;
   std::vector<long long> previous_ids_;
   long long next_id_ = 0;
