@@ -89,6 +89,7 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat*
 }
 
 // Output rows [y_first, y_last), with r <= y_first and y_last <= height - r.
+__attribute__((target_clones("avx2", "default")))
 void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last,
                              cv::Mat* disparity) const {
   const int width = left.cols;
@@ -117,26 +118,30 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(lv, rd[d]));
     }
   };
-  // The window moves down one row: add the entering row, drop the leaving one, in one pass.
-  auto slide_row = [&](int entering, int leaving) {
-    const uint8_t* l_in = left.ptr<uint8_t>(entering);
-    const uint8_t* r_in = reversed.ptr<uint8_t>(entering);
-    const uint8_t* l_out = left.ptr<uint8_t>(leaving);
-    const uint8_t* r_out = reversed.ptr<uint8_t>(leaving);
-    for (int x = 0; x < width; ++x) {
-      const uint8_t a = l_in[x], b = l_out[x];
-      const uint8_t* ri = r_in + (width - 1 - x);
-      const uint8_t* ro = r_out + (width - 1 - x);
-      uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
-      const int dmax = std::min(nd, x + 1);
-      for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(a, ri[d]) - absdiff(b, ro[d]));
-    }
+  // The window moves down one row: column x adds the entering row and drops the leaving one.
+  // Done column by column just before the running sum over x reads the column, while it is in
+  // the L1 cache (a separate pass over all columns would stream them from L2 once more).
+  const uint8_t *l_in = nullptr, *r_in = nullptr, *l_out = nullptr, *r_out = nullptr;
+  auto slide_column = [&](int x) {
+    const uint8_t a = l_in[x], b = l_out[x];
+    const uint8_t* ri = r_in + (width - 1 - x);
+    const uint8_t* ro = r_out + (width - 1 - x);
+    uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
+    const int dmax = std::min(nd, x + 1);
+    for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(a, ri[d]) - absdiff(b, ro[d]));
   };
   for (int y = y_first - r; y <= y_first + r; ++y) add_row(y);
 
   const int cap = options_.prefilter_cap;
   for (int y = y_first; y < y_last; ++y) {
-    if (y > y_first) slide_row(y + r, y - r - 1);
+    const bool slide = y > y_first;
+    if (slide) {
+      l_in = left.ptr<uint8_t>(y + r);
+      r_in = reversed.ptr<uint8_t>(y + r);
+      l_out = left.ptr<uint8_t>(y - r - 1);
+      r_out = reversed.ptr<uint8_t>(y - r - 1);
+      for (int x = 0; x < 2 * r + 1; ++x) slide_column(x);
+    }
     if (options_.texture_threshold > 0) {
       // Window texture: the sum of |prefiltered - cap| over the window, by column sums.
       for (int x = 0; x < width; ++x) {
@@ -160,6 +165,7 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
     }
     for (int x = r; x < width - r; ++x) {
       if (x > r) {
+        if (slide) slide_column(x + r);
         const uint16_t* in = &column[static_cast<std::size_t>(x + r) * nd];
         const uint16_t* outgoing = &column[static_cast<std::size_t>(x - r - 1) * nd];
         for (int d = 0; d < nd; ++d) cost[d] = static_cast<uint16_t>(cost[d] + in[d] - outgoing[d]);
@@ -169,10 +175,12 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       const int valid = std::min(nd, x - r + 1);
       if (valid < 3) continue;
       if (options_.texture_threshold > 0 && window_texture < options_.texture_threshold) continue;
-      uint16_t best_cost = kNoCost;
-      for (int d = 0; d < valid; ++d) best_cost = std::min(best_cost, cost[d]);
-      int best = 0;
-      while (cost[best] != best_cost) ++best;
+      // The smallest cost and, among equal costs, the smallest disparity, in one min-reduction
+      // over (cost << 16 | d) that the compiler vectorises.
+      uint32_t best_key = std::numeric_limits<uint32_t>::max();
+      for (int d = 0; d < valid; ++d) best_key = std::min(best_key, (static_cast<uint32_t>(cost[d]) << 16) | static_cast<uint32_t>(d));
+      const uint16_t best_cost = static_cast<uint16_t>(best_key >> 16);
+      const int best = static_cast<int>(best_key & 0xffff);
       if (best == 0 || best >= valid - 1) continue;
       // Uniqueness: every disparity beyond best +- 1 must cost uniqueness% more, i.e. no cost
       // below `threshold` = ceil(best (100 + u) / 100) but the three around the best.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -70,6 +71,58 @@ TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
   EXPECT_GT(s.valid_fraction, 0.85);
   EXPECT_LT(s.median_error_px, 0.25);
   EXPECT_LT(s.bad_fraction, 0.01);
+}
+
+// The SAD winner by brute force: every window summed afresh, the first disparity of least cost,
+// the parabola's vertex; no uniqueness, left-right, speckle or edge filtering.
+cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int num_disparities, int window) {
+  const int r = window / 2;
+  cv::Mat out(left.size(), CV_32FC1, cv::Scalar(0));
+  std::vector<int> cost(num_disparities);
+  for (int y = r; y < left.rows - r; ++y) {
+    for (int x = r; x < left.cols - r; ++x) {
+      const int valid = std::min(num_disparities, x - r + 1);
+      if (valid < 3) continue;
+      for (int d = 0; d < valid; ++d) {
+        int sum = 0;
+        for (int dy = -r; dy <= r; ++dy) {
+          for (int dx = -r; dx <= r; ++dx) {
+            sum += std::abs(left.at<uint8_t>(y + dy, x + dx) - right.at<uint8_t>(y + dy, x + dx - d));
+          }
+        }
+        cost[d] = sum;
+      }
+      const int best = static_cast<int>(std::min_element(cost.begin(), cost.begin() + valid) - cost.begin());
+      if (best == 0 || best >= valid - 1) continue;
+      const double curvature = cost[best - 1] - 2.0 * cost[best] + cost[best + 1];
+      const double offset = curvature > 0 ? std::clamp(0.5 * (cost[best - 1] - cost[best + 1]) / curvature, -0.5, 0.5) : 0.0;
+      out.at<float>(y, x) = static_cast<float>(best + offset);
+    }
+  }
+  return out;
+}
+
+TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
+  cv::RNG random(7);
+  cv::Mat left(41, 97, CV_8UC1), right(41, 97, CV_8UC1);
+  random.fill(left, cv::RNG::UNIFORM, 0, 256);
+  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  for (int window : {3, 5, 7}) {
+    BlockMatcherOptions o;
+    o.num_disparities = 32;
+    o.window = window;
+    o.uniqueness_percent = 0;
+    o.lr_max_diff_px = -1;
+    o.speckle_window_px = 0;
+    o.edge_guard = false;
+    for (const char* prefilter : {"none", "xsobel"}) {
+      o.prefilter = prefilter;
+      cv::Mat disparity;
+      BlockMatcher(o).Compute(left, right, &disparity);
+      const cv::Mat expected = BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), 32, window);
+      EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0) << "window " << window << ", " << prefilter;
+    }
+  }
 }
 
 TEST(BlockMatcherTest, ResultDoesNotDependOnTheNumberOfThreads) {
