@@ -4,6 +4,12 @@
 // (the edge guard, which StereoBM lacks, is off here and measured on its own).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 
@@ -107,12 +113,33 @@ void BM_StereoFrontEnd(benchmark::State& state) {
   StereoFrontEnd front(camera, StereoOptions{});
   std::size_t i = 0;
   int pairs = 0;
+  std::vector<double> frame_ms, pair_ms;  // per frame, and per frame that made a pair
+  std::map<std::string, std::vector<double>> stage_ms;  // per stage, frames with a pair
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     const StereoPair pair = front.Process(static_cast<int>(i), frames[i % frames.size()], poses[i % poses.size()]);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    frame_ms.push_back(ms);
+    if (pair.valid) {
+      pair_ms.push_back(ms);
+      stage_ms["track_ms"].push_back(pair.timings.track_ms);
+      stage_ms["motion_ms"].push_back(pair.timings.motion_ms);
+      stage_ms["rectify_ms"].push_back(pair.timings.rectify_ms);
+      stage_ms["match_ms"].push_back(pair.timings.match_ms);
+      stage_ms["triangulate_ms"].push_back(pair.timings.triangulate_ms);
+    }
     pairs += pair.valid;
     if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{});
   }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
   state.counters["pair_share"] = static_cast<double>(pairs) / static_cast<double>(state.iterations());
+  state.counters["median_ms"] = median(frame_ms);
+  state.counters["pair_median_ms"] = median(pair_ms);
+  for (const auto& [stage, samples] : stage_ms) state.counters[stage] = median(samples);
 }
 BENCHMARK(BM_StereoFrontEnd)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond)->Iterations(150);
 
