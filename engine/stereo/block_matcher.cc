@@ -44,24 +44,31 @@ cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& op
   if (options.prefilter == "none") return image;
   cv::Mat sobel;
   cv::Sobel(image, sobel, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Mat out(image.size(), CV_8UC1);
+  // Clip to +-cap and shift by cap into 0 .. 2 cap (OpenCV's vectorised element-wise ops).
   const int cap = options.prefilter_cap;
-  for (int y = 0; y < image.rows; ++y) {
-    const int16_t* s = sobel.ptr<int16_t>(y);
-    uint8_t* o = out.ptr<uint8_t>(y);
-    for (int x = 0; x < image.cols; ++x) o[x] = static_cast<uint8_t>(std::clamp<int>(s[x], -cap, cap) + cap);
-  }
+  cv::max(cv::min(sobel, cap), -cap, sobel);
+  cv::Mat out;
+  sobel.convertTo(out, CV_8U, 1.0, cap);
   return out;
 }
 
-void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const {
+void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity) const {
   CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1 && left.size() == right.size());
-  MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), disparity);
+  // At least three disparities, so that a winner inside the range has two neighbours; the start
+  // is rounded down so that the searched span is a whole number of 16-lane vectors (a ragged
+  // span leaves a scalar remainder loop in every column).
+  const int n = options_.num_disparities;
+  const int span = std::min(n, (n - std::clamp(min_disparity, 0, n - 3) + 15) / 16 * 16);
+  const int d0 = n - span;
+  MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), d0, disparity);
   if (options_.speckle_window_px > 0) {
-    cv::Mat fixed;
+    // filterSpeckles wants 1/16 px fixed point; only the pixels it removed are cleared in the
+    // float map, which keeps its full sub-pixel precision. The buffers are reused across calls
+    // (fresh pages cost more than the filter on a virtual machine).
+    thread_local cv::Mat fixed, buffer;
     disparity->convertTo(fixed, CV_16S, 16.0);
-    cv::filterSpeckles(fixed, 0, options_.speckle_window_px, options_.speckle_range_px * 16.0);
-    fixed.convertTo(*disparity, CV_32F, 1.0 / 16.0);
+    cv::filterSpeckles(fixed, 0, options_.speckle_window_px, options_.speckle_range_px * 16.0, buffer);
+    disparity->setTo(0, fixed == 0);
   }
   if (options_.edge_guard) ApplyEdgeGuard(options_.window / 2, options_.edge_jump_px, disparity);
 }
@@ -69,7 +76,7 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
 // Row by row, with per-column window sums kept for every disparity ([x][d], d contiguous, so
 // the inner loops over d vectorise): each new row adds one row of absolute differences and
 // drops the row that left the window; a running sum over x completes the 2D window.
-void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const {
+void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, cv::Mat* disparity) const {
   const int height = left.rows;
   const int r = options_.window / 2;
   *disparity = cv::Mat(left.size(), CV_32FC1, cv::Scalar(0));
@@ -83,17 +90,18 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat*
   const int bands = std::max(1, std::min(cv::getNumThreads(), rows / 32));
   cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
     for (int b = range.start; b < range.end; ++b) {
-      MatchBand(left, reversed, r + rows * b / bands, r + rows * (b + 1) / bands, disparity);
+      MatchBand(left, reversed, r + rows * b / bands, r + rows * (b + 1) / bands, d0, disparity);
     }
   });
 }
 
-// Output rows [y_first, y_last), with r <= y_first and y_last <= height - r.
+// Output rows [y_first, y_last), with r <= y_first and y_last <= height - r. Disparities
+// d0 .. num_disparities - 1 are searched; costs are indexed by k = d - d0 (nd of them).
 __attribute__((target_clones("avx2", "default")))
-void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last,
+void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
                              cv::Mat* disparity) const {
   const int width = left.cols;
-  const int nd = options_.num_disparities;
+  const int nd = options_.num_disparities - d0;
   const int r = options_.window / 2;
   std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);
   std::vector<uint16_t> cost(nd);
@@ -112,9 +120,9 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
     const uint8_t* rr = reversed.ptr<uint8_t>(y);
     for (int x = 0; x < width; ++x) {
       const uint8_t lv = l[x];
-      const uint8_t* rd = rr + (width - 1 - x);  // rd[d] = R(y, x - d)
+      const uint8_t* rd = rr + (width - 1 - x) + d0;  // rd[k] = R(y, x - d0 - k)
       uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
-      const int dmax = std::min(nd, x + 1);
+      const int dmax = std::min(nd, x - d0 + 1);
       for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(lv, rd[d]));
     }
   };
@@ -124,10 +132,10 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
   const uint8_t *l_in = nullptr, *r_in = nullptr, *l_out = nullptr, *r_out = nullptr;
   auto slide_column = [&](int x) {
     const uint8_t a = l_in[x], b = l_out[x];
-    const uint8_t* ri = r_in + (width - 1 - x);
-    const uint8_t* ro = r_out + (width - 1 - x);
+    const uint8_t* ri = r_in + (width - 1 - x) + d0;
+    const uint8_t* ro = r_out + (width - 1 - x) + d0;
     uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
-    const int dmax = std::min(nd, x + 1);
+    const int dmax = std::min(nd, x - d0 + 1);
     for (int d = 0; d < dmax; ++d) c[d] = static_cast<uint16_t>(c[d] + absdiff(a, ri[d]) - absdiff(b, ro[d]));
   };
   for (int y = y_first - r; y <= y_first + r; ++y) add_row(y);
@@ -172,7 +180,7 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
         if (options_.texture_threshold > 0) window_texture += texture[x + r] - texture[x - r - 1];
       }
       // The window's leftmost column x - r must see the right image: d <= x - r.
-      const int valid = std::min(nd, x - r + 1);
+      const int valid = std::min(nd, x - r - d0 + 1);
       if (valid < 3) continue;
       if (options_.texture_threshold > 0 && window_texture < options_.texture_threshold) continue;
       // The smallest cost and, among equal costs, the smallest disparity, in one min-reduction
@@ -180,8 +188,8 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       uint32_t best_key = std::numeric_limits<uint32_t>::max();
       for (int d = 0; d < valid; ++d) best_key = std::min(best_key, (static_cast<uint32_t>(cost[d]) << 16) | static_cast<uint32_t>(d));
       const uint16_t best_cost = static_cast<uint16_t>(best_key >> 16);
-      const int best = static_cast<int>(best_key & 0xffff);
-      if (best == 0 || best >= valid - 1) continue;
+      const int best = static_cast<int>(best_key & 0xffff);  // k of the winner
+      if (best == 0 || best >= valid - 1) continue;  // at the range's edge: no parabola
       // Uniqueness: every disparity beyond best +- 1 must cost uniqueness% more, i.e. no cost
       // below `threshold` = ceil(best (100 + u) / 100) but the three around the best.
       const uint32_t threshold =
@@ -190,17 +198,17 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       for (int d = 0; d < valid; ++d) below += cost[d] < threshold;
       const int near_best = (cost[best - 1] < threshold) + 1 + (cost[best + 1] < threshold);
       if (below > near_best) continue;
-      best_disp[x] = static_cast<int16_t>(best);
-      const int xr = x - best;
+      best_disp[x] = static_cast<int16_t>(d0 + best);
+      const int xr = x - d0 - best;
       if (best_cost < right_cost[xr]) {
         right_cost[xr] = best_cost;
-        right_disp[xr] = static_cast<int16_t>(best);
+        right_disp[xr] = static_cast<int16_t>(d0 + best);
       }
       // Sub-pixel: the vertex of the parabola through the costs at best - 1, best, best + 1.
       const double c_minus = cost[best - 1], c0 = best_cost, c_plus = cost[best + 1];
       const double curvature = c_minus - 2 * c0 + c_plus;
       const double offset = curvature > 0 ? std::clamp(0.5 * (c_minus - c_plus) / curvature, -0.5, 0.5) : 0.0;
-      out[x] = static_cast<float>(best + offset);
+      out[x] = static_cast<float>(d0 + best + offset);
     }
     if (options_.lr_max_diff_px >= 0) {
       // StereoBM's left-right check: the right view's winner at x - d must agree with d.
@@ -216,19 +224,19 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
 void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {
   const int width = disparity->cols, height = disparity->rows;
   cv::Mat edge(height, width, CV_8UC1, cv::Scalar(0));
-  for (int y = 0; y < height; ++y) {
-    const float* d = disparity->ptr<float>(y);
-    const float* below = y + 1 < height ? disparity->ptr<float>(y + 1) : nullptr;
-    uint8_t* e = edge.ptr<uint8_t>(y);
-    for (int x = 0; x < width; ++x) {
-      if (d[x] <= 0) continue;
-      if (x + 1 < width && d[x + 1] > 0 && std::fabs(d[x] - d[x + 1]) > jump_px) e[x] = e[x + 1] = 255;
-      if (below && below[x] > 0 && std::fabs(d[x] - below[x]) > jump_px) {
-        e[x] = 255;
-        edge.at<uint8_t>(y + 1, x) = 255;
-      }
-    }
-  }
+  const cv::Mat valid = *disparity > 0;
+  // A jump between two valid neighbours marks both, across columns and across rows (whole-image
+  // element-wise operations on shifted views, which OpenCV vectorises).
+  auto mark = [&](const cv::Rect& a, const cv::Rect& b) {
+    cv::Mat difference;
+    cv::absdiff((*disparity)(a), (*disparity)(b), difference);
+    cv::Mat jump = (difference > jump_px) & valid(a) & valid(b);
+    cv::Mat edge_a = edge(a), edge_b = edge(b);
+    cv::bitwise_or(edge_a, jump, edge_a);
+    cv::bitwise_or(edge_b, jump, edge_b);
+  };
+  if (width > 1) mark(cv::Rect(0, 0, width - 1, height), cv::Rect(1, 0, width - 1, height));
+  if (height > 1) mark(cv::Rect(0, 0, width, height - 1), cv::Rect(0, 1, width, height - 1));
   cv::Mat fattened;
   cv::dilate(edge, fattened, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
   disparity->setTo(0, fattened);

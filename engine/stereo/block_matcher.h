@@ -45,13 +45,15 @@ struct BlockMatcherOptions {
 class BlockMatcher {
  public:
   explicit BlockMatcher(const BlockMatcherOptions& options) : options_(options) {}
-  // left, right: CV_8UC1 of one size. disparity: CV_32FC1, 0 where invalid.
-  void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
+  // left, right: CV_8UC1 of one size. disparity: CV_32FC1, 0 where invalid. Disparities
+  // min_disparity .. num_disparities - 1 are searched (a caller that knows no surface lies
+  // beyond some depth skips the disparities below it).
+  void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity = 0) const;
   const BlockMatcherOptions& options() const { return options_; }
 
  private:
-  void MatchRows(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
-  void MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last,
+  void MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, cv::Mat* disparity) const;
+  void MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
                  cv::Mat* disparity) const;
   BlockMatcherOptions options_;
 };

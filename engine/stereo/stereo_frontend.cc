@@ -31,6 +31,8 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
           {"", "Nearest surface's height over the altitude assumed before the first pair (automatic z_acc)", 0, 0.9});
   v.Field("nearest_surface_range_fraction", nearest_surface_range_fraction,
           {"", "Automatic z_acc: the share of the disparity range the nearest surface may use (the rest is margin for surfaces not yet measured)", 0.1, 1});
+  v.Field("ground_disparity_fraction", ground_disparity_fraction,
+          {"", "The matcher searches from this share of the ground plane's lowest disparity (surfaces up to 1/share as far as the ground are found); 0: from 0", 0, 1});
   v.Field("disparity_resolution_px", disparity_resolution_px, {"px", "Disparity step in z_acc = h^2 dd / (f b)", 0.01, 10});
   v.Field("ground_level_m", ground_level_m, {"m", "World z of the ground, for the altitude in the pair selection", -10000, 10000});
   v.Field("min_shared_tracks", min_shared_tracks, {"", "Tracks the reference must share with the current frame", 8, 100000});
@@ -101,7 +103,8 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
       Rectify(*reference, entry, &pair);
       pair.timings.rectify_ms = MillisecondsSince(start);
       start = std::chrono::steady_clock::now();
-      matcher_.Compute(pair.left, pair.right, &pair.disparity);
+      pair.min_disparity_px = GroundMinDisparity(pair);
+      matcher_.Compute(pair.left, pair.right, &pair.disparity, pair.min_disparity_px);
       pair.timings.match_ms = MillisecondsSince(start);
       start = std::chrono::steady_clock::now();
       Triangulate(&pair);
@@ -185,6 +188,28 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   pair->K_rect = K_rect;
   pair->rect_from_reference = rect_from_reference;
   pair->world_from_reference = reference.world_from_camera;
+}
+
+// No surface lies below the ground, so no disparity is below the ground plane's: its lowest
+// value over the rectified image (at a corner, 1/Z being linear in the pixel for a plane),
+// scaled by ground_disparity_fraction for margin, is where the search starts. Searching from 0
+// would spend most of the matcher's time on depths the scene does not have.
+int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
+  const double h = pair.world_from_reference.translation.z() - options_.ground_level_m;
+  if (options_.ground_disparity_fraction <= 0 || h <= 0) return 0;
+  // World up in the rectified frame; a ray r meets the ground at depth Z = -h / (up . r).
+  const Eigen::Vector3d up = pair.rect_from_reference *
+                             (pair.world_from_reference.rotation.inverse() * Eigen::Vector3d::UnitZ());
+  const Eigen::Matrix3d k_inv = pair.K_rect.inverse();
+  double lowest = 1e300;
+  for (double u : {0.0, camera_.width - 1.0}) {
+    for (double v : {0.0, camera_.height - 1.0}) {
+      const double down = -up.dot(k_inv * Eigen::Vector3d(u, v, 1));
+      if (down <= 0) return 0;  // this corner sees the horizon: every depth is possible
+      lowest = std::min(lowest, pair.K_rect(0, 0) * pair.baseline_m * down / h);
+    }
+  }
+  return static_cast<int>(std::floor(options_.ground_disparity_fraction * lowest));
 }
 
 // The pair's inlier tracks triangulated at unit baseline, in the current camera, go to the scale

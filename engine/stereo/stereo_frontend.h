@@ -42,6 +42,7 @@ struct StereoOptions {
   double target_depth_accuracy_m = 0.0;
   double initial_relief_fraction = 0.6;
   double nearest_surface_range_fraction = 0.8;
+  double ground_disparity_fraction = 0.8;  // the search starts at 0.8x the ground's disparity
   double disparity_resolution_px = 1.0;   // dd in z_acc = h^2 dd / (f b)
   double ground_level_m = 0.0;            // world z of the ground, for the altitude h
   int min_shared_tracks = 40;             // the paper: more than 40 feature matches
@@ -83,6 +84,7 @@ struct StereoPair {
   std::vector<cv::Point2f> reference_points, current_points;
   std::vector<double> track_depths_m;  // the inlier tracks' depths in the reference camera
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
+  int min_disparity_px = 0;        // where the search started (below the ground's disparity)
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
   Pose world_from_reference;  // the estimator's pose of the reference camera
@@ -114,6 +116,7 @@ class StereoFrontEnd {
   void Triangulate(StereoPair* pair) const;
   void UpdateRelief(const StereoPair& pair);
   void UpdateScale(StereoPair* pair);
+  int GroundMinDisparity(const StereoPair& pair) const;
 
   CameraModel camera_;
   StereoOptions options_;

@@ -23,7 +23,7 @@ struct TrackerOptions {
   double quality_level = 0.005;    // Shi-Tomasi quality relative to the strongest corner
   double min_distance_px = 10;     // between corners
   int klt_window_px = 21;
-  int pyramid_levels = 3;
+  int pyramid_levels = 1;          // above the image: 2 levels follow ~20 px of motion per frame
   double max_forward_backward_px = 0.5;  // a track whose backward track misses by more is dropped
 
   void VisitFields(OptionsVisitor& v);

@@ -75,15 +75,15 @@ TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
 
 // The SAD winner by brute force: every window summed afresh, the first disparity of least cost,
 // the parabola's vertex; no uniqueness, left-right, speckle or edge filtering.
-cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int num_disparities, int window) {
+cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_disparity, int num_disparities, int window) {
   const int r = window / 2;
   cv::Mat out(left.size(), CV_32FC1, cv::Scalar(0));
   std::vector<int> cost(num_disparities);
   for (int y = r; y < left.rows - r; ++y) {
     for (int x = r; x < left.cols - r; ++x) {
-      const int valid = std::min(num_disparities, x - r + 1);
-      if (valid < 3) continue;
-      for (int d = 0; d < valid; ++d) {
+      const int valid = std::min(num_disparities, x - r + 1);  // disparities min_disparity .. valid - 1
+      if (valid - min_disparity < 3) continue;
+      for (int d = min_disparity; d < valid; ++d) {
         int sum = 0;
         for (int dy = -r; dy <= r; ++dy) {
           for (int dx = -r; dx <= r; ++dx) {
@@ -92,8 +92,8 @@ cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int num_dispari
         }
         cost[d] = sum;
       }
-      const int best = static_cast<int>(std::min_element(cost.begin(), cost.begin() + valid) - cost.begin());
-      if (best == 0 || best >= valid - 1) continue;
+      const int best = static_cast<int>(std::min_element(cost.begin() + min_disparity, cost.begin() + valid) - cost.begin());
+      if (best == min_disparity || best >= valid - 1) continue;
       const double curvature = cost[best - 1] - 2.0 * cost[best] + cost[best + 1];
       const double offset = curvature > 0 ? std::clamp(0.5 * (cost[best - 1] - cost[best + 1]) / curvature, -0.5, 0.5) : 0.0;
       out.at<float>(y, x) = static_cast<float>(best + offset);
@@ -116,11 +116,15 @@ TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
     o.speckle_window_px = 0;
     o.edge_guard = false;
     for (const char* prefilter : {"none", "xsobel"}) {
-      o.prefilter = prefilter;
-      cv::Mat disparity;
-      BlockMatcher(o).Compute(left, right, &disparity);
-      const cv::Mat expected = BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), 32, window);
-      EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0) << "window " << window << ", " << prefilter;
+      for (int min_disparity : {0, 16}) {  // 16: a whole vector span, searched exactly
+        o.prefilter = prefilter;
+        cv::Mat disparity;
+        BlockMatcher(o).Compute(left, right, &disparity, min_disparity);
+        const cv::Mat expected =
+            BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), min_disparity, 32, window);
+        EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0)
+            << "window " << window << ", " << prefilter << ", from d = " << min_disparity;
+      }
     }
   }
 }
