@@ -75,7 +75,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
       ++stereo.pairs_used;
       baseline_sum += pair.baseline_m;
       reprojection_sum += pair.motion.reprojection_error_px;
-      cloud_->Add(pair.points_world);
+      cloud_->Add(pair.points_world, pair.depth_sigma_m);
       evaluator.Add(pair);
       report->timings_ms["track"].push_back(pair.timings.track_ms);
       report->timings_ms["motion"].push_back(pair.timings.motion_ms);

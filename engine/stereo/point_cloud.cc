@@ -1,11 +1,12 @@
 #include "engine/stereo/point_cloud.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include <pcl/io/ply_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include <pcl/PCLPointCloud2.h>
 
 namespace perch {
 namespace {
@@ -26,32 +27,61 @@ bool CellKey(const Eigen::Vector3f& p, double voxel, uint64_t* key) {
 
 }  // namespace
 
-void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points) {
-  for (const Eigen::Vector3f& p : points) {
+void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& depth_sigma_m) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
     uint64_t key;
-    if (!CellKey(p, voxel_m_, &key)) continue;
+    const float sigma = depth_sigma_m[i];
+    if (!(sigma > 0) || !CellKey(points[i], voxel_m_, &key)) continue;
     Cell& cell = cells_[key];
-    cell.sum += p.cast<double>();
+    const double weight = 1.0 / (static_cast<double>(sigma) * sigma);
+    cell.weighted_sum += weight * points[i].cast<double>();
+    cell.weight += weight;
+    cell.min_sigma = cell.count ? std::min(cell.min_sigma, sigma) : sigma;
     ++cell.count;
   }
 }
 
-std::vector<Eigen::Vector3f> PointCloudAccumulator::Points() const {
-  std::vector<Eigen::Vector3f> out;
+std::vector<PointCloudAccumulator::Point> PointCloudAccumulator::Points() const {
+  std::vector<Point> out;
   out.reserve(cells_.size());
-  for (const auto& [key, cell] : cells_) out.push_back((cell.sum / cell.count).cast<float>());
+  for (const auto& [key, cell] : cells_) {
+    out.push_back(Point{(cell.weighted_sum / cell.weight).cast<float>(), cell.min_sigma, cell.count});
+  }
   return out;
 }
 
 Status PointCloudAccumulator::WritePly(const std::string& path) const {
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  cloud.reserve(cells_.size());
-  for (const Eigen::Vector3f& p : Points()) cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  if (cells_.empty()) return FailedPrecondition(path + ": no points to write");
+  // A generic PCL cloud with the fields spelled out: x, y, z, depth_sigma (float32) and
+  // observations (uint32), packed.
+  pcl::PCLPointCloud2 cloud;
+  uint32_t offset = 0;
+  for (const char* name : {"x", "y", "z", "depth_sigma", "observations"}) {
+    pcl::PCLPointField field;
+    field.name = name;
+    field.offset = offset;
+    field.datatype = std::string(name) == "observations" ? pcl::PCLPointField::UINT32 : pcl::PCLPointField::FLOAT32;
+    field.count = 1;
+    cloud.fields.push_back(field);
+    offset += 4;
+  }
+  const std::vector<Point> points = Points();
+  cloud.point_step = offset;
+  cloud.width = static_cast<uint32_t>(points.size());
+  cloud.height = 1;
+  cloud.row_step = cloud.point_step * cloud.width;
+  cloud.is_dense = true;
+  cloud.data.resize(cloud.row_step);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float values[4] = {points[i].position.x(), points[i].position.y(), points[i].position.z(), points[i].depth_sigma_m};
+    std::memcpy(&cloud.data[i * cloud.point_step], values, sizeof values);
+    std::memcpy(&cloud.data[i * cloud.point_step + sizeof values], &points[i].observations, 4);
+  }
   const std::string partial = path + ".partial";
   std::error_code ec;
-  if (cloud.empty() || pcl::io::savePLYFileBinary(partial, cloud) != 0) {
+  pcl::PLYWriter writer;
+  if (writer.writeBinary(partial, cloud, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), false) != 0) {
     std::filesystem::remove(partial, ec);
-    if (cloud.empty()) return FailedPrecondition(path + ": no points to write");
     return IoError(path + ": cannot write the point cloud");
   }
   std::filesystem::rename(partial, path, ec);
