@@ -1,17 +1,43 @@
 #include "engine/stereo/tracker.h"
 
+#include <algorithm>
+
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 namespace perch {
 
 void TrackerOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("detector", detector, FieldSpec::OneOf("Corner detector for new tracks (see the stereo benchmark's comparison)", {"shi-tomasi", "fast"}));
   v.Field("max_features", max_features, {"", "Corners kept per frame", 16, 10000});
   v.Field("quality_level", quality_level, {"", "Shi-Tomasi quality relative to the strongest corner", 1e-5, 0.5});
   v.Field("min_distance_px", min_distance_px, {"px", "Minimum distance between corners", 1, 200});
   v.Field("klt_window_px", klt_window_px, {"px", "Lucas-Kanade window", 5, 101});
   v.Field("pyramid_levels", pyramid_levels, {"", "Lucas-Kanade pyramid levels above the image", 0, 8});
   v.Field("max_forward_backward_px", max_forward_backward_px, {"px", "Forward-backward tracking tolerance", 0.01, 10});
+}
+
+// Up to `count` new corners where `mask` is set, at least min_distance_px apart.
+std::vector<cv::Point2f> FeatureTracker::Detect(const cv::Mat& image, cv::Mat& mask, int count) const {
+  std::vector<cv::Point2f> corners;
+  if (count <= 0) return corners;
+  if (options_.detector == "shi-tomasi") {
+    cv::goodFeaturesToTrack(image, corners, count, options_.quality_level, options_.min_distance_px, mask, 3, false);
+    return corners;
+  }
+  // FAST-9 corners, strongest first, each blocking a disc of min_distance_px in the mask.
+  std::vector<cv::KeyPoint> keypoints;
+  cv::FAST(image, keypoints, 10, true);
+  std::sort(keypoints.begin(), keypoints.end(),
+            [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  for (const cv::KeyPoint& k : keypoints) {
+    if (static_cast<int>(corners.size()) >= count) break;
+    if (!mask.at<uint8_t>(cvRound(k.pt.y), cvRound(k.pt.x))) continue;
+    corners.push_back(k.pt);
+    cv::circle(mask, k.pt, static_cast<int>(options_.min_distance_px), 0, -1);
+  }
+  return corners;
 }
 
 void FeatureTracker::Reset() {
@@ -54,9 +80,7 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
   if (points.size() < 0.8 * options_.max_features) {
     cv::Mat mask(image.size(), CV_8UC1, cv::Scalar(255));
     for (const cv::Point2f& p : points) cv::circle(mask, p, static_cast<int>(options_.min_distance_px), 0, -1);
-    std::vector<cv::Point2f> corners;
-    cv::goodFeaturesToTrack(image, corners, options_.max_features - static_cast<int>(points.size()),
-                            options_.quality_level, options_.min_distance_px, mask, 3, false);
+    std::vector<cv::Point2f> corners = Detect(image, mask, options_.max_features - static_cast<int>(points.size()));
     if (!corners.empty()) {
       cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01));

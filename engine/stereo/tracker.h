@@ -1,14 +1,22 @@
 // Feature tracks through the frame sequence (Sect. II-A's "correspondences chained over time").
 // The paper uses STAR features with MSURF descriptors, which Debian's OpenCV lacks; Perch uses
-// Shi-Tomasi corners tracked by pyramidal Lucas-Kanade with a forward-backward check, which on
-// down-looking sequences with small inter-frame motion is both more accurate (sub-pixel, no
-// descriptor quantisation) and cheaper than descriptor matching (see the stereo benchmark).
+// Shi-Tomasi corners tracked by pyramidal Lucas-Kanade with a forward-backward check. Measured
+// on the box flight at 2.19 m, pairs 20 frames apart, one thread (perch_bench
+// --benchmark_filter=Features; median rotation / translation-direction error of the relative
+// motion, time per frame):
+//   Shi-Tomasi + KLT   0.073 deg  0.15 deg    9.9 ms
+//   FAST-9 + KLT       0.037 deg  0.21 deg    9.9 ms   (detector "fast")
+//   ORB + Hamming      1.42 deg   2.19 deg   26.6 ms   (keypoints on the pixel grid)
+//   AKAZE + Hamming    0.016 deg  0.059 deg   159 ms   (most accurate; 5x the frame budget)
+// Tracking wins on cost by a wide margin and meets the 0.2 deg / 2 deg targets; the two KLT
+// detectors are alike (FAST better in rotation, Shi-Tomasi in direction).
 // Each track has an id; a frame's observations map ids to positions.
 //
 //   FeatureTracker tracker(TrackerOptions{});
 //   TrackedFrame f = tracker.Track(undistorted_image);  // ids continue from the previous frame
 #pragma once
 
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -19,6 +27,7 @@
 namespace perch {
 
 struct TrackerOptions {
+  std::string detector = "shi-tomasi";  // new corners: "shi-tomasi" or "fast" (FAST-9, by score)
   int max_features = 600;          // corners kept per frame
   double quality_level = 0.005;    // Shi-Tomasi quality relative to the strongest corner
   double min_distance_px = 10;     // between corners
@@ -41,6 +50,7 @@ class FeatureTracker {
   void Reset();
 
  private:
+  std::vector<cv::Point2f> Detect(const cv::Mat& image, cv::Mat& mask, int count) const;
   TrackerOptions options_;
   std::vector<cv::Mat> previous_pyramid_;  // the last frame's pyramid, for the next frame
   std::vector<cv::Point2f> previous_points_;
