@@ -85,7 +85,17 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
       cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01));
     }
+    // Refinement can walk two corners onto one saddle: a refined corner closer than half of
+    // min_distance_px to one kept before it (a stronger one) would be a duplicate track.
+    const std::size_t first_new = points.size();
+    const double duplicate2 = 0.25 * options_.min_distance_px * options_.min_distance_px;
     for (const cv::Point2f& c : corners) {
+      bool duplicate = false;
+      for (std::size_t j = first_new; j < points.size() && !duplicate; ++j) {
+        const cv::Point2f d = points[j] - c;
+        duplicate = d.dot(d) < duplicate2;
+      }
+      if (duplicate) continue;
       points.push_back(c);
       ids.push_back(next_id_++);
     }
