@@ -24,6 +24,7 @@ void BlockMatcherOptions::VisitFields(OptionsVisitor& v) {
   v.Field("uniqueness_percent", uniqueness_percent, {"%", "Margin by which the best cost must beat the others", 0, 100});
   v.Field("texture_threshold", texture_threshold, {"", "Minimum prefiltered texture in the window; 0 off", 0, 100000});
   v.Field("lr_max_diff_px", lr_max_diff_px, {"px", "Left-right consistency tolerance; negative: off", -1, 16});
+  v.Field("median_px", median_px, {"px", "Median filter of the valid disparities before speckle removal: 0 (off), 3 or 5", 0, 5});
   v.Field("speckle_window_px", speckle_window_px, {"px", "Smaller disparity regions are removed; 0: off", 0, 100000});
   v.Field("speckle_range_px", speckle_range_px, {"px", "Disparity variation within one region", 0, 16});
   v.Field("edge_guard", edge_guard, {"", "Disable pixels within half a window of a disparity edge (the paper's border-fattening guard)"});
@@ -34,6 +35,10 @@ bool BlockMatcherOptions::Check(std::string* error) const {
   if (!CheckFieldSpecs(*this, error)) return false;
   if (window % 2 == 0) {
     *error = "window: must be odd, got " + std::to_string(window);
+    return false;
+  }
+  if (median_px != 0 && median_px != 3 && median_px != 5) {
+    *error = "median_px: must be 0, 3 or 5, got " + std::to_string(median_px);
     return false;
   }
   return true;
@@ -61,6 +66,9 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
   const int span = std::min(n, (n - std::clamp(min_disparity, 0, n - 3) + 15) / 16 * 16);
   const int d0 = n - span;
   MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), d0, disparity);
+  // An isolated wrong disparity in a smooth surface would otherwise survive speckle removal
+  // (it is connected to its neighbours) and then cost the edge guard a whole window around it.
+  if (options_.median_px > 0) MedianOfValid(options_.median_px, disparity);
   if (options_.speckle_window_px > 0) {
     // filterSpeckles wants 1/16 px fixed point; only the pixels it removed are cleared in the
     // float map, which keeps its full sub-pixel precision. The buffers are reused across calls
@@ -219,6 +227,12 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       }
     }
   }
+}
+
+void MedianOfValid(int size, cv::Mat* disparity) {
+  thread_local cv::Mat median;  // scratch; the result goes back into *disparity's buffer
+  cv::medianBlur(*disparity, median, size);
+  median.copyTo(*disparity, *disparity > 0);
 }
 
 void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {

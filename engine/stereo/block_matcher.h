@@ -8,7 +8,10 @@
 // intensities.
 //
 // After the winner-take-all search: sub-pixel refinement (a parabola through the three costs
-// around the minimum), a uniqueness test, a left-right consistency check, speckle removal, and
+// around the minimum), a uniqueness test, a left-right consistency check, a median of the
+// valid disparities over the matching window's size (isolated errors inside a surface; it
+// removes no structure the 5 x 5 SAD resolves reliably — narrower ones are fattened anyway),
+// speckle removal, and
 // the paper's border-fattening guard: pixels within half a window of a disparity edge are
 // disabled. Invalid pixels are 0.
 //
@@ -33,6 +36,7 @@ struct BlockMatcherOptions {
   int uniqueness_percent = 10;  // the best cost must beat every other (beyond +-1) by this much
   int texture_threshold = 0;    // minimum sum of prefiltered |response| in the window; 0: off
   int lr_max_diff_px = 1;       // left-right consistency; negative: off
+  int median_px = 5;            // median of the valid disparities (0 off, 3, 5): isolated errors
   int speckle_window_px = 100;  // regions of fewer pixels are removed; 0: off
   double speckle_range_px = 1.0;  // a region's disparities vary by at most this
   bool edge_guard = true;       // disable pixels within half a window of a disparity edge
@@ -60,6 +64,10 @@ class BlockMatcher {
 
 // The prefilter alone (for tests and the GUI's diagnostics): CV_8UC1 centred on prefilter_cap.
 cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& options);
+
+// The size x size (3 or 5) median replaces each valid disparity; invalid pixels (0) stay
+// invalid (holes are never filled; zeros around a pixel can pull its median to 0).
+void MedianOfValid(int size, cv::Mat* disparity);
 
 // Disables pixels within `radius` pixels of a disparity edge: a jump over `jump_px` between
 // valid 4-neighbours. (Invalid pixels are no edge: isolated holes would otherwise erase their

@@ -114,6 +114,7 @@ TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
     o.uniqueness_percent = 0;
     o.lr_max_diff_px = -1;
     o.speckle_window_px = 0;
+    o.median_px = 0;
     o.edge_guard = false;
     for (const char* prefilter : {"none", "xsobel"}) {
       for (int min_disparity : {0, 16}) {  // 16: a whole vector span, searched exactly
@@ -127,6 +128,21 @@ TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
       }
     }
   }
+}
+
+TEST(BlockMatcherTest, MedianReplacesAnIsolatedErrorAndFillsNoHole) {
+  cv::Mat d(20, 20, CV_32FC1, cv::Scalar(30.0f));
+  d.at<float>(5, 5) = 45.0f;  // a wrong match inside a surface
+  d.at<float>(12, 12) = 0.0f; // a hole
+  MedianOfValid(3, &d);
+  EXPECT_FLOAT_EQ(d.at<float>(5, 5), 30.0f);
+  EXPECT_FLOAT_EQ(d.at<float>(12, 12), 0.0f);
+  EXPECT_FLOAT_EQ(d.at<float>(12, 13), 30.0f);
+  BlockMatcherOptions o;
+  std::string error;
+  o.median_px = 4;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("median_px"));
 }
 
 TEST(BlockMatcherTest, ResultDoesNotDependOnTheNumberOfThreads) {
