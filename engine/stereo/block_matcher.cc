@@ -105,11 +105,16 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
 
 // Output rows [y_first, y_last), with r <= y_first and y_last <= height - r. Disparities
 // d0 .. num_disparities - 1 are searched; costs are indexed by k = d - d0 (nd of them).
+// kSpan: the number of disparities as a compile-time constant (the common spans; 0: any), so
+// that the loops over them have fixed trip counts and no scalar remainders.
+namespace {
+
+template <int kSpan>
 __attribute__((target_clones("avx2", "default")))
-void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
-                             cv::Mat* disparity) const {
+void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, const cv::Mat& reversed, int y_first,
+                   int y_last, int d0, cv::Mat* disparity) {
   const int width = left.cols;
-  const int nd = options_.num_disparities - d0;
+  const int nd = kSpan > 0 ? kSpan : options_.num_disparities - d0;
   const int r = options_.window / 2;
   std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);
   std::vector<uint16_t> cost(nd);
@@ -226,6 +231,19 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
         if (right_disp[xr] >= 0 && std::abs(right_disp[xr] - best_disp[x]) > options_.lr_max_diff_px) out[x] = 0;
       }
     }
+  }
+}
+
+}  // namespace
+
+void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
+                             cv::Mat* disparity) const {
+  switch (options_.num_disparities - d0) {
+    case 16: return MatchBandImpl<16>(options_, left, reversed, y_first, y_last, d0, disparity);
+    case 32: return MatchBandImpl<32>(options_, left, reversed, y_first, y_last, d0, disparity);
+    case 48: return MatchBandImpl<48>(options_, left, reversed, y_first, y_last, d0, disparity);
+    case 64: return MatchBandImpl<64>(options_, left, reversed, y_first, y_last, d0, disparity);
+    default: return MatchBandImpl<0>(options_, left, reversed, y_first, y_last, d0, disparity);
   }
 }
 

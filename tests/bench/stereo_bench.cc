@@ -127,6 +127,7 @@ void BM_StereoFrontEnd(benchmark::State& state) {
       stage_ms["rectify_ms"].push_back(pair.timings.rectify_ms);
       stage_ms["match_ms"].push_back(pair.timings.match_ms);
       stage_ms["triangulate_ms"].push_back(pair.timings.triangulate_ms);
+      stage_ms["min_disparity"].push_back(pair.min_disparity_px);
     }
     pairs += pair.valid;
     if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{});
