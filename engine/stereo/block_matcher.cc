@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -109,6 +110,33 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
 // that the loops over them have fixed trip counts and no scalar remainders.
 namespace {
 
+// Whether any of the first `valid` costs is below `threshold`. A SAD of 25 prefiltered bytes
+// stays under 2^15 and so does the threshold (at most twice the best), so a full fixed span is
+// compared in 16-bit lanes (GCC vector types: AVX2 or SSE2 code, whichever the clone targets)
+// and the lanes are OR-ed, not counted.
+template <int kSpan>
+inline bool AnyBelow(const uint16_t* cost, int valid, uint32_t threshold) {
+  if constexpr (kSpan > 0 && kSpan % 16 == 0) {
+    if (valid == kSpan && threshold < 32768) {
+      typedef int16_t Lanes __attribute__((vector_size(32)));
+      const int16_t t = static_cast<int16_t>(threshold);
+      Lanes any = {};
+      for (int k = 0; k < kSpan; k += 16) {
+        Lanes c;
+        std::memcpy(&c, cost + k, sizeof c);
+        any |= (c < t);
+      }
+      uint64_t words[4];
+      std::memcpy(words, &any, sizeof words);
+      return (words[0] | words[1] | words[2] | words[3]) != 0;
+    }
+  }
+  for (int d = 0; d < valid; ++d) {
+    if (cost[d] < threshold) return true;
+  }
+  return false;
+}
+
 template <int kSpan>
 __attribute__((target_clones("avx2", "default")))
 void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, const cv::Mat& reversed, int y_first,
@@ -207,10 +235,15 @@ void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, con
       // below `threshold` = ceil(best (100 + u) / 100) but the three around the best.
       const uint32_t threshold =
           (static_cast<uint32_t>(best_cost) * (100 + options_.uniqueness_percent) + 99) / 100;
-      int below = 0;
-      for (int d = 0; d < valid; ++d) below += cost[d] < threshold;
-      const int near_best = (cost[best - 1] < threshold) + 1 + (cost[best + 1] < threshold);
-      if (below > near_best) continue;
+      // Any cost below the threshold away from best +- 1 fails it: those three are lifted out
+      // of reach for the test and put back.
+      const uint16_t around[3] = {cost[best - 1], cost[best], cost[best + 1]};
+      cost[best - 1] = cost[best] = cost[best + 1] = 0x7fff;  // above any threshold, in 16-bit lanes too
+      const bool ambiguous = AnyBelow<kSpan>(cost.data(), valid, threshold);
+      cost[best - 1] = around[0];
+      cost[best] = around[1];
+      cost[best + 1] = around[2];
+      if (ambiguous) continue;
       best_disp[x] = static_cast<int16_t>(d0 + best);
       const int xr = x - d0 - best;
       if (best_cost < right_cost[xr]) {

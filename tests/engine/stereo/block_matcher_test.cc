@@ -74,8 +74,9 @@ TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
 }
 
 // The SAD winner by brute force: every window summed afresh, the first disparity of least cost,
-// the parabola's vertex; no uniqueness, left-right, speckle or edge filtering.
-cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_disparity, int num_disparities, int window) {
+// the uniqueness test, the parabola's vertex; no left-right, speckle or edge filtering.
+cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_disparity, int num_disparities, int window,
+                      int uniqueness_percent = 0) {
   const int r = window / 2;
   cv::Mat out(left.size(), CV_32FC1, cv::Scalar(0));
   std::vector<int> cost(num_disparities);
@@ -94,6 +95,11 @@ cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_dispari
       }
       const int best = static_cast<int>(std::min_element(cost.begin() + min_disparity, cost.begin() + valid) - cost.begin());
       if (best == min_disparity || best >= valid - 1) continue;
+      // Uniqueness: no cost away from best +- 1 below ceil(best (100 + u) / 100).
+      const int threshold = (cost[best] * (100 + uniqueness_percent) + 99) / 100;
+      bool ambiguous = false;
+      for (int d = min_disparity; d < valid; ++d) ambiguous |= std::abs(d - best) > 1 && cost[d] < threshold;
+      if (ambiguous) continue;
       const double curvature = cost[best - 1] - 2.0 * cost[best] + cost[best + 1];
       const double offset = curvature > 0 ? std::clamp(0.5 * (cost[best - 1] - cost[best + 1]) / curvature, -0.5, 0.5) : 0.0;
       out.at<float>(y, x) = static_cast<float>(best + offset);
@@ -118,13 +124,18 @@ TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
     o.edge_guard = false;
     for (const char* prefilter : {"none", "xsobel"}) {
       for (int min_disparity : {0, 16}) {  // 16: a whole vector span, searched exactly
-        o.prefilter = prefilter;
-        cv::Mat disparity;
-        BlockMatcher(o).Compute(left, right, &disparity, min_disparity);
-        const cv::Mat expected =
-            BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), min_disparity, 32, window);
-        EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0)
-            << "window " << window << ", " << prefilter << ", from d = " << min_disparity;
+        for (int uniqueness : {0, 3, 10}) {
+          o.prefilter = prefilter;
+          o.uniqueness_percent = uniqueness;
+          cv::Mat disparity;
+          BlockMatcher(o).Compute(left, right, &disparity, min_disparity);
+          const cv::Mat expected = BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o),
+                                                 min_disparity, 32, window, uniqueness);
+          EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0) << "window " << window << ", " << prefilter
+                                                                   << ", from d = " << min_disparity
+                                                                   << ", uniqueness " << uniqueness;
+          EXPECT_GT(cv::countNonZero(expected), 100);
+        }
       }
     }
   }
