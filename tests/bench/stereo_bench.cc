@@ -1,7 +1,7 @@
 // The SAD 5x5 matcher against OpenCV's StereoBM on the same 752 x 480 pair, 64 disparities, in
 // the same run, on 1 thread and on every core (the argument: cv::setNumThreads), configured alike: x-Sobel prefilter
 // clipped at 63, uniqueness 10 %, left-right check 1 px, no speckle filter, no texture threshold
-// (the edge guard, which StereoBM lacks, is off here and measured on its own).
+// (the median and the edge guard, which StereoBM lacks, are off here; Sad5Full has them).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -35,6 +35,7 @@ BlockMatcherOptions LikeStereoBm() {
   o.uniqueness_percent = 10;
   o.lr_max_diff_px = 1;
   o.speckle_window_px = 0;
+  o.median_px = 0;
   o.edge_guard = false;
   return o;
 }
