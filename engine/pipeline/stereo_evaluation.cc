@@ -45,7 +45,9 @@ const cv::Mat& StereoEvaluator::TrueDepth(int frame) {
   cv::Mat depth;
   const std::string path = (std::filesystem::path(session_.folder) / session_.ground_truth->frames[frame].depth).string();
   const Status s = ReadPfm(path, &depth);
-  if (!s.ok()) PERCH_LOG(kWarning, "eval") << s.message();
+  if (!s.ok()) {
+    PERCH_LOG(kWarning, "eval") << s.message();
+  }
   depth_cache_.emplace_back(frame, depth);
   if (depth_cache_.size() > 16) depth_cache_.pop_front();
   return depth_cache_.back().second;

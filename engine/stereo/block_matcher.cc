@@ -104,10 +104,6 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
   });
 }
 
-// Output rows [y_first, y_last), with r <= y_first and y_last <= height - r. Disparities
-// d0 .. num_disparities - 1 are searched; costs are indexed by k = d - d0 (nd of them).
-// kSpan: the number of disparities as a compile-time constant (the common spans; 0: any), so
-// that the loops over them have fixed trip counts and no scalar remainders.
 namespace {
 
 // Whether any of the first `valid` costs is below `threshold`. A SAD of 25 prefiltered bytes
@@ -137,6 +133,10 @@ inline bool AnyBelow(const uint16_t* cost, int valid, uint32_t threshold) {
   return false;
 }
 
+// Output rows [y_first, y_last), with r <= y_first and y_last <= height - r. Disparities
+// d0 .. num_disparities - 1 are searched; costs are indexed by k = d - d0 (nd of them).
+// kSpan: the number of disparities as a compile-time constant (the common spans; 0: any), so
+// that the loops over them have fixed trip counts and no scalar remainders.
 template <int kSpan>
 __attribute__((target_clones("avx2", "default")))
 void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, const cv::Mat& reversed, int y_first,

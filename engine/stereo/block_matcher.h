@@ -51,7 +51,8 @@ class BlockMatcher {
   explicit BlockMatcher(const BlockMatcherOptions& options) : options_(options) {}
   // left, right: CV_8UC1 of one size. disparity: CV_32FC1, 0 where invalid. Disparities
   // min_disparity .. num_disparities - 1 are searched (a caller that knows no surface lies
-  // beyond some depth skips the disparities below it).
+  // beyond some depth skips the disparities below it); the start is rounded down so that the
+  // span is a multiple of 16, and a winner at the span's lowest disparity is rejected.
   void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity = 0) const;
   const BlockMatcherOptions& options() const { return options_; }
 
