@@ -4,13 +4,13 @@
 // on the box flight at 2.19 m, pairs 20 frames apart, one thread (perch_bench
 // --benchmark_filter=Features; median rotation / translation-direction error of the relative
 // motion, time per frame):
-//   Shi-Tomasi + KLT   0.073 deg  0.15 deg    9.9 ms
-//   FAST-9 + KLT       0.037 deg  0.21 deg    9.9 ms   (detector "fast")
-//   ORB + Hamming      1.42 deg   2.19 deg   26.6 ms   (keypoints on the pixel grid)
-//   AKAZE + Hamming    0.016 deg  0.059 deg   159 ms   (most accurate; 5x the frame budget)
+//   Shi-Tomasi + KLT   0.062 deg  0.33 deg    6.2 ms
+//   FAST-9 + KLT       0.037 deg  0.26 deg    9.4 ms   (detector "fast"; sorting its many corners)
+//   ORB + Hamming      1.42 deg   2.19 deg   17.6 ms   (keypoints on the pixel grid)
+//   AKAZE + Hamming    0.016 deg  0.059 deg   109 ms   (most accurate; 3x the frame budget)
 // Tracking wins on cost by a wide margin and meets the 0.2 deg / 2 deg targets; the two KLT
-// detectors are alike (FAST better in rotation, Shi-Tomasi in direction).
-// Each track has an id; a frame's observations map ids to positions.
+// detectors are alike in accuracy, Shi-Tomasi is the cheaper. Each track has an id; a frame's
+// observations map ids to positions.
 //
 //   FeatureTracker tracker(TrackerOptions{});
 //   TrackedFrame f = tracker.Track(undistorted_image);  // ids continue from the previous frame
