@@ -44,12 +44,14 @@ void FeatureTracker::Reset() {
   previous_pyramid_.clear();
   previous_points_.clear();
   previous_ids_.clear();
+  previous_ages_.clear();
 }
 
 TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
   TrackedFrame out;
   std::vector<cv::Point2f> points;
   std::vector<long long> ids;
+  std::vector<int> ages;
   // One pyramid (with its derivatives) per frame, used forward now and backward by the next
   // frame: calcOpticalFlowPyrLK would otherwise build four per frame.
   const cv::Size window(options_.klt_window_px, options_.klt_window_px);
@@ -75,6 +77,7 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
       if (p.x < 0 || p.y < 0 || p.x > image.cols - 1 || p.y > image.rows - 1) continue;
       points.push_back(p);
       ids.push_back(previous_ids_[i]);
+      ages.push_back(previous_ages_[i] + 1);
     }
   }
   // Replenish when the tracks thin out (below 80 % of max_features): new corners away from the
@@ -100,12 +103,17 @@ TrackedFrame FeatureTracker::Track(const cv::Mat& image) {
       if (duplicate) continue;
       points.push_back(c);
       ids.push_back(next_id_++);
+      ages.push_back(0);
     }
   }
-  for (std::size_t i = 0; i < points.size(); ++i) out.points.emplace(ids[i], points[i]);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    out.points.emplace(ids[i], points[i]);
+    out.age.emplace(ids[i], ages[i]);
+  }
   previous_pyramid_ = std::move(pyramid);
   previous_points_ = std::move(points);
   previous_ids_ = std::move(ids);
+  previous_ages_ = std::move(ages);
   return out;
 }
 

@@ -41,6 +41,7 @@ struct TrackerOptions {
 
 struct TrackedFrame {
   std::unordered_map<long long, cv::Point2f> points;  // track id -> position (pixels)
+  std::unordered_map<long long, int> age;             // track id -> frames it has lived (0: new)
 };
 
 class FeatureTracker {
@@ -55,6 +56,7 @@ class FeatureTracker {
   std::vector<cv::Mat> previous_pyramid_;  // the last frame's pyramid, for the next frame
   std::vector<cv::Point2f> previous_points_;
   std::vector<long long> previous_ids_;
+  std::vector<int> previous_ages_;
   long long next_id_ = 0;
 };
 

@@ -59,6 +59,12 @@ TEST_P(TrackerTest, FollowsASubPixelShiftAndKeepsIds) {
   EXPECT_NEAR(dx[dx.size() / 2], 3.25, 0.05);
   EXPECT_NEAR(dy[dy.size() / 2], -1.5, 0.05);
   EXPECT_GE(static_cast<int>(b.points.size()), options.max_features * 8 / 10) << "replenished";
+  // Each track knows how long it has lived: the survivors one frame, the new ones none.
+  for (const auto& [id, p] : b.points) EXPECT_EQ(b.age.at(id), a.points.count(id) ? 1 : 0);
+  const TrackedFrame c = tracker.Track(Shifted(first, 6.5, -3.0));
+  int three_frames = 0;
+  for (const auto& [id, p] : c.points) three_frames += a.points.count(id) && c.age.at(id) == 2;
+  EXPECT_GT(three_frames, static_cast<int>(a.points.size()) * 8 / 10);
 }
 
 TEST_P(TrackerTest, ResetStartsNewTracks) {
