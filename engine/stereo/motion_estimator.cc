@@ -10,6 +10,25 @@
 namespace perch {
 namespace {
 
+// Linear triangulation of one correspondence (pixels of the ideal pinhole, k_inv = K^-1) under
+// cur_from_ref = (R, translation): the point in the reference frame, false when it falls
+// behind either camera.
+bool TriangulateCorrespondence(const Eigen::Matrix3d& k_inv, const Eigen::Matrix3d& R,
+                               const Eigen::Vector3d& translation, const cv::Point2f& ref,
+                               const cv::Point2f& cur, Eigen::Vector3d* X_ref) {
+  // X = s a (reference frame); in the current frame R s a + t = u b, so [R a, -b] [s; u] = -t,
+  // solved in the least-squares sense for the two depths along the rays.
+  const Eigen::Vector3d a = k_inv * Eigen::Vector3d(ref.x, ref.y, 1);
+  const Eigen::Vector3d b = k_inv * Eigen::Vector3d(cur.x, cur.y, 1);
+  Eigen::Matrix<double, 3, 2> A;
+  A.col(0) = R * a;
+  A.col(1) = -b;
+  const Eigen::Vector2d su = A.colPivHouseholderQr().solve(-translation);
+  if (su[0] <= 0 || su[1] <= 0) return false;
+  *X_ref = su[0] * a;
+  return true;
+}
+
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
   s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -141,27 +160,13 @@ void MotionOptions::VisitFields(OptionsVisitor& v) {
   v.Field("refinement_iterations", refinement_iterations, {"", "Gauss-Newton iterations on the Sampson error", 0, 100});
 }
 
-bool TriangulateCorrespondence(const Eigen::Matrix3d& k_inv, const Eigen::Matrix3d& R,
-                               const Eigen::Vector3d& translation, const cv::Point2f& ref,
-                               const cv::Point2f& cur, Eigen::Vector3d* X_ref) {
-  // X = s a (reference frame); in the current frame R s a + t = u b, so [R a, -b] [s; u] = -t,
-  // solved in the least-squares sense for the two depths along the rays.
-  const Eigen::Vector3d a = k_inv * Eigen::Vector3d(ref.x, ref.y, 1);
-  const Eigen::Vector3d b = k_inv * Eigen::Vector3d(cur.x, cur.y, 1);
-  Eigen::Matrix<double, 3, 2> A;
-  A.col(0) = R * a;
-  A.col(1) = -b;
-  const Eigen::Vector2d su = A.colPivHouseholderQr().solve(-translation);
-  if (su[0] <= 0 || su[1] <= 0) return false;
-  *X_ref = su[0] * a;
-  return true;
-}
-
 double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,
                              const Eigen::Matrix3d& K, const Eigen::Quaterniond& rotation,
-                             const Eigen::Vector3d& translation, const std::vector<unsigned char>& mask) {
+                             const Eigen::Vector3d& translation, const std::vector<unsigned char>& mask,
+                             std::vector<Eigen::Vector3d>* points) {
   const Eigen::Matrix3d k_inv = K.inverse();
   const Eigen::Matrix3d R = rotation.toRotationMatrix();
+  if (points) points->assign(ref.size(), Eigen::Vector3d::Constant(std::nan("")));
   double sum = 0;
   int n = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
@@ -172,6 +177,7 @@ double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vec
       sum += 100;  // behind a camera: a gross error
       continue;
     }
+    if (points) (*points)[i] = X;
     const Eigen::Vector3d pr = K * X;
     const Eigen::Vector3d pc = K * (R * X + translation);
     sum += 0.5 * (std::hypot(pr.x() / pr.z() - ref[i].x, pr.y() / pr.z() - ref[i].y) +
@@ -218,7 +224,7 @@ StatusOr<RelativeMotion> MotionEstimator::Estimate(const std::vector<cv::Point2f
   motion.translation = t.normalized() * baseline_m;
   motion.inliers = inliers;
   motion.reprojection_error_px =
-      MeanReprojectionError(ref, cur, K, motion.rotation, t.normalized(), motion.inlier_mask);
+      MeanReprojectionError(ref, cur, K, motion.rotation, t.normalized(), motion.inlier_mask, &motion.unit_points);
   if (motion.reprojection_error_px > options_.max_reprojection_error_px) {
     return FailedPrecondition("mean reprojection error " + std::to_string(motion.reprojection_error_px) +
                               " px over " + std::to_string(options_.max_reprojection_error_px));

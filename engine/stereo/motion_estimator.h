@@ -45,6 +45,9 @@ struct RelativeMotion {
   double reprojection_error_px = 0;  // mean over the inliers and both views
   bool planar = false;               // from the dominant plane's homography
   std::vector<unsigned char> inlier_mask;
+  // Per correspondence: the inlier triangulated at unit baseline in the reference frame, NaN
+  // for the others (those behind a camera too).
+  std::vector<Eigen::Vector3d> unit_points;
 };
 
 class MotionEstimator {
@@ -60,18 +63,14 @@ class MotionEstimator {
   MotionOptions options_;
 };
 
-// Linear triangulation of one correspondence (pixels of the ideal pinhole, k_inv = K^-1) under
-// cur_from_ref = (R, translation): the point in the reference frame, false when it falls
-// behind either camera.
-bool TriangulateCorrespondence(const Eigen::Matrix3d& k_inv, const Eigen::Matrix3d& R,
-                               const Eigen::Vector3d& translation, const cv::Point2f& ref,
-                               const cv::Point2f& cur, Eigen::Vector3d* X_ref);
-
 // Mean reprojection error (pixels, both views) of the points triangulated from the
 // correspondences with the motion cur_from_ref; `mask` selects the points (empty: all).
+// `points`, when given: each correspondence's point in the reference frame, NaN where it is
+// masked out or falls behind a camera.
 double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,
                              const Eigen::Matrix3d& K, const Eigen::Quaterniond& rotation,
                              const Eigen::Vector3d& translation,
-                             const std::vector<unsigned char>& mask);
+                             const std::vector<unsigned char>& mask,
+                             std::vector<Eigen::Vector3d>* points = nullptr);
 
 }  // namespace perch

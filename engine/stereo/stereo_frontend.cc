@@ -212,19 +212,17 @@ int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
   return static_cast<int>(std::floor(options_.ground_disparity_fraction * lowest));
 }
 
-// The pair's inlier tracks triangulated at unit baseline, in the current camera, go to the scale
-// filter; its baseline replaces the estimator's.
+// The pair's inlier tracks (triangulated at unit baseline by the motion estimator), moved into
+// the current camera, go to the scale filter; its baseline replaces the estimator's.
 void StereoFrontEnd::UpdateScale(StereoPair* pair) {
-  const Eigen::Matrix3d k_inv = K_.inverse();
   const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();
   const Eigen::Vector3d unit_t = pair->motion.translation.normalized();
   std::vector<long long> ids;
   std::vector<Eigen::Vector3d> points;
   std::vector<double> unit_depths;
   for (std::size_t i = 0; i < pair->track_ids.size(); ++i) {
-    if (!pair->motion.inlier_mask[i]) continue;
-    Eigen::Vector3d X;
-    if (!TriangulateCorrespondence(k_inv, R, unit_t, pair->reference_points[i], pair->current_points[i], &X)) continue;
+    const Eigen::Vector3d& X = pair->motion.unit_points[i];
+    if (!std::isfinite(X.z())) continue;  // not an inlier, or behind a camera
     ids.push_back(pair->track_ids[i]);
     points.push_back(R * X + unit_t);
     unit_depths.push_back(X.z());
