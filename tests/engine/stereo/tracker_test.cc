@@ -27,11 +27,17 @@ cv::Mat Shifted(const cv::Mat& image, double dx, double dy) {
   return out;
 }
 
-class TrackerTest : public ::testing::TestWithParam<const char*> {};
+class TrackerTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  static TrackerOptions Options() {
+    TrackerOptions options;
+    options.detector = GetParam();
+    return options;
+  }
+};
 
 TEST_P(TrackerTest, FollowsASubPixelShiftAndKeepsIds) {
-  TrackerOptions options;
-  options.detector = GetParam();
+  const TrackerOptions options = Options();
   FeatureTracker tracker(options);
   const cv::Mat first = Texture();
   const TrackedFrame a = tracker.Track(first);
@@ -68,8 +74,7 @@ TEST_P(TrackerTest, FollowsASubPixelShiftAndKeepsIds) {
 }
 
 TEST_P(TrackerTest, ResetStartsNewTracks) {
-  TrackerOptions options;
-  options.detector = GetParam();
+  const TrackerOptions options = Options();
   FeatureTracker tracker(options);
   const cv::Mat image = Texture();
   const TrackedFrame a = tracker.Track(image);
