@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <atomic>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -10,12 +11,23 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace perch {
 namespace {
 
 constexpr uint16_t kNoCost = std::numeric_limits<uint16_t>::max();
 
+std::atomic<bool> simd_allowed{true};
+
+// The largest value of a prefiltered pixel: xsobel maps to 0 .. 2 cap.
+int MaxPrefilteredValue(const BlockMatcherOptions& o) { return o.prefilter == "none" ? 255 : 2 * o.prefilter_cap; }
+
 }  // namespace
+
+void SetBlockMatcherSimd(bool allowed) { simd_allowed = allowed; }
 
 void BlockMatcherOptions::VisitFields(OptionsVisitor& v) {
   v.Field("num_disparities", num_disparities, {"px", "Disparities searched, from 0", 16, 512});
@@ -40,6 +52,13 @@ bool BlockMatcherOptions::Check(std::string* error) const {
   }
   if (median_px != 0 && median_px != 3 && median_px != 5) {
     *error = "median_px: must be 0, 3 or 5, got " + std::to_string(median_px);
+    return false;
+  }
+  // Window costs are 16-bit sums: window^2 pixels of at most MaxPrefilteredValue each.
+  if (window * window * MaxPrefilteredValue(*this) > 65535) {
+    *error = "window: a " + std::to_string(window) + " x " + std::to_string(window) + " SAD of values up to " +
+             std::to_string(MaxPrefilteredValue(*this)) +
+             " overflows the matcher's 16-bit costs; use a smaller window or prefilter_cap";
     return false;
   }
   return true;
@@ -91,8 +110,11 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
   *disparity = cv::Mat(left.size(), CV_32FC1, cv::Scalar(0));
   if (left.cols <= 2 * r || height <= 2 * r) return;
   // Right rows reversed, so R(x - d) for d = 0, 1, ... is contiguous: reversed[width-1-x+d].
-  cv::Mat reversed;
-  cv::flip(right, reversed, 1);
+  // Padded by num_disparities zero columns: the vector kernel reads whole spans of disparities
+  // even where some of them would look past the right image's left edge (those are masked).
+  cv::Mat reversed(right.rows, right.cols + options_.num_disparities + 16, CV_8UC1, cv::Scalar(0));
+  cv::Mat reversed_image = reversed(cv::Rect(0, 0, right.cols, right.rows));
+  cv::flip(right, reversed_image, 1);
   // Horizontal bands, one per OpenCV worker thread (cv::setNumThreads(1): one band). Each band
   // starts its own column sums, so the result does not depend on the number of bands.
   const int rows = height - 2 * r;
@@ -106,16 +128,69 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
 
 namespace {
 
-// Whether any of the first `valid` costs is below `threshold`. A SAD of 25 prefiltered bytes
-// stays under 2^15 and so does the threshold (at most twice the best), so a full fixed span is
-// compared in 16-bit lanes (GCC vector types: AVX2 or SSE2 code, whichever the clone targets)
-// and the lanes are OR-ed, not counted.
+// One row's winners: decided pixel by pixel by a kernel, then finished (sub-pixel vertex,
+// left-right check) in whole-row passes the compiler vectorises — a division per pixel in the
+// decision loop would stall it.
+class RowWinners {
+ public:
+  explicit RowWinners(int width)
+      : disparity_(width), right_disparity_(width), right_cost_(width), c_minus_(width), c0_(width), c_plus_(width) {}
+
+  void Reset() {
+    std::fill(disparity_.begin(), disparity_.end(), -1);
+    std::fill(right_disparity_.begin(), right_disparity_.end(), -1);
+    std::fill(right_cost_.begin(), right_cost_.end(), kNoCost);
+  }
+
+  // Pixel x's winner d with its cost and its neighbours' (at d - 1 and d + 1).
+  void Accept(int x, int d, uint32_t cost, uint32_t minus, uint32_t plus) {
+    disparity_[x] = static_cast<int16_t>(d);
+    c_minus_[x] = static_cast<float>(minus);
+    c0_[x] = static_cast<float>(cost);
+    c_plus_[x] = static_cast<float>(plus);
+    // The right view's winner at x - d (StereoBM's left-right check): its cheapest claimant.
+    const int xr = x - d;
+    if (cost < right_cost_[xr]) {
+      right_cost_[xr] = static_cast<uint16_t>(cost);
+      right_disparity_[xr] = static_cast<int16_t>(d);
+    }
+  }
+
+  // Writes the row's disparities (0 where none) into out[r .. width - r): the vertex of the
+  // parabola through the three costs (an offset clamped to +-0.5), then clears the pixels whose
+  // right-view winner disagrees by more than lr_max_diff px (negative: no check).
+  void Finish(int r, int lr_max_diff, float* out) const {
+    const int width = static_cast<int>(disparity_.size());
+    for (int x = r; x < width - r; ++x) {
+      const double c_minus = c_minus_[x], c0 = c0_[x], c_plus = c_plus_[x];
+      const double curvature = c_minus - 2 * c0 + c_plus;
+      const double vertex = std::min(std::max(0.5 * (c_minus - c_plus) / curvature, -0.5), 0.5);
+      const double offset = curvature > 0 ? vertex : 0.0;
+      out[x] = disparity_[x] >= 0 ? static_cast<float>(disparity_[x] + offset) : 0.0f;
+    }
+    if (lr_max_diff < 0) return;
+    for (int x = r; x < width - r; ++x) {
+      if (disparity_[x] < 0) continue;
+      const int xr = x - disparity_[x];
+      if (right_disparity_[xr] >= 0 && std::abs(right_disparity_[xr] - disparity_[x]) > lr_max_diff) out[x] = 0;
+    }
+  }
+
+ private:
+  std::vector<int16_t> disparity_, right_disparity_;  // -1: none
+  std::vector<uint16_t> right_cost_;
+  std::vector<float> c_minus_, c0_, c_plus_;  // integer costs, exact in float
+};
+
+// Whether any of the first `valid` costs is below `threshold` (at most 0xffff). A full fixed
+// span is compared in 16-bit lanes (GCC vector types: AVX2 or SSE2 code, whichever the clone
+// targets) and the lanes are OR-ed, not counted.
 template <int kSpan>
 inline bool AnyBelow(const uint16_t* cost, int valid, uint32_t threshold) {
   if constexpr (kSpan > 0 && kSpan % 16 == 0) {
-    if (valid == kSpan && threshold < 32768) {
-      typedef int16_t Lanes __attribute__((vector_size(32)));
-      const int16_t t = static_cast<int16_t>(threshold);
+    if (valid == kSpan) {
+      typedef uint16_t Lanes __attribute__((vector_size(32)));
+      const uint16_t t = static_cast<uint16_t>(threshold);
       Lanes any = {};
       for (int k = 0; k < kSpan; k += 16) {
         Lanes c;
@@ -133,6 +208,12 @@ inline bool AnyBelow(const uint16_t* cost, int valid, uint32_t threshold) {
   return false;
 }
 
+// Uniqueness: every disparity beyond best +- 1 must cost uniqueness% more than the best, i.e.
+// no cost below ceil(best (100 + u) / 100) — clamped to the 16-bit costs' range.
+inline uint32_t UniquenessThreshold(uint32_t best_cost, int uniqueness_percent) {
+  return std::min<uint32_t>((best_cost * (100 + uniqueness_percent) + 99) / 100, 0xffff);
+}
+
 // Output rows [y_first, y_last), with r <= y_first and y_last <= height - r. Disparities
 // d0 .. num_disparities - 1 are searched; costs are indexed by k = d - d0 (nd of them).
 // kSpan: the number of disparities as a compile-time constant (the common spans; 0: any), so
@@ -146,9 +227,7 @@ void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, con
   const int r = options_.window / 2;
   std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);
   std::vector<uint16_t> cost(nd);
-  std::vector<uint16_t> right_cost(width);
-  std::vector<int16_t> right_disp(width);
-  std::vector<int16_t> best_disp(width);
+  RowWinners winners(width);
   std::vector<int> texture(width);
 
   // |a - b| of bytes, written so the compiler emits saturated subtractions (psubusb/por).
@@ -204,10 +283,7 @@ void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, con
       const uint16_t* c = &column[static_cast<std::size_t>(x) * nd];
       for (int d = 0; d < nd; ++d) cost[d] = static_cast<uint16_t>(cost[d] + c[d]);
     }
-    std::fill(right_cost.begin(), right_cost.end(), kNoCost);
-    std::fill(right_disp.begin(), right_disp.end(), -1);
-    std::fill(best_disp.begin(), best_disp.end(), -1);
-    float* out = disparity->ptr<float>(y);
+    winners.Reset();
     int window_texture = 0;
     if (options_.texture_threshold > 0) {
       for (int x = 0; x < 2 * r + 1; ++x) window_texture += texture[x];
@@ -231,46 +307,178 @@ void MatchBandImpl(const BlockMatcherOptions& options_, const cv::Mat& left, con
       const uint16_t best_cost = static_cast<uint16_t>(best_key >> 16);
       const int best = static_cast<int>(best_key & 0xffff);  // k of the winner
       if (best == 0 || best >= valid - 1) continue;  // at the range's edge: no parabola
-      // Uniqueness: every disparity beyond best +- 1 must cost uniqueness% more, i.e. no cost
-      // below `threshold` = ceil(best (100 + u) / 100) but the three around the best.
-      const uint32_t threshold =
-          (static_cast<uint32_t>(best_cost) * (100 + options_.uniqueness_percent) + 99) / 100;
-      // Any cost below the threshold away from best +- 1 fails it: those three are lifted out
-      // of reach for the test and put back.
+      const uint32_t threshold = UniquenessThreshold(best_cost, options_.uniqueness_percent);
+      // The three around the best are lifted out of the test's reach and put back.
       const uint16_t around[3] = {cost[best - 1], cost[best], cost[best + 1]};
-      cost[best - 1] = cost[best] = cost[best + 1] = 0x7fff;  // above any threshold, in 16-bit lanes too
+      cost[best - 1] = cost[best] = cost[best + 1] = 0xffff;
       const bool ambiguous = AnyBelow<kSpan>(cost.data(), valid, threshold);
       cost[best - 1] = around[0];
       cost[best] = around[1];
       cost[best + 1] = around[2];
       if (ambiguous) continue;
-      best_disp[x] = static_cast<int16_t>(d0 + best);
-      const int xr = x - d0 - best;
-      if (best_cost < right_cost[xr]) {
-        right_cost[xr] = best_cost;
-        right_disp[xr] = static_cast<int16_t>(d0 + best);
-      }
-      // Sub-pixel: the vertex of the parabola through the costs at best - 1, best, best + 1.
-      const double c_minus = cost[best - 1], c0 = best_cost, c_plus = cost[best + 1];
-      const double curvature = c_minus - 2 * c0 + c_plus;
-      const double offset = curvature > 0 ? std::clamp(0.5 * (c_minus - c_plus) / curvature, -0.5, 0.5) : 0.0;
-      out[x] = static_cast<float>(d0 + best + offset);
+      winners.Accept(x, d0 + best, best_cost, cost[best - 1], cost[best + 1]);
     }
-    if (options_.lr_max_diff_px >= 0) {
-      // StereoBM's left-right check: the right view's winner at x - d must agree with d.
-      for (int x = r; x < width - r; ++x) {
-        if (best_disp[x] < 0) continue;
-        const int xr = x - best_disp[x];
-        if (right_disp[xr] >= 0 && std::abs(right_disp[xr] - best_disp[x]) > options_.lr_max_diff_px) out[x] = 0;
-      }
-    }
+    winners.Finish(r, options_.lr_max_diff_px, disparity->ptr<float>(y));
   }
 }
 
+
+#if defined(__x86_64__)
+// The AVX2 kernel: the same search as MatchBandImpl, bit for bit, with the window costs of all
+// V x 16 disparities kept in registers and the per-pixel decisions (winner, uniqueness) made
+// with vector compares and bit masks: the generic version's horizontal reductions and its
+// scalar writes into the cost vector (which stall the vector loads that follow) cost more than
+// the sums themselves.
+#define PERCH_AVX2 __attribute__((target("avx2")))
+
+// |a - R| for the 16 V disparities of one column, widened to 16 bits; rd[k] = R(y, x - d0 - k).
+template <int V>
+PERCH_AVX2 inline void RowDifferences(uint8_t a, const uint8_t* rd, __m256i* out) {
+  const __m128i av = _mm_set1_epi8(static_cast<char>(a));
+  for (int v = 0; v < V; ++v) {
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rd + 16 * v));
+    out[v] = _mm256_cvtepu8_epi16(_mm_or_si128(_mm_subs_epu8(av, b), _mm_subs_epu8(b, av)));
+  }
+}
+
+// Whether any lane of c farther than one lane from `best` holds a cost below t (unsigned;
+// t <= 0xffff), all in registers.
+template <int V>
+PERCH_AVX2 inline bool AnyBelowAwayFrom(const __m256i* c, const __m256i* lane_index, int best, uint32_t t) {
+  if (t == 0) return false;
+  const __m256i t1 = _mm256_set1_epi16(static_cast<short>(t - 1));
+  const __m256i best_lane = _mm256_set1_epi16(static_cast<short>(best));
+  const __m256i two = _mm256_set1_epi16(2);
+  __m256i any = _mm256_setzero_si256();
+  for (int v = 0; v < V; ++v) {
+    const __m256i near = _mm256_cmpgt_epi16(two, _mm256_abs_epi16(_mm256_sub_epi16(lane_index[v], best_lane)));
+    const __m256i lifted = _mm256_or_si256(c[v], near);  // 0xffff: below no threshold
+    any = _mm256_or_si256(any, _mm256_cmpeq_epi16(_mm256_min_epu16(lifted, t1), lifted));
+  }
+  return !_mm256_testz_si256(any, any);
+}
+
+// The rows entering and leaving the window when it moves down one row.
+struct SlideRows {
+  const uint8_t *l_in, *r_in, *l_out, *r_out;
+  int width, d0;
+};
+
+// Column x's sums add the entering row's differences and drop the leaving row's.
+template <int V>
+PERCH_AVX2 inline void SlideColumn(const SlideRows& rows, int x, uint16_t* column) {
+  __m256i in[V], out[V];
+  const int offset = rows.width - 1 - x + rows.d0;
+  RowDifferences<V>(rows.l_in[x], rows.r_in + offset, in);
+  RowDifferences<V>(rows.l_out[x], rows.r_out + offset, out);
+  for (int v = 0; v < V; ++v) {
+    __m256i* c = reinterpret_cast<__m256i*>(column + 16 * v);
+    _mm256_storeu_si256(c, _mm256_sub_epi16(_mm256_add_epi16(_mm256_loadu_si256(c), in[v]), out[v]));
+  }
+}
+
+template <int V>
+PERCH_AVX2 inline __m256i ColumnLanes(const uint16_t* column, int v) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(column + 16 * v));
+}
+
+template <int V>
+PERCH_AVX2 void MatchBandAvx2(const BlockMatcherOptions& options, const cv::Mat& left, const cv::Mat& reversed,
+                              int y_first, int y_last, int d0, cv::Mat* disparity) {
+  constexpr int nd = 16 * V;
+  const int width = left.cols;
+  const int r = options.window / 2;
+  std::vector<uint16_t> column(static_cast<std::size_t>(width) * nd, 0);  // [x][k]
+  RowWinners winners(width);
+  __m256i lane_index[V];  // k of each lane
+  for (int v = 0; v < V; ++v) {
+    lane_index[v] = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    lane_index[v] = _mm256_add_epi16(lane_index[v], _mm256_set1_epi16(static_cast<short>(16 * v)));
+  }
+  auto column_at = [&](int x) { return &column[static_cast<std::size_t>(x) * nd]; };
+  for (int y = y_first - r; y <= y_first + r; ++y) {
+    const uint8_t* l = left.ptr<uint8_t>(y);
+    const uint8_t* rr = reversed.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) {
+      __m256i diff[V];
+      RowDifferences<V>(l[x], rr + (width - 1 - x) + d0, diff);
+      uint16_t* c = column_at(x);
+      for (int v = 0; v < V; ++v) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(c + 16 * v), _mm256_add_epi16(ColumnLanes<V>(c, v), diff[v]));
+      }
+    }
+  }
+  const int u = options.uniqueness_percent;
+  for (int y = y_first; y < y_last; ++y) {
+    const bool slide = y > y_first;
+    const uint8_t* l_in = left.ptr<uint8_t>(std::min(y + r, left.rows - 1));
+    const uint8_t* r_in = reversed.ptr<uint8_t>(std::min(y + r, left.rows - 1));
+    const uint8_t* l_out = left.ptr<uint8_t>(std::max(y - r - 1, 0));
+    const uint8_t* r_out = reversed.ptr<uint8_t>(std::max(y - r - 1, 0));
+    const SlideRows rows{l_in, r_in, l_out, r_out, width, d0};
+    if (slide) {
+      for (int x = 0; x < 2 * r + 1; ++x) SlideColumn<V>(rows, x, column_at(x));
+    }
+    __m256i cost[V];
+    for (int v = 0; v < V; ++v) cost[v] = _mm256_setzero_si256();
+    for (int x = 0; x < 2 * r + 1; ++x) {
+      for (int v = 0; v < V; ++v) cost[v] = _mm256_add_epi16(cost[v], ColumnLanes<V>(column_at(x), v));
+    }
+    winners.Reset();
+    for (int x = r; x < width - r; ++x) {
+      if (x > r) {
+        if (slide) SlideColumn<V>(rows, x + r, column_at(x + r));
+        const uint16_t* in = column_at(x + r);
+        const uint16_t* leaving = column_at(x - r - 1);
+        for (int v = 0; v < V; ++v) {
+          cost[v] = _mm256_sub_epi16(_mm256_add_epi16(cost[v], ColumnLanes<V>(in, v)), ColumnLanes<V>(leaving, v));
+        }
+      }
+      // The window's leftmost column x - r must see the right image: k <= x - r - d0.
+      const int valid = std::min(nd, x - r - d0 + 1);
+      if (valid < 3) continue;
+      __m256i c[V];
+      for (int v = 0; v < V; ++v) c[v] = cost[v];
+      if (valid < nd) {  // lanes past the image edge can neither win nor fail the uniqueness test
+        const __m256i limit = _mm256_set1_epi16(static_cast<short>(valid - 1));
+        for (int v = 0; v < V; ++v) c[v] = _mm256_or_si256(c[v], _mm256_cmpgt_epi16(lane_index[v], limit));
+      }
+      // The smallest cost (phminposuw over the lane-wise minimum) and the first lane holding it.
+      __m256i m = c[0];
+      for (int v = 1; v < V; ++v) m = _mm256_min_epu16(m, c[v]);
+      const __m128i m8 = _mm_min_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+      const uint32_t best_cost = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m8))) & 0xffff;
+      const __m256i best_v = _mm256_set1_epi16(static_cast<short>(best_cost));
+      int best = -1;
+      for (int v = 0; v < V && best < 0; ++v) {
+        const uint32_t eq = static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(c[v], best_v)));
+        if (eq != 0) best = 16 * v + __builtin_ctz(eq) / 2;
+      }
+      if (best <= 0 || best >= valid - 1) continue;  // at the range's edge: no parabola
+      if (AnyBelowAwayFrom<V>(c, lane_index, best, UniquenessThreshold(best_cost, u))) continue;
+      alignas(32) uint16_t costs[nd];
+      for (int v = 0; v < V; ++v) _mm256_store_si256(reinterpret_cast<__m256i*>(costs + 16 * v), c[v]);
+      winners.Accept(x, d0 + best, best_cost, costs[best - 1], costs[best + 1]);
+    }
+    winners.Finish(r, options.lr_max_diff_px, disparity->ptr<float>(y));
+  }
+}
+#endif  // __x86_64__
 }  // namespace
 
 void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
                              cv::Mat* disparity) const {
+#if defined(__x86_64__)
+  if (simd_allowed && options_.texture_threshold == 0 && __builtin_cpu_supports("avx2")) {
+    switch (options_.num_disparities - d0) {
+      case 16: return MatchBandAvx2<1>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 32: return MatchBandAvx2<2>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 48: return MatchBandAvx2<3>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 64: return MatchBandAvx2<4>(options_, left, reversed, y_first, y_last, d0, disparity);
+      default: break;
+    }
+  }
+#endif
   switch (options_.num_disparities - d0) {
     case 16: return MatchBandImpl<16>(options_, left, reversed, y_first, y_last, d0, disparity);
     case 32: return MatchBandImpl<32>(options_, left, reversed, y_first, y_last, d0, disparity);

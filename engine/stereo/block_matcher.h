@@ -63,6 +63,10 @@ class BlockMatcher {
   BlockMatcherOptions options_;
 };
 
+// Whether Compute may use its AVX2 kernel where the processor has it (default: yes). The
+// generic kernel gives the same disparities; tests switch between the two to prove it.
+void SetBlockMatcherSimd(bool allowed);
+
 // The prefilter alone (for tests and the GUI's diagnostics): CV_8UC1 centred on prefilter_cap.
 cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& options);
 

@@ -108,7 +108,15 @@ cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_dispari
   return out;
 }
 
-TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
+// Both kernels (the AVX2 one where the processor has it, and the generic one), spans of one to
+// four 16-lane vectors, and a span past any vector width.
+class BlockMatcherKernelTest : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { SetBlockMatcherSimd(GetParam()); }
+  void TearDown() override { SetBlockMatcherSimd(true); }
+};
+
+TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
   cv::RNG random(7);
   cv::Mat left(41, 97, CV_8UC1), right(41, 97, CV_8UC1);
   random.fill(left, cv::RNG::UNIFORM, 0, 256);
@@ -139,6 +147,43 @@ TEST(BlockMatcherTest, EqualsBruteForceSadOnRandomImages) {
       }
     }
   }
+}
+
+TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
+  cv::RNG random(11);
+  cv::Mat left(30, 160, CV_8UC1), right(30, 160, CV_8UC1);
+  random.fill(left, cv::RNG::UNIFORM, 0, 256);
+  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  BlockMatcherOptions o;
+  o.num_disparities = 80;
+  o.lr_max_diff_px = -1;
+  o.speckle_window_px = 0;
+  o.median_px = 0;
+  o.edge_guard = false;
+  o.uniqueness_percent = 3;
+  // Spans of 80 (generic only), 64, 48, 32 and 16 disparities.
+  for (int min_disparity : {0, 16, 32, 48, 64}) {
+    cv::Mat disparity;
+    BlockMatcher(o).Compute(left, right, &disparity, min_disparity);
+    const cv::Mat expected = BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), min_disparity,
+                                           o.num_disparities, o.window, o.uniqueness_percent);
+    EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0) << "from d = " << min_disparity;
+    EXPECT_GT(cv::countNonZero(expected), 50) << "from d = " << min_disparity;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, BlockMatcherKernelTest, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Simd" : "Generic"; });
+
+TEST(BlockMatcherTest, RejectsAWindowWhoseCostsOverflow) {
+  BlockMatcherOptions o;
+  o.prefilter = "none";
+  o.window = 17;  // 289 x 255 > 65535
+  std::string error;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("window"));
+  o.prefilter = "xsobel";  // values up to 2 x 63: fits
+  EXPECT_TRUE(o.Check(&error)) << error;
 }
 
 TEST(BlockMatcherTest, MedianReplacesAnIsolatedErrorAndFillsNoHole) {
