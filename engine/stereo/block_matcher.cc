@@ -1,13 +1,12 @@
 #include "engine/stereo/block_matcher.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <atomic>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <vector>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -90,13 +89,7 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
   // (it is connected to its neighbours) and then cost the edge guard a whole window around it.
   if (options_.median_px > 0) MedianOfValid(options_.median_px, disparity);
   if (options_.speckle_window_px > 0) {
-    // filterSpeckles wants 1/16 px fixed point; only the pixels it removed are cleared in the
-    // float map, which keeps its full sub-pixel precision. The buffers are reused across calls
-    // (fresh pages cost more than the filter on a virtual machine).
-    thread_local cv::Mat fixed, buffer;
-    disparity->convertTo(fixed, CV_16S, 16.0);
-    cv::filterSpeckles(fixed, 0, options_.speckle_window_px, options_.speckle_range_px * 16.0, buffer);
-    disparity->setTo(0, fixed == 0);
+    RemoveSpeckles(options_.speckle_window_px, options_.speckle_range_px, disparity);
   }
   if (options_.edge_guard) ApplyEdgeGuard(options_.window / 2, options_.edge_jump_px, disparity);
 }
@@ -491,28 +484,102 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
 void MedianOfValid(int size, cv::Mat* disparity) {
   thread_local cv::Mat median;  // scratch; the result goes back into *disparity's buffer
   cv::medianBlur(*disparity, median, size);
-  median.copyTo(*disparity, *disparity > 0);
+  for (int y = 0; y < disparity->rows; ++y) {
+    float* d = disparity->ptr<float>(y);
+    const float* m = median.ptr<float>(y);
+    for (int x = 0; x < disparity->cols; ++x) d[x] = d[x] > 0 ? m[x] : 0.0f;
+  }
 }
 
+// Run-length union-find: each row is cut into runs of valid pixels whose horizontal steps stay
+// within max_diff; a run joins the runs above it wherever a vertical step does; the runs of
+// small regions are then cleared. One pass over the pixels and one over the runs, against the
+// per-pixel flood fill of cv::filterSpeckles (which also wants 1/16 px fixed point, and so a
+// conversion each way). The buffers are reused across calls.
+void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity) {
+  CV_Assert(disparity->type() == CV_32FC1);
+  const int width = disparity->cols, height = disparity->rows;
+  const float max_diff = static_cast<float>(max_diff_px);
+  struct Run {
+    int y, x_begin, x_end;
+  };
+  thread_local std::vector<Run> runs;
+  thread_local std::vector<int> parent, size, above, current;  // above / current: run of each pixel, -1: none
+  runs.clear();
+  parent.clear();
+  size.clear();
+  above.assign(width, -1);
+  current.assign(width, -1);
+  auto find = [](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];  // path halving
+    return a;
+  };
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+  };
+  for (int y = 0; y < height; ++y) {
+    const float* d = disparity->ptr<float>(y);
+    const float* u = disparity->ptr<float>(std::max(y - 1, 0));
+    for (int x = 0; x < width;) {
+      if (!(d[x] > 0)) {
+        current[x++] = -1;
+        continue;
+      }
+      const int id = static_cast<int>(runs.size());
+      const int x_begin = x;
+      current[x++] = id;
+      while (x < width && d[x] > 0 && std::abs(d[x] - d[x - 1]) <= max_diff) current[x++] = id;
+      runs.push_back({y, x_begin, x});
+      parent.push_back(id);
+      size.push_back(x - x_begin);
+      int joined = -1;  // the run above last joined: consecutive pixels mostly meet the same one
+      for (int k = x_begin; k < x && y > 0; ++k) {
+        const int b = above[k];
+        if (b < 0 || b == joined || std::abs(d[k] - u[k]) > max_diff) continue;
+        unite(id, b);
+        joined = b;
+      }
+    }
+    std::swap(above, current);
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (size[find(static_cast<int>(i))] > max_size) continue;
+    float* d = disparity->ptr<float>(runs[i].y);
+    std::fill(d + runs[i].x_begin, d + runs[i].x_end, 0.0f);
+  }
+}
+
+// Edges in one pass over the rows (a jump between two valid 4-neighbours marks both), then the
+// marks are fattened by a square of side 2 radius + 1 and the pixels under them cleared.
 void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {
   const int width = disparity->cols, height = disparity->rows;
-  cv::Mat edge(height, width, CV_8UC1, cv::Scalar(0));
-  const cv::Mat valid = *disparity > 0;
-  // A jump between two valid neighbours marks both, across columns and across rows (whole-image
-  // element-wise operations on shifted views, which OpenCV vectorises).
-  auto mark = [&](const cv::Rect& a, const cv::Rect& b) {
-    cv::Mat difference;
-    cv::absdiff((*disparity)(a), (*disparity)(b), difference);
-    cv::Mat jump = (difference > jump_px) & valid(a) & valid(b);
-    cv::Mat edge_a = edge(a), edge_b = edge(b);
-    cv::bitwise_or(edge_a, jump, edge_a);
-    cv::bitwise_or(edge_b, jump, edge_b);
-  };
-  if (width > 1) mark(cv::Rect(0, 0, width - 1, height), cv::Rect(1, 0, width - 1, height));
-  if (height > 1) mark(cv::Rect(0, 0, width, height - 1), cv::Rect(0, 1, width, height - 1));
-  cv::Mat fattened;
+  thread_local cv::Mat edge, fattened;
+  edge.create(height, width, CV_8UC1);
+  const float jump = static_cast<float>(jump_px);
+  // Whether a and b are both valid (> 0) and differ by more than the jump.
+  auto step = [jump](float a, float b) -> uint8_t { return (a > 0) & (b > 0) & (std::abs(a - b) > jump); };
+  for (int y = 0; y < height; ++y) {
+    const float* d = disparity->ptr<float>(y);
+    const float* up = disparity->ptr<float>(y > 0 ? y - 1 : y);
+    const float* down = disparity->ptr<float>(y + 1 < height ? y + 1 : y);
+    uint8_t* e = edge.ptr<uint8_t>(y);
+    e[0] = step(d[0], up[0]) | step(d[0], down[0]) | (width > 1 ? step(d[0], d[1]) : 0);
+    for (int x = 1; x < width - 1; ++x) {
+      e[x] = step(d[x], up[x]) | step(d[x], down[x]) | step(d[x], d[x - 1]) | step(d[x], d[x + 1]);
+    }
+    if (width > 1) e[width - 1] = step(d[width - 1], up[width - 1]) | step(d[width - 1], down[width - 1]) | step(d[width - 1], d[width - 2]);
+  }
   cv::dilate(edge, fattened, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
-  disparity->setTo(0, fattened);
+  for (int y = 0; y < height; ++y) {
+    float* d = disparity->ptr<float>(y);
+    const uint8_t* f = fattened.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) d[x] = f[x] ? 0.0f : d[x];
+  }
 }
 
 }  // namespace perch

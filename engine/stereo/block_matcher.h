@@ -74,6 +74,11 @@ cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& op
 // invalid (holes are never filled; zeros around a pixel can pull its median to 0).
 void MedianOfValid(int size, cv::Mat* disparity);
 
+// Speckle removal: clears every 4-connected region of at most max_size valid pixels, two
+// neighbours being connected when their disparities differ by at most max_diff_px (what
+// cv::filterSpeckles does, on the float map and without its fixed-point conversion).
+void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity);
+
 // Disables pixels within `radius` pixels of a disparity edge: a jump over `jump_px` between
 // valid 4-neighbours. (Invalid pixels are no edge: isolated holes would otherwise erase their
 // surroundings.)

@@ -79,6 +79,31 @@ void BM_PerchSad5Full(benchmark::State& state) {
 }
 BENCHMARK(BM_PerchSad5Full)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
 
+// Speckle removal on the pair's raw disparities (the matcher without its post-processing):
+// perch's run-length union-find on the float map against cv::filterSpeckles with the
+// conversions to and from 1/16 px it needs. Arg 0: perch, 1: OpenCV.
+void BM_SpeckleRemoval(benchmark::State& state) {
+  cv::setNumThreads(1);
+  cv::Mat raw;
+  BlockMatcher(LikeStereoBm()).Compute(Pair().left, Pair().right, &raw);
+  const BlockMatcherOptions o;
+  cv::Mat disparity, fixed, buffer;
+  for (auto _ : state) {
+    state.PauseTiming();
+    raw.copyTo(disparity);
+    state.ResumeTiming();
+    if (state.range(0) == 0) {
+      RemoveSpeckles(o.speckle_window_px, o.speckle_range_px, &disparity);
+    } else {
+      disparity.convertTo(fixed, CV_16S, 16.0);
+      cv::filterSpeckles(fixed, 0, o.speckle_window_px, o.speckle_range_px * 16.0, buffer);
+      disparity.setTo(0, fixed == 0);
+    }
+    benchmark::DoNotOptimize(disparity.data);
+  }
+}
+BENCHMARK(BM_SpeckleRemoval)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace perch
 

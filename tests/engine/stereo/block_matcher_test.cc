@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "tests/support/rectified_pair.h"
 
@@ -213,6 +215,44 @@ TEST(BlockMatcherTest, ResultDoesNotDependOnTheNumberOfThreads) {
   matcher.Compute(pair.left, pair.right, &many);
   cv::setNumThreads(threads);
   EXPECT_EQ(cv::norm(one, many, cv::NORM_INF), 0.0);
+}
+
+// On disparities in whole 1/16 px (so that float and fixed-point steps agree exactly), the
+// run-length speckle filter removes exactly what OpenCV's flood fill removes.
+TEST(BlockMatcherTest, SpeckleRemovalEqualsOpenCvFilterSpeckles) {
+  cv::RNG random(5);
+  int removed = 0, kept = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // Blobs of random sizes and levels over a sloped surface, with holes and noise.
+    cv::Mat fixed(90, 130, CV_16S);
+    for (int y = 0; y < fixed.rows; ++y)
+      for (int x = 0; x < fixed.cols; ++x) fixed.at<int16_t>(y, x) = static_cast<int16_t>(320 + x + y / 2);
+    for (int b = 0; b < 60; ++b) {
+      const cv::Point centre(random.uniform(0, fixed.cols), random.uniform(0, fixed.rows));
+      const int radius = random.uniform(1, 9);
+      const int value = random.uniform(0, 3) == 0 ? 0 : random.uniform(16, 900);
+      cv::circle(fixed, centre, radius, value, -1);
+    }
+    for (int n = 0; n < 400; ++n) {
+      fixed.at<int16_t>(random.uniform(0, fixed.rows), random.uniform(0, fixed.cols)) =
+          static_cast<int16_t>(random.uniform(0, 2) ? 0 : random.uniform(16, 900));
+    }
+    const int max_size = random.uniform(1, 120);
+    const int max_diff_16 = random.uniform(0, 40);
+    cv::Mat disparity;
+    fixed.convertTo(disparity, CV_32F, 1.0 / 16);
+    const int valid_before = cv::countNonZero(fixed);
+    cv::filterSpeckles(fixed, 0, max_size, max_diff_16);
+    kept += cv::countNonZero(fixed);
+    removed += valid_before - cv::countNonZero(fixed);
+    RemoveSpeckles(max_size, max_diff_16 / 16.0, &disparity);
+    cv::Mat expected;
+    fixed.convertTo(expected, CV_32F, 1.0 / 16);
+    ASSERT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0) << "trial " << trial << ", size " << max_size
+                                                              << ", range " << max_diff_16 << "/16";
+  }
+  EXPECT_GT(removed, 1000);  // the cases exercise removal and survival both
+  EXPECT_GT(kept, 1000);
 }
 
 TEST(BlockMatcherTest, EdgeGuardDisablesHalfAWindowAroundDisparityEdges) {
