@@ -63,16 +63,32 @@ bool BlockMatcherOptions::Check(std::string* error) const {
   return true;
 }
 
+// StereoBM's x-Sobel prefilter in one pass: the 3 x 3 horizontal Sobel response (rows
+// replicated at the borders, columns too), clipped to +-cap and shifted by cap into 0 .. 2 cap.
+// One fused loop the compiler vectorises, against cv::Sobel followed by three whole-image passes.
 cv::Mat PrefilterForMatching(const cv::Mat& image, const BlockMatcherOptions& options) {
   CV_Assert(image.type() == CV_8UC1);
   if (options.prefilter == "none") return image;
-  cv::Mat sobel;
-  cv::Sobel(image, sobel, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
-  // Clip to +-cap and shift by cap into 0 .. 2 cap (OpenCV's vectorised element-wise ops).
-  const int cap = options.prefilter_cap;
-  cv::max(cv::min(sobel, cap), -cap, sobel);
-  cv::Mat out;
-  sobel.convertTo(out, CV_8U, 1.0, cap);
+  const int width = image.cols, height = image.rows, cap = options.prefilter_cap;
+  cv::Mat out(image.size(), CV_8UC1);
+  auto response = [cap](int centre_diff, int up_diff, int down_diff) {
+    return static_cast<uint8_t>(std::clamp(2 * centre_diff + up_diff + down_diff, -cap, cap) + cap);
+  };
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* c = image.ptr<uint8_t>(y);
+    const uint8_t* u = image.ptr<uint8_t>(std::max(y - 1, 0));
+    const uint8_t* d = image.ptr<uint8_t>(std::min(y + 1, height - 1));
+    uint8_t* o = out.ptr<uint8_t>(y);
+    if (width == 1) {
+      o[0] = static_cast<uint8_t>(cap);
+      continue;
+    }
+    o[0] = response(c[1] - c[0], u[1] - u[0], d[1] - d[0]);
+    for (int x = 1; x < width - 1; ++x) {
+      o[x] = response(c[x + 1] - c[x - 1], u[x + 1] - u[x - 1], d[x + 1] - d[x - 1]);
+    }
+    o[width - 1] = response(c[width - 1] - c[width - 2], u[width - 1] - u[width - 2], d[width - 1] - d[width - 2]);
+  }
   return out;
 }
 
@@ -105,7 +121,12 @@ void BlockMatcher::MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, 
   // Right rows reversed, so R(x - d) for d = 0, 1, ... is contiguous: reversed[width-1-x+d].
   // Padded by num_disparities zero columns: the vector kernel reads whole spans of disparities
   // even where some of them would look past the right image's left edge (those are masked).
-  cv::Mat reversed(right.rows, right.cols + options_.num_disparities + 16, CV_8UC1, cv::Scalar(0));
+  // The buffer is reused (fresh pages cost more than the flip on a virtual machine); the bands
+  // below run on other threads, so they get a header, not the thread_local itself.
+  thread_local cv::Mat reversed_buffer;
+  reversed_buffer.create(right.rows, right.cols + options_.num_disparities + 16, CV_8UC1);
+  reversed_buffer.setTo(0);
+  const cv::Mat reversed = reversed_buffer;
   cv::Mat reversed_image = reversed(cv::Rect(0, 0, right.cols, right.rows));
   cv::flip(right, reversed_image, 1);
   // Horizontal bands, one per OpenCV worker thread (cv::setNumThreads(1): one band). Each band

@@ -217,6 +217,25 @@ TEST(BlockMatcherTest, ResultDoesNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(cv::norm(one, many, cv::NORM_INF), 0.0);
 }
 
+// The fused prefilter is StereoBM's x-Sobel: cv::Sobel (3 x 3, borders replicated), clipped to
+// +-cap and shifted by cap.
+TEST(BlockMatcherTest, PrefilterEqualsClippedOpenCvSobel) {
+  cv::RNG random(3);
+  for (const cv::Size size : {cv::Size(97, 41), cv::Size(2, 5), cv::Size(752, 3)}) {
+    cv::Mat image(size, CV_8UC1);
+    random.fill(image, cv::RNG::UNIFORM, 0, 256);
+    for (int cap : {1, 31, 63, 127}) {
+      BlockMatcherOptions o;
+      o.prefilter_cap = cap;
+      cv::Mat sobel, expected;
+      cv::Sobel(image, sobel, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+      cv::max(cv::min(sobel, cap), -cap, sobel);
+      sobel.convertTo(expected, CV_8U, 1.0, cap);
+      EXPECT_EQ(cv::norm(PrefilterForMatching(image, o), expected, cv::NORM_INF), 0) << size << ", cap " << cap;
+    }
+  }
+}
+
 // On disparities in whole 1/16 px (so that float and fixed-point steps agree exactly), the
 // run-length speckle filter removes exactly what OpenCV's flood fill removes.
 TEST(BlockMatcherTest, SpeckleRemovalEqualsOpenCvFilterSpeckles) {
