@@ -1,7 +1,12 @@
 // perch replay SESSION --out DIR [--options FILE]: perception over every frame of a session,
-// with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply.
+// with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply, and with
+// --write-maps each stereo frame's landing map and confidence map as
+// DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index).
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +14,7 @@
 #include "app/commands.h"
 #include "engine/core/cancel.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/session/image_io.h"
 
 namespace perch::cli {
 namespace {
@@ -17,6 +23,35 @@ struct ReplayArgs {
   std::string session;
   std::string out;
   std::string options_file;
+  bool write_maps = false;
+};
+
+// Writes each frame's maps as it is processed; the first failure stops the writing (the replay
+// itself goes on) and is reported at the end.
+class MapWriter {
+ public:
+  explicit MapWriter(std::string dir) : dir_(std::move(dir)) {}
+  Status Prepare() {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    return ec ? IoError(dir_ + ": cannot create: " + ec.message()) : Status::Ok();
+  }
+  void Write(const FrameResult& frame) {
+    if (!status_.ok() || frame.landing == nullptr) return;
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", frame.index);
+    const std::filesystem::path dir(dir_);
+    status_ = WritePng((dir / (std::string("landing_") + name)).string(),
+                       RenderLandingMap(frame.stereo->left, *frame.landing));
+    if (status_.ok()) {
+      status_ = WritePng((dir / (std::string("confidence_") + name)).string(), RenderConfidenceMap(*frame.landing));
+    }
+  }
+  const Status& status() const { return status_; }
+
+ private:
+  std::string dir_;
+  Status status_ = Status::Ok();
 };
 
 int RunReplay(const ReplayArgs& args) {
@@ -38,11 +73,26 @@ int RunReplay(const ReplayArgs& args) {
   }
   Pipeline pipeline(options);
   ReplayReport report;
+  std::optional<MapWriter> maps;
+  if (args.write_maps) {
+    maps.emplace((std::filesystem::path(args.out) / "maps").string());
+    const Status prepared = maps->Prepare();
+    if (!prepared.ok()) {
+      std::cerr << "perch replay: " << prepared.message() << "\n";
+      return kExitFailure;
+    }
+  }
   struct TerminalObserver : PipelineObserver {
     TerminalProgress bar;
+    MapWriter* maps = nullptr;
     void OnProgress(double fraction, std::string_view stage) override { bar.OnProgress(fraction, stage); }
+    void OnFrame(const FrameResult& frame) override {
+      if (maps) maps->Write(frame);
+    }
   } observer;
+  observer.maps = maps ? &*maps : nullptr;
   Status s = pipeline.Replay(*session, &observer, CancelToken(), &report);
+  if (s.ok() && maps) s = maps->status();
   if (s.ok()) s = WriteReplayOutputs(report, options, pipeline, args.out);
   if (!s.ok()) {
     std::cerr << "perch replay: " << s.message() << "\n";
@@ -61,6 +111,7 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_option("session", args->session, "Session folder")->required();
   cmd->add_option("--out", args->out, "Output folder (report.json, options.json, cloud.ply)")->required();
   cmd->add_option("--options", args->options_file, "Options JSON (see perch config --dump-defaults)");
+  cmd->add_flag("--write-maps", args->write_maps, "Write each stereo frame's landing and confidence maps as PNG into DIR/maps");
   return {cmd, [args]() { return RunReplay(*args); }};
 }
 

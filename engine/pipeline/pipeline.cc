@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
@@ -56,6 +57,11 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   report->session_name = session.name;
   StereoFrontEnd front(session.camera, options_.stereo);
   StereoEvaluator evaluator(session, options_.stereo.matcher.num_disparities);
+  const LandingMapper mapper(options_.landing);
+  // The truth's own cut-off separates rooftop from ground when judging the maps.
+  std::optional<LandingEvaluator> landing_evaluator;
+  if (session.ground_truth) landing_evaluator.emplace(session, session.ground_truth->ground_cutoff_m);
+  LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
   double baseline_sum = 0, reprojection_sum = 0;
   const int n = static_cast<int>(session.frames.size());
@@ -71,7 +77,21 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     const StereoPair pair = front.Process(i, image, frame.world_from_camera);
     ++stereo.frames;
     report->timings_ms["stereo_front_end"].push_back(pair.timings.total_ms());
+    LandingMap map;
     if (pair.valid) {
+      const auto map_start = std::chrono::steady_clock::now();
+      map = mapper.Compute(pair, options_.stereo.ground_level_m);
+      report->timings_ms["landing_map"].push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start).count());
+      ++landing.frames_mapped;
+      if (map.has_best) {
+        ++landing.frames_with_safe_site;
+        landing.has_best = true;
+        landing.best_frame = i;
+        landing.best_confidence = map.best_confidence;
+        landing.best_world_m = map.best_world_m;
+      }
+      if (landing_evaluator) landing_evaluator->Add(pair, map);
       ++stereo.pairs_used;
       baseline_sum += pair.baseline_m;
       reprojection_sum += pair.motion.reprojection_error_px;
@@ -87,13 +107,14 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
       PERCH_LOG(kDebug, "stereo") << "frame " << i << ": no pair: " << pair.reject_reason;
     }
     if (observer) {
-      observer->OnFrame(FrameResult{i, frame.timestamp_s, &pair});
+      observer->OnFrame(FrameResult{i, frame.timestamp_s, &pair, pair.valid ? &map : nullptr});
       observer->OnProgress((i + 1.0) / n, "stereo");
     }
   }
   stereo.baseline_m_mean = stereo.pairs_used ? baseline_sum / stereo.pairs_used : std::nan("");
   stereo.reprojection_error_px_mean = stereo.pairs_used ? reprojection_sum / stereo.pairs_used : std::nan("");
   evaluator.Summarise(&stereo);
+  if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
   report->cloud_points = cloud_->size();
   return Status::Ok();
 }
@@ -117,12 +138,31 @@ std::string ReplayReportToJson(const ReplayReport& r) {
         {"translation_direction_error_deg_median", Number(s.session_translation_direction_error_deg_median)},
         {"baseline_error_median_m", Number(s.session_baseline_error_median_m)}};
   }
+  const LandingReport& l = r.landing;
+  Json landing{{"frames_mapped", l.frames_mapped}, {"frames_with_safe_site", l.frames_with_safe_site}};
+  if (l.has_best) {
+    landing["best"] = {{"frame", l.best_frame},
+                       {"confidence", l.best_confidence},
+                       {"position_m", {l.best_world_m.x(), l.best_world_m.y(), l.best_world_m.z()}}};
+  }
   Json timing = Json::object();
   for (const auto& [stage, samples] : r.timings_ms) {
     timing[stage] = {{"median", Number(Median(samples))}, {"samples", samples.size()}};
   }
-  Json doc{{"session", r.session}, {"session_name", r.session_name}, {"stereo", stereo},
-           {"cloud_points", r.cloud_points}, {"timing_ms", timing}};
+  Json doc{{"session", r.session}, {"session_name", r.session_name}, {"stereo", stereo}, {"landing", landing}};
+  if (r.evaluation.has_ground_truth) {
+    const LandingEvaluation& e = r.evaluation;
+    doc["evaluation"] = {{"frames_visible", e.frames_visible},
+                         {"frames_successful", e.frames_successful},
+                         {"success_rate", Number(e.success_rate)},
+                         {"fp_rate", Number(e.fp_rate)},
+                         {"fn_rate", Number(e.fn_rate)},
+                         {"best_point_height_error_m", Number(e.best_point_height_error_m)},
+                         {"best_point_height_error_p90_m", Number(e.best_point_height_error_p90_m)},
+                         {"depth_accuracy_m", Number(e.depth_accuracy_m)}};
+  }
+  doc["cloud_points"] = r.cloud_points;
+  doc["timing_ms"] = timing;
   return doc.dump(2) + "\n";
 }
 

@@ -17,6 +17,8 @@
 #include "engine/core/cancel.h"
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
+#include "engine/landing/landing_evaluation.h"
+#include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline_options.h"
 #include "engine/session/session.h"
 #include "engine/stereo/point_cloud.h"
@@ -28,6 +30,7 @@ struct FrameResult {
   int index = 0;
   double timestamp_s = 0;
   const StereoPair* stereo = nullptr;  // valid during the OnFrame call only
+  const LandingMap* landing = nullptr;  // the pair's landing map (valid pairs only), same lifetime
 };
 
 class PipelineObserver : public ProgressObserver {
@@ -55,10 +58,22 @@ struct StereoReport {
   double session_baseline_error_median_m = 0;  // the estimator's baseline against the truth
 };
 
+// The landing maps of a run (Sect. II-B).
+struct LandingReport {
+  int frames_mapped = 0;          // valid pairs, each with a landing map
+  int frames_with_safe_site = 0;  // maps with at least one safe pixel
+  bool has_best = false;          // the last map's highest-confidence safe point
+  int best_frame = -1;
+  double best_confidence = 0;
+  Eigen::Vector3d best_world_m = Eigen::Vector3d::Zero();
+};
+
 struct ReplayReport {
   std::string session;
   std::string session_name;
   StereoReport stereo;
+  LandingReport landing;
+  LandingEvaluation evaluation;  // against the ground truth, when the session has one
   std::map<std::string, std::vector<double>> timings_ms;  // per stage, one sample per frame
   std::size_t cloud_points = 0;
 };

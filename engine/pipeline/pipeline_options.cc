@@ -14,6 +14,7 @@ bool RunOptions::Check(std::string* error) const { return CheckFieldSpecs(*this,
 void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("run", "How the run itself behaves: threads and logging", VisitSection(run));
   v.Section("stereo", "Dense motion stereo (Sect. II-A): frame list, tracking, pair selection, motion, matching", VisitSection(stereo));
+  v.Section("landing", "Landing-site detection (Sect. II-B): ground cut-off, kernel, confidence, labels", VisitSection(landing));
 }
 
 bool PipelineOptions::Check(std::string* error) const {
@@ -24,6 +25,10 @@ bool PipelineOptions::Check(std::string* error) const {
   }
   if (!stereo.Check(&section_error)) {
     if (error) *error = "stereo." + section_error;
+    return false;
+  }
+  if (!landing.Check(&section_error)) {
+    if (error) *error = "landing." + section_error;
     return false;
   }
   return true;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/core/options.h"
+#include "engine/landing/landing_map.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch {
@@ -29,6 +30,7 @@ struct RunOptions {
 struct PipelineOptions {
   RunOptions run;
   StereoOptions stereo;
+  LandingMapOptions landing;
 
   void VisitFields(OptionsVisitor& v);
   // Runs every section's Check; the message names the key with its section: "run.threads: ...".

@@ -1,0 +1,127 @@
+// Landing-site detection on one stereo pair (the paper's Sect. II-B): every pixel of the rectified
+// reference view with a valid disparity is labelled below rooftop, on rooftop but unsafe,
+// insufficient space or safe, with a confidence in [0, 1] from the planarity of the world
+// heights over a kernel the vehicle's size (Eq. 1).
+//
+// Per pixel (u, v) with disparity d, in the rectified reference camera:
+//   world point  X = world_from_reference * reference_from_rect * (f b / d) K_rect^-1 (u, v, 1)
+//   height       z = X.z - ground_level       (ground level: the options' world z of the ground,
+//                                              the same the pair selection measures altitude from)
+//   kernel       n(d, h) = r z_acc f d / h^2  (Eq. 1, used as the half-width of a square window
+//                                              of side 2n + 1 px; r the vehicle radius, z_acc the
+//                                              pair's target depth accuracy at ground level, h its
+//                                              altitude, f the rectified focal length)
+//   statistics   over the window: the share of valid pixels, the count below the cut-off and the
+//                standard deviation sigma of the heights, each O(1) from integral images
+//   confidence   c = exp(-sigma^2 / (2 sigma0^2)), sigma0 = confidence_sigma_factor z_acc: a level
+//                plane measured with the target accuracy keeps c >= 0.6, a roof edge (27 cm over a
+//                3 cm accuracy) falls below 1e-3
+// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, holds
+// under min_valid_fraction valid pixels (missing data is unsafe; the matcher has already disabled
+// pixels within half a window of a disparity edge) or any pixel below the cut-off (the footprint is
+// not wholly on the roof): insufficient space. c < min_safe_confidence: on rooftop but unsafe.
+// Otherwise safe.
+//
+//   LandingMapper mapper(options.landing);
+//   LandingMap map = mapper.Compute(pair, options.stereo.ground_level_m);
+//   if (map.has_best) { ... map.best_px, map.best_world_m, map.best_confidence ... }
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "engine/core/options.h"
+#include "engine/stereo/stereo_frontend.h"
+
+namespace perch {
+
+struct LandingMapOptions {
+  // Bounding radius of the vehicle; the kernel must hold a disc of this radius (Eq. 1).
+  double vehicle_radius_m = 0.13;
+  // Points closer than this to the ground level are never a rooftop candidate (II-B; the paper's
+  // indoor value).
+  double ground_cutoff_m = 0.20;
+  // Share of the kernel's pixels that must have a valid disparity; missing data is unsafe.
+  double min_valid_fraction = 0.98;
+  // z_acc of Eq. 1 and of the confidence's scale; 0: the pair's own target (what the pair
+  // selection aimed for).
+  double depth_accuracy_m = 0.0;
+  // sigma0 = confidence_sigma_factor * z_acc in c = exp(-sigma^2 / (2 sigma0^2)).
+  double confidence_sigma_factor = 1.0;
+  // A rooftop pixel is safe at this confidence or above.
+  double min_safe_confidence = 0.5;
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const;
+};
+
+enum class LandingLabel : uint8_t {
+  kNone = 0,             // no valid disparity
+  kBelowRooftop = 1,     // green
+  kUnsafe = 2,           // red: on a rooftop, not planar or level enough
+  kInsufficientSpace = 3,  // orange: the vehicle's footprint does not fit
+  kSafe = 4,             // blue
+};
+
+// The paper's Fig. 2 colours (BGR, as OpenCV writes them).
+cv::Vec3b LabelColourBgr(LandingLabel label);
+const char* LabelName(LandingLabel label);
+
+struct LandingMap {
+  cv::Mat labels;       // CV_8UC1 of LandingLabel, the rectified reference view's size
+  cv::Mat confidence;   // CV_32FC1 in [0, 1]; 0 where there is no rooftop statistic
+  cv::Mat world;        // CV_32FC3 world point (x, y, z) m under each valid pixel; NaN elsewhere
+  cv::Mat height_sigma_m;  // CV_32FC1 standard deviation of the heights over the kernel
+  double depth_accuracy_m = 0;  // the z_acc used
+  bool has_best = false;        // a safe pixel exists
+  cv::Point best_px;            // the safe pixel of highest confidence (ties: the first in raster order)
+  double best_confidence = 0;
+  Eigen::Vector3d best_world_m = Eigen::Vector3d::Zero();
+  double best_height_m = 0;  // above the ground level
+  int safe_pixels = 0;
+};
+
+// Eq. 1: the kernel's half-width in pixels.
+double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
+                         double disparity_px);
+
+// Window statistics of a height field, O(1) per query from integral images. `heights`: CV_32FC1
+// (m above the ground); `valid`: CV_8UC1 (non-zero where the height is known).
+class KernelStatistics {
+ public:
+  KernelStatistics(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
+  struct Window {
+    int pixels = 0;        // in the window
+    int valid = 0;         // with a height
+    int below_cutoff = 0;  // valid and below the ground cut-off
+    double mean_m = 0, sigma_m = 0;  // of the valid heights
+  };
+  // The square of side 2 half_width + 1 centred on (u, v); it must lie inside the image.
+  Window At(int u, int v, int half_width) const;
+
+ private:
+  cv::Mat sum_, sum_sq_, count_, below_;  // (rows + 1) x (cols + 1) integral images
+};
+
+class LandingMapper {
+ public:
+  explicit LandingMapper(const LandingMapOptions& options) : options_(options) {}
+  // `ground_level_m`: world z of the ground.
+  LandingMap Compute(const StereoPair& pair, double ground_level_m) const;
+  const LandingMapOptions& options() const { return options_; }
+
+ private:
+  LandingMapOptions options_;
+};
+
+// The labels in the paper's colours over the dimmed grey image, the best point marked with a
+// white-outlined cross. `grey`: CV_8UC1 of the labels' size.
+cv::Mat RenderLandingMap(const cv::Mat& grey, const LandingMap& map);
+// The confidence of rooftop pixels in a perceptually uniform colour map (viridis), black
+// elsewhere, with a legend bar from 0 to 1.
+cv::Mat RenderConfidenceMap(const LandingMap& map);
+
+}  // namespace perch

@@ -1,0 +1,2 @@
+perch_test(landing_test SOURCES landing_map_test.cc
+  LIBS perch::landing perch::core opencv_imgproc)

@@ -1,0 +1,209 @@
+#include "engine/landing/landing_map.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "engine/core/options.h"
+
+namespace perch {
+namespace {
+
+TEST(LandingMapTest, DefaultsAreValidAndRoundTrip) {
+  std::string error;
+  EXPECT_TRUE(LandingMapOptions{}.Check(&error)) << error;
+  LandingMapOptions a;
+  a.vehicle_radius_m = 0.35;
+  a.ground_cutoff_m = 1.0;
+  LandingMapOptions b;
+  ASSERT_TRUE(OptionsFromJson(OptionsToJson(a), &b).ok());
+  EXPECT_EQ(OptionsToJson(a), OptionsToJson(b));
+  a.min_valid_fraction = 1.5;
+  EXPECT_FALSE(a.Check(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("min_valid_fraction"));
+}
+
+// Eq. 1, and what it means: with the baseline the pair selection asks for (b = h^2 / (f z_acc))
+// the kernel is the vehicle's radius seen at the pixel's depth, r f / Z.
+TEST(LandingMapTest, KernelFollowsEquationOne) {
+  EXPECT_NEAR(KernelHalfWidthPx(0.13, 0.03, 315.0, 2.19, 52.0), 0.13 * 0.03 * 315.0 * 52.0 / (2.19 * 2.19), 1e-12);
+  const double f = 315.0, h = 3.34, z_acc = 0.03, r = 0.13;
+  const double b_min = h * h / (f * z_acc);
+  for (double Z : {h, 3.07, 1.5}) {
+    const double d = f * b_min / Z;
+    EXPECT_NEAR(KernelHalfWidthPx(r, z_acc, f, h, d), r * f / Z, 1e-9) << Z;
+  }
+}
+
+TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
+  cv::RNG random(9);
+  cv::Mat heights(37, 53, CV_32FC1), valid(37, 53, CV_8UC1);
+  random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
+  random.fill(valid, cv::RNG::UNIFORM, 0, 2);
+  const double cutoff = 0.2;
+  const KernelStatistics stats(heights, valid, cutoff);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = random.uniform(0, 12);
+    const int u = random.uniform(n, heights.cols - n), v = random.uniform(n, heights.rows - n);
+    double sum = 0, sum_sq = 0;
+    int count = 0, below = 0;
+    for (int y = v - n; y <= v + n; ++y) {
+      for (int x = u - n; x <= u + n; ++x) {
+        if (!valid.at<uint8_t>(y, x)) continue;
+        const double z = heights.at<float>(y, x);
+        sum += z;
+        sum_sq += z * z;
+        ++count;
+        below += z < cutoff;
+      }
+    }
+    const KernelStatistics::Window w = stats.At(u, v, n);
+    EXPECT_EQ(w.pixels, (2 * n + 1) * (2 * n + 1));
+    ASSERT_EQ(w.valid, count);
+    EXPECT_EQ(w.below_cutoff, below);
+    if (count == 0) continue;
+    const double mean = sum / count;
+    double central = 0;  // two-pass variance, the numerically careful reference
+    for (int y = v - n; y <= v + n; ++y)
+      for (int x = u - n; x <= u + n; ++x)
+        if (valid.at<uint8_t>(y, x)) central += std::pow(heights.at<float>(y, x) - mean, 2);
+    EXPECT_NEAR(w.mean_m, mean, 1e-9);
+    EXPECT_NEAR(w.sigma_m, std::sqrt(central / count), 1e-6);
+  }
+}
+
+// A down-looking camera 5 m above the ground over a 2 m high flat roof ([-1.2, 1.2] x [-1, 1] m)
+// that carries a 0.5 m obstacle and has a patch without disparities; the pair's baseline is the
+// one the pair selection would choose for z_acc = 5 cm, so the kernel is the vehicle's radius.
+class ConstructedRoof : public ::testing::Test {
+ protected:
+  static constexpr double kF = 300, kCx = 200, kCy = 150, kAltitude = 5, kRoof = 2, kZacc = 0.05;
+  static constexpr double kRadius = 0.3;
+
+  void SetUp() override {
+    options_.vehicle_radius_m = kRadius;
+    options_.ground_cutoff_m = 0.2;
+    options_.depth_accuracy_m = kZacc;
+    pair_.valid = true;
+    pair_.baseline_m = kAltitude * kAltitude / (kF * kZacc);
+    pair_.K_rect << kF, 0, kCx, 0, kF, kCy, 0, 0, 1;
+    pair_.world_from_reference.rotation = Eigen::Quaterniond(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix());
+    pair_.world_from_reference.translation = Eigen::Vector3d(0, 0, kAltitude);
+    pair_.disparity = cv::Mat(300, 400, CV_32FC1);
+    for (int v = 0; v < 300; ++v) {
+      for (int u = 0; u < 400; ++u) {
+        pair_.disparity.at<float>(v, u) = static_cast<float>(kF * pair_.baseline_m / Depth(u, v));
+      }
+    }
+    // The patch without disparities.
+    for (int v = 0; v < 300; ++v)
+      for (int u = 0; u < 400; ++u)
+        if (InHole(u, v)) pair_.disparity.at<float>(v, u) = 0;
+  }
+  // The world (x, y) a pixel sees at height z.
+  static Eigen::Vector2d Footprint(double u, double v, double z) {
+    const double range = kAltitude - z;
+    return {(u - kCx) / kF * range, -(v - kCy) / kF * range};
+  }
+  static bool OnRoof(const Eigen::Vector2d& p) { return std::abs(p.x()) <= 1.2 && std::abs(p.y()) <= 1.0; }
+  static bool OnObstacle(const Eigen::Vector2d& p) { return std::abs(p.x() + 0.5) <= 0.1 && std::abs(p.y() - 0.5) <= 0.1; }
+  static bool InHole(int u, int v) {
+    const Eigen::Vector2d p = Footprint(u, v, kRoof);
+    return std::abs(p.x() - 0.5) <= 0.1 && std::abs(p.y() + 0.5) <= 0.1;
+  }
+  static double Depth(int u, int v) {
+    if (OnObstacle(Footprint(u, v, kRoof + 0.5))) return kAltitude - kRoof - 0.5;
+    if (OnRoof(Footprint(u, v, kRoof))) return kAltitude - kRoof;
+    return kAltitude;
+  }
+  // The pixel that sees roof point (x, y).
+  static cv::Point Pixel(double x, double y, double z = kRoof) {
+    const double range = kAltitude - z;
+    return cv::Point(static_cast<int>(std::lround(kCx + x * kF / range)), static_cast<int>(std::lround(kCy - y * kF / range)));
+  }
+  LandingLabel LabelAt(const LandingMap& map, double x, double y, double z = kRoof) const {
+    return static_cast<LandingLabel>(map.labels.at<uint8_t>(Pixel(x, y, z)));
+  }
+
+  LandingMapOptions options_;
+  StereoPair pair_;
+};
+
+TEST_F(ConstructedRoof, EachLabelClassWhereTheGeometrySaysSo) {
+  const LandingMap map = LandingMapper(options_).Compute(pair_, 0.0);
+  EXPECT_EQ(LabelAt(map, 2.5, 0.0, 0.0), LandingLabel::kBelowRooftop);          // the ground
+  EXPECT_EQ(LabelAt(map, 0.0, 0.0), LandingLabel::kSafe);                        // open roof
+  EXPECT_EQ(LabelAt(map, 1.1, 0.0), LandingLabel::kInsufficientSpace);            // 10 cm from the edge
+  EXPECT_EQ(LabelAt(map, -0.5, 0.5, kRoof + 0.5), LandingLabel::kUnsafe);         // on the obstacle
+  EXPECT_EQ(LabelAt(map, -0.5, 0.25), LandingLabel::kUnsafe);                     // beside it
+  EXPECT_EQ(LabelAt(map, 0.5, -0.25), LandingLabel::kInsufficientSpace);          // beside the hole
+  EXPECT_EQ(LabelAt(map, 0.5, -0.5), LandingLabel::kNone);                        // in the hole
+  // The open roof is level and exact: confidence 1 at the best point, on the roof.
+  ASSERT_TRUE(map.has_best);
+  EXPECT_EQ(static_cast<LandingLabel>(map.labels.at<uint8_t>(map.best_px)), LandingLabel::kSafe);
+  EXPECT_NEAR(map.best_confidence, 1.0, 1e-6);
+  EXPECT_NEAR(map.best_height_m, kRoof, 1e-4);
+  EXPECT_LE(std::abs(map.best_world_m.x()), 1.2 - kRadius + 0.02);
+  // World coordinates under a pixel: the roof point it sees.
+  const cv::Vec3f p = map.world.at<cv::Vec3f>(Pixel(0.0, 0.0));
+  EXPECT_NEAR(p[0], 0.0, 0.01);
+  EXPECT_NEAR(p[1], 0.0, 0.01);
+  EXPECT_NEAR(p[2], kRoof, 1e-4);
+  EXPECT_TRUE(std::isnan(map.world.at<cv::Vec3f>(Pixel(0.5, -0.5))[0]));
+}
+
+// No safe pixel's kernel reaches past the roof edge: the safe area is the roof shrunk by the
+// vehicle's radius (to within the pixel rounding of the kernel).
+TEST_F(ConstructedRoof, SafeAreaKeepsTheVehicleRadiusFromTheEdge) {
+  const LandingMap map = LandingMapper(options_).Compute(pair_, 0.0);
+  int safe = 0;
+  for (int v = 0; v < map.labels.rows; ++v) {
+    for (int u = 0; u < map.labels.cols; ++u) {
+      if (static_cast<LandingLabel>(map.labels.at<uint8_t>(v, u)) != LandingLabel::kSafe) continue;
+      ++safe;
+      const Eigen::Vector2d p = Footprint(u, v, kRoof);
+      EXPECT_LE(std::abs(p.x()), 1.2 - kRadius + 0.011) << u << "," << v;
+      EXPECT_LE(std::abs(p.y()), 1.0 - kRadius + 0.011) << u << "," << v;
+    }
+  }
+  EXPECT_EQ(safe, map.safe_pixels);
+  EXPECT_GT(safe, 5000);
+}
+
+TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
+  cv::RNG random(4);
+  LandingMapper mapper(options_);
+  double previous = 2;
+  for (double noise_px : {0.0, 0.5, 1.5}) {  // disparity noise -> height noise on the roof
+    StereoPair noisy = pair_;
+    noisy.disparity = pair_.disparity.clone();
+    for (int v = 0; v < noisy.disparity.rows; ++v) {
+      for (int u = 0; u < noisy.disparity.cols; ++u) {
+        float& d = noisy.disparity.at<float>(v, u);
+        if (d > 0) d += static_cast<float>(random.gaussian(noise_px));
+      }
+    }
+    const LandingMap map = mapper.Compute(noisy, 0.0);
+    const float c = map.confidence.at<float>(Pixel(0.0, 0.0));
+    EXPECT_LT(c, previous) << noise_px;
+    previous = c;
+  }
+  // 1.5 px of disparity noise at d = 167 px is 2.7 cm of height noise, against sigma0 = 5 cm.
+  EXPECT_LT(previous, 0.9);
+}
+
+TEST(LandingMapTest, ColoursFollowThePaper) {
+  EXPECT_EQ(LabelColourBgr(LandingLabel::kBelowRooftop), cv::Vec3b(0, 190, 0));  // green
+  EXPECT_GT(LabelColourBgr(LandingLabel::kUnsafe)[2], 200);                     // red
+  EXPECT_GT(LabelColourBgr(LandingLabel::kSafe)[0], 200);                       // blue
+  const cv::Vec3b orange = LabelColourBgr(LandingLabel::kInsufficientSpace);
+  EXPECT_GT(orange[2], 200);
+  EXPECT_GT(orange[1], 100);
+  EXPECT_STREQ(LabelName(LandingLabel::kSafe), "safe landing area");
+}
+
+}  // namespace
+}  // namespace perch
