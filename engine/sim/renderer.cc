@@ -310,7 +310,7 @@ void Renderer::Render(const Pose& world_from_camera, uint64_t noise_seed, cv::Ma
         if (hit.t < 0) continue;
         const Eigen::Vector3d p = origin + hit.t * d;
         const double cos_incidence = std::max(0.2, std::fabs(hit.normal.dot(d)));
-        radiance[i] = Shade(hit, p, hit.t * pixel_angle_rad_ / cos_incidence);
+        radiance[i] = Shade(hit, p, FootprintM(rays_[i], hit.t, cos_incidence));
         surface[i] = hit.surface;
         if (depth) depth->at<float>(y, x) = static_cast<float>(hit.t * rays_[i].z());
         if (safe && safe_map && safe_map->IsSafe(p)) safe->at<uint8_t>(y, x) = 255;
@@ -341,7 +341,7 @@ void Renderer::Render(const Pose& world_from_camera, uint64_t noise_seed, cv::Ma
           if (hit.t < 0) continue;
           const Eigen::Vector3d p = origin + hit.t * d;
           const double cos_incidence = std::max(0.2, std::fabs(hit.normal.dot(d)));
-          sum += Shade(hit, p, hit.t * pixel_angle_rad_ / cos_incidence);
+          sum += Shade(hit, p, FootprintM(ray, hit.t, cos_incidence));
         }
         radiance[i] = sum / 4;
       }

@@ -67,6 +67,15 @@ class Renderer {
   std::vector<double> sphere_radii_;
   std::vector<uint32_t> salts_;  // per material: seeds its noise
   double pixel_angle_rad_;  // angular size of one pixel at the centre
+  // The pixel's surface footprint in m (the scale below which texture detail fades) for a hit at
+  // distance t along camera-frame unit ray `ray` with incidence cosine cos_incidence. A flat
+  // sensor's pixel spans cos^2(theta) / f rad along the radius at theta off the axis, so a plane
+  // facing the camera has the same footprint Z / f everywhere, as in a real pinhole image; a
+  // constant 1 / f blurred the image edges 2.4x at 50 deg, and one ground point looked
+  // different from two viewpoints in proportion to the baseline.
+  double FootprintM(const Eigen::Vector3d& ray, double t, double cos_incidence) const {
+    return t * pixel_angle_rad_ * ray.z() * ray.z() / cos_incidence;
+  }
 };
 
 }  // namespace perch::sim
