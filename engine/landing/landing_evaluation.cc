@@ -81,7 +81,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   if (t.safe.empty()) return;
   // Which truly known pixels the current view sees: the right view at x - d (the true point's
   // disparity) must be inside the warped current image.
-  long long safe_in_view = 0, safe_matchable = 0, matchable = 0;
+  long long safe_in_view = 0, safe_matchable = 0, matchable = 0, safe_with_disparity = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
     for (int u = 0; u < t.safe.cols; ++u) {
       const uint8_t safe = t.safe.at<uint8_t>(v, u);
@@ -91,6 +91,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
       if (ur < 0 || ur >= pair.right.cols || pair.right.at<uint8_t>(v, ur) == 0) continue;
       ++matchable;
       safe_matchable += safe;
+      safe_with_disparity += safe && pair.disparity.at<float>(v, u) > 0;
     }
   }
   const bool wholly = t.safe_raw_pixels > 0 && !t.target_touches_border && safe_in_view > 0 &&
@@ -98,6 +99,8 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   const bool fills_view = matchable > 0 && safe_matchable >= large_target_view_fraction_ * matchable;
   if (!wholly && !fills_view) return;
   ++visible_;
+  safe_matchable_ += safe_matchable;
+  safe_matchable_with_disparity_ += safe_with_disparity;
   long long on_target = 0, on_ground = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
     const uint8_t* label = map.labels.ptr<uint8_t>(v);
@@ -141,6 +144,7 @@ LandingEvaluation LandingEvaluator::Summarise() const {
   e.best_point_height_error_m = Percentile(best_errors_m_, 0.5);
   e.best_point_height_error_p90_m = Percentile(best_errors_m_, 0.9);
   e.depth_accuracy_m = Percentile(accuracies_m_, 0.5);
+  e.safe_zone_disparity_coverage = Ratio(safe_matchable_with_disparity_, safe_matchable_);
   return e;
 }
 

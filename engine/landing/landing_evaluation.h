@@ -37,6 +37,9 @@ struct LandingEvaluation {
   double best_point_height_error_m = 0;      // median over visible frames with a safe pixel
   double best_point_height_error_p90_m = 0;  // 90th percentile
   double depth_accuracy_m = 0;               // median z_acc of those frames, to compare with
+  // Diagnosis of the FN rate: the share of the truly safe pixels the current view also sees that
+  // have a disparity at all (missing data is never safe).
+  double safe_zone_disparity_coverage = 0;
 };
 
 class LandingEvaluator {
@@ -60,6 +63,7 @@ class LandingEvaluator {
   double ground_cutoff_m_, large_target_view_fraction_;
   int visible_ = 0, successful_ = 0;
   long long outside_valid_ = 0, outside_safe_labelled_ = 0, inside_valid_ = 0, inside_not_safe_ = 0;
+  long long safe_matchable_ = 0, safe_matchable_with_disparity_ = 0;
   std::vector<double> best_errors_m_, accuracies_m_;
 };
 

@@ -163,7 +163,9 @@ LandingMap LandingMapper::Compute(const StereoPair& pair, double ground_level_m)
       // The confidence of every rooftop window (the map shows it even where the site is too small).
       const double c = std::exp(-w.sigma_m * w.sigma_m / (2 * sigma0 * sigma0));
       confidence[u] = static_cast<float>(c);
-      if (w.valid < options_.min_valid_fraction * w.pixels || w.below_cutoff > 0) {
+      // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
+      // footprint reaching past the roof's edge) both count against it.
+      if (w.valid - w.below_cutoff < options_.min_valid_fraction * w.pixels) {
         label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
         continue;
       }

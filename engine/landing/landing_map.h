@@ -16,11 +16,11 @@
 //   confidence   c = exp(-sigma^2 / (2 sigma0^2)), sigma0 = confidence_sigma_factor z_acc: a level
 //                plane measured with the target accuracy keeps c >= 0.6, a roof edge (27 cm over a
 //                3 cm accuracy) falls below 1e-3
-// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, holds
-// under min_valid_fraction valid pixels (missing data is unsafe; the matcher has already disabled
-// pixels within half a window of a disparity edge) or any pixel below the cut-off (the footprint is
-// not wholly on the roof): insufficient space. c < min_safe_confidence: on rooftop but unsafe.
-// Otherwise safe.
+// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, or
+// under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
+// the matcher has already disabled pixels within half a window of a disparity edge — and a
+// footprint reaching past the roof's edge takes in pixels below the cut-off): insufficient space.
+// c < min_safe_confidence: on rooftop but unsafe. Otherwise safe.
 //
 //   LandingMapper mapper(options.landing);
 //   LandingMap map = mapper.Compute(pair, options.stereo.ground_level_m);

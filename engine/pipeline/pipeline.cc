@@ -159,7 +159,8 @@ std::string ReplayReportToJson(const ReplayReport& r) {
                          {"fn_rate", Number(e.fn_rate)},
                          {"best_point_height_error_m", Number(e.best_point_height_error_m)},
                          {"best_point_height_error_p90_m", Number(e.best_point_height_error_p90_m)},
-                         {"depth_accuracy_m", Number(e.depth_accuracy_m)}};
+                         {"depth_accuracy_m", Number(e.depth_accuracy_m)},
+                         {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)}};
   }
   doc["cloud_points"] = r.cloud_points;
   doc["timing_ms"] = timing;
