@@ -27,5 +27,6 @@ Command AddSimulateCommand(CLI::App& app);
 Command AddImportCommand(CLI::App& app);
 Command AddStereoCommand(CLI::App& app);
 Command AddReplayCommand(CLI::App& app);
+Command AddTable2Command(CLI::App& app);
 
 }  // namespace perch::cli

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
@@ -13,8 +14,10 @@ void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("ground_cutoff_m", ground_cutoff_m, {"m", "Points closer than this to the ground level are below the rooftop", 0, 1000});
   v.Field("min_valid_fraction", min_valid_fraction, {"", "Share of the kernel's pixels that must have a disparity (missing data is unsafe)", 0, 1});
   v.Field("depth_accuracy_m", depth_accuracy_m, {"m", "z_acc of Eq. 1 and the confidence's scale; 0: the pair's own target", 0, 100});
-  v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
+  v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc (Z / h)^2 (the target accuracy at the pixel's depth Z) in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
   v.Field("min_safe_confidence", min_safe_confidence, {"", "Rooftop pixels at this confidence or above are safe", 0, 1});
+  v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
+  v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
 }
 
 bool LandingMapOptions::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
@@ -46,48 +49,142 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
   return vehicle_radius_m * depth_accuracy_m * focal_px / (altitude_m * altitude_m) * disparity_px;
 }
 
-KernelStatistics::KernelStatistics(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
+// One pass builds the four integral images (sum and sum of squares of the valid heights in
+// double, the valid count and the count below the cut-off in int): cv::integral would need a
+// converted copy of the heights and three calls.
+void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
   CV_Assert(heights.type() == CV_32FC1 && valid.type() == CV_8UC1 && heights.size() == valid.size());
-  cv::Mat masked(heights.size(), CV_64FC1), ones(heights.size(), CV_8UC1), below(heights.size(), CV_8UC1);
-  for (int v = 0; v < heights.rows; ++v) {
+  const int rows = heights.rows, cols = heights.cols;
+  sum_.create(rows + 1, cols + 1, CV_64FC1);
+  sum_sq_.create(rows + 1, cols + 1, CV_64FC1);
+  count_.create(rows + 1, cols + 1, CV_32SC1);
+  below_.create(rows + 1, cols + 1, CV_32SC1);
+  sum_.row(0).setTo(0);
+  sum_sq_.row(0).setTo(0);
+  count_.row(0).setTo(0);
+  below_.row(0).setTo(0);
+  const float cutoff = static_cast<float>(ground_cutoff_m);
+  for (int v = 0; v < rows; ++v) {
     const float* h = heights.ptr<float>(v);
     const uint8_t* ok = valid.ptr<uint8_t>(v);
-    double* m = masked.ptr<double>(v);
-    uint8_t* o = ones.ptr<uint8_t>(v);
-    uint8_t* b = below.ptr<uint8_t>(v);
-    for (int u = 0; u < heights.cols; ++u) {
-      m[u] = ok[u] ? h[u] : 0.0;
-      o[u] = ok[u] ? 1 : 0;
-      b[u] = ok[u] && h[u] < ground_cutoff_m ? 1 : 0;
+    const double *s_up = sum_.ptr<double>(v), *q_up = sum_sq_.ptr<double>(v);
+    const int *c_up = count_.ptr<int>(v), *b_up = below_.ptr<int>(v);
+    double* s = sum_.ptr<double>(v + 1);
+    double* q = sum_sq_.ptr<double>(v + 1);
+    int* c = count_.ptr<int>(v + 1);
+    int* b = below_.ptr<int>(v + 1);
+    s[0] = q[0] = 0;
+    c[0] = b[0] = 0;
+    double row_sum = 0, row_sq = 0;
+    int row_count = 0, row_below = 0;
+    for (int u = 0; u < cols; ++u) {
+      const double z = ok[u] ? h[u] : 0.0;
+      row_sum += z;
+      row_sq += z * z;
+      row_count += ok[u] ? 1 : 0;
+      row_below += ok[u] && h[u] < cutoff ? 1 : 0;
+      s[u + 1] = s_up[u + 1] + row_sum;
+      q[u + 1] = q_up[u + 1] + row_sq;
+      c[u + 1] = c_up[u + 1] + row_count;
+      b[u + 1] = b_up[u + 1] + row_below;
     }
   }
-  cv::integral(masked, sum_, sum_sq_, CV_64F, CV_64F);
-  cv::integral(ones, count_, CV_32S);
-  cv::integral(below, below_, CV_32S);
 }
 
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
-  const int x0 = u - half_width, y0 = v - half_width, x1 = u + half_width + 1, y1 = v + half_width + 1;
-  auto box_d = [&](const cv::Mat& s) {
-    return s.at<double>(y1, x1) - s.at<double>(y0, x1) - s.at<double>(y1, x0) + s.at<double>(y0, x0);
-  };
-  auto box_i = [&](const cv::Mat& s) { return s.at<int>(y1, x1) - s.at<int>(y0, x1) - s.at<int>(y1, x0) + s.at<int>(y0, x0); };
+  // The four integral images share one layout: one set of corner offsets serves them all.
+  const std::size_t stride = static_cast<std::size_t>(sum_.cols);
+  const std::size_t top = static_cast<std::size_t>(v - half_width) * stride, bottom = static_cast<std::size_t>(v + half_width + 1) * stride;
+  const std::size_t left = static_cast<std::size_t>(u - half_width), right = static_cast<std::size_t>(u + half_width + 1);
+  const std::size_t a = top + left, b = top + right, c = bottom + left, d = bottom + right;
+  const double* s = sum_.ptr<double>();
+  const double* q = sum_sq_.ptr<double>();
+  const int* n = count_.ptr<int>();
+  const int* below = below_.ptr<int>();
   Window w;
-  w.pixels = (x1 - x0) * (y1 - y0);
-  w.valid = box_i(count_);
-  w.below_cutoff = box_i(below_);
+  const int side = 2 * half_width + 1;
+  w.pixels = side * side;
+  w.valid = n[d] - n[b] - n[c] + n[a];
+  w.below_cutoff = below[d] - below[b] - below[c] + below[a];
   if (w.valid > 0) {
-    w.mean_m = box_d(sum_) / w.valid;
-    w.sigma_m = std::sqrt(std::max(0.0, box_d(sum_sq_) / w.valid - w.mean_m * w.mean_m));
+    w.mean_m = (s[d] - s[b] - s[c] + s[a]) / w.valid;
+    w.sigma_m = std::sqrt(std::max(0.0, (q[d] - q[b] - q[c] + q[a]) / w.valid - w.mean_m * w.mean_m));
   }
   return w;
 }
 
+// Holes: 4-connected regions of invalid pixels. A hole of at most max_area pixels whose
+// bordering valid pixels agree within max_border_range_px takes their mean disparity.
+void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled) {
+  CV_Assert(disparity.type() == CV_32FC1);
+  disparity.copyTo(*filled);
+  thread_local cv::Mat holes, labels, stats, centroids;
+  holes = disparity <= 0;
+  const int count = cv::connectedComponentsWithStats(holes, labels, stats, centroids, 4, CV_32S);
+  // Per small hole: its border's lowest, highest and summed disparities.
+  std::vector<float> low(count, std::numeric_limits<float>::max()), high(count, -1.0f);
+  std::vector<double> sum(count, 0.0);
+  std::vector<int> n(count, 0);
+  std::vector<uint8_t> small(count, 0);
+  for (int i = 1; i < count; ++i) small[i] = stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
+  const int width = disparity.cols, height = disparity.rows;
+  for (int v = 0; v < height; ++v) {
+    const float* d = disparity.ptr<float>(v);
+    const int* here = labels.ptr<int>(v);
+    const int* up = labels.ptr<int>(std::max(v - 1, 0));
+    const int* down = labels.ptr<int>(std::min(v + 1, height - 1));
+    for (int u = 0; u < width; ++u) {
+      if (!(d[u] > 0)) continue;
+      const int neighbours[4] = {u > 0 ? here[u - 1] : 0, u + 1 < width ? here[u + 1] : 0, up[u], down[u]};
+      for (int k = 0; k < 4; ++k) {
+        const int l = neighbours[k];
+        if (l <= 0 || !small[l] || (k > 0 && neighbours[k - 1] == l)) continue;
+        low[l] = std::min(low[l], d[u]);
+        high[l] = std::max(high[l], d[u]);
+        sum[l] += d[u];
+        ++n[l];
+      }
+    }
+  }
+  std::vector<float> value(count, 0.0f);
+  for (int i = 1; i < count; ++i) {
+    if (small[i] && n[i] > 0 && high[i] - low[i] <= max_border_range_px) value[i] = static_cast<float>(sum[i] / n[i]);
+  }
+  for (int v = 0; v < height; ++v) {
+    const int* l = labels.ptr<int>(v);
+    float* f = filled->ptr<float>(v);
+    for (int u = 0; u < width; ++u) {
+      if (l[u] > 0 && value[l[u]] > 0) f[u] = value[l[u]];
+    }
+  }
+}
+
 namespace {
 
-// World points and heights above the ground under every pixel with a disparity.
-void WorldPoints(const StereoPair& pair, double ground_level_m, cv::Mat* world, cv::Mat* heights, cv::Mat* valid) {
-  const cv::Mat& disparity = pair.disparity;
+// e^-x for x >= 0, to 1e-6 relative, in plain arithmetic the compiler vectorises (std::exp is a
+// library call per element): e^-x = 2^-k 2^-f with k = floor(x log2 e) and 2^-f = e^-(f ln 2)
+// by its Taylor series to degree 7 (f ln 2 < 0.7).
+inline float ExpNegative(float x) {
+  const float t = std::min(x * 1.44269504f, 125.0f);
+  const int k = static_cast<int>(t);  // t >= 0: truncation is floor
+  const float y = (t - static_cast<float>(k)) * 0.69314718f;
+  float p = 1.0f - y * (1.0f / 7);
+  p = 1.0f - y * (1.0f / 6) * p;
+  p = 1.0f - y * (1.0f / 5) * p;
+  p = 1.0f - y * (1.0f / 4) * p;
+  p = 1.0f - y * (1.0f / 3) * p;
+  p = 1.0f - y * (1.0f / 2) * p;
+  p = 1.0f - y * p;
+  const int32_t bits = (127 - k) << 23;  // 2^-k
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+// World points and heights above the ground under every pixel of `disparity` (the pair's, or
+// its hole-filled copy) that has one.
+void WorldPoints(const StereoPair& pair, const cv::Mat& disparity, double ground_level_m, cv::Mat* world,
+                 cv::Mat* heights, cv::Mat* valid) {
   const double f = pair.K_rect(0, 0), cx = pair.K_rect(0, 2), cy = pair.K_rect(1, 2);
   const double fb = f * pair.baseline_m;
   // world = R (reference_from_rect rect) + t, folded into one rotation for the rectified frame.
@@ -100,13 +197,16 @@ void WorldPoints(const StereoPair& pair, double ground_level_m, cv::Mat* world, 
   valid->create(disparity.size(), CV_8UC1);
   // The world direction of pixel (u, v) at unit rectified depth is row_start + u step: the
   // point is origin + (f b / d) (row_start + u step).
-  const Eigen::Vector3d step = world_from_rect.col(0) / f;
+  // In float: a micrometre at 30 m, and half the time of double.
+  const Eigen::Vector3f step = (world_from_rect.col(0) / f).cast<float>();
+  const Eigen::Vector3f o = origin.cast<float>();
+  const float fb_f = static_cast<float>(fb), ground = static_cast<float>(ground_level_m);
   for (int v = 0; v < disparity.rows; ++v) {
     const float* d = disparity.ptr<float>(v);
     cv::Vec3f* w = world->ptr<cv::Vec3f>(v);
     float* h = heights->ptr<float>(v);
     uint8_t* ok = valid->ptr<uint8_t>(v);
-    const Eigen::Vector3d row_start = world_from_rect * Eigen::Vector3d(-cx / f, (v - cy) / f, 1.0);
+    const Eigen::Vector3f row_start = (world_from_rect * Eigen::Vector3d(-cx / f, (v - cy) / f, 1.0)).cast<float>();
     for (int u = 0; u < disparity.cols; ++u) {
       if (!(d[u] > 0)) {
         w[u] = cv::Vec3f(nan, nan, nan);
@@ -114,9 +214,9 @@ void WorldPoints(const StereoPair& pair, double ground_level_m, cv::Mat* world, 
         ok[u] = 0;
         continue;
       }
-      const Eigen::Vector3d p = origin + (fb / d[u]) * (row_start + u * step);
-      w[u] = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-      h[u] = static_cast<float>(p.z() - ground_level_m);
+      const Eigen::Vector3f p = o + (fb_f / d[u]) * (row_start + static_cast<float>(u) * step);
+      w[u] = cv::Vec3f(p.x(), p.y(), p.z());
+      h[u] = p.z() - ground;
       ok[u] = 1;
     }
   }
@@ -124,22 +224,54 @@ void WorldPoints(const StereoPair& pair, double ground_level_m, cv::Mat* world, 
 
 }  // namespace
 
-LandingMap LandingMapper::Compute(const StereoPair& pair, double ground_level_m) const {
-  LandingMap map;
+void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, LandingMap* out) {
+  LandingMap& map = *out;
   const cv::Mat& disparity = pair.disparity;
-  map.labels = cv::Mat(disparity.size(), CV_8UC1, cv::Scalar(0));
-  map.confidence = cv::Mat(disparity.size(), CV_32FC1, cv::Scalar(0));
-  map.height_sigma_m = cv::Mat(disparity.size(), CV_32FC1, cv::Scalar(0));
-  if (disparity.empty() || pair.baseline_m <= 0) return map;
-  cv::Mat heights, valid;
-  WorldPoints(pair, ground_level_m, &map.world, &heights, &valid);
+  map.labels.create(disparity.size(), CV_8UC1);
+  map.confidence.create(disparity.size(), CV_32FC1);
+  map.height_sigma_m.create(disparity.size(), CV_32FC1);
+  map.labels.setTo(0);
+  map.confidence.setTo(0);
+  map.height_sigma_m.setTo(0);
+  map.has_best = false;
+  map.safe_pixels = 0;
+  map.best_confidence = 0;
+  if (disparity.empty() || pair.baseline_m <= 0) return;
+  cv::Mat& heights = heights_;
+  // Small holes enclosed by one surface count as that surface in the kernels' support (their
+  // world points stay NaN and they get no label: nothing was measured there).
+  const cv::Mat* support_disparity = &disparity;
+  if (options_.max_hole_px > 0) {
+    FillSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &filled_);
+    support_disparity = &filled_;
+  }
+  WorldPoints(pair, *support_disparity, ground_level_m, &map.world, &heights_, &valid_);
+  if (support_disparity != &disparity) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int v = 0; v < disparity.rows; ++v) {
+      const float* d = disparity.ptr<float>(v);
+      cv::Vec3f* w = map.world.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < disparity.cols; ++u) {
+        if (!(d[u] > 0)) w[u] = cv::Vec3f(nan, nan, nan);
+      }
+    }
+  }
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
   const double h = std::max(pair.world_from_reference.translation.z() - ground_level_m, 1e-3);
   const double kernel_per_disparity = KernelHalfWidthPx(options_.vehicle_radius_m, z_acc, pair.K_rect(0, 0), h, 1.0);
-  const double sigma0 = options_.confidence_sigma_factor * z_acc;
-  const KernelStatistics stats(heights, valid, options_.ground_cutoff_m);
+  // sigma0 at depth Z is the target accuracy there, factor z_acc (Z / h)^2 (the depth resolution
+  // grows with Z^2), so 1 / (2 sigma0^2) = exponent_at_ground (d / d_ground)^4.
+  const double sigma0_ground = options_.confidence_sigma_factor * z_acc;
+  const float exponent_at_ground = static_cast<float>(1.0 / (2 * sigma0_ground * sigma0_ground));
+  const float inverse_ground_disparity = static_cast<float>(h / (pair.K_rect(0, 0) * pair.baseline_m));
+  stats_.Reset(heights_, valid_, options_.ground_cutoff_m);
+  const KernelStatistics& stats = stats_;
   const int width = disparity.cols, height = disparity.rows;
+  const float cutoff = static_cast<float>(options_.ground_cutoff_m);
+  exponent_.assign(width, 0.0f);
+  has_window_.assign(width, 0.0f);
+  supported_.assign(width, 0);
   float best = -1;
   for (int v = 0; v < height; ++v) {
     const float* d = disparity.ptr<float>(v);
@@ -147,9 +279,13 @@ LandingMap LandingMapper::Compute(const StereoPair& pair, double ground_level_m)
     uint8_t* label = map.labels.ptr<uint8_t>(v);
     float* confidence = map.confidence.ptr<float>(v);
     float* sigma = map.height_sigma_m.ptr<float>(v);
+    // 1. Window statistics of every rooftop pixel whose window lies in the image; the
+    //    confidence's exponent is kept for a whole-row pass (kUnsafe marks "has a window" here).
     for (int u = 0; u < width; ++u) {
+      exponent_[u] = 0.0f;
+      has_window_[u] = 0.0f;
       if (!(d[u] > 0)) continue;
-      if (z[u] < options_.ground_cutoff_m) {
+      if (z[u] < cutoff) {
         label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
         continue;
       }
@@ -160,19 +296,25 @@ LandingMap LandingMapper::Compute(const StereoPair& pair, double ground_level_m)
       }
       const KernelStatistics::Window w = stats.At(u, v, n);
       sigma[u] = static_cast<float>(w.sigma_m);
-      // The confidence of every rooftop window (the map shows it even where the site is too small).
-      const double c = std::exp(-w.sigma_m * w.sigma_m / (2 * sigma0 * sigma0));
-      confidence[u] = static_cast<float>(c);
+      const float q = d[u] * inverse_ground_disparity, q2 = q * q;
+      exponent_[u] = static_cast<float>(w.sigma_m * w.sigma_m) * exponent_at_ground * q2 * q2;
       // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
       // footprint reaching past the roof's edge) both count against it.
-      if (w.valid - w.below_cutoff < options_.min_valid_fraction * w.pixels) {
+      supported_[u] = w.valid - w.below_cutoff >= options_.min_valid_fraction * w.pixels;
+      label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
+      has_window_[u] = 1.0f;
+    }
+    // 2. The confidence of every rooftop window (shown even where the site is too small), in a
+    //    loop the compiler vectorises.
+    for (int u = 0; u < width; ++u) confidence[u] = ExpNegative(exponent_[u]) * has_window_[u];
+    // 3. Labels: too small, unsafe or safe; the best safe pixel.
+    for (int u = 0; u < width; ++u) {
+      if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
+      if (!supported_[u]) {
         label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
         continue;
       }
-      if (c < options_.min_safe_confidence) {
-        label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
-        continue;
-      }
+      if (confidence[u] < options_.min_safe_confidence) continue;
       label[u] = static_cast<uint8_t>(LandingLabel::kSafe);
       ++map.safe_pixels;
       if (confidence[u] > best) {
@@ -188,7 +330,6 @@ LandingMap LandingMapper::Compute(const StereoPair& pair, double ground_level_m)
     map.best_world_m = Eigen::Vector3d(p[0], p[1], p[2]);
     map.best_height_m = p[2] - ground_level_m;
   }
-  return map;
 }
 
 cv::Mat RenderLandingMap(const cv::Mat& grey, const LandingMap& map) {

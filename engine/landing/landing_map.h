@@ -13,22 +13,27 @@
 //                                              altitude, f the rectified focal length)
 //   statistics   over the window: the share of valid pixels, the count below the cut-off and the
 //                standard deviation sigma of the heights, each O(1) from integral images
-//   confidence   c = exp(-sigma^2 / (2 sigma0^2)), sigma0 = confidence_sigma_factor z_acc: a level
-//                plane measured with the target accuracy keeps c >= 0.6, a roof edge (27 cm over a
-//                3 cm accuracy) falls below 1e-3
+//   confidence   c = exp(-sigma^2 / (2 sigma0^2)), sigma0 = confidence_sigma_factor z_acc (Z / h)^2:
+//                the target accuracy at the pixel's own depth Z = f b / d (the depth resolution
+//                grows as Z^2; a roof at half the altitude is measured four times finer than the
+//                ground). A level plane measured with that accuracy keeps c >= 0.6; an obstacle
+//                or an edge several times higher falls towards 0
 // Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, or
 // under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
 // the matcher has already disabled pixels within half a window of a disparity edge — and a
-// footprint reaching past the roof's edge takes in pixels below the cut-off): insufficient space.
+// footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
+// by one surface count as that surface, see max_hole_px): insufficient space.
 // c < min_safe_confidence: on rooftop but unsafe. Otherwise safe.
 //
 //   LandingMapper mapper(options.landing);
-//   LandingMap map = mapper.Compute(pair, options.stereo.ground_level_m);
+//   LandingMap map;
+//   mapper.Compute(pair, options.stereo.ground_level_m, &map);  // per frame, buffers reused
 //   if (map.has_best) { ... map.best_px, map.best_world_m, map.best_confidence ... }
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -49,10 +54,16 @@ struct LandingMapOptions {
   // z_acc of Eq. 1 and of the confidence's scale; 0: the pair's own target (what the pair
   // selection aimed for).
   double depth_accuracy_m = 0.0;
-  // sigma0 = confidence_sigma_factor * z_acc in c = exp(-sigma^2 / (2 sigma0^2)).
+  // sigma0 = confidence_sigma_factor * z_acc (Z / h)^2 in c = exp(-sigma^2 / (2 sigma0^2)).
   double confidence_sigma_factor = 1.0;
   // A rooftop pixel is safe at this confidence or above.
   double min_safe_confidence = 0.5;
+  // SAD leaves scattered holes of a few pixels in a textured surface (ambiguous or inconsistent
+  // matches). A hole of at most max_hole_px pixels whose border agrees within
+  // max_hole_border_range_px is enclosed by one surface and counts as its support; larger holes
+  // and holes at an edge stay missing data. 0: every hole is missing data (the paper).
+  int max_hole_px = 64;
+  double max_hole_border_range_px = 1.0;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
@@ -84,6 +95,11 @@ struct LandingMap {
   int safe_pixels = 0;
 };
 
+// Copies `disparity` (CV_32FC1, 0 invalid) into *filled with every 4-connected hole of at most
+// max_area pixels whose bordering valid disparities span at most max_border_range_px set to
+// their mean.
+void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
+
 // Eq. 1: the kernel's half-width in pixels.
 double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
                          double disparity_px);
@@ -92,7 +108,12 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
 // (m above the ground); `valid`: CV_8UC1 (non-zero where the height is known).
 class KernelStatistics {
  public:
-  KernelStatistics(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
+  KernelStatistics() = default;
+  KernelStatistics(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
+    Reset(heights, valid, ground_cutoff_m);
+  }
+  // Rebuilds the integral images for new data, reusing their buffers.
+  void Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
   struct Window {
     int pixels = 0;        // in the window
     int valid = 0;         // with a height
@@ -106,15 +127,27 @@ class KernelStatistics {
   cv::Mat sum_, sum_sq_, count_, below_;  // (rows + 1) x (cols + 1) integral images
 };
 
+// One mapper per thread: it keeps its scratch buffers between frames (fresh pages for the dozen
+// megabytes of a frame's integral images cost more than the map itself on a virtual machine).
 class LandingMapper {
  public:
   explicit LandingMapper(const LandingMapOptions& options) : options_(options) {}
-  // `ground_level_m`: world z of the ground.
-  LandingMap Compute(const StereoPair& pair, double ground_level_m) const;
+  // `ground_level_m`: world z of the ground. Writes into *map, reusing its buffers.
+  void Compute(const StereoPair& pair, double ground_level_m, LandingMap* map);
+  LandingMap Compute(const StereoPair& pair, double ground_level_m) {
+    LandingMap map;
+    Compute(pair, ground_level_m, &map);
+    return map;
+  }
   const LandingMapOptions& options() const { return options_; }
 
  private:
   LandingMapOptions options_;
+  cv::Mat heights_, valid_, filled_;
+  KernelStatistics stats_;
+  std::vector<float> exponent_;    // one row's confidence exponents
+  std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
+  std::vector<uint8_t> supported_;  // one row's support test
 };
 
 // The labels in the paper's colours over the dimmed grey image, the best point marked with a

@@ -57,7 +57,8 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   report->session_name = session.name;
   StereoFrontEnd front(session.camera, options_.stereo);
   StereoEvaluator evaluator(session, options_.stereo.matcher.num_disparities);
-  const LandingMapper mapper(options_.landing);
+  LandingMapper mapper(options_.landing);
+  LandingMap map;  // one per run: its buffers are reused frame after frame
   // The truth's own cut-off separates rooftop from ground when judging the maps.
   std::optional<LandingEvaluator> landing_evaluator;
   if (session.ground_truth) landing_evaluator.emplace(session, session.ground_truth->ground_cutoff_m);
@@ -77,10 +78,9 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     const StereoPair pair = front.Process(i, image, frame.world_from_camera);
     ++stereo.frames;
     report->timings_ms["stereo_front_end"].push_back(pair.timings.total_ms());
-    LandingMap map;
     if (pair.valid) {
       const auto map_start = std::chrono::steady_clock::now();
-      map = mapper.Compute(pair, options_.stereo.ground_level_m);
+      mapper.Compute(pair, options_.stereo.ground_level_m, &map);
       report->timings_ms["landing_map"].push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start).count());
       ++landing.frames_mapped;

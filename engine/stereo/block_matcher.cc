@@ -489,6 +489,10 @@ void BlockMatcher::MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y
       case 32: return MatchBandAvx2<2>(options_, left, reversed, y_first, y_last, d0, disparity);
       case 48: return MatchBandAvx2<3>(options_, left, reversed, y_first, y_last, d0, disparity);
       case 64: return MatchBandAvx2<4>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 80: return MatchBandAvx2<5>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 96: return MatchBandAvx2<6>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 112: return MatchBandAvx2<7>(options_, left, reversed, y_first, y_last, d0, disparity);
+      case 128: return MatchBandAvx2<8>(options_, left, reversed, y_first, y_last, d0, disparity);
       default: break;
     }
   }

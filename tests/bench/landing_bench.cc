@@ -47,10 +47,11 @@ void BM_LandingMap(benchmark::State& state) {
   LandingMapOptions options;
   options.vehicle_radius_m = 0.35;  // the building scenario's vehicle
   options.ground_cutoff_m = 1.0;
-  const LandingMapper mapper(options);
+  LandingMapper mapper(options);
+  LandingMap map;  // reused, as the pipeline does
   int safe = 0;
   for (auto _ : state) {
-    const LandingMap map = mapper.Compute(pair, 0.0);
+    mapper.Compute(pair, 0.0, &map);
     safe = map.safe_pixels;
     benchmark::DoNotOptimize(map.labels.data);
   }

@@ -195,6 +195,24 @@ TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
   EXPECT_LT(previous, 0.9);
 }
 
+TEST(LandingMapTest, FillsOnlySmallHolesEnclosedByOneSurface) {
+  // A plane of disparity 40 + x / 20 with three holes: small inside the plane, large inside
+  // the plane, and small on a step of 5 px.
+  cv::Mat d(60, 90, CV_32FC1);
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u) d.at<float>(v, u) = 40.0f + u / 20.0f + (u >= 60 ? 5.0f : 0.0f);
+  d(cv::Rect(10, 10, 3, 3)).setTo(0);   // 9 px in the plane
+  d(cv::Rect(25, 30, 12, 12)).setTo(0);  // 144 px in the plane
+  d(cv::Rect(59, 20, 2, 3)).setTo(0);   // 6 px astride the step
+  cv::Mat filled;
+  FillSmallHoles(d, 64, 1.0, &filled);
+  EXPECT_NEAR(filled.at<float>(11, 11), 40.0f + 11 / 20.0f, 0.1);
+  EXPECT_EQ(filled.at<float>(35, 30), 0.0f);
+  EXPECT_EQ(filled.at<float>(21, 59), 0.0f);
+  EXPECT_EQ(cv::countNonZero(filled == 0), 144 + 6);
+  EXPECT_EQ(filled.at<float>(0, 0), d.at<float>(0, 0));  // measured pixels are untouched
+}
+
 TEST(LandingMapTest, ColoursFollowThePaper) {
   EXPECT_EQ(LabelColourBgr(LandingLabel::kBelowRooftop), cv::Vec3b(0, 190, 0));  // green
   EXPECT_GT(LabelColourBgr(LandingLabel::kUnsafe)[2], 200);                     // red

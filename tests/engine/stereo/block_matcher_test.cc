@@ -111,7 +111,7 @@ cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_dispari
 }
 
 // Both kernels (the AVX2 one where the processor has it, and the generic one), spans of one to
-// four 16-lane vectors, and a span past any vector width.
+// eight 16-lane vectors, and a span past the vector kernel.
 class BlockMatcherKernelTest : public ::testing::TestWithParam<bool> {
  protected:
   void SetUp() override { SetBlockMatcherSimd(GetParam()); }
@@ -153,18 +153,18 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
 
 TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
   cv::RNG random(11);
-  cv::Mat left(30, 160, CV_8UC1), right(30, 160, CV_8UC1);
+  cv::Mat left(30, 220, CV_8UC1), right(30, 220, CV_8UC1);
   random.fill(left, cv::RNG::UNIFORM, 0, 256);
   random.fill(right, cv::RNG::UNIFORM, 0, 256);
   BlockMatcherOptions o;
-  o.num_disparities = 80;
+  o.num_disparities = 144;
   o.lr_max_diff_px = -1;
   o.speckle_window_px = 0;
   o.median_px = 0;
   o.edge_guard = false;
   o.uniqueness_percent = 3;
-  // Spans of 80 (generic only), 64, 48, 32 and 16 disparities.
-  for (int min_disparity : {0, 16, 32, 48, 64}) {
+  // Spans of 144 (generic only) and 128 down to 16 disparities.
+  for (int min_disparity : {0, 16, 32, 48, 64, 80, 96, 112, 128}) {
     cv::Mat disparity;
     BlockMatcher(o).Compute(left, right, &disparity, min_disparity);
     const cv::Mat expected = BruteForceSad(PrefilterForMatching(left, o), PrefilterForMatching(right, o), min_disparity,
