@@ -28,6 +28,11 @@ class ReplayTest : public ::testing::Test {
     options.frames = 90;  // the middle of the pass: 3 s around the box
     options.seed = 3;
     ASSERT_TRUE(sim::SimulateSession(box, options, dir_->File("box"), false, nullptr, CancelToken()).ok());
+    // The same flight with exact estimator poses: the landing maps judged apart from the scale,
+    // which 3 s of flight are too short to settle (the stereo test above holds it).
+    options.position_noise_m = 0;
+    options.rotation_noise_deg = 0;
+    ASSERT_TRUE(sim::SimulateSession(box, options, dir_->File("box-exact"), false, nullptr, CancelToken()).ok());
   }
   static void TearDownTestSuite() { delete dir_; }
   static testing::TempDir* dir_;
@@ -80,6 +85,52 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   EXPECT_TRUE(doc["timing_ms"]["stereo_front_end"]["median"].is_number());
   PipelineOptions again;
   EXPECT_TRUE(ReadOptionsFile(out + "/options.json", &again).ok());  // the run can be repeated
+}
+
+// The landing maps on the short box flight with exact poses, set up as Table II's box rows
+// (3 cm at ground level, the truth's 13 cm vehicle and 20 cm cut-off, a range that holds the
+// box top): every pair gets a map, the box is found in most frames and the ground never, and
+// the best point's height is the box's within the depth accuracy.
+TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
+  ValidationReport validation;
+  const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
+  ASSERT_TRUE(session.has_value());
+  PipelineOptions options;
+  options.stereo.target_depth_accuracy_m = 0.03;
+  options.stereo.matcher.num_disparities = 112;
+  options.landing.vehicle_radius_m = 0.13;
+  options.landing.ground_cutoff_m = 0.20;
+  struct Maps : PipelineObserver {
+    int stereo = 0, maps = 0;
+    void OnFrame(const FrameResult& frame) override {
+      stereo += frame.stereo->valid;
+      maps += frame.landing != nullptr;
+      if (frame.landing) {
+        EXPECT_EQ(frame.landing->labels.size(), frame.stereo->disparity.size());
+      }
+    }
+  } observer;
+  Pipeline pipeline(options);
+  ReplayReport report;
+  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &report).ok());
+  EXPECT_EQ(observer.maps, observer.stereo);
+  EXPECT_EQ(report.landing.frames_mapped, report.stereo.pairs_used);
+  const LandingEvaluation& e = report.evaluation;
+  ASSERT_TRUE(e.has_ground_truth);
+  EXPECT_GT(e.frames_visible, 20);
+  EXPECT_GE(e.success_rate, 0.5);
+  EXPECT_LE(e.fp_rate, 0.0005);  // the bound
+  EXPECT_LT(e.fn_rate, 1.0);
+  EXPECT_LE(e.best_point_height_error_m, 0.03);  // within the depth accuracy
+  ASSERT_TRUE(report.landing.has_best);
+  EXPECT_NEAR(report.landing.best_world_m.z(), 0.27, 0.05);  // on the box top
+  EXPECT_LT(report.landing.best_world_m.head<2>().norm(), 0.285);
+  const auto doc = nlohmann::json::parse(ReplayReportToJson(report));
+  for (const char* key : {"frames_visible", "frames_successful", "success_rate", "fp_rate", "fn_rate",
+                          "best_point_height_error_m"}) {
+    EXPECT_TRUE(doc["evaluation"].contains(key)) << key;
+  }
+  EXPECT_TRUE(doc["timing_ms"]["landing_map"]["median"].is_number());
 }
 
 TEST_F(ReplayTest, CancelStopsTheRun) {
