@@ -16,6 +16,7 @@ void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("depth_accuracy_m", depth_accuracy_m, {"m", "z_acc of Eq. 1 and the confidence's scale; 0: the pair's own target", 0, 100});
   v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc (Z / h)^2 (the target accuracy at the pixel's depth Z) in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
   v.Field("min_safe_confidence", min_safe_confidence, {"", "Rooftop pixels at this confidence or above are safe", 0, 1});
+  v.Field("max_rise_accuracies", max_rise_accuracies, {"", "No point of the footprint may leave its mean height by more than this many depth accuracies at its depth, z_acc (Z / h)^2 (an obstacle); 0: off", 0, 100});
   v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
   v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
 }
@@ -161,11 +162,16 @@ void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
 
 namespace {
 
-// e^-x for x >= 0, to 1e-6 relative, in plain arithmetic the compiler vectorises (std::exp is a
+// The confidence exponent of a footprint with an obstacle: e^-40, zero for every purpose; and
+// the largest exponent ExpNegative takes (its 2^-k must stay a normal float).
+constexpr float kObstacleExponent = 40.0f;
+constexpr float kMaxExponent = 80.0f;
+
+// e^-x for 0 <= x <= kMaxExponent, to 1e-6 relative, in plain arithmetic the compiler vectorises (std::exp is a
 // library call per element): e^-x = 2^-k 2^-f with k = floor(x log2 e) and 2^-f = e^-(f ln 2)
 // by its Taylor series to degree 7 (f ln 2 < 0.7).
 inline float ExpNegative(float x) {
-  const float t = std::min(x * 1.44269504f, 125.0f);
+  const float t = x * 1.44269504f;  // the caller keeps x <= kMaxExponent: no clamp, no branch
   const int k = static_cast<int>(t);  // t >= 0: truncation is floor
   const float y = (t - static_cast<float>(k)) * 0.69314718f;
   float p = 1.0f - y * (1.0f / 7);
@@ -175,10 +181,7 @@ inline float ExpNegative(float x) {
   p = 1.0f - y * (1.0f / 3) * p;
   p = 1.0f - y * (1.0f / 2) * p;
   p = 1.0f - y * p;
-  const int32_t bits = (127 - k) << 23;  // 2^-k
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
+  return p * __builtin_bit_cast(float, (127 - k) << 23);  // 2^-k
 }
 
 // World points and heights above the ground under every pixel of `disparity` (the pair's, or
@@ -265,7 +268,11 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const double sigma0_ground = options_.confidence_sigma_factor * z_acc;
   const float exponent_at_ground = static_cast<float>(1.0 / (2 * sigma0_ground * sigma0_ground));
   const float inverse_ground_disparity = static_cast<float>(h / (pair.K_rect(0, 0) * pair.baseline_m));
+  const float max_rise2_at_ground =
+      static_cast<float>(std::pow(options_.max_rise_accuracies * z_acc, 2));
   stats_.Reset(heights_, valid_, options_.ground_cutoff_m);
+  const bool rise_guard = options_.max_rise_accuracies > 0;
+  if (rise_guard) RiseExtremes(disparity, kernel_per_disparity);
   const KernelStatistics& stats = stats_;
   const int width = disparity.cols, height = disparity.rows;
   const float cutoff = static_cast<float>(options_.ground_cutoff_m);
@@ -297,7 +304,15 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
       const KernelStatistics::Window w = stats.At(u, v, n);
       sigma[u] = static_cast<float>(w.sigma_m);
       const float q = d[u] * inverse_ground_disparity, q2 = q * q;
-      exponent_[u] = static_cast<float>(w.sigma_m * w.sigma_m) * exponent_at_ground * q2 * q2;
+      exponent_[u] = std::min(static_cast<float>(w.sigma_m * w.sigma_m) * exponent_at_ground * q2 * q2, kMaxExponent);
+      if (rise_guard) {
+        // An obstacle (or a drop) in the footprint, however small a share of it: no point may
+        // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
+        const float rise_limit2 = max_rise2_at_ground / (q2 * q2);
+        const float mean = static_cast<float>(w.mean_m);
+        const float up = highest_.at<float>(v, u) - mean, down = mean - lowest_.at<float>(v, u);
+        if (up * up > rise_limit2 || down * down > rise_limit2) exponent_[u] = kObstacleExponent;
+      }
       // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
       // footprint reaching past the roof's edge) both count against it.
       supported_[u] = w.valid - w.below_cutoff >= options_.min_valid_fraction * w.pixels;
@@ -306,7 +321,10 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     }
     // 2. The confidence of every rooftop window (shown even where the site is too small), in a
     //    loop the compiler vectorises.
-    for (int u = 0; u < width; ++u) confidence[u] = ExpNegative(exponent_[u]) * has_window_[u];
+    const float* __restrict exponent = exponent_.data();
+    const float* __restrict has_window = has_window_.data();
+    float* __restrict c = confidence;
+    for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent[u]) * has_window[u];
     // 3. Labels: too small, unsafe or safe; the best safe pixel.
     for (int u = 0; u < width; ++u) {
       if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
@@ -330,6 +348,102 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     map.best_world_m = Eigen::Vector3d(p[0], p[1], p[2]);
     map.best_height_m = p[2] - ground_level_m;
   }
+}
+
+namespace {
+
+// One line of the van Herk / Gil-Werman running extreme: out[i] = op over in[i .. i + k) for a
+// line already padded with the neutral value, in three comparisons per element whatever k.
+template <typename Op>
+void RunningExtreme(const float* in, int length, int k, float* forward, float* backward, float* out, Op op) {
+  for (int b = 0; b < length; b += k) {
+    const int e = std::min(b + k, length);
+    forward[b] = in[b];
+    for (int i = b + 1; i < e; ++i) forward[i] = op(forward[i - 1], in[i]);
+    backward[e - 1] = in[e - 1];
+    for (int i = e - 2; i >= b; --i) backward[i] = op(backward[i + 1], in[i]);
+  }
+  for (int i = 0; i + k <= length; ++i) out[i] = op(backward[i], forward[i + k - 1]);
+}
+
+template <typename Op>
+void SquareExtremeImpl(const cv::Mat& in, int n, float neutral, Op op, cv::Mat* out) {
+  const int rows = in.rows, cols = in.cols, k = 2 * n + 1;
+  cv::Mat horizontal(rows, cols, CV_32FC1);
+  std::vector<float> line(cols + 2 * n, neutral), forward(line.size()), backward(line.size());
+  for (int v = 0; v < rows; ++v) {
+    std::copy(in.ptr<float>(v), in.ptr<float>(v) + cols, line.begin() + n);
+    RunningExtreme(line.data(), static_cast<int>(line.size()), k, forward.data(), backward.data(),
+                   horizontal.ptr<float>(v), op);
+  }
+  // Vertically, whole rows at a time (the inner loops run along x and vectorise).
+  out->create(rows, cols, CV_32FC1);
+  const int length = rows + 2 * n;
+  auto row = [&](int i) -> const float* { return i < n || i >= n + rows ? nullptr : horizontal.ptr<float>(i - n); };
+  std::vector<float> neutral_row(cols, neutral);
+  cv::Mat f(length, cols, CV_32FC1), g(length, cols, CV_32FC1);
+  for (int b = 0; b < length; b += k) {
+    const int e = std::min(b + k, length);
+    auto src = [&](int i) { const float* r = row(i); return r ? r : neutral_row.data(); };
+    std::copy(src(b), src(b) + cols, f.ptr<float>(b));
+    for (int i = b + 1; i < e; ++i) {
+      const float *prev = f.ptr<float>(i - 1), *cur = src(i);
+      float* dst = f.ptr<float>(i);
+      for (int u = 0; u < cols; ++u) dst[u] = op(prev[u], cur[u]);
+    }
+    std::copy(src(e - 1), src(e - 1) + cols, g.ptr<float>(e - 1));
+    for (int i = e - 2; i >= b; --i) {
+      const float *next = g.ptr<float>(i + 1), *cur = src(i);
+      float* dst = g.ptr<float>(i);
+      for (int u = 0; u < cols; ++u) dst[u] = op(next[u], cur[u]);
+    }
+  }
+  for (int v = 0; v < rows; ++v) {
+    const float *a = g.ptr<float>(v), *b = f.ptr<float>(v + k - 1);
+    float* dst = out->ptr<float>(v);
+    for (int u = 0; u < cols; ++u) dst[u] = op(a[u], b[u]);
+  }
+}
+
+}  // namespace
+
+void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out) {
+  CV_Assert(in.type() == CV_32FC1 && n >= 0);
+  SquareExtremeImpl(in, n, -std::numeric_limits<float>::max(), [](float a, float b) { return std::max(a, b); }, out);
+}
+
+void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out) {
+  CV_Assert(in.type() == CV_32FC1 && n >= 0);
+  SquareExtremeImpl(in, n, std::numeric_limits<float>::max(), [](float a, float b) { return std::min(a, b); }, out);
+}
+
+// The highest and lowest valid height over a square of the largest rooftop kernel around each
+// pixel (a larger window than a pixel's own is conservative: it sees obstacles a little sooner).
+void LandingMapper::RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity) {
+  float highest_disparity = 0;
+  for (int v = 0; v < disparity.rows; ++v) {
+    const float* d = disparity.ptr<float>(v);
+    const float* z = heights_.ptr<float>(v);
+    for (int u = 0; u < disparity.cols; ++u) {
+      if (d[u] > highest_disparity && z[u] >= options_.ground_cutoff_m) highest_disparity = d[u];
+    }
+  }
+  const int n = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity));
+  // Invalid pixels take no part: the lowest value for the maximum, the highest for the minimum.
+  high_input_.create(heights_.size(), CV_32FC1);
+  low_input_.create(heights_.size(), CV_32FC1);
+  for (int v = 0; v < heights_.rows; ++v) {
+    const float* z = heights_.ptr<float>(v);
+    const uint8_t* ok = valid_.ptr<uint8_t>(v);
+    float* hi = high_input_.ptr<float>(v);
+    float* lo = low_input_.ptr<float>(v);
+    for (int u = 0; u < heights_.cols; ++u) {
+      hi[u] = ok[u] ? z[u] : -1e9f;
+      lo[u] = ok[u] ? z[u] : 1e9f;
+    }
+  }
+  SquareMaximum(high_input_, n, &highest_);
+  SquareMinimum(low_input_, n, &lowest_);
 }
 
 cv::Mat RenderLandingMap(const cv::Mat& grey, const LandingMap& map) {

@@ -23,7 +23,9 @@
 // the matcher has already disabled pixels within half a window of a disparity edge — and a
 // footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
 // by one surface count as that surface, see max_hole_px): insufficient space.
-// c < min_safe_confidence: on rooftop but unsafe. Otherwise safe.
+// c < min_safe_confidence, or a point of the footprint more than max_rise_accuracies z_acc (Z / h)^2
+// above or below its mean (an obstacle however thin; its confidence is then 0): on rooftop but
+// unsafe. Otherwise safe.
 //
 //   LandingMapper mapper(options.landing);
 //   LandingMap map;
@@ -58,6 +60,10 @@ struct LandingMapOptions {
   double confidence_sigma_factor = 1.0;
   // A rooftop pixel is safe at this confidence or above.
   double min_safe_confidence = 0.5;
+  // The height spread misses an obstacle that fills only a sliver of the footprint (a parapet
+  // at its edge): no valid point of the footprint may rise above, or fall below, its mean height
+  // by more than this many target depth accuracies at the pixel's depth, z_acc (Z / h)^2. 0: off.
+  double max_rise_accuracies = 1.0;
   // SAD leaves scattered holes of a few pixels in a textured surface (ambiguous or inconsistent
   // matches). A hole of at most max_hole_px pixels whose border agrees within
   // max_hole_border_range_px is enclosed by one surface and counts as its support; larger holes
@@ -99,6 +105,12 @@ struct LandingMap {
 // max_area pixels whose bordering valid disparities span at most max_border_range_px set to
 // their mean.
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
+
+// The maximum (minimum) of `in` (CV_32FC1) over the square of half-width n around each pixel,
+// outside the image ignored: the van Herk / Gil-Werman filter, O(1) per pixel for any n (what
+// cv::dilate / cv::erode with a rectangle give, at a cost that grows with the rectangle).
+void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out);
+void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out);
 
 // Eq. 1: the kernel's half-width in pixels.
 double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
@@ -143,7 +155,10 @@ class LandingMapper {
 
  private:
   LandingMapOptions options_;
+  void RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity);
+
   cv::Mat heights_, valid_, filled_;
+  cv::Mat high_input_, low_input_, highest_, lowest_;  // the rise guard's max / min filters
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0

@@ -33,6 +33,7 @@ void BlockMatcherOptions::VisitFields(OptionsVisitor& v) {
   v.Field("window", window, {"px", "Odd width of the square SAD window (the paper's SAD5: 5)", 3, 21});
   v.Field("prefilter", prefilter, FieldSpec::OneOf("Image prefilter before SAD: xsobel (as StereoBM) or none", {"xsobel", "none"}));
   v.Field("prefilter_cap", prefilter_cap, {"", "Clip of the x-Sobel response", 1, 127});
+  v.Field("presmooth_sigma_px", presmooth_sigma_px, {"px", "Gaussian blur of both views before the prefilter (evens out resampling blur); 0: off", 0, 5});
   v.Field("uniqueness_percent", uniqueness_percent, {"%", "Margin by which the best cost must beat the others", 0, 100});
   v.Field("texture_threshold", texture_threshold, {"", "Minimum prefiltered texture in the window; 0 off", 0, 100000});
   v.Field("lr_max_diff_px", lr_max_diff_px, {"px", "Left-right consistency tolerance; negative: off", -1, 16});
@@ -100,7 +101,14 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
   const int n = options_.num_disparities;
   const int span = std::min(n, (n - std::clamp(min_disparity, 0, n - 3) + 15) / 16 * 16);
   const int d0 = n - span;
-  MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), d0, disparity);
+  if (options_.presmooth_sigma_px > 0) {
+    cv::Mat l, r;
+    cv::GaussianBlur(left, l, cv::Size(0, 0), options_.presmooth_sigma_px);
+    cv::GaussianBlur(right, r, cv::Size(0, 0), options_.presmooth_sigma_px);
+    MatchRows(PrefilterForMatching(l, options_), PrefilterForMatching(r, options_), d0, disparity);
+  } else {
+    MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), d0, disparity);
+  }
   // An isolated wrong disparity in a smooth surface would otherwise survive speckle removal
   // (it is connected to its neighbours) and then cost the edge guard a whole window around it.
   if (options_.median_px > 0) MedianOfValid(options_.median_px, disparity);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/options.h"
 
@@ -173,7 +174,25 @@ TEST_F(ConstructedRoof, SafeAreaKeepsTheVehicleRadiusFromTheEdge) {
   EXPECT_GT(safe, 5000);
 }
 
+// A footprint that takes in a sliver of the obstacle: its height spread is small, so only the
+// rise guard finds it (the spread test is made lenient here to show the guard on its own).
+TEST_F(ConstructedRoof, RiseGuardCatchesAnObstacleAtTheFootprintsEdge) {
+  options_.confidence_sigma_factor = 10;
+  // The obstacle's near edge in the image (its top is nearer, so it looks displaced), and a
+  // roof point whose window (half-width 30 px: r f / Z) takes in its three nearest rows.
+  const int edge_v = Pixel(-0.5, 0.4, kRoof + 0.5).y;
+  const double y = (kCy - (edge_v + 30 - 3)) * (kAltitude - kRoof) / kF;
+  options_.max_rise_accuracies = 0;
+  EXPECT_EQ(LabelAt(LandingMapper(options_).Compute(pair_, 0.0), -0.5, y), LandingLabel::kSafe);
+  options_.max_rise_accuracies = 3;
+  const LandingMap guarded = LandingMapper(options_).Compute(pair_, 0.0);
+  EXPECT_EQ(LabelAt(guarded, -0.5, y), LandingLabel::kUnsafe);
+  EXPECT_LT(guarded.confidence.at<float>(Pixel(-0.5, y)), 1e-6);
+  EXPECT_EQ(LabelAt(guarded, 0.0, 0.0), LandingLabel::kSafe);  // the open roof stays safe
+}
+
 TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
+  options_.max_rise_accuracies = 0;  // the spread's confidence alone
   cv::RNG random(4);
   LandingMapper mapper(options_);
   double previous = 2;
@@ -193,6 +212,23 @@ TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
   }
   // 1.5 px of disparity noise at d = 167 px is 2.7 cm of height noise, against sigma0 = 5 cm.
   EXPECT_LT(previous, 0.9);
+}
+
+TEST(LandingMapTest, SquareExtremesEqualOpenCvMorphology) {
+  cv::RNG random(12);
+  for (int trial = 0; trial < 12; ++trial) {
+    cv::Mat in(random.uniform(1, 60), random.uniform(1, 90), CV_32FC1);
+    random.fill(in, cv::RNG::UNIFORM, -5.0, 5.0);
+    const int n = random.uniform(0, 40);
+    const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * n + 1, 2 * n + 1));
+    cv::Mat expected_max, expected_min, max, min;
+    cv::dilate(in, expected_max, square, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, -1e30);
+    cv::erode(in, expected_min, square, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 1e30);
+    SquareMaximum(in, n, &max);
+    SquareMinimum(in, n, &min);
+    EXPECT_EQ(cv::norm(max, expected_max, cv::NORM_INF), 0) << in.size() << " n " << n;
+    EXPECT_EQ(cv::norm(min, expected_min, cv::NORM_INF), 0) << in.size() << " n " << n;
+  }
 }
 
 TEST(LandingMapTest, FillsOnlySmallHolesEnclosedByOneSurface) {
