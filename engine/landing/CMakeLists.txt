@@ -2,3 +2,6 @@ perch_engine_module(landing
   SOURCES landing_map.cc landing_evaluation.cc
   PUBLIC_DEPS perch::stereo perch::session opencv_core
   PRIVATE_DEPS opencv_imgproc)
+# The per-pixel loops vectorise only when sqrt need not set errno and float compares need not
+# trap (the engine reads neither).
+target_compile_options(perch_landing PRIVATE -fno-math-errno -fno-trapping-math)

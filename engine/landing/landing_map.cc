@@ -92,6 +92,22 @@ void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, doubl
   }
 }
 
+void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum,
+                            double* sum_sq) const {
+  const int top = v - n, bottom = v + n + 1;
+  const double *s_top = sum_.ptr<double>(top), *s_bottom = sum_.ptr<double>(bottom);
+  const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
+  const int *c_top = count_.ptr<int>(top), *c_bottom = count_.ptr<int>(bottom);
+  const int *b_top = below_.ptr<int>(top), *b_bottom = below_.ptr<int>(bottom);
+  for (int u = u_begin; u < u_end; ++u) {
+    const int l = u - n, r = u + n + 1;
+    valid[u] = c_bottom[r] - c_top[r] - c_bottom[l] + c_top[l];
+    below[u] = b_bottom[r] - b_top[r] - b_bottom[l] + b_top[l];
+    sum[u] = s_bottom[r] - s_top[r] - s_bottom[l] + s_top[l];
+    sum_sq[u] = q_bottom[r] - q_top[r] - q_bottom[l] + q_top[l];
+  }
+}
+
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
   // The four integral images share one layout: one set of corner offsets serves them all.
   const std::size_t stride = static_cast<std::size_t>(sum_.cols);
@@ -278,6 +294,13 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const float cutoff = static_cast<float>(options_.ground_cutoff_m);
   exponent_.assign(width, 0.0f);
   has_window_.assign(width, 0.0f);
+  half_width_.assign(width, -1);
+  valid_count_.assign(width, 0);
+  below_count_.assign(width, 0);
+  sum_.assign(width, 0.0);
+  sum_sq_.assign(width, 0.0);
+  mean_.assign(width, 0.0f);
+  variance_.assign(width, 0.0f);
   supported_.assign(width, 0);
   float best = -1;
   for (int v = 0; v < height; ++v) {
@@ -286,11 +309,12 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     uint8_t* label = map.labels.ptr<uint8_t>(v);
     float* confidence = map.confidence.ptr<float>(v);
     float* sigma = map.height_sigma_m.ptr<float>(v);
-    // 1. Window statistics of every rooftop pixel whose window lies in the image; the
-    //    confidence's exponent is kept for a whole-row pass (kUnsafe marks "has a window" here).
+    // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
+    //    the image (kUnsafe marks "has a window" until step 3).
     for (int u = 0; u < width; ++u) {
-      exponent_[u] = 0.0f;
+      half_width_[u] = -1;
       has_window_[u] = 0.0f;
+      exponent_[u] = 0.0f;
       if (!(d[u] > 0)) continue;
       if (z[u] < cutoff) {
         label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
@@ -301,30 +325,65 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
         label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
         continue;
       }
-      const KernelStatistics::Window w = stats.At(u, v, n);
-      sigma[u] = static_cast<float>(w.sigma_m);
-      const float q = d[u] * inverse_ground_disparity, q2 = q * q;
-      exponent_[u] = std::min(static_cast<float>(w.sigma_m * w.sigma_m) * exponent_at_ground * q2 * q2, kMaxExponent);
-      if (rise_guard) {
-        // An obstacle (or a drop) in the footprint, however small a share of it: no point may
-        // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
-        const float rise_limit2 = max_rise2_at_ground / (q2 * q2);
-        const float mean = static_cast<float>(w.mean_m);
-        const float up = highest_.at<float>(v, u) - mean, down = mean - lowest_.at<float>(v, u);
-        if (up * up > rise_limit2 || down * down > rise_limit2) exponent_[u] = kObstacleExponent;
-      }
-      // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
-      // footprint reaching past the roof's edge) both count against it.
-      supported_[u] = w.valid - w.below_cutoff >= options_.min_valid_fraction * w.pixels;
+      half_width_[u] = n;
       label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
       has_window_[u] = 1.0f;
     }
-    // 2. The confidence of every rooftop window (shown even where the site is too small), in a
-    //    loop the compiler vectorises.
-    const float* __restrict exponent = exponent_.data();
-    const float* __restrict has_window = has_window_.data();
+    // 2a. Window sums along runs of one half-width (the kernel changes slowly along a row), in
+    //     loops over contiguous corners that vectorise.
+    for (int u = 0; u < width;) {
+      const int n = half_width_[u];
+      int end = u + 1;
+      while (end < width && half_width_[end] == n) ++end;
+      if (n >= 0) stats.Sums(v, n, u, end, valid_count_.data(), below_count_.data(), sum_.data(), sum_sq_.data());
+      u = end;
+    }
+    // 2b. Spread, confidence exponent, rise guard and support, per pixel without branches.
+    //     Pixels without a window compute harmless values that step 3 never reads.
+    const float* highest = rise_guard ? highest_.ptr<float>(v) : has_window_.data();
+    const float* lowest = rise_guard ? lowest_.ptr<float>(v) : has_window_.data();
+    const float rise_scale = rise_guard ? 1.0f : 0.0f;  // 0: the guard never fires
+    const float min_valid_fraction = static_cast<float>(options_.min_valid_fraction);
+    // Raw pointers: through the members' own, every store might move the vectors' buffers.
+    const int* __restrict half_width = half_width_.data();
+    const int* __restrict valid_count = valid_count_.data();
+    const int* __restrict below_count = below_count_.data();
+    const double* __restrict window_sum = sum_.data();
+    const double* __restrict window_sum_sq = sum_sq_.data();
+    const float* __restrict window = has_window_.data();
+    float* __restrict exponent_out = exponent_.data();
+    uint8_t* __restrict supported = supported_.data();
+    float* __restrict sigma_out = sigma;
+    // Loops of one element width each: the vectoriser takes them one at a time.
+    float* __restrict mean_out = mean_.data();
+    float* __restrict variance_out = variance_.data();
+    for (int u = 0; u < width; ++u) {
+      const double count = std::max(valid_count[u], 1);
+      const double mean = window_sum[u] / count;
+      mean_out[u] = static_cast<float>(mean);
+      variance_out[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - mean * mean));
+    }
+    for (int u = 0; u < width; ++u) {
+      sigma_out[u] = std::sqrt(variance_out[u]) * window[u];
+      const float q = d[u] * inverse_ground_disparity, q2 = q * q;
+      const float spread = std::min(variance_out[u] * exponent_at_ground * q2 * q2, kMaxExponent);
+      // An obstacle (or a drop) in the footprint, however small a share of it: no point may
+      // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
+      const float rise_limit2 = max_rise2_at_ground / std::max(q2 * q2, 1e-12f);
+      const float up = (highest[u] - mean_out[u]) * rise_scale;
+      const float down = (mean_out[u] - lowest[u]) * rise_scale;
+      const bool obstacle = up * up > rise_limit2 || down * down > rise_limit2;
+      exponent_out[u] = obstacle ? kObstacleExponent : spread;
+    }
+    // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
+    // footprint reaching past the roof's edge) both count against it.
+    for (int u = 0; u < width; ++u) {
+      const int side = 2 * half_width[u] + 1;
+      supported[u] = valid_count[u] - below_count[u] >= min_valid_fraction * static_cast<float>(side * side);
+    }
+    // 2c. The confidence of every rooftop window (shown even where the site is too small).
     float* __restrict c = confidence;
-    for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent[u]) * has_window[u];
+    for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent_out[u]) * window[u];
     // 3. Labels: too small, unsafe or safe; the best safe pixel.
     for (int u = 0; u < width; ++u) {
       if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;

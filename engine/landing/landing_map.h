@@ -134,6 +134,9 @@ class KernelStatistics {
   };
   // The square of side 2 half_width + 1 centred on (u, v); it must lie inside the image.
   Window At(int u, int v, int half_width) const;
+  // The raw window sums of row v's pixels u_begin .. u_end - 1, all with half-width n (a loop
+  // that vectorises): valid and below-cut-off counts, sum and sum of squares of the heights.
+  void Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum, double* sum_sq) const;
 
  private:
   cv::Mat sum_, sum_sq_, count_, below_;  // (rows + 1) x (cols + 1) integral images
@@ -162,6 +165,9 @@ class LandingMapper {
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
+  std::vector<int> half_width_, valid_count_, below_count_;  // one row's windows
+  std::vector<double> sum_, sum_sq_;
+  std::vector<float> mean_, variance_;
   std::vector<uint8_t> supported_;  // one row's support test
 };
 
