@@ -35,8 +35,9 @@ struct BlockMatcherOptions {
   int prefilter_cap = 63;      // clip of the prefiltered response (31 clips most of a fine texture)
   // Gaussian smoothing of both views before the prefilter, px (0: off). The two rectified views
   // are resampled at different sub-pixel phases, which blurs a fine texture differently in each;
-  // a common blur evens that out.
-  double presmooth_sigma_px = 0.0;
+  // a common blur evens that out (Table II's box at 2.19 m: 85 -> 93 % of the safe zone
+  // matched, landing success 79 -> 93 %).
+  double presmooth_sigma_px = 1.0;
   int uniqueness_percent = 10;  // the best cost must beat every other (beyond +-1) by this much
   int texture_threshold = 0;    // minimum sum of prefiltered |response| in the window; 0: off
   int lr_max_diff_px = 1;       // left-right consistency; negative: off

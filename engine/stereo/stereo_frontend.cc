@@ -188,6 +188,19 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   pair->K_rect = K_rect;
   pair->rect_from_reference = rect_from_reference;
   pair->world_from_reference = reference.world_from_camera;
+  // How well the rows line up: the median vertical offset of the inlier tracks after
+  // rectification. SAD over a 5 x 5 window degrades visibly from a few tenths of a pixel.
+  std::vector<double> offsets;
+  for (std::size_t i = 0; i < pair->reference_points.size(); ++i) {
+    if (i < pair->motion.inlier_mask.size() && !pair->motion.inlier_mask[i]) continue;
+    const Eigen::Vector3d a = H_ref * Eigen::Vector3d(pair->reference_points[i].x, pair->reference_points[i].y, 1);
+    const Eigen::Vector3d b = H_cur * Eigen::Vector3d(pair->current_points[i].x, pair->current_points[i].y, 1);
+    offsets.push_back(std::fabs(a.y() / a.z() - b.y() / b.z()));
+  }
+  if (!offsets.empty()) {
+    std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+    pair->row_offset_px_median = offsets[offsets.size() / 2];
+  }
 }
 
 // No surface lies below the ground, so no disparity is below the ground plane's: its lowest

@@ -37,6 +37,7 @@ BlockMatcherOptions LikeStereoBm() {
   o.speckle_window_px = 0;
   o.median_px = 0;
   o.edge_guard = false;
+  o.presmooth_sigma_px = 0;  // StereoBM has no such blur
   return o;
 }
 

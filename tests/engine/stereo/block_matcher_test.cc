@@ -127,6 +127,7 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
     BlockMatcherOptions o;
     o.num_disparities = 32;
     o.window = window;
+    o.presmooth_sigma_px = 0;  // the brute force matches the prefiltered views as given
     o.uniqueness_percent = 0;
     o.lr_max_diff_px = -1;
     o.speckle_window_px = 0;
@@ -158,6 +159,7 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
   random.fill(right, cv::RNG::UNIFORM, 0, 256);
   BlockMatcherOptions o;
   o.num_disparities = 144;
+  o.presmooth_sigma_px = 0;
   o.lr_max_diff_px = -1;
   o.speckle_window_px = 0;
   o.median_px = 0;
@@ -176,6 +178,24 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
 
 INSTANTIATE_TEST_SUITE_P(Kernels, BlockMatcherKernelTest, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Simd" : "Generic"; });
+
+TEST(BlockMatcherTest, PresmoothingBlursBothViewsBeforeMatching) {
+  cv::RNG random(8);
+  cv::Mat left(40, 120, CV_8UC1), right(40, 120, CV_8UC1);
+  random.fill(left, cv::RNG::UNIFORM, 0, 256);
+  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  BlockMatcherOptions smoothed;
+  smoothed.num_disparities = 32;
+  smoothed.presmooth_sigma_px = 1.0;
+  BlockMatcherOptions plain = smoothed;
+  plain.presmooth_sigma_px = 0;
+  cv::Mat l, r, expected, disparity;
+  cv::GaussianBlur(left, l, cv::Size(0, 0), 1.0);
+  cv::GaussianBlur(right, r, cv::Size(0, 0), 1.0);
+  BlockMatcher(plain).Compute(l, r, &expected);
+  BlockMatcher(smoothed).Compute(left, right, &disparity);
+  EXPECT_EQ(cv::norm(disparity, expected, cv::NORM_INF), 0);
+}
 
 TEST(BlockMatcherTest, RejectsAWindowWhoseCostsOverflow) {
   BlockMatcherOptions o;
