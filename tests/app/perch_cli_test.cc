@@ -150,6 +150,36 @@ TEST(PerchCliTest, SimulateRefusesUnknownScenariosExistingFoldersAndBadLenses) {
   EXPECT_THAT(lens.output, HasSubstr("distortion"));
 }
 
+TEST(PerchCliTest, ReplayWritesLandingMapsAndRefusesAnOutputThatIsAFile) {
+  testing::TempDir dir;
+  const std::string session = dir.File("box");
+  ASSERT_EQ(Perch("simulate box --frames 40 --out " + session).exit_code, 0);
+  const std::string out = dir.File("replay");
+  CommandResult r = Perch("replay " + session + " --out " + out + " --write-maps");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int landing = 0, confidence = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/maps")) {
+    const std::string name = entry.path().filename().string();
+    landing += name.rfind("landing_", 0) == 0;
+    confidence += name.rfind("confidence_", 0) == 0;
+    const cv::Mat image = cv::imread(entry.path().string());
+    EXPECT_EQ(image.size(), cv::Size(752, 480)) << name;
+  }
+  EXPECT_GT(landing, 5);
+  EXPECT_EQ(landing, confidence);
+  EXPECT_THAT(testing::ReadAll(out + "/report.json"), HasSubstr("\"evaluation\""));
+  // An output "folder" that is a file: refused with its name, nothing written.
+  const std::string file = dir.File("a-file");
+  std::ofstream(file) << "x";
+  CommandResult bad = Perch("replay " + session + " --out " + file + " --write-maps");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr(file));
+  CommandResult table = Perch("table2 --out " + file);
+  EXPECT_EQ(table.exit_code, 1);
+  EXPECT_THAT(table.output, HasSubstr(file));
+  EXPECT_EQ(testing::ReadAll(file), "x");
+}
+
 TEST(PerchCliTest, ValidateRefusesAFolderThatIsNoSession) {
   testing::TempDir dir;
   CommandResult r = Perch("validate " + dir.path().string());
