@@ -74,6 +74,19 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
     EXPECT_NEAR(w.mean_m, mean, 1e-9);
     EXPECT_NEAR(w.sigma_m, std::sqrt(central / count), 1e-6);
   }
+  // The row form the mapper uses gives the same sums along a run of one half-width.
+  const int n = 5, v = 20;
+  std::vector<int> valid_count(heights.cols), below_count(heights.cols);
+  std::vector<double> sum(heights.cols), sum_sq(heights.cols);
+  stats.Sums(v, n, n, heights.cols - n, valid_count.data(), below_count.data(), sum.data(), sum_sq.data());
+  for (int u = n; u < heights.cols - n; ++u) {
+    const KernelStatistics::Window w = stats.At(u, v, n);
+    EXPECT_EQ(valid_count[u], w.valid) << u;
+    EXPECT_EQ(below_count[u], w.below_cutoff) << u;
+    if (w.valid > 0) {
+      EXPECT_NEAR(sum[u] / w.valid, w.mean_m, 1e-9) << u;
+    }
+  }
 }
 
 // A down-looking camera 5 m above the ground over a 2 m high flat roof ([-1.2, 1.2] x [-1, 1] m)
