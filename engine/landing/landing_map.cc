@@ -17,6 +17,7 @@ void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc (Z / h)^2 (the target accuracy at the pixel's depth Z) in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
   v.Field("min_safe_confidence", min_safe_confidence, {"", "Rooftop pixels at this confidence or above are safe", 0, 1});
   v.Field("max_rise_accuracies", max_rise_accuracies, {"", "No point of the footprint may leave its mean height by more than this many depth accuracies at its depth, z_acc (Z / h)^2 (an obstacle); 0: off", 0, 100});
+  v.Field("rise_margin_px", rise_margin_px, {"px", "The rise guard looks this much beyond the footprint (the matcher's edge guard hides half a correlation window)", 0, 100});
   v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
   v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
 }
@@ -487,7 +488,7 @@ void LandingMapper::RiseExtremes(const cv::Mat& disparity, double kernel_per_dis
       if (d[u] > highest_disparity && z[u] >= options_.ground_cutoff_m) highest_disparity = d[u];
     }
   }
-  const int n = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity));
+  const int n = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity)) + options_.rise_margin_px;
   // Invalid pixels take no part: the lowest value for the maximum, the highest for the minimum.
   high_input_.create(heights_.size(), CV_32FC1);
   low_input_.create(heights_.size(), CV_32FC1);

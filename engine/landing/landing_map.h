@@ -64,6 +64,10 @@ struct LandingMapOptions {
   // at its edge): no valid point of the footprint may rise above, or fall below, its mean height
   // by more than this many target depth accuracies at the pixel's depth, z_acc (Z / h)^2. 0: off.
   double max_rise_accuracies = 1.0;
+  // The rise guard's window reaches this far beyond the footprint: the matcher's edge guard
+  // leaves no disparity within half a correlation window (2 px for SAD5) of an obstacle's edge,
+  // so an obstacle that close to the footprint shows only beyond it.
+  int rise_margin_px = 2;
   // SAD leaves scattered holes of a few pixels in a textured surface (ambiguous or inconsistent
   // matches). A hole of at most max_hole_px pixels whose border agrees within
   // max_hole_border_range_px is enclosed by one surface and counts as its support; larger holes
