@@ -429,8 +429,13 @@ void RunningExtreme(const float* in, int length, int k, float* forward, float* b
 template <typename Op>
 void SquareExtremeImpl(const cv::Mat& in, int n, float neutral, Op op, cv::Mat* out) {
   const int rows = in.rows, cols = in.cols, k = 2 * n + 1;
-  cv::Mat horizontal(rows, cols, CV_32FC1);
-  std::vector<float> line(cols + 2 * n, neutral), forward(line.size()), backward(line.size());
+  // Scratch reused between calls (fresh pages cost more than the filter on a virtual machine).
+  thread_local cv::Mat horizontal, f, g;
+  thread_local std::vector<float> line, forward, backward, neutral_row;
+  horizontal.create(rows, cols, CV_32FC1);
+  line.assign(cols + 2 * n, neutral);
+  forward.resize(line.size());
+  backward.resize(line.size());
   for (int v = 0; v < rows; ++v) {
     std::copy(in.ptr<float>(v), in.ptr<float>(v) + cols, line.begin() + n);
     RunningExtreme(line.data(), static_cast<int>(line.size()), k, forward.data(), backward.data(),
@@ -440,8 +445,9 @@ void SquareExtremeImpl(const cv::Mat& in, int n, float neutral, Op op, cv::Mat* 
   out->create(rows, cols, CV_32FC1);
   const int length = rows + 2 * n;
   auto row = [&](int i) -> const float* { return i < n || i >= n + rows ? nullptr : horizontal.ptr<float>(i - n); };
-  std::vector<float> neutral_row(cols, neutral);
-  cv::Mat f(length, cols, CV_32FC1), g(length, cols, CV_32FC1);
+  neutral_row.assign(cols, neutral);
+  f.create(length, cols, CV_32FC1);
+  g.create(length, cols, CV_32FC1);
   for (int b = 0; b < length; b += k) {
     const int e = std::min(b + k, length);
     auto src = [&](int i) { const float* r = row(i); return r ? r : neutral_row.data(); };
