@@ -110,6 +110,15 @@ cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_dispari
   return out;
 }
 
+// Two independent uniform random views (no true disparity: every winner is the SAD's own).
+void RandomViews(int rows, int cols, uint64_t seed, cv::Mat* left, cv::Mat* right) {
+  cv::RNG random(seed);
+  left->create(rows, cols, CV_8UC1);
+  right->create(rows, cols, CV_8UC1);
+  random.fill(*left, cv::RNG::UNIFORM, 0, 256);
+  random.fill(*right, cv::RNG::UNIFORM, 0, 256);
+}
+
 // Both kernels (the AVX2 one where the processor has it, and the generic one), spans of one to
 // eight 16-lane vectors, and a span past the vector kernel.
 class BlockMatcherKernelTest : public ::testing::TestWithParam<bool> {
@@ -119,10 +128,8 @@ class BlockMatcherKernelTest : public ::testing::TestWithParam<bool> {
 };
 
 TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
-  cv::RNG random(7);
-  cv::Mat left(41, 97, CV_8UC1), right(41, 97, CV_8UC1);
-  random.fill(left, cv::RNG::UNIFORM, 0, 256);
-  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat left, right;
+  RandomViews(41, 97, 7, &left, &right);
   for (int window : {3, 5, 7}) {
     BlockMatcherOptions o;
     o.num_disparities = 32;
@@ -153,10 +160,8 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
 }
 
 TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
-  cv::RNG random(11);
-  cv::Mat left(30, 220, CV_8UC1), right(30, 220, CV_8UC1);
-  random.fill(left, cv::RNG::UNIFORM, 0, 256);
-  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat left, right;
+  RandomViews(30, 220, 11, &left, &right);
   BlockMatcherOptions o;
   o.num_disparities = 144;
   o.presmooth_sigma_px = 0;
@@ -180,10 +185,8 @@ INSTANTIATE_TEST_SUITE_P(Kernels, BlockMatcherKernelTest, ::testing::Values(true
                          [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Simd" : "Generic"; });
 
 TEST(BlockMatcherTest, PresmoothingBlursBothViewsBeforeMatching) {
-  cv::RNG random(8);
-  cv::Mat left(40, 120, CV_8UC1), right(40, 120, CV_8UC1);
-  random.fill(left, cv::RNG::UNIFORM, 0, 256);
-  random.fill(right, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat left, right;
+  RandomViews(40, 120, 8, &left, &right);
   BlockMatcherOptions smoothed;
   smoothed.num_disparities = 32;
   smoothed.presmooth_sigma_px = 1.0;
