@@ -6,19 +6,13 @@
 #include <limits>
 
 #include "engine/core/log.h"
+#include "engine/core/statistics.h"
 #include "engine/session/image_io.h"
 
 namespace perch {
 namespace {
 
 constexpr uint8_t kNoTruth = 255;
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 double Ratio(long long a, long long b) { return b > 0 ? static_cast<double>(a) / b : std::nan(""); }
 

@@ -11,6 +11,7 @@
 
 #include "engine/core/file_util.h"
 #include "engine/core/log.h"
+#include "engine/core/statistics.h"
 #include "engine/pipeline/stereo_evaluation.h"
 #include "engine/session/image_io.h"
 
@@ -21,12 +22,6 @@ using Json = nlohmann::ordered_json;
 
 // JSON has no NaN: a quantity that could not be measured is written as null.
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // OpenCV's worker pool is process-wide (the matcher's bands, the warps): sized for the run from
 // run.threads (0: every core) and restored afterwards.

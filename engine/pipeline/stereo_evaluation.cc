@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/log.h"
+#include "engine/core/statistics.h"
 #include "engine/session/image_io.h"
 
 namespace perch {
@@ -17,12 +18,6 @@ constexpr int kSampleStridePx = 2;
 // A pixel is textured when its 5 x 5 grey-level standard deviation exceeds this (3x the
 // simulator's default sensor noise of 1 grey level).
 constexpr double kTexturedSigmaDn = 3.0;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * kRadToDeg;
