@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 
-#include "engine/core/log.h"
 #include "engine/core/statistics.h"
-#include "engine/session/image_io.h"
 
 namespace perch {
 namespace {
@@ -18,21 +15,17 @@ double Ratio(long long a, long long b) { return b > 0 ? static_cast<double>(a) /
 
 }  // namespace
 
-LandingEvaluator::LandingEvaluator(const Session& session, double ground_cutoff_m, double large_target_view_fraction)
-    : session_(session), ground_cutoff_m_(ground_cutoff_m), large_target_view_fraction_(large_target_view_fraction) {}
+LandingEvaluator::LandingEvaluator(const Session& session, GroundTruthImages* truth, double ground_cutoff_m,
+                                   double large_target_view_fraction)
+    : session_(session), truth_(truth), ground_cutoff_m_(ground_cutoff_m),
+      large_target_view_fraction_(large_target_view_fraction) {}
 
 LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pair) {
   Truth t;
   const GroundTruth& gt = *session_.ground_truth;
   const GroundTruthFrame& frame = gt.frames[pair.reference];
-  const std::filesystem::path folder(session_.folder);
-  cv::Mat mask, depth;
-  Status s = DecodeImage((folder / frame.safe_mask).string(), true, &mask);
-  if (s.ok()) s = ReadPfm((folder / frame.depth).string(), &depth);
-  if (!s.ok()) {
-    PERCH_LOG(kWarning, "landing") << s.message();
-    return t;
-  }
+  const cv::Mat mask = truth_->SafeMask(pair.reference), depth = truth_->Depth(pair.reference);
+  if (mask.empty() || depth.empty()) return t;  // unreadable: logged by GroundTruthImages
   t.safe_raw_pixels = cv::countNonZero(mask);
   const int last_row = mask.rows - 1, last_col = mask.cols - 1;
   t.target_touches_border = cv::countNonZero(mask.row(0)) + cv::countNonZero(mask.row(last_row)) +

@@ -16,13 +16,12 @@
 // reference frame's safe mask, and its true depth moved to world heights by the true pose.
 #pragma once
 
-#include <deque>
-#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "engine/landing/landing_map.h"
+#include "engine/session/ground_truth_images.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -44,8 +43,10 @@ struct LandingEvaluation {
 
 class LandingEvaluator {
  public:
-  // `ground_cutoff_m`: what separates rooftop from ground in the truth (the session's own).
-  LandingEvaluator(const Session& session, double ground_cutoff_m, double large_target_view_fraction = 0.2);
+  // `ground_cutoff_m`: what separates rooftop from ground in the truth (the session's own);
+  // `truth`: the session's truth images, shared with the other evaluators of the run.
+  LandingEvaluator(const Session& session, GroundTruthImages* truth, double ground_cutoff_m,
+                   double large_target_view_fraction = 0.2);
   void Add(const StereoPair& pair, const LandingMap& map);
   LandingEvaluation Summarise() const;
 
@@ -60,6 +61,7 @@ class LandingEvaluator {
   Truth TruthInRectified(const StereoPair& pair);
 
   const Session& session_;
+  GroundTruthImages* truth_;
   double ground_cutoff_m_, large_target_view_fraction_;
   int visible_ = 0, successful_ = 0;
   long long outside_valid_ = 0, outside_safe_labelled_ = 0, inside_valid_ = 0, inside_not_safe_ = 0;

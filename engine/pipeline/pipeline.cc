@@ -51,12 +51,13 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   report->session = session.folder;
   report->session_name = session.name;
   StereoFrontEnd front(session.camera, options_.stereo);
-  StereoEvaluator evaluator(session, options_.stereo.matcher.num_disparities);
+  GroundTruthImages truth(session);
+  StereoEvaluator evaluator(session, &truth, options_.stereo.matcher.num_disparities);
   LandingMapper mapper(options_.landing);
   LandingMap map;  // one per run: its buffers are reused frame after frame
   // The truth's own cut-off separates rooftop from ground when judging the maps.
   std::optional<LandingEvaluator> landing_evaluator;
-  if (session.ground_truth) landing_evaluator.emplace(session, session.ground_truth->ground_cutoff_m);
+  if (session.ground_truth) landing_evaluator.emplace(session, &truth, session.ground_truth->ground_cutoff_m);
   LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
   double baseline_sum = 0, reprojection_sum = 0;

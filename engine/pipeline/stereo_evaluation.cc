@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/log.h"
 #include "engine/core/statistics.h"
-#include "engine/session/image_io.h"
 
 namespace perch {
 namespace {
@@ -30,23 +27,8 @@ Pose Relative(const Pose& world_from_reference, const Pose& world_from_current) 
 
 }  // namespace
 
-StereoEvaluator::StereoEvaluator(const Session& session, int num_disparities)
-    : session_(session), num_disparities_(num_disparities) {}
-
-const cv::Mat& StereoEvaluator::TrueDepth(int frame) {
-  for (const auto& [index, depth] : depth_cache_) {
-    if (index == frame) return depth;
-  }
-  cv::Mat depth;
-  const std::string path = (std::filesystem::path(session_.folder) / session_.ground_truth->frames[frame].depth).string();
-  const Status s = ReadPfm(path, &depth);
-  if (!s.ok()) {
-    PERCH_LOG(kWarning, "eval") << s.message();
-  }
-  depth_cache_.emplace_back(frame, depth);
-  if (depth_cache_.size() > 16) depth_cache_.pop_front();
-  return depth_cache_.back().second;
-}
+StereoEvaluator::StereoEvaluator(const Session& session, GroundTruthImages* truth, int num_disparities)
+    : session_(session), truth_(truth), num_disparities_(num_disparities) {}
 
 void StereoEvaluator::Add(const StereoPair& pair) {
   if (!pair.valid || !session_.ground_truth) return;
@@ -66,8 +48,8 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   session_baseline_errors_m_.push_back(std::fabs(pair.estimator_baseline_m - true_baseline));
 
   // Headers, not references: the cache may drop a frame when the next one is read.
-  const cv::Mat depth = TrueDepth(pair.reference);
-  const cv::Mat current_depth = TrueDepth(pair.current);
+  const cv::Mat depth = truth_->Depth(pair.reference);
+  const cv::Mat current_depth = truth_->Depth(pair.current);
   if (depth.empty() || current_depth.empty()) return;
   // Whether the current view sees a point of the reference camera (true geometry): nothing in
   // front of it along the current camera's ray, within 2 % of its depth.

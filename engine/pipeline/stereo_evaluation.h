@@ -4,29 +4,27 @@
 // motion (and, for comparison, the session's own noisy poses) against the true relative motion.
 #pragma once
 
-#include <deque>
-#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "engine/pipeline/pipeline.h"
+#include "engine/session/ground_truth_images.h"
 
 namespace perch {
 
 class StereoEvaluator {
  public:
   // `num_disparities`: the matcher's search range; true matches outside it are not counted.
-  StereoEvaluator(const Session& session, int num_disparities);
+  // `truth`: the session's truth images, shared with the other evaluators of the run.
+  StereoEvaluator(const Session& session, GroundTruthImages* truth, int num_disparities);
   void Add(const StereoPair& pair);
   void Summarise(StereoReport* report) const;
 
  private:
-  const cv::Mat& TrueDepth(int frame);
-
   const Session& session_;
+  GroundTruthImages* truth_;
   int num_disparities_;
-  std::deque<std::pair<int, cv::Mat>> depth_cache_;  // recent reference frames' true depth
   std::vector<double> depth_errors_m_, accuracies_m_;
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;

@@ -133,6 +133,28 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   EXPECT_TRUE(doc["timing_ms"]["landing_map"]["median"].is_number());
 }
 
+// The truth images both evaluators share: each file read once while its frame is kept, and an
+// unreadable or missing file an empty image (the evaluators then skip the pair), not a crash.
+TEST_F(ReplayTest, GroundTruthImagesAreReadOnceAndMissingOnesAreEmpty) {
+  ValidationReport validation;
+  std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
+  ASSERT_TRUE(session.has_value());
+  GroundTruthImages truth(*session, 2);
+  const cv::Mat depth = truth.Depth(5), safe = truth.SafeMask(5);
+  ASSERT_EQ(depth.type(), CV_32FC1);
+  ASSERT_EQ(safe.type(), CV_8UC1);
+  EXPECT_EQ(depth.size(), cv::Size(752, 480));
+  EXPECT_EQ(truth.Depth(5).data, depth.data);  // the kept copy, not a second read
+  truth.Depth(6);
+  truth.Depth(7);  // frame 5 leaves the cache: read anew
+  EXPECT_NE(truth.Depth(5).data, depth.data);
+  EXPECT_TRUE(truth.Depth(-1).empty());
+  EXPECT_TRUE(truth.Depth(100000).empty());
+  session->ground_truth->frames[8].depth = "ground_truth/depth/missing.pfm";
+  EXPECT_TRUE(truth.Depth(8).empty());
+  EXPECT_FALSE(truth.SafeMask(8).empty());
+}
+
 TEST_F(ReplayTest, CancelStopsTheRun) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
