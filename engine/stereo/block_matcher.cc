@@ -101,14 +101,15 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
   const int n = options_.num_disparities;
   const int span = std::min(n, (n - std::clamp(min_disparity, 0, n - 3) + 15) / 16 * 16);
   const int d0 = n - span;
+  // Fresh buffers for the blurred views: a header copy of left would blur the caller's image.
+  cv::Mat smoothed_left, smoothed_right;
   if (options_.presmooth_sigma_px > 0) {
-    cv::Mat l, r;
-    cv::GaussianBlur(left, l, cv::Size(0, 0), options_.presmooth_sigma_px);
-    cv::GaussianBlur(right, r, cv::Size(0, 0), options_.presmooth_sigma_px);
-    MatchRows(PrefilterForMatching(l, options_), PrefilterForMatching(r, options_), d0, disparity);
-  } else {
-    MatchRows(PrefilterForMatching(left, options_), PrefilterForMatching(right, options_), d0, disparity);
+    cv::GaussianBlur(left, smoothed_left, cv::Size(0, 0), options_.presmooth_sigma_px);
+    cv::GaussianBlur(right, smoothed_right, cv::Size(0, 0), options_.presmooth_sigma_px);
   }
+  const cv::Mat& l = smoothed_left.empty() ? left : smoothed_left;
+  const cv::Mat& r = smoothed_right.empty() ? right : smoothed_right;
+  MatchRows(PrefilterForMatching(l, options_), PrefilterForMatching(r, options_), d0, disparity);
   // An isolated wrong disparity in a smooth surface would otherwise survive speckle removal
   // (it is connected to its neighbours) and then cost the edge guard a whole window around it.
   if (options_.median_px > 0) MedianOfValid(options_.median_px, disparity);
