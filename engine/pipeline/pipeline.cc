@@ -61,6 +61,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
   double baseline_sum = 0, reprojection_sum = 0;
+  std::vector<double> row_offsets_px;
   const int n = static_cast<int>(session.frames.size());
   for (int i = 0; i < n; ++i) {
     if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
@@ -91,6 +92,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
       ++stereo.pairs_used;
       baseline_sum += pair.baseline_m;
       reprojection_sum += pair.motion.reprojection_error_px;
+      if (std::isfinite(pair.row_offset_px_median)) row_offsets_px.push_back(pair.row_offset_px_median);
       cloud_->Add(pair.points_world, pair.depth_sigma_m);
       evaluator.Add(pair);
       report->timings_ms["track"].push_back(pair.timings.track_ms);
@@ -109,6 +111,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   }
   stereo.baseline_m_mean = stereo.pairs_used ? baseline_sum / stereo.pairs_used : std::nan("");
   stereo.reprojection_error_px_mean = stereo.pairs_used ? reprojection_sum / stereo.pairs_used : std::nan("");
+  stereo.row_offset_px_median = Median(row_offsets_px);
   evaluator.Summarise(&stereo);
   if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
   report->cloud_points = cloud_->size();
@@ -122,7 +125,8 @@ std::string ReplayReportToJson(const ReplayReport& r) {
               {"pairs_rejected", Json(s.rejected)},
               {"valid_fraction", Number(s.has_ground_truth ? s.valid_fraction : std::nan(""))},
               {"baseline_m_mean", Number(s.baseline_m_mean)},
-              {"reprojection_error_px_mean", Number(s.reprojection_error_px_mean)}};
+              {"reprojection_error_px_mean", Number(s.reprojection_error_px_mean)},
+              {"row_offset_px_median", Number(s.row_offset_px_median)}};
   if (s.has_ground_truth) {
     stereo["depth_error_median_m"] = Number(s.depth_error_median_m);
     stereo["expected_depth_accuracy_m"] = Number(s.expected_depth_accuracy_m);

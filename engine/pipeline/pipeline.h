@@ -47,6 +47,7 @@ struct StereoReport {
   double valid_fraction = 0;            // textured pixels both views see that got a disparity
   double baseline_m_mean = 0;
   double reprojection_error_px_mean = 0;
+  double row_offset_px_median = 0;  // the pairs' median vertical offset of inlier tracks after rectification
   bool has_ground_truth = false;
   double depth_error_median_m = 0;
   double expected_depth_accuracy_m = 0;  // median z_acc the pair selection aimed for

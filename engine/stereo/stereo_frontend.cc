@@ -8,6 +8,8 @@
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/statistics.h"
+
 namespace perch {
 namespace {
 
@@ -197,10 +199,7 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
     const Eigen::Vector3d b = H_cur * Eigen::Vector3d(pair->current_points[i].x, pair->current_points[i].y, 1);
     offsets.push_back(std::fabs(a.y() / a.z() - b.y() / b.z()));
   }
-  if (!offsets.empty()) {
-    std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
-    pair->row_offset_px_median = offsets[offsets.size() / 2];
-  }
+  pair->row_offset_px_median = Median(std::move(offsets));
 }
 
 // No surface lies below the ground, so no disparity is below the ground plane's: its lowest

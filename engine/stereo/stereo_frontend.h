@@ -85,7 +85,7 @@ struct StereoPair {
   std::vector<double> track_depths_m;  // the inlier tracks' depths in the reference camera
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   int min_disparity_px = 0;        // where the search started (below the ground's disparity)
-  double row_offset_px_median = 0;  // inlier tracks' vertical offset after rectification
+  double row_offset_px_median = 0;  // inlier tracks' vertical offset after rectification; NaN: none
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
   Pose world_from_reference;  // the estimator's pose of the reference camera

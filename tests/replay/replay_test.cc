@@ -77,7 +77,7 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   ASSERT_TRUE(WriteReplayOutputs(report, options, pipeline, out).ok());
   for (const char* f : {"report.json", "options.json", "cloud.ply"}) EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   const auto doc = nlohmann::json::parse(testing::ReadAll(out + "/report.json"));
-  for (const char* key : {"pairs_used", "valid_fraction", "depth_error_median_m", "expected_depth_accuracy_m",
+  for (const char* key : {"pairs_used", "valid_fraction", "row_offset_px_median", "depth_error_median_m", "expected_depth_accuracy_m",
                           "rotation_error_deg_median", "translation_direction_error_deg_median", "session_poses"}) {
     EXPECT_TRUE(doc["stereo"].contains(key)) << key;
   }
