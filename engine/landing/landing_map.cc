@@ -311,11 +311,10 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     float* confidence = map.confidence.ptr<float>(v);
     float* sigma = map.height_sigma_m.ptr<float>(v);
     // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
-    //    the image (kUnsafe marks "has a window" until step 3).
+    //    the image (kUnsafe marks "has a window" until step 3; step 2b writes every exponent).
     for (int u = 0; u < width; ++u) {
       half_width_[u] = -1;
       has_window_[u] = 0.0f;
-      exponent_[u] = 0.0f;
       if (!(d[u] > 0)) continue;
       if (z[u] < cutoff) {
         label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);

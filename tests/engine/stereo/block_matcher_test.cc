@@ -119,6 +119,19 @@ void RandomViews(int rows, int cols, uint64_t seed, cv::Mat* left, cv::Mat* righ
   random.fill(*right, cv::RNG::UNIFORM, 0, 256);
 }
 
+// The winner-take-all search with its uniqueness test alone, as the brute force does it: no
+// presmoothing, left-right check, median, speckle removal or edge guard.
+BlockMatcherOptions BareSadOptions(int num_disparities) {
+  BlockMatcherOptions o;
+  o.num_disparities = num_disparities;
+  o.presmooth_sigma_px = 0;
+  o.lr_max_diff_px = -1;
+  o.speckle_window_px = 0;
+  o.median_px = 0;
+  o.edge_guard = false;
+  return o;
+}
+
 // Both kernels (the AVX2 one where the processor has it, and the generic one), spans of one to
 // eight 16-lane vectors, and a span past the vector kernel.
 class BlockMatcherKernelTest : public ::testing::TestWithParam<bool> {
@@ -131,15 +144,8 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
   cv::Mat left, right;
   RandomViews(41, 97, 7, &left, &right);
   for (int window : {3, 5, 7}) {
-    BlockMatcherOptions o;
-    o.num_disparities = 32;
+    BlockMatcherOptions o = BareSadOptions(32);
     o.window = window;
-    o.presmooth_sigma_px = 0;  // the brute force matches the prefiltered views as given
-    o.uniqueness_percent = 0;
-    o.lr_max_diff_px = -1;
-    o.speckle_window_px = 0;
-    o.median_px = 0;
-    o.edge_guard = false;
     for (const char* prefilter : {"none", "xsobel"}) {
       for (int min_disparity : {0, 16}) {  // 16: a whole vector span, searched exactly
         for (int uniqueness : {0, 3, 10}) {
@@ -162,13 +168,7 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceSadOnRandomImages) {
 TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
   cv::Mat left, right;
   RandomViews(30, 220, 11, &left, &right);
-  BlockMatcherOptions o;
-  o.num_disparities = 144;
-  o.presmooth_sigma_px = 0;
-  o.lr_max_diff_px = -1;
-  o.speckle_window_px = 0;
-  o.median_px = 0;
-  o.edge_guard = false;
+  BlockMatcherOptions o = BareSadOptions(144);
   o.uniqueness_percent = 3;
   // Spans of 144 (generic only) and 128 down to 16 disparities.
   for (int min_disparity : {0, 16, 32, 48, 64, 80, 96, 112, 128}) {
