@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/disjoint_sets.h"
+
 namespace perch {
 
 void LandingMapOptions::VisitFields(OptionsVisitor& v) {
@@ -131,49 +133,83 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   return w;
 }
 
-// Holes: 4-connected regions of invalid pixels. A hole of at most max_area pixels whose
-// bordering valid pixels agree within max_border_range_px takes their mean disparity.
+// Holes: 4-connected regions of invalid pixels (no disparity > 0), found as runs along the rows
+// joined by union-find wherever a run overlaps one in the row above — one pass over the pixels,
+// where a connected-components labelling writes and rereads a label per pixel. A hole's border
+// is its contacts: each (hole pixel, valid 4-neighbour) pair, read only for small holes.
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled) {
   CV_Assert(disparity.type() == CV_32FC1);
   disparity.copyTo(*filled);
-  thread_local cv::Mat holes, labels, stats, centroids;
-  holes = disparity <= 0;
-  const int count = cv::connectedComponentsWithStats(holes, labels, stats, centroids, 4, CV_32S);
-  // Per small hole: its border's lowest, highest and summed disparities.
-  std::vector<float> low(count, std::numeric_limits<float>::max()), high(count, -1.0f);
-  std::vector<double> sum(count, 0.0);
-  std::vector<int> n(count, 0);
-  std::vector<uint8_t> small(count, 0);
-  for (int i = 1; i < count; ++i) small[i] = stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
+  if (max_area <= 0) return;
   const int width = disparity.cols, height = disparity.rows;
-  for (int v = 0; v < height; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    const int* here = labels.ptr<int>(v);
-    const int* up = labels.ptr<int>(std::max(v - 1, 0));
-    const int* down = labels.ptr<int>(std::min(v + 1, height - 1));
-    for (int u = 0; u < width; ++u) {
-      if (!(d[u] > 0)) continue;
-      const int neighbours[4] = {u > 0 ? here[u - 1] : 0, u + 1 < width ? here[u + 1] : 0, up[u], down[u]};
-      for (int k = 0; k < 4; ++k) {
-        const int l = neighbours[k];
-        if (l <= 0 || !small[l] || (k > 0 && neighbours[k - 1] == l)) continue;
-        low[l] = std::min(low[l], d[u]);
-        high[l] = std::max(high[l], d[u]);
-        sum[l] += d[u];
-        ++n[l];
+  struct Run {
+    int y, x_begin, x_end;
+  };
+  thread_local std::vector<Run> runs;
+  thread_local DisjointSets holes;  // one element per run, sized by its pixels
+  thread_local std::vector<int> above, current;  // run of each pixel of the previous / this row, -1: none
+  runs.clear();
+  holes.Clear();
+  above.assign(width, -1);
+  current.assign(width, -1);
+  for (int y = 0; y < height; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    for (int x = 0; x < width;) {
+      if (d[x] > 0) {
+        current[x++] = -1;
+        continue;
+      }
+      const int id = static_cast<int>(runs.size());
+      const int x_begin = x;
+      while (x < width && !(d[x] > 0)) current[x++] = id;
+      runs.push_back({y, x_begin, x});
+      holes.Add(x - x_begin);
+      int joined = -1;  // consecutive pixels mostly meet the same run above
+      for (int k = x_begin; k < x; ++k) {
+        const int b = above[k];
+        if (b < 0 || b == joined) continue;
+        holes.Unite(id, b);
+        joined = b;
+      }
+    }
+    std::swap(above, current);
+  }
+  // Per small hole (indexed by its root run): the lowest, highest and summed contact disparities.
+  const int count = holes.count();
+  thread_local std::vector<float> low, high;
+  thread_local std::vector<double> sum;
+  thread_local std::vector<int> contacts;
+  low.assign(count, std::numeric_limits<float>::max());
+  high.assign(count, -1.0f);
+  sum.assign(count, 0.0);
+  contacts.assign(count, 0);
+  auto touch = [&](int root, float value) {
+    low[root] = std::min(low[root], value);
+    high[root] = std::max(high[root], value);
+    sum[root] += value;
+    ++contacts[root];
+  };
+  for (int i = 0; i < count; ++i) {
+    const int root = holes.Find(i);
+    if (holes.SetSize(root) > max_area) continue;
+    const Run& r = runs[i];
+    const float* d = disparity.ptr<float>(r.y);
+    if (r.x_begin > 0) touch(root, d[r.x_begin - 1]);  // runs are maximal: their ends are valid
+    if (r.x_end < width) touch(root, d[r.x_end]);
+    for (int dy : {-1, 1}) {
+      if (r.y + dy < 0 || r.y + dy >= height) continue;
+      const float* n = disparity.ptr<float>(r.y + dy);
+      for (int x = r.x_begin; x < r.x_end; ++x) {
+        if (n[x] > 0) touch(root, n[x]);
       }
     }
   }
-  std::vector<float> value(count, 0.0f);
-  for (int i = 1; i < count; ++i) {
-    if (small[i] && n[i] > 0 && high[i] - low[i] <= max_border_range_px) value[i] = static_cast<float>(sum[i] / n[i]);
-  }
-  for (int v = 0; v < height; ++v) {
-    const int* l = labels.ptr<int>(v);
-    float* f = filled->ptr<float>(v);
-    for (int u = 0; u < width; ++u) {
-      if (l[u] > 0 && value[l[u]] > 0) f[u] = value[l[u]];
-    }
+  for (int i = 0; i < count; ++i) {
+    const int root = holes.Find(i);
+    if (contacts[root] == 0 || high[root] - low[root] > max_border_range_px) continue;
+    const Run& r = runs[i];
+    std::fill(filled->ptr<float>(r.y) + r.x_begin, filled->ptr<float>(r.y) + r.x_end,
+              static_cast<float>(sum[root] / contacts[root]));
   }
 }
 
@@ -201,10 +237,15 @@ inline float ExpNegative(float x) {
   return p * __builtin_bit_cast(float, (127 - k) << 23);  // 2^-k
 }
 
-// World points and heights above the ground under every pixel of `disparity` (the pair's, or
-// its hole-filled copy) that has one.
-void WorldPoints(const StereoPair& pair, const cv::Mat& disparity, double ground_level_m, cv::Mat* world,
-                 cv::Mat* heights, cv::Mat* valid) {
+// Runtime dispatch for the per-pixel passes: AVX2 where the processor has it (twice the lanes,
+// a third less time for the whole map), the baseline build elsewhere.
+#define PERCH_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+
+// World points under every pixel with a measured disparity (NaN elsewhere), and heights above the
+// ground with their validity under every pixel of `support` (the hole-filled copy, or the
+// measured disparity itself).
+PERCH_VECTOR_CLONES void WorldPoints(const StereoPair& pair, const cv::Mat& measured, const cv::Mat& support,
+                                     double ground_level_m, cv::Mat* world, cv::Mat* heights, cv::Mat* valid) {
   const double f = pair.K_rect(0, 0), cx = pair.K_rect(0, 2), cy = pair.K_rect(1, 2);
   const double fb = f * pair.baseline_m;
   // world = R (reference_from_rect rect) + t, folded into one rotation for the rectified frame.
@@ -212,32 +253,35 @@ void WorldPoints(const StereoPair& pair, const cv::Mat& disparity, double ground
       pair.world_from_reference.rotation.toRotationMatrix() * pair.rect_from_reference.transpose();
   const Eigen::Vector3d origin = pair.world_from_reference.translation;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  world->create(disparity.size(), CV_32FC3);
-  heights->create(disparity.size(), CV_32FC1);
-  valid->create(disparity.size(), CV_8UC1);
+  world->create(measured.size(), CV_32FC3);
+  heights->create(measured.size(), CV_32FC1);
+  valid->create(measured.size(), CV_8UC1);
   // The world direction of pixel (u, v) at unit rectified depth is row_start + u step: the
-  // point is origin + (f b / d) (row_start + u step).
-  // In float: a micrometre at 30 m, and half the time of double.
+  // point is origin + (f b / d) (row_start + u step). In float: a micrometre at 30 m, and half
+  // the time of double.
   const Eigen::Vector3f step = (world_from_rect.col(0) / f).cast<float>();
-  const Eigen::Vector3f o = origin.cast<float>();
   const float fb_f = static_cast<float>(fb), ground = static_cast<float>(ground_level_m);
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    cv::Vec3f* w = world->ptr<cv::Vec3f>(v);
-    float* h = heights->ptr<float>(v);
-    uint8_t* ok = valid->ptr<uint8_t>(v);
+  const float ox = static_cast<float>(origin.x()), oy = static_cast<float>(origin.y()), oz = static_cast<float>(origin.z());
+  for (int v = 0; v < measured.rows; ++v) {
+    const float* __restrict d = measured.ptr<float>(v);
+    const float* __restrict s = support.ptr<float>(v);
+    float* __restrict w = world->ptr<float>(v);
+    float* __restrict h = heights->ptr<float>(v);
+    uint8_t* __restrict ok = valid->ptr<uint8_t>(v);
     const Eigen::Vector3f row_start = (world_from_rect * Eigen::Vector3d(-cx / f, (v - cy) / f, 1.0)).cast<float>();
-    for (int u = 0; u < disparity.cols; ++u) {
-      if (!(d[u] > 0)) {
-        w[u] = cv::Vec3f(nan, nan, nan);
-        h[u] = 0;
-        ok[u] = 0;
-        continue;
-      }
-      const Eigen::Vector3f p = o + (fb_f / d[u]) * (row_start + static_cast<float>(u) * step);
-      w[u] = cv::Vec3f(p.x(), p.y(), p.z());
-      h[u] = p.z() - ground;
-      ok[u] = 1;
+    for (int u = 0; u < measured.cols; ++u) {
+      const bool has_support = s[u] > 0;
+      const float depth = fb_f / (has_support ? s[u] : 1.0f);
+      const float uf = static_cast<float>(u);
+      const float x = ox + depth * (row_start.x() + uf * step.x());
+      const float y = oy + depth * (row_start.y() + uf * step.y());
+      const float z = oz + depth * (row_start.z() + uf * step.z());
+      const bool measured_here = d[u] > 0;
+      w[3 * u] = measured_here ? x : nan;
+      w[3 * u + 1] = measured_here ? y : nan;
+      w[3 * u + 2] = measured_here ? z : nan;
+      h[u] = has_support ? z - ground : 0.0f;
+      ok[u] = has_support ? 1 : 0;
     }
   }
 }
@@ -257,7 +301,6 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   map.safe_pixels = 0;
   map.best_confidence = 0;
   if (disparity.empty() || pair.baseline_m <= 0) return;
-  cv::Mat& heights = heights_;
   // Small holes enclosed by one surface count as that surface in the kernels' support (their
   // world points stay NaN and they get no label: nothing was measured there).
   const cv::Mat* support_disparity = &disparity;
@@ -265,17 +308,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     FillSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &filled_);
     support_disparity = &filled_;
   }
-  WorldPoints(pair, *support_disparity, ground_level_m, &map.world, &heights_, &valid_);
-  if (support_disparity != &disparity) {
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (int v = 0; v < disparity.rows; ++v) {
-      const float* d = disparity.ptr<float>(v);
-      cv::Vec3f* w = map.world.ptr<cv::Vec3f>(v);
-      for (int u = 0; u < disparity.cols; ++u) {
-        if (!(d[u] > 0)) w[u] = cv::Vec3f(nan, nan, nan);
-      }
-    }
-  }
+  WorldPoints(pair, disparity, *support_disparity, ground_level_m, &map.world, &heights_, &valid_);
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
   const double h = std::max(pair.world_from_reference.translation.z() - ground_level_m, 1e-3);
@@ -290,9 +323,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   stats_.Reset(heights_, valid_, options_.ground_cutoff_m);
   const bool rise_guard = options_.max_rise_accuracies > 0;
   if (rise_guard) RiseExtremes(disparity, kernel_per_disparity);
-  const KernelStatistics& stats = stats_;
-  const int width = disparity.cols, height = disparity.rows;
-  const float cutoff = static_cast<float>(options_.ground_cutoff_m);
+  const int width = disparity.cols;
   exponent_.assign(width, 0.0f);
   has_window_.assign(width, 0.0f);
   half_width_.assign(width, -1);
@@ -303,103 +334,14 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   mean_.assign(width, 0.0f);
   variance_.assign(width, 0.0f);
   supported_.assign(width, 0);
+  RowConstants k;
+  k.kernel_per_disparity = kernel_per_disparity;
+  k.exponent_at_ground = exponent_at_ground;
+  k.inverse_ground_disparity = inverse_ground_disparity;
+  k.max_rise2_at_ground = max_rise2_at_ground;
+  k.rise_guard = rise_guard;
   float best = -1;
-  for (int v = 0; v < height; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    const float* z = heights.ptr<float>(v);
-    uint8_t* label = map.labels.ptr<uint8_t>(v);
-    float* confidence = map.confidence.ptr<float>(v);
-    float* sigma = map.height_sigma_m.ptr<float>(v);
-    // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
-    //    the image (kUnsafe marks "has a window" until step 3; step 2b writes every exponent).
-    for (int u = 0; u < width; ++u) {
-      half_width_[u] = -1;
-      has_window_[u] = 0.0f;
-      if (!(d[u] > 0)) continue;
-      if (z[u] < cutoff) {
-        label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
-        continue;
-      }
-      const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u]));
-      if (u - n < 0 || v - n < 0 || u + n >= width || v + n >= height) {
-        label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
-        continue;
-      }
-      half_width_[u] = n;
-      label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
-      has_window_[u] = 1.0f;
-    }
-    // 2a. Window sums along runs of one half-width (the kernel changes slowly along a row), in
-    //     loops over contiguous corners that vectorise.
-    for (int u = 0; u < width;) {
-      const int n = half_width_[u];
-      int end = u + 1;
-      while (end < width && half_width_[end] == n) ++end;
-      if (n >= 0) stats.Sums(v, n, u, end, valid_count_.data(), below_count_.data(), sum_.data(), sum_sq_.data());
-      u = end;
-    }
-    // 2b. Spread, confidence exponent, rise guard and support, per pixel without branches.
-    //     Pixels without a window compute harmless values that step 3 never reads.
-    const float* highest = rise_guard ? highest_.ptr<float>(v) : has_window_.data();
-    const float* lowest = rise_guard ? lowest_.ptr<float>(v) : has_window_.data();
-    const float rise_scale = rise_guard ? 1.0f : 0.0f;  // 0: the guard never fires
-    const float min_valid_fraction = static_cast<float>(options_.min_valid_fraction);
-    // Raw pointers: through the members' own, every store might move the vectors' buffers.
-    const int* __restrict half_width = half_width_.data();
-    const int* __restrict valid_count = valid_count_.data();
-    const int* __restrict below_count = below_count_.data();
-    const double* __restrict window_sum = sum_.data();
-    const double* __restrict window_sum_sq = sum_sq_.data();
-    const float* __restrict window = has_window_.data();
-    float* __restrict exponent_out = exponent_.data();
-    uint8_t* __restrict supported = supported_.data();
-    float* __restrict sigma_out = sigma;
-    // Loops of one element width each: the vectoriser takes them one at a time.
-    float* __restrict mean_out = mean_.data();
-    float* __restrict variance_out = variance_.data();
-    for (int u = 0; u < width; ++u) {
-      const double count = std::max(valid_count[u], 1);
-      const double mean = window_sum[u] / count;
-      mean_out[u] = static_cast<float>(mean);
-      variance_out[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - mean * mean));
-    }
-    for (int u = 0; u < width; ++u) {
-      sigma_out[u] = std::sqrt(variance_out[u]) * window[u];
-      const float q = d[u] * inverse_ground_disparity, q2 = q * q;
-      const float spread = std::min(variance_out[u] * exponent_at_ground * q2 * q2, kMaxExponent);
-      // An obstacle (or a drop) in the footprint, however small a share of it: no point may
-      // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
-      const float rise_limit2 = max_rise2_at_ground / std::max(q2 * q2, 1e-12f);
-      const float up = (highest[u] - mean_out[u]) * rise_scale;
-      const float down = (mean_out[u] - lowest[u]) * rise_scale;
-      const bool obstacle = up * up > rise_limit2 || down * down > rise_limit2;
-      exponent_out[u] = obstacle ? kObstacleExponent : spread;
-    }
-    // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
-    // footprint reaching past the roof's edge) both count against it.
-    for (int u = 0; u < width; ++u) {
-      const int side = 2 * half_width[u] + 1;
-      supported[u] = valid_count[u] - below_count[u] >= min_valid_fraction * static_cast<float>(side * side);
-    }
-    // 2c. The confidence of every rooftop window (shown even where the site is too small).
-    float* __restrict c = confidence;
-    for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent_out[u]) * window[u];
-    // 3. Labels: too small, unsafe or safe; the best safe pixel.
-    for (int u = 0; u < width; ++u) {
-      if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
-      if (!supported_[u]) {
-        label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
-        continue;
-      }
-      if (confidence[u] < options_.min_safe_confidence) continue;
-      label[u] = static_cast<uint8_t>(LandingLabel::kSafe);
-      ++map.safe_pixels;
-      if (confidence[u] > best) {
-        best = confidence[u];
-        map.best_px = cv::Point(u, v);
-      }
-    }
-  }
+  for (int v = 0; v < disparity.rows; ++v) LabelRow(disparity, v, k, &map, &best);
   if (map.safe_pixels > 0) {
     map.has_best = true;
     map.best_confidence = best;
@@ -408,6 +350,117 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
     map.best_height_m = p[2] - ground_level_m;
   }
 }
+
+// Steps 1-3 of the map for row v (one function so that the whole row's passes get the AVX2
+// clone).
+PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v, const RowConstants& k,
+                                                  LandingMap* out, float* best_confidence) {
+  LandingMap& map = *out;
+  float& best = *best_confidence;
+  const KernelStatistics& stats = stats_;
+  const int width = disparity.cols, height = disparity.rows;
+  const float cutoff = static_cast<float>(options_.ground_cutoff_m);
+  const double kernel_per_disparity = k.kernel_per_disparity;
+  const float exponent_at_ground = k.exponent_at_ground;
+  const float inverse_ground_disparity = k.inverse_ground_disparity, max_rise2_at_ground = k.max_rise2_at_ground;
+  const bool rise_guard = k.rise_guard;
+  const cv::Mat& heights = heights_;
+  const float* d = disparity.ptr<float>(v);
+  const float* z = heights.ptr<float>(v);
+  uint8_t* label = map.labels.ptr<uint8_t>(v);
+  float* confidence = map.confidence.ptr<float>(v);
+  float* sigma = map.height_sigma_m.ptr<float>(v);
+  // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
+  //    the image (kUnsafe marks "has a window" until step 3; step 2b writes every exponent).
+  for (int u = 0; u < width; ++u) {
+    half_width_[u] = -1;
+    has_window_[u] = 0.0f;
+    if (!(d[u] > 0)) continue;
+    if (z[u] < cutoff) {
+      label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
+      continue;
+    }
+    const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u]));
+    if (u - n < 0 || v - n < 0 || u + n >= width || v + n >= height) {
+      label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+      continue;
+    }
+    half_width_[u] = n;
+    label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
+    has_window_[u] = 1.0f;
+  }
+  // 2a. Window sums along runs of one half-width (the kernel changes slowly along a row), in
+  //     loops over contiguous corners that vectorise.
+  for (int u = 0; u < width;) {
+    const int n = half_width_[u];
+    int end = u + 1;
+    while (end < width && half_width_[end] == n) ++end;
+    if (n >= 0) stats.Sums(v, n, u, end, valid_count_.data(), below_count_.data(), sum_.data(), sum_sq_.data());
+    u = end;
+  }
+  // 2b. Spread, confidence exponent, rise guard and support, per pixel without branches.
+  //     Pixels without a window compute harmless values that step 3 never reads.
+  const float* highest = rise_guard ? highest_.ptr<float>(v) : has_window_.data();
+  const float* lowest = rise_guard ? lowest_.ptr<float>(v) : has_window_.data();
+  const float rise_scale = rise_guard ? 1.0f : 0.0f;  // 0: the guard never fires
+  const float min_valid_fraction = static_cast<float>(options_.min_valid_fraction);
+  // Raw pointers: through the members' own, every store might move the vectors' buffers.
+  const int* __restrict half_width = half_width_.data();
+  const int* __restrict valid_count = valid_count_.data();
+  const int* __restrict below_count = below_count_.data();
+  const double* __restrict window_sum = sum_.data();
+  const double* __restrict window_sum_sq = sum_sq_.data();
+  const float* __restrict window = has_window_.data();
+  float* __restrict exponent_out = exponent_.data();
+  uint8_t* __restrict supported = supported_.data();
+  float* __restrict sigma_out = sigma;
+  // Loops of one element width each: the vectoriser takes them one at a time.
+  float* __restrict mean_out = mean_.data();
+  float* __restrict variance_out = variance_.data();
+  for (int u = 0; u < width; ++u) {
+    const double count = std::max(valid_count[u], 1);
+    const double mean = window_sum[u] / count;
+    mean_out[u] = static_cast<float>(mean);
+    variance_out[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - mean * mean));
+  }
+  for (int u = 0; u < width; ++u) {
+    sigma_out[u] = std::sqrt(variance_out[u]) * window[u];
+    const float q = d[u] * inverse_ground_disparity, q2 = q * q;
+    const float spread = std::min(variance_out[u] * exponent_at_ground * q2 * q2, kMaxExponent);
+    // An obstacle (or a drop) in the footprint, however small a share of it: no point may
+    // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
+    const float rise_limit2 = max_rise2_at_ground / std::max(q2 * q2, 1e-12f);
+    const float up = (highest[u] - mean_out[u]) * rise_scale;
+    const float down = (mean_out[u] - lowest[u]) * rise_scale;
+    const float excursion2 = std::max(up * up, down * down);
+    exponent_out[u] = excursion2 > rise_limit2 ? kObstacleExponent : spread;
+  }
+  // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
+  // footprint reaching past the roof's edge) both count against it.
+  for (int u = 0; u < width; ++u) {
+    const int side = 2 * half_width[u] + 1;
+    supported[u] = valid_count[u] - below_count[u] >= min_valid_fraction * static_cast<float>(side * side);
+  }
+  // 2c. The confidence of every rooftop window (shown even where the site is too small).
+  float* __restrict c = confidence;
+  for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent_out[u]) * window[u];
+  // 3. Labels: too small, unsafe or safe; the best safe pixel.
+  for (int u = 0; u < width; ++u) {
+    if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
+    if (!supported_[u]) {
+      label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+      continue;
+    }
+    if (confidence[u] < options_.min_safe_confidence) continue;
+    label[u] = static_cast<uint8_t>(LandingLabel::kSafe);
+    ++map.safe_pixels;
+    if (confidence[u] > best) {
+      best = confidence[u];
+      map.best_px = cv::Point(u, v);
+    }
+  }
+}
+
 
 namespace {
 

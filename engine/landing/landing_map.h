@@ -105,9 +105,9 @@ struct LandingMap {
   int safe_pixels = 0;
 };
 
-// Copies `disparity` (CV_32FC1, 0 invalid) into *filled with every 4-connected hole of at most
-// max_area pixels whose bordering valid disparities span at most max_border_range_px set to
-// their mean.
+// Copies `disparity` (CV_32FC1, valid > 0) into *filled with every 4-connected hole of at most
+// max_area pixels whose bordering valid disparities span at most max_border_range_px set to the
+// mean over its contacts (each pair of a hole pixel and a valid 4-neighbour counts once).
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
 
 // The maximum (minimum) of `in` (CV_32FC1) over the square of half-width n around each pixel,
@@ -162,7 +162,16 @@ class LandingMapper {
 
  private:
   LandingMapOptions options_;
+  // What every row of one frame shares (see Compute).
+  struct RowConstants {
+    double kernel_per_disparity = 0;   // Eq. 1's half-width per pixel of disparity
+    float exponent_at_ground = 0;      // 1 / (2 sigma0^2) at the ground's depth, 1/m^2
+    float inverse_ground_disparity = 0;  // 1 / the ground's disparity, 1/px
+    float max_rise2_at_ground = 0;     // the rise guard's limit at the ground's depth, squared, m^2
+    bool rise_guard = false;
+  };
   void RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity);
+  void LabelRow(const cv::Mat& disparity, int v, const RowConstants& k, LandingMap* map, float* best_confidence);
 
   cv::Mat heights_, valid_, filled_;
   cv::Mat high_input_, low_input_, highest_, lowest_;  // the rise guard's max / min filters

@@ -10,6 +10,8 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/disjoint_sets.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -538,24 +540,12 @@ void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity) {
     int y, x_begin, x_end;
   };
   thread_local std::vector<Run> runs;
-  thread_local std::vector<int> parent, size, above, current;  // above / current: run of each pixel, -1: none
+  thread_local DisjointSets regions;  // one element per run, sized by its pixels
+  thread_local std::vector<int> above, current;  // run of each pixel of the previous / this row, -1: none
   runs.clear();
-  parent.clear();
-  size.clear();
+  regions.Clear();
   above.assign(width, -1);
   current.assign(width, -1);
-  auto find = [](int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];  // path halving
-    return a;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size[a] < size[b]) std::swap(a, b);
-    parent[b] = a;
-    size[a] += size[b];
-  };
   for (int y = 0; y < height; ++y) {
     const float* d = disparity->ptr<float>(y);
     const float* u = disparity->ptr<float>(std::max(y - 1, 0));
@@ -569,20 +559,19 @@ void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity) {
       current[x++] = id;
       while (x < width && d[x] > 0 && std::abs(d[x] - d[x - 1]) <= max_diff) current[x++] = id;
       runs.push_back({y, x_begin, x});
-      parent.push_back(id);
-      size.push_back(x - x_begin);
+      regions.Add(x - x_begin);
       int joined = -1;  // the run above last joined: consecutive pixels mostly meet the same one
       for (int k = x_begin; k < x && y > 0; ++k) {
         const int b = above[k];
         if (b < 0 || b == joined || std::abs(d[k] - u[k]) > max_diff) continue;
-        unite(id, b);
+        regions.Unite(id, b);
         joined = b;
       }
     }
     std::swap(above, current);
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (size[find(static_cast<int>(i))] > max_size) continue;
+    if (regions.SetSize(static_cast<int>(i)) > max_size) continue;
     float* d = disparity->ptr<float>(runs[i].y);
     std::fill(d + runs[i].x_begin, d + runs[i].x_end, 0.0f);
   }

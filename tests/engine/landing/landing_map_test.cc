@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -260,6 +262,63 @@ TEST(LandingMapTest, FillsOnlySmallHolesEnclosedByOneSurface) {
   EXPECT_EQ(filled.at<float>(21, 59), 0.0f);
   EXPECT_EQ(cv::countNonZero(filled == 0), 144 + 6);
   EXPECT_EQ(filled.at<float>(0, 0), d.at<float>(0, 0));  // measured pixels are untouched
+}
+
+// The reference: a flood fill per hole that gathers every (hole pixel, valid 4-neighbour)
+// contact, then the same rule.
+cv::Mat FillSmallHolesByFloodFill(const cv::Mat& d, int max_area, float max_range) {
+  cv::Mat out = d.clone(), seen(d.size(), CV_8UC1, cv::Scalar(0));
+  const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
+  for (int y0 = 0; y0 < d.rows; ++y0) {
+    for (int x0 = 0; x0 < d.cols; ++x0) {
+      if (d.at<float>(y0, x0) > 0 || seen.at<uint8_t>(y0, x0)) continue;
+      std::vector<cv::Point> hole{{x0, y0}}, contacts_of;
+      std::vector<float> contacts;
+      seen.at<uint8_t>(y0, x0) = 1;
+      for (std::size_t i = 0; i < hole.size(); ++i) {
+        for (int k = 0; k < 4; ++k) {
+          const cv::Point q(hole[i].x + dx[k], hole[i].y + dy[k]);
+          if (q.x < 0 || q.y < 0 || q.x >= d.cols || q.y >= d.rows) continue;
+          const float value = d.at<float>(q);
+          if (value > 0) {
+            contacts.push_back(value);
+          } else if (!seen.at<uint8_t>(q)) {
+            seen.at<uint8_t>(q) = 1;
+            hole.push_back(q);
+          }
+        }
+      }
+      if (static_cast<int>(hole.size()) > max_area || contacts.empty()) continue;
+      const auto [low, high] = std::minmax_element(contacts.begin(), contacts.end());
+      if (*high - *low > max_range) continue;
+      double sum = 0;
+      for (float c : contacts) sum += c;
+      for (const cv::Point& p : hole) out.at<float>(p) = static_cast<float>(sum / contacts.size());
+    }
+  }
+  return out;
+}
+
+TEST(LandingMapTest, FillSmallHolesEqualsAFloodFill) {
+  cv::RNG rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    // A smooth surface with a step, and holes of every size and shape: random blobs of zeros.
+    cv::Mat d(60 + trial, 90, CV_32FC1);
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = 0; x < d.cols; ++x) d.at<float>(y, x) = 30.0f + 0.01f * x + (x > 50 ? 4.0f : 0.0f);
+    }
+    for (int k = 0; k < 40; ++k) {
+      const cv::Point c(rng.uniform(0, d.cols), rng.uniform(0, d.rows));
+      cv::circle(d, c, rng.uniform(0, 5), cv::Scalar(0), -1);
+    }
+    for (int k = 0; k < 200; ++k) d.at<float>(rng.uniform(0, d.rows), rng.uniform(0, d.cols)) = 0;
+    const int max_area = 1 + trial * 4;
+    cv::Mat filled;
+    FillSmallHoles(d, max_area, 1.0, &filled);
+    const cv::Mat expected = FillSmallHolesByFloodFill(d, max_area, 1.0f);
+    ASSERT_LE(cv::norm(filled, expected, cv::NORM_INF), 1e-4) << trial;
+    EXPECT_GT(cv::countNonZero(filled), cv::countNonZero(d)) << trial;  // something was filled
+  }
 }
 
 TEST(LandingMapTest, ColoursFollowThePaper) {
