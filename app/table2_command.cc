@@ -99,6 +99,8 @@ Status EnsureSession(const sim::Scenario& scenario, double altitude_m, const std
 
 Json RowJson(const Row& row, const PipelineOptions& options, const ReplayReport& report) {
   const LandingEvaluation& e = report.evaluation;
+  // The false negatives' causes as the replay report writes them.
+  const Json causes = Json::parse(ReplayReportToJson(report))["evaluation"]["fn_causes"];
   return Json{{"scenario", row.scenario},
               {"altitude_m", row.altitude_m},
               {"depth_accuracy_m", row.depth_accuracy_m},
@@ -110,6 +112,7 @@ Json RowJson(const Row& row, const PipelineOptions& options, const ReplayReport&
               {"success_rate", Number(e.success_rate)},
               {"fp_rate", Number(e.fp_rate)},
               {"fn_rate", Number(e.fn_rate)},
+              {"fn_causes", causes},
               {"best_point_height_error_m", Number(e.best_point_height_error_m)},
               {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)},
               {"paper",

@@ -91,6 +91,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   long long on_target = 0, on_ground = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
     const uint8_t* label = map.labels.ptr<uint8_t>(v);
+    const uint8_t* reason = map.reasons.ptr<uint8_t>(v);
     for (int u = 0; u < t.safe.cols; ++u) {
       const auto l = static_cast<LandingLabel>(label[u]);
       const uint8_t safe = t.safe.at<uint8_t>(v, u);
@@ -99,6 +100,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
       if (safe) {
         ++inside_valid_;
         inside_not_safe_ += !labelled_safe;
+        ++inside_by_reason_[std::min<int>(reason[u], kLandingReasonCount - 1)];
       } else {
         ++outside_valid_;
         outside_safe_labelled_ += labelled_safe;
@@ -131,6 +133,9 @@ LandingEvaluation LandingEvaluator::Summarise() const {
   e.best_point_height_error_m = Percentile(best_errors_m_, 0.5);
   e.best_point_height_error_p90_m = Percentile(best_errors_m_, 0.9);
   e.depth_accuracy_m = Percentile(accuracies_m_, 0.5);
+  for (int r = 0; r < kLandingReasonCount; ++r) {
+    if (r != static_cast<int>(LandingReason::kSafe)) e.fn_causes[r] = Ratio(inside_by_reason_[r], inside_valid_);
+  }
   e.safe_zone_disparity_coverage = Ratio(safe_matchable_with_disparity_, safe_matchable_);
   return e;
 }

@@ -16,6 +16,7 @@
 // reference frame's safe mask, and its true depth moved to world heights by the true pose.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -39,6 +40,9 @@ struct LandingEvaluation {
   // Diagnosis of the FN rate: the share of the truly safe pixels the current view also sees that
   // have a disparity at all (missing data is never safe).
   double safe_zone_disparity_coverage = 0;
+  // And where the rest goes: per LandingReason, the share of the valid pixels inside the true
+  // safe zone that the map rejected for it (they sum to fn_rate).
+  std::array<double, kLandingReasonCount> fn_causes{};
 };
 
 class LandingEvaluator {
@@ -65,6 +69,7 @@ class LandingEvaluator {
   double ground_cutoff_m_, large_target_view_fraction_;
   int visible_ = 0, successful_ = 0;
   long long outside_valid_ = 0, outside_safe_labelled_ = 0, inside_valid_ = 0, inside_not_safe_ = 0;
+  std::array<long long, kLandingReasonCount> inside_by_reason_{};
   long long safe_matchable_ = 0, safe_matchable_with_disparity_ = 0;
   std::vector<double> best_errors_m_, accuracies_m_;
 };

@@ -48,6 +48,20 @@ const char* LabelName(LandingLabel label) {
   return "no disparity";
 }
 
+const char* ReasonName(LandingReason reason) {
+  switch (reason) {
+    case LandingReason::kGround: return "ground";
+    case LandingReason::kImageBorder: return "image_border";
+    case LandingReason::kMissingData: return "missing_data";
+    case LandingReason::kRoofEdge: return "roof_edge";
+    case LandingReason::kObstacle: return "obstacle";
+    case LandingReason::kNotPlanar: return "not_planar";
+    case LandingReason::kSafe: return "safe";
+    case LandingReason::kNoDisparity: break;
+  }
+  return "no_disparity";
+}
+
 double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
                          double disparity_px) {
   return vehicle_radius_m * depth_accuracy_m * focal_px / (altitude_m * altitude_m) * disparity_px;
@@ -292,9 +306,11 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   LandingMap& map = *out;
   const cv::Mat& disparity = pair.disparity;
   map.labels.create(disparity.size(), CV_8UC1);
+  map.reasons.create(disparity.size(), CV_8UC1);
   map.confidence.create(disparity.size(), CV_32FC1);
   map.height_sigma_m.create(disparity.size(), CV_32FC1);
   map.labels.setTo(0);
+  map.reasons.setTo(0);
   map.confidence.setTo(0);
   map.height_sigma_m.setTo(0);
   map.has_best = false;
@@ -368,6 +384,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   const float* d = disparity.ptr<float>(v);
   const float* z = heights.ptr<float>(v);
   uint8_t* label = map.labels.ptr<uint8_t>(v);
+  uint8_t* reason = map.reasons.ptr<uint8_t>(v);
   float* confidence = map.confidence.ptr<float>(v);
   float* sigma = map.height_sigma_m.ptr<float>(v);
   // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
@@ -378,11 +395,13 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     if (!(d[u] > 0)) continue;
     if (z[u] < cutoff) {
       label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
+      reason[u] = static_cast<uint8_t>(LandingReason::kGround);
       continue;
     }
     const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u]));
     if (u - n < 0 || v - n < 0 || u + n >= width || v + n >= height) {
       label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+      reason[u] = static_cast<uint8_t>(LandingReason::kImageBorder);
       continue;
     }
     half_width_[u] = n;
@@ -449,9 +468,17 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
     if (!supported_[u]) {
       label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+      const int side = 2 * half_width[u] + 1;
+      const bool enough_data = valid_count[u] >= min_valid_fraction * static_cast<float>(side * side);
+      reason[u] = static_cast<uint8_t>(enough_data ? LandingReason::kRoofEdge : LandingReason::kMissingData);
       continue;
     }
-    if (confidence[u] < options_.min_safe_confidence) continue;
+    if (confidence[u] < options_.min_safe_confidence) {
+      const bool obstacle = exponent_out[u] == kObstacleExponent;
+      reason[u] = static_cast<uint8_t>(obstacle ? LandingReason::kObstacle : LandingReason::kNotPlanar);
+      continue;
+    }
+    reason[u] = static_cast<uint8_t>(LandingReason::kSafe);
     label[u] = static_cast<uint8_t>(LandingLabel::kSafe);
     ++map.safe_pixels;
     if (confidence[u] > best) {

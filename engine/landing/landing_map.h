@@ -87,12 +87,28 @@ enum class LandingLabel : uint8_t {
   kSafe = 4,             // blue
 };
 
+// Why a pixel got its label (the analyst's pixel inspector, and the evaluation's account of the
+// false negatives): the first test it failed, in the order the mapper applies them.
+enum class LandingReason : uint8_t {
+  kNoDisparity = 0,  // nothing measured
+  kGround = 1,       // below the ground cut-off
+  kImageBorder = 2,  // the footprint leaves the image
+  kMissingData = 3,  // under min_valid_fraction of the footprint has a disparity
+  kRoofEdge = 4,     // enough data, but too much of it below the cut-off: the footprint leaves the roof
+  kObstacle = 5,     // a point of the footprint leaves its mean by more than the rise limit
+  kNotPlanar = 6,    // the height spread puts the confidence under min_safe_confidence
+  kSafe = 7,
+};
+constexpr int kLandingReasonCount = 8;
+const char* ReasonName(LandingReason reason);  // snake_case, as the reports write it
+
 // The paper's Fig. 2 colours (BGR, as OpenCV writes them).
 cv::Vec3b LabelColourBgr(LandingLabel label);
 const char* LabelName(LandingLabel label);
 
 struct LandingMap {
   cv::Mat labels;       // CV_8UC1 of LandingLabel, the rectified reference view's size
+  cv::Mat reasons;      // CV_8UC1 of LandingReason
   cv::Mat confidence;   // CV_32FC1 in [0, 1]; 0 where there is no rooftop statistic
   cv::Mat world;        // CV_32FC3 world point (x, y, z) m under each valid pixel; NaN elsewhere
   cv::Mat height_sigma_m;  // CV_32FC1 standard deviation of the heights over the kernel

@@ -161,6 +161,11 @@ std::string ReplayReportToJson(const ReplayReport& r) {
                          {"best_point_height_error_p90_m", Number(e.best_point_height_error_p90_m)},
                          {"depth_accuracy_m", Number(e.depth_accuracy_m)},
                          {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)}};
+    Json causes = Json::object();
+    for (int c = 0; c < kLandingReasonCount; ++c) {
+      if (c != static_cast<int>(LandingReason::kSafe)) causes[ReasonName(static_cast<LandingReason>(c))] = Number(e.fn_causes[c]);
+    }
+    doc["evaluation"]["fn_causes"] = causes;
   }
   doc["cloud_points"] = r.cloud_points;
   doc["timing_ms"] = timing;

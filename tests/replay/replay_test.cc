@@ -130,6 +130,11 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
                           "best_point_height_error_m"}) {
     EXPECT_TRUE(doc["evaluation"].contains(key)) << key;
   }
+  // The false negatives' causes account for all of them.
+  double causes = 0;
+  for (const auto& [name, share] : doc["evaluation"]["fn_causes"].items()) causes += share.get<double>();
+  EXPECT_NEAR(causes, e.fn_rate, 1e-9);
+  EXPECT_FALSE(doc["evaluation"]["fn_causes"].contains("safe"));
   EXPECT_TRUE(doc["timing_ms"]["landing_map"]["median"].is_number());
 }
 

@@ -143,6 +143,9 @@ class ConstructedRoof : public ::testing::Test {
   LandingLabel LabelAt(const LandingMap& map, double x, double y, double z = kRoof) const {
     return static_cast<LandingLabel>(map.labels.at<uint8_t>(Pixel(x, y, z)));
   }
+  LandingReason ReasonAt(const LandingMap& map, double x, double y, double z = kRoof) const {
+    return static_cast<LandingReason>(map.reasons.at<uint8_t>(Pixel(x, y, z)));
+  }
 
   LandingMapOptions options_;
   StereoPair pair_;
@@ -157,6 +160,28 @@ TEST_F(ConstructedRoof, EachLabelClassWhereTheGeometrySaysSo) {
   EXPECT_EQ(LabelAt(map, -0.5, 0.25), LandingLabel::kUnsafe);                     // beside it
   EXPECT_EQ(LabelAt(map, 0.5, -0.25), LandingLabel::kInsufficientSpace);          // beside the hole
   EXPECT_EQ(LabelAt(map, 0.5, -0.5), LandingLabel::kNone);                        // in the hole
+  // And why: the first test each pixel failed.
+  EXPECT_EQ(ReasonAt(map, 2.5, 0.0, 0.0), LandingReason::kGround);
+  EXPECT_EQ(ReasonAt(map, 0.0, 0.0), LandingReason::kSafe);
+  EXPECT_EQ(ReasonAt(map, 1.1, 0.0), LandingReason::kRoofEdge);      // data enough, but ground in it
+  EXPECT_EQ(ReasonAt(map, -0.5, 0.25), LandingReason::kObstacle);   // the rise guard
+  EXPECT_EQ(ReasonAt(map, 0.5, -0.25), LandingReason::kMissingData);
+  EXPECT_EQ(ReasonAt(map, 0.5, -0.5), LandingReason::kNoDisparity);
+  EXPECT_STREQ(ReasonName(LandingReason::kMissingData), "missing_data");
+  // Without the rise guard the obstacle shows in the height spread instead.
+  LandingMapOptions spread_only = options_;
+  spread_only.max_rise_accuracies = 0;
+  EXPECT_EQ(ReasonAt(LandingMapper(spread_only).Compute(pair_, 0.0), -0.5, 0.25), LandingReason::kNotPlanar);
+  // A roof point 10 px from the image's left edge (the view cropped by 100 columns): its
+  // footprint leaves the image.
+  StereoPair cropped = pair_;
+  cropped.disparity = pair_.disparity.colRange(100, 400).clone();
+  cropped.K_rect(0, 2) = kCx - 100;
+  const LandingMap cropped_map = LandingMapper(options_).Compute(cropped, 0.0);
+  const cv::Point near_edge = Pixel(-0.9, 0.0) - cv::Point(100, 0);
+  ASSERT_EQ(near_edge.x, 10);
+  EXPECT_EQ(static_cast<LandingReason>(cropped_map.reasons.at<uint8_t>(near_edge)), LandingReason::kImageBorder);
+  EXPECT_EQ(static_cast<LandingLabel>(cropped_map.labels.at<uint8_t>(near_edge)), LandingLabel::kInsufficientSpace);
   // The open roof is level and exact: confidence 1 at the best point, on the roof.
   ASSERT_TRUE(map.has_best);
   EXPECT_EQ(static_cast<LandingLabel>(map.labels.at<uint8_t>(map.best_px)), LandingLabel::kSafe);
