@@ -14,12 +14,13 @@ namespace perch {
 void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("vehicle_radius_m", vehicle_radius_m, {"m", "Bounding radius of the vehicle: the landing kernel's size (Eq. 1)", 0.01, 100});
   v.Field("ground_cutoff_m", ground_cutoff_m, {"m", "Points closer than this to the ground level are below the rooftop", 0, 1000});
+  v.Field("kernel_margin_px", kernel_margin_px, {"px", "Added to Eq. 1's half-width: the matcher places a depth edge only to about a pixel", 0, 100});
   v.Field("min_valid_fraction", min_valid_fraction, {"", "Share of the kernel's pixels that must have a disparity (missing data is unsafe)", 0, 1});
   v.Field("depth_accuracy_m", depth_accuracy_m, {"m", "z_acc of Eq. 1 and the confidence's scale; 0: the pair's own target", 0, 100});
   v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc (Z / h)^2 (the target accuracy at the pixel's depth Z) in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
   v.Field("min_safe_confidence", min_safe_confidence, {"", "Rooftop pixels at this confidence or above are safe", 0, 1});
   v.Field("max_rise_accuracies", max_rise_accuracies, {"", "No point of the footprint may leave its mean height by more than this many depth accuracies at its depth, z_acc (Z / h)^2 (an obstacle); 0: off", 0, 100});
-  v.Field("rise_margin_px", rise_margin_px, {"px", "The rise guard looks this much beyond the footprint (the matcher's edge guard hides half a correlation window)", 0, 100});
+  v.Field("rise_margin_px", rise_margin_px, {"px", "The rise guard looks this much beyond Eq. 1's footprint (the matcher's edge guard hides half a correlation window)", 0, 100});
   v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
   v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
 }
@@ -309,14 +310,16 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   map.reasons.create(disparity.size(), CV_8UC1);
   map.confidence.create(disparity.size(), CV_32FC1);
   map.height_sigma_m.create(disparity.size(), CV_32FC1);
-  map.labels.setTo(0);
-  map.reasons.setTo(0);
-  map.confidence.setTo(0);
-  map.height_sigma_m.setTo(0);
   map.has_best = false;
   map.safe_pixels = 0;
   map.best_confidence = 0;
-  if (disparity.empty() || pair.baseline_m <= 0) return;
+  if (disparity.empty() || pair.baseline_m <= 0) {  // nothing measured (the rows write every pixel otherwise)
+    map.labels.setTo(0);
+    map.reasons.setTo(0);
+    map.confidence.setTo(0);
+    map.height_sigma_m.setTo(0);
+    return;
+  }
   // Small holes enclosed by one surface count as that surface in the kernels' support (their
   // world points stay NaN and they get no label: nothing was measured there).
   const cv::Mat* support_disparity = &disparity;
@@ -342,6 +345,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const int width = disparity.cols;
   exponent_.assign(width, 0.0f);
   has_window_.assign(width, 0.0f);
+  zeros_.assign(width, 0.0f);
   half_width_.assign(width, -1);
   valid_count_.assign(width, 0);
   below_count_.assign(width, 0);
@@ -367,119 +371,130 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   }
 }
 
-// Steps 1-3 of the map for row v (one function so that the whole row's passes get the AVX2
-// clone).
+// Steps 1-3 of the map for row v in whole-row passes; the arithmetic ones vectorise (one
+// function so that every pass gets the AVX2 clone).
 PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v, const RowConstants& k,
                                                   LandingMap* out, float* best_confidence) {
   LandingMap& map = *out;
-  float& best = *best_confidence;
-  const KernelStatistics& stats = stats_;
   const int width = disparity.cols, height = disparity.rows;
   const float cutoff = static_cast<float>(options_.ground_cutoff_m);
-  const double kernel_per_disparity = k.kernel_per_disparity;
+  const float kernel_per_disparity = static_cast<float>(k.kernel_per_disparity);
+  const int margin = options_.kernel_margin_px;
   const float exponent_at_ground = k.exponent_at_ground;
   const float inverse_ground_disparity = k.inverse_ground_disparity, max_rise2_at_ground = k.max_rise2_at_ground;
-  const bool rise_guard = k.rise_guard;
-  const cv::Mat& heights = heights_;
-  const float* d = disparity.ptr<float>(v);
-  const float* z = heights.ptr<float>(v);
-  uint8_t* label = map.labels.ptr<uint8_t>(v);
-  uint8_t* reason = map.reasons.ptr<uint8_t>(v);
-  float* confidence = map.confidence.ptr<float>(v);
-  float* sigma = map.height_sigma_m.ptr<float>(v);
-  // 1. Which pixels get a window, and its half-width: rooftop pixels whose window lies in
-  //    the image (kUnsafe marks "has a window" until step 3; step 2b writes every exponent).
+  const float min_valid_fraction = static_cast<float>(options_.min_valid_fraction);
+  const float min_safe_confidence = static_cast<float>(options_.min_safe_confidence);
+  // Raw pointers: through the members' own, every store might move the vectors' buffers.
+  const float* __restrict d = disparity.ptr<float>(v);
+  const float* __restrict z = heights_.ptr<float>(v);
+  uint8_t* __restrict label = map.labels.ptr<uint8_t>(v);
+  uint8_t* __restrict reason = map.reasons.ptr<uint8_t>(v);
+  float* __restrict confidence = map.confidence.ptr<float>(v);
+  float* __restrict sigma = map.height_sigma_m.ptr<float>(v);
+  int* __restrict half_width = half_width_.data();
+  int* __restrict valid_count = valid_count_.data();
+  int* __restrict below_count = below_count_.data();
+  double* __restrict window_sum = sum_.data();
+  double* __restrict window_sum_sq = sum_sq_.data();
+  float* __restrict window = has_window_.data();
+  float* __restrict exponent = exponent_.data();
+  float* __restrict mean = mean_.data();
+  float* __restrict variance = variance_.data();
+  uint8_t* __restrict supported = supported_.data();
+  // Without the rise guard its extremes are read from a row of zeros and scaled by 0.
+  const float* __restrict highest = k.rise_guard ? highest_.ptr<float>(v) : zeros_.data();
+  const float* __restrict lowest = k.rise_guard ? lowest_.ptr<float>(v) : zeros_.data();
+  const float rise_scale = k.rise_guard ? 1.0f : 0.0f;
+  constexpr auto kNone = static_cast<uint8_t>(LandingLabel::kNone);
+  constexpr auto kBelow = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
+  constexpr auto kUnsafe = static_cast<uint8_t>(LandingLabel::kUnsafe);
+  constexpr auto kTooSmall = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+  constexpr auto kSafe = static_cast<uint8_t>(LandingLabel::kSafe);
+  // 1. Which pixels get a window, and its half-width: rooftop pixels whose window (Eq. 1's n,
+  //    rounded up, plus the margin) lies in the image. The rest are labelled here.
   for (int u = 0; u < width; ++u) {
-    half_width_[u] = -1;
-    has_window_[u] = 0.0f;
-    if (!(d[u] > 0)) continue;
+    half_width[u] = -1;
+    window[u] = 0.0f;
+    if (!(d[u] > 0)) {
+      label[u] = kNone;
+      reason[u] = static_cast<uint8_t>(LandingReason::kNoDisparity);
+      continue;
+    }
     if (z[u] < cutoff) {
-      label[u] = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
+      label[u] = kBelow;
       reason[u] = static_cast<uint8_t>(LandingReason::kGround);
       continue;
     }
-    const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u]));
+    const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u])) + margin;
     if (u - n < 0 || v - n < 0 || u + n >= width || v + n >= height) {
-      label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
+      label[u] = kTooSmall;
       reason[u] = static_cast<uint8_t>(LandingReason::kImageBorder);
       continue;
     }
-    half_width_[u] = n;
-    label[u] = static_cast<uint8_t>(LandingLabel::kUnsafe);
-    has_window_[u] = 1.0f;
+    half_width[u] = n;
+    window[u] = 1.0f;
+    label[u] = kUnsafe;
   }
   // 2a. Window sums along runs of one half-width (the kernel changes slowly along a row), in
-  //     loops over contiguous corners that vectorise.
+  //     loops over contiguous corners that vectorise. Pixels without a window keep stale
+  //     sums: every use below is masked by `window`.
   for (int u = 0; u < width;) {
-    const int n = half_width_[u];
+    const int n = half_width[u];
     int end = u + 1;
-    while (end < width && half_width_[end] == n) ++end;
-    if (n >= 0) stats.Sums(v, n, u, end, valid_count_.data(), below_count_.data(), sum_.data(), sum_sq_.data());
+    while (end < width && half_width[end] == n) ++end;
+    if (n >= 0) stats_.Sums(v, n, u, end, valid_count, below_count, window_sum, window_sum_sq);
     u = end;
   }
-  // 2b. Spread, confidence exponent, rise guard and support, per pixel without branches.
-  //     Pixels without a window compute harmless values that step 3 never reads.
-  const float* highest = rise_guard ? highest_.ptr<float>(v) : has_window_.data();
-  const float* lowest = rise_guard ? lowest_.ptr<float>(v) : has_window_.data();
-  const float rise_scale = rise_guard ? 1.0f : 0.0f;  // 0: the guard never fires
-  const float min_valid_fraction = static_cast<float>(options_.min_valid_fraction);
-  // Raw pointers: through the members' own, every store might move the vectors' buffers.
-  const int* __restrict half_width = half_width_.data();
-  const int* __restrict valid_count = valid_count_.data();
-  const int* __restrict below_count = below_count_.data();
-  const double* __restrict window_sum = sum_.data();
-  const double* __restrict window_sum_sq = sum_sq_.data();
-  const float* __restrict window = has_window_.data();
-  float* __restrict exponent_out = exponent_.data();
-  uint8_t* __restrict supported = supported_.data();
-  float* __restrict sigma_out = sigma;
-  // Loops of one element width each: the vectoriser takes them one at a time.
-  float* __restrict mean_out = mean_.data();
-  float* __restrict variance_out = variance_.data();
+  // 2b. Mean and spread (double: E[z^2] - E[z]^2 of heights of metres cancels), then in
+  //     float the confidence exponent, the rise guard and the support. Loops of one element
+  //     width each: the vectoriser takes them one at a time.
   for (int u = 0; u < width; ++u) {
     const double count = std::max(valid_count[u], 1);
-    const double mean = window_sum[u] / count;
-    mean_out[u] = static_cast<float>(mean);
-    variance_out[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - mean * mean));
+    const double m = window_sum[u] / count;
+    mean[u] = static_cast<float>(m);
+    variance[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - m * m));
   }
+  // (sqrt in a loop of its own: beside the rest, GCC 12 leaves the loop scalar.)
+  for (int u = 0; u < width; ++u) sigma[u] = std::sqrt(variance[u]) * window[u];
   for (int u = 0; u < width; ++u) {
-    sigma_out[u] = std::sqrt(variance_out[u]) * window[u];
-    const float q = d[u] * inverse_ground_disparity, q2 = q * q;
-    const float spread = std::min(variance_out[u] * exponent_at_ground * q2 * q2, kMaxExponent);
+    const float q = d[u] * inverse_ground_disparity, q4 = (q * q) * (q * q);  // (Z_ground / Z)^4
+    const float spread = std::min(variance[u] * exponent_at_ground * q4, kMaxExponent);
     // An obstacle (or a drop) in the footprint, however small a share of it: no point may
-    // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2.
-    const float rise_limit2 = max_rise2_at_ground / std::max(q2 * q2, 1e-12f);
-    const float up = (highest[u] - mean_out[u]) * rise_scale;
-    const float down = (mean_out[u] - lowest[u]) * rise_scale;
+    // leave the window's mean height by more than max_rise_accuracies z_acc (Z / h)^2 — a
+    // limit that scales as 1 / q^2, compared squared and multiplied through.
+    const float up = (highest[u] - mean[u]) * rise_scale;
+    const float down = (mean[u] - lowest[u]) * rise_scale;
     const float excursion2 = std::max(up * up, down * down);
-    exponent_out[u] = excursion2 > rise_limit2 ? kObstacleExponent : spread;
+    exponent[u] = excursion2 * q4 > max_rise2_at_ground ? kObstacleExponent : spread;
   }
   // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
   // footprint reaching past the roof's edge) both count against it.
   for (int u = 0; u < width; ++u) {
     const int side = 2 * half_width[u] + 1;
-    supported[u] = valid_count[u] - below_count[u] >= min_valid_fraction * static_cast<float>(side * side);
+    const float needed = min_valid_fraction * static_cast<float>(side * side);
+    const bool enough_data = static_cast<float>(valid_count[u]) >= needed;
+    const bool on_roof = static_cast<float>(valid_count[u] - below_count[u]) >= needed;
+    supported[u] = on_roof ? 2 : enough_data ? 1 : 0;  // 2 supported, 1 off the roof, 0 missing data
   }
   // 2c. The confidence of every rooftop window (shown even where the site is too small).
-  float* __restrict c = confidence;
-  for (int u = 0; u < width; ++u) c[u] = ExpNegative(exponent_out[u]) * window[u];
-  // 3. Labels: too small, unsafe or safe; the best safe pixel.
+  for (int u = 0; u < width; ++u) confidence[u] = ExpNegative(exponent[u]) * window[u];
+  // 3. Labels and reasons of the pixels with a window: too small, unsafe or safe.
   for (int u = 0; u < width; ++u) {
-    if (label[u] != static_cast<uint8_t>(LandingLabel::kUnsafe)) continue;
-    if (!supported_[u]) {
-      label[u] = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
-      const int side = 2 * half_width[u] + 1;
-      const bool enough_data = valid_count[u] >= min_valid_fraction * static_cast<float>(side * side);
-      reason[u] = static_cast<uint8_t>(enough_data ? LandingReason::kRoofEdge : LandingReason::kMissingData);
-      continue;
+    if (window[u] == 0) continue;
+    if (supported[u] < 2) {
+      label[u] = kTooSmall;
+      reason[u] = static_cast<uint8_t>(supported[u] == 1 ? LandingReason::kRoofEdge : LandingReason::kMissingData);
+    } else if (confidence[u] < min_safe_confidence) {
+      reason[u] = static_cast<uint8_t>(exponent[u] == kObstacleExponent ? LandingReason::kObstacle : LandingReason::kNotPlanar);
+    } else {
+      label[u] = kSafe;
+      reason[u] = static_cast<uint8_t>(LandingReason::kSafe);
     }
-    if (confidence[u] < options_.min_safe_confidence) {
-      const bool obstacle = exponent_out[u] == kObstacleExponent;
-      reason[u] = static_cast<uint8_t>(obstacle ? LandingReason::kObstacle : LandingReason::kNotPlanar);
-      continue;
-    }
-    reason[u] = static_cast<uint8_t>(LandingReason::kSafe);
-    label[u] = static_cast<uint8_t>(LandingLabel::kSafe);
+  }
+  // The best safe pixel (ties: the first in raster order).
+  float& best = *best_confidence;
+  for (int u = 0; u < width; ++u) {
+    if (label[u] != kSafe) continue;
     ++map.safe_pixels;
     if (confidence[u] > best) {
       best = confidence[u];
@@ -488,105 +503,118 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   }
 }
 
-
 namespace {
 
-// One line of the van Herk / Gil-Werman running extreme: out[i] = op over in[i .. i + k) for a
-// line already padded with the neutral value, in three comparisons per element whatever k.
-template <typename Op>
-void RunningExtreme(const float* in, int length, int k, float* forward, float* backward, float* out, Op op) {
-  for (int b = 0; b < length; b += k) {
-    const int e = std::min(b + k, length);
-    forward[b] = in[b];
-    for (int i = b + 1; i < e; ++i) forward[i] = op(forward[i - 1], in[i]);
-    backward[e - 1] = in[e - 1];
-    for (int i = e - 2; i >= b; --i) backward[i] = op(backward[i + 1], in[i]);
-  }
-  for (int i = 0; i + k <= length; ++i) out[i] = op(backward[i], forward[i + k - 1]);
+// The extreme over a square of side k = 2n + 1 by doubling: with p the largest power of two
+// <= k, log2 p passes of a[i] = op(a[i], a[i + s]), s = 1, 2, 4 … p / 2, leave in a[i] the
+// extreme of the p values from i, and two such spans, overlapping, cover a window of k. Along a
+// row the passes vectorise (where van Herk's running extreme is three dependent comparisons per
+// element); down the columns each level is one more row of a ring buffer per input row, so the
+// whole filter streams through the image once and its working set (about 4p rows) stays in
+// cache.
+template <bool kMaximum>
+__attribute__((always_inline)) inline void Extreme(const float* a, const float* b, int count, float* out) {
+  for (int i = 0; i < count; ++i) out[i] = kMaximum ? std::max(a[i], b[i]) : std::min(a[i], b[i]);
 }
 
-template <typename Op>
-void SquareExtremeImpl(const cv::Mat& in, int n, float neutral, Op op, cv::Mat* out) {
+template <bool kMaximum>
+__attribute__((always_inline)) inline void SquareExtremeBody(const cv::Mat& in, int n, cv::Mat* out) {
+  const float neutral = kMaximum ? -std::numeric_limits<float>::max() : std::numeric_limits<float>::max();
   const int rows = in.rows, cols = in.cols, k = 2 * n + 1;
+  int p = 1, levels = 0;
+  while (2 * p <= k) {
+    p *= 2;
+    ++levels;
+  }
+  const int shift = k - p;  // the second span's offset: 0 <= shift < p
+  const int length = cols + 2 * n;
   // Scratch reused between calls (fresh pages cost more than the filter on a virtual machine).
-  thread_local cv::Mat horizontal, f, g;
-  thread_local std::vector<float> line, forward, backward, neutral_row;
-  horizontal.create(rows, cols, CV_32FC1);
-  line.assign(cols + 2 * n, neutral);
-  forward.resize(line.size());
-  backward.resize(line.size());
-  for (int v = 0; v < rows; ++v) {
-    std::copy(in.ptr<float>(v), in.ptr<float>(v) + cols, line.begin() + n);
-    RunningExtreme(line.data(), static_cast<int>(line.size()), k, forward.data(), backward.data(),
-                   horizontal.ptr<float>(v), op);
-  }
-  // Vertically, whole rows at a time (the inner loops run along x and vectorise).
-  out->create(rows, cols, CV_32FC1);
-  const int length = rows + 2 * n;
-  auto row = [&](int i) -> const float* { return i < n || i >= n + rows ? nullptr : horizontal.ptr<float>(i - n); };
+  thread_local std::vector<float> line, line_next, neutral_row;
+  thread_local std::vector<std::vector<float>> ring;  // level j: 2^(j+1) rows of cols
+  line.resize(length);
+  line_next.resize(length);
   neutral_row.assign(cols, neutral);
-  f.create(length, cols, CV_32FC1);
-  g.create(length, cols, CV_32FC1);
-  for (int b = 0; b < length; b += k) {
-    const int e = std::min(b + k, length);
-    auto src = [&](int i) { const float* r = row(i); return r ? r : neutral_row.data(); };
-    std::copy(src(b), src(b) + cols, f.ptr<float>(b));
-    for (int i = b + 1; i < e; ++i) {
-      const float *prev = f.ptr<float>(i - 1), *cur = src(i);
-      float* dst = f.ptr<float>(i);
-      for (int u = 0; u < cols; ++u) dst[u] = op(prev[u], cur[u]);
+  ring.resize(levels + 1);
+  for (int j = 0; j <= levels; ++j) ring[j].resize(static_cast<std::size_t>(cols) << (j + 1));
+  auto slot = [&](int j, int r) { return ring[j].data() + static_cast<std::size_t>(r & ((2 << j) - 1)) * cols; };
+  out->create(rows, cols, CV_32FC1);
+  // t: the padded row fed in (rows n .. n + rows - 1 are the image's); level j's row r is the
+  // extreme over padded rows r .. r + 2^j - 1, complete once row r + 2^j - 1 is in.
+  for (int t = 0; t < rows + 2 * n; ++t) {
+    float* h = slot(0, t);
+    if (t < n || t >= n + rows) {
+      std::copy(neutral_row.begin(), neutral_row.end(), h);
+    } else {
+      std::fill(line.begin(), line.begin() + n, neutral);
+      const float* src = in.ptr<float>(t - n);
+      std::copy(src, src + cols, line.begin() + n);
+      std::fill(line.begin() + n + cols, line.end(), neutral);
+      float* a = line.data();
+      float* b = line_next.data();
+      for (int s = 1; s < p; s *= 2) {
+        Extreme<kMaximum>(a, a + s, length - s, b);
+        std::swap(a, b);
+      }
+      Extreme<kMaximum>(a, a + shift, cols, h);
     }
-    std::copy(src(e - 1), src(e - 1) + cols, g.ptr<float>(e - 1));
-    for (int i = e - 2; i >= b; --i) {
-      const float *next = g.ptr<float>(i + 1), *cur = src(i);
-      float* dst = g.ptr<float>(i);
-      for (int u = 0; u < cols; ++u) dst[u] = op(next[u], cur[u]);
+    for (int j = 1; j <= levels; ++j) {
+      const int r = t - ((1 << j) - 1);
+      if (r < 0) break;  // the higher levels start later still
+      Extreme<kMaximum>(slot(j - 1, r), slot(j - 1, r + (1 << (j - 1))), cols, slot(j, r));
     }
-  }
-  for (int v = 0; v < rows; ++v) {
-    const float *a = g.ptr<float>(v), *b = f.ptr<float>(v + k - 1);
-    float* dst = out->ptr<float>(v);
-    for (int u = 0; u < cols; ++u) dst[u] = op(a[u], b[u]);
+    const int v = t - (k - 1);  // the output row whose window ends at t
+    if (v >= 0) Extreme<kMaximum>(slot(levels, v), slot(levels, v + shift), cols, out->ptr<float>(v));
   }
 }
 
 }  // namespace
 
-void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out) {
+PERCH_VECTOR_CLONES void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out) {
   CV_Assert(in.type() == CV_32FC1 && n >= 0);
-  SquareExtremeImpl(in, n, -std::numeric_limits<float>::max(), [](float a, float b) { return std::max(a, b); }, out);
+  SquareExtremeBody<true>(in, n, out);
 }
 
-void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out) {
+PERCH_VECTOR_CLONES void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out) {
   CV_Assert(in.type() == CV_32FC1 && n >= 0);
-  SquareExtremeImpl(in, n, std::numeric_limits<float>::max(), [](float a, float b) { return std::min(a, b); }, out);
+  SquareExtremeBody<false>(in, n, out);
 }
+
+namespace {
+
+// One pass for the rise guard's inputs — the heights with invalid pixels neutral (the lowest
+// value for the maximum, the highest for the minimum) — and the highest rooftop disparity. That
+// maximum is taken over the floats' bit patterns as integers (the same order for values >= 0,
+// and an integer reduction vectorises where a float one waits on -ffast-math).
+PERCH_VECTOR_CLONES float RiseInputs(const cv::Mat& disparity, const cv::Mat& heights, const cv::Mat& valid, float cutoff,
+                                     cv::Mat* high, cv::Mat* low) {
+  high->create(heights.size(), CV_32FC1);
+  low->create(heights.size(), CV_32FC1);
+  int32_t highest_bits = 0;
+  for (int v = 0; v < heights.rows; ++v) {
+    const float* __restrict d = disparity.ptr<float>(v);
+    const float* __restrict z = heights.ptr<float>(v);
+    const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
+    float* __restrict hi = high->ptr<float>(v);
+    float* __restrict lo = low->ptr<float>(v);
+    for (int u = 0; u < heights.cols; ++u) {
+      const bool known = ok[u] != 0;
+      hi[u] = known ? z[u] : -1e9f;
+      lo[u] = known ? z[u] : 1e9f;
+      const float rooftop_disparity = (d[u] > 0) & (z[u] >= cutoff) ? d[u] : 0.0f;
+      highest_bits = std::max(highest_bits, __builtin_bit_cast(int32_t, rooftop_disparity));
+    }
+  }
+  return __builtin_bit_cast(float, highest_bits);
+}
+
+}  // namespace
 
 // The highest and lowest valid height over a square of the largest rooftop kernel around each
 // pixel (a larger window than a pixel's own is conservative: it sees obstacles a little sooner).
 void LandingMapper::RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity) {
-  float highest_disparity = 0;
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    const float* z = heights_.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      if (d[u] > highest_disparity && z[u] >= options_.ground_cutoff_m) highest_disparity = d[u];
-    }
-  }
+  const float highest_disparity = RiseInputs(disparity, heights_, valid_, static_cast<float>(options_.ground_cutoff_m),
+                                             &high_input_, &low_input_);
   const int n = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity)) + options_.rise_margin_px;
-  // Invalid pixels take no part: the lowest value for the maximum, the highest for the minimum.
-  high_input_.create(heights_.size(), CV_32FC1);
-  low_input_.create(heights_.size(), CV_32FC1);
-  for (int v = 0; v < heights_.rows; ++v) {
-    const float* z = heights_.ptr<float>(v);
-    const uint8_t* ok = valid_.ptr<uint8_t>(v);
-    float* hi = high_input_.ptr<float>(v);
-    float* lo = low_input_.ptr<float>(v);
-    for (int u = 0; u < heights_.cols; ++u) {
-      hi[u] = ok[u] ? z[u] : -1e9f;
-      lo[u] = ok[u] ? z[u] : 1e9f;
-    }
-  }
   SquareMaximum(high_input_, n, &highest_);
   SquareMinimum(low_input_, n, &lowest_);
 }

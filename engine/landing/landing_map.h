@@ -7,8 +7,9 @@
 //   world point  X = world_from_reference * reference_from_rect * (f b / d) K_rect^-1 (u, v, 1)
 //   height       z = X.z - ground_level       (ground level: the options' world z of the ground,
 //                                              the same the pair selection measures altitude from)
-//   kernel       n(d, h) = r z_acc f d / h^2  (Eq. 1, used as the half-width of a square window
-//                                              of side 2n + 1 px; r the vehicle radius, z_acc the
+//   kernel       n(d, h) = r z_acc f d / h^2  (Eq. 1, rounded up and widened by kernel_margin_px,
+//                                              the half-width of a square window of side
+//                                              2n + 1 px; r the vehicle radius, z_acc the
 //                                              pair's target depth accuracy at ground level, h its
 //                                              altitude, f the rectified focal length)
 //   statistics   over the window: the share of valid pixels, the count below the cut-off and the
@@ -51,6 +52,12 @@ struct LandingMapOptions {
   // Points closer than this to the ground level are never a rooftop candidate (II-B; the paper's
   // indoor value).
   double ground_cutoff_m = 0.20;
+  // The kernel's half-width is Eq. 1's n plus this many pixels: the matcher places a depth edge
+  // only to within about a pixel, so a footprint measured exactly to the vehicle's radius can
+  // end a pixel past an obstacle's true edge (on the building flights 1 px cuts the false
+  // positives along obstacles and parapets by a third and leaves the false negatives as they
+  // were).
+  int kernel_margin_px = 1;
   // Share of the kernel's pixels that must have a valid disparity; missing data is unsafe.
   double min_valid_fraction = 0.98;
   // z_acc of Eq. 1 and of the confidence's scale; 0: the pair's own target (what the pair
@@ -194,10 +201,11 @@ class LandingMapper {
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
+  std::vector<float> zeros_;       // the rise guard's extremes when it is off
   std::vector<int> half_width_, valid_count_, below_count_;  // one row's windows
   std::vector<double> sum_, sum_sq_;
   std::vector<float> mean_, variance_;
-  std::vector<uint8_t> supported_;  // one row's support test
+  std::vector<uint8_t> supported_;  // one row's support test: 2 supported, 1 off the roof, 0 missing data
 };
 
 // The labels in the paper's colours over the dimmed grey image, the best point marked with a

@@ -218,6 +218,7 @@ TEST_F(ConstructedRoof, SafeAreaKeepsTheVehicleRadiusFromTheEdge) {
 // rise guard finds it (the spread test is made lenient here to show the guard on its own).
 TEST_F(ConstructedRoof, RiseGuardCatchesAnObstacleAtTheFootprintsEdge) {
   options_.confidence_sigma_factor = 10;
+  options_.kernel_margin_px = 0;  // the window exactly Eq. 1's
   // The obstacle's near edge in the image (its top is nearer, so it looks displaced), and a
   // roof point whose window (half-width 30 px: r f / Z) takes in its three nearest rows.
   const int edge_v = Pixel(-0.5, 0.4, kRoof + 0.5).y;
@@ -256,10 +257,10 @@ TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
 
 TEST(LandingMapTest, SquareExtremesEqualOpenCvMorphology) {
   cv::RNG random(12);
-  for (int trial = 0; trial < 12; ++trial) {
-    cv::Mat in(random.uniform(1, 60), random.uniform(1, 90), CV_32FC1);
+  for (int trial = 0; trial < 40; ++trial) {  // windows smaller and larger than the image
+    cv::Mat in(random.uniform(1, 120), random.uniform(1, 200), CV_32FC1);
     random.fill(in, cv::RNG::UNIFORM, -5.0, 5.0);
-    const int n = random.uniform(0, 40);
+    const int n = trial < 4 ? trial : random.uniform(0, 70);
     const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * n + 1, 2 * n + 1));
     cv::Mat expected_max, expected_min, max, min;
     cv::dilate(in, expected_max, square, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, -1e30);
