@@ -81,6 +81,14 @@ class SafeMap {
   double SafeFraction() const;
   // Safe area in square metres.
   double SafeAreaM2() const;
+  // Calls visit(x, y, top_z) at the centre of every safe cell.
+  template <typename Visit>
+  void ForEachSafeCell(Visit visit) const {
+    for (int iy = 0; iy < ny_; ++iy)
+      for (int ix = 0; ix < nx_; ++ix)
+        if (safe_[static_cast<std::size_t>(iy) * nx_ + ix])
+          visit(origin_.x() + (ix + 0.5) * cell_m_, origin_.y() + (iy + 0.5) * cell_m_, top_[static_cast<std::size_t>(iy) * nx_ + ix]);
+  }
 
  private:
   const Scene* scene_;

@@ -1,0 +1,348 @@
+#include "engine/field/confidence_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace perch {
+
+void FieldOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("sample_stride_px", sample_stride_px, {"px", "Every n-th landing-map pixel in each direction becomes a field observation", 1, 256});
+  v.Field("kernel_sigma_m", kernel_sigma_m, {"m", "sigma_k of Eq. 2; 0: fitted by leave-one-frame-out cross-validation on the first frames", 0, 100});
+  v.Field("fit_frames", fit_frames, {"", "The kernel fit waits for this many frames that saw a safe site (when kernel_sigma_m is 0)", 2, 10000});
+  v.Field("fit_sigma_min_m", fit_sigma_min_m, {"m", "Smallest sigma_k the fit tries", 0.001, 100});
+  v.Field("fit_sigma_max_m", fit_sigma_max_m, {"m", "Largest sigma_k the fit tries", 0.001, 100});
+  v.Field("fit_sigma_steps", fit_sigma_steps, {"", "Candidates on the fit's geometric ladder", 2, 100});
+  v.Field("cell_m", cell_m, {"m", "Grid spacing in x and y, the size of a candidate landing cell; 0: half the kernel width", 0, 100});
+  v.Field("z_cell_sigmas", z_cell_sigmas, {"", "Grid spacing in z, in kernel widths", 0.1, 3});
+  v.Field("site_min_confidence", site_min_confidence, {"", "A cell is a landing site when its mean confidence is at least this", 0, 1});
+  v.Field("site_min_support", site_min_support, {"", "... and its total kernel weight K_T at least this", 0, 1e9});
+}
+
+bool FieldOptions::Check(std::string* error) const {
+  if (!CheckFieldSpecs(*this, error)) return false;
+  if (fit_sigma_max_m <= fit_sigma_min_m) {
+    *error = "fit_sigma_max_m must exceed fit_sigma_min_m";
+    return false;
+  }
+  if (kernel_sigma_m > 0 && cell_m > 0 && kernel_sigma_m < 2 * cell_m) {
+    *error = "kernel_sigma_m must be at least two cells (cell_m): the grid must resolve the kernel";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+constexpr double kTruncationSigmas = 3.0;
+// Nodes per block: x and y 64, z 4 (a block of 0.1 m cells is 6.4 m across: a frame's
+// observations touch one to four).
+constexpr int kBlockXy = 64, kBlockZ = 4;
+constexpr int kBlockNodes = kBlockXy * kBlockXy * kBlockZ;
+
+int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+uint64_t BlockKey(int bx, int by, int bz) {
+  // 21 bits per axis, offset to be non-negative: +-1M blocks, far past any flight.
+  const auto part = [](int b) { return static_cast<uint64_t>(b + (1 << 20)) & ((1u << 21) - 1); };
+  return part(bx) | part(by) << 21 | part(bz) << 42;
+}
+
+// exp(-(a + j c)^2 / (2 s^2)) for j = 0 .. count - 1 by the recurrence of a sampled Gaussian:
+// w_{j+1} = w_j r_j with r_j = exp(-((2 (a + j c) c + c^2) / (2 s^2))) = r_0 q^j, q = exp(-c^2 / s^2).
+// Two exponentials per axis instead of one per node.
+void SampledGaussian(double a, double c, double s, int count, double* w) {
+  const double inv = 1.0 / (2 * s * s);
+  double value = std::exp(-a * a * inv);
+  double ratio = std::exp(-(2 * a * c + c * c) * inv);
+  const double q = std::exp(-2 * c * c * inv);
+  for (int j = 0; j < count; ++j) {
+    w[j] = value;
+    value *= ratio;
+    ratio *= q;
+  }
+}
+
+}  // namespace
+
+struct ConfidenceField::Block {
+  // Per node, side by side (one four-lane multiply-add updates a node): sum k, sum k l, sum k z
+  // (z for the surface's height under the node), and a pad.
+  struct alignas(32) Node {
+    double k = 0, kl = 0, kz = 0, pad = 0;
+  };
+  Node nodes[kBlockNodes];
+  static int Index(int x, int y, int z) { return (z * kBlockXy + y) * kBlockXy + x; }
+};
+
+ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigma_m)
+    : sigma_m_(kernel_sigma_m),
+      cell_m_(options.cell_m > 0 ? options.cell_m : kernel_sigma_m / 2),
+      z_cell_m_(options.z_cell_sigmas * kernel_sigma_m) {
+  reach_xy_ = static_cast<int>(std::ceil(kTruncationSigmas * sigma_m_ / cell_m_)) + 1;
+  reach_z_ = static_cast<int>(std::ceil(kTruncationSigmas * sigma_m_ / z_cell_m_)) + 1;
+  wx_.resize(2 * reach_xy_ + 1);
+  wy_.resize(2 * reach_xy_ + 1);
+  wz_.resize(2 * reach_z_ + 1);
+  row_rest2_.resize(wy_.size() * wz_.size());
+  row_rest_.resize(row_rest2_.size());
+}
+
+ConfidenceField::~ConfidenceField() = default;
+ConfidenceField::ConfidenceField(ConfidenceField&&) noexcept = default;
+ConfidenceField& ConfidenceField::operator=(ConfidenceField&&) noexcept = default;
+
+ConfidenceField::Block& ConfidenceField::BlockAt(int bx, int by, int bz) {
+  std::unique_ptr<Block>& b = blocks_[BlockKey(bx, by, bz)];
+  if (!b) b = std::make_unique<Block>();
+  return *b;
+}
+
+const ConfidenceField::Block* ConfidenceField::FindBlock(int bx, int by, int bz) const {
+  const auto it = blocks_.find(BlockKey(bx, by, bz));
+  return it == blocks_.end() ? nullptr : it->second.get();
+}
+
+Eigen::Vector3i ConfidenceField::NodeOf(const Eigen::Vector3d& p) const {
+  return Eigen::Vector3i(static_cast<int>(std::lround(p.x() / cell_m_)), static_cast<int>(std::lround(p.y() / cell_m_)),
+                         static_cast<int>(std::lround(p.z() / z_cell_m_)));
+}
+
+Eigen::Vector3d ConfidenceField::NodePosition(int ix, int iy, int iz) const {
+  return Eigen::Vector3d(ix * cell_m_, iy * cell_m_, iz * z_cell_m_);
+}
+
+// (An AVX2 clone: the node loops are double multiply-adds, four lanes instead of two.)
+__attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(const std::vector<FieldObservation>& observations) {
+  const double reach_m = kTruncationSigmas * sigma_m_;
+  const double inv_cell = 1.0 / cell_m_, inv_z_cell = 1.0 / z_cell_m_;
+  // The blocks last written, direct-mapped by their low index bits: a frame's observations are
+  // neighbours, and a 3-sigma sphere touches at most eight blocks.
+  struct CacheEntry {
+    int bx = 0, by = 0, bz = 0;
+    Block* block = nullptr;
+  } cache[8];
+  auto block_at = [&](int bx, int by, int bz) -> Block* {
+    CacheEntry& e = cache[(bx & 1) | (by & 1) << 1 | (bz & 1) << 2];
+    if (!e.block || e.bx != bx || e.by != by || e.bz != bz) e = {bx, by, bz, &BlockAt(bx, by, bz)};
+    return e.block;
+  };
+  for (const FieldObservation& o : observations) {
+    const Eigen::Vector3d& p = o.position_m;
+    if (!p.allFinite()) continue;
+    ++observations_;
+    // The nodes of the 3-sigma box: first and last index per axis.
+    const int x0 = static_cast<int>(std::ceil((p.x() - reach_m) * inv_cell));
+    const int x1 = static_cast<int>(std::floor((p.x() + reach_m) * inv_cell));
+    const int y0 = static_cast<int>(std::ceil((p.y() - reach_m) * inv_cell));
+    const int y1 = static_cast<int>(std::floor((p.y() + reach_m) * inv_cell));
+    const int z0 = static_cast<int>(std::ceil((p.z() - reach_m) * inv_z_cell));
+    const int z1 = static_cast<int>(std::floor((p.z() + reach_m) * inv_z_cell));
+    const int nx = x1 - x0 + 1, ny = y1 - y0 + 1, nz = z1 - z0 + 1;
+    if (nx <= 0 || ny <= 0 || nz <= 0) continue;
+    SampledGaussian(x0 * cell_m_ - p.x(), cell_m_, sigma_m_, nx, wx_.data());
+    SampledGaussian(y0 * cell_m_ - p.y(), cell_m_, sigma_m_, ny, wy_.data());
+    SampledGaussian(z0 * z_cell_m_ - p.z(), z_cell_m_, sigma_m_, nz, wz_.data());
+    const double l = o.confidence, z = p.z();
+    // Each row's run of x inside the sphere of radius 3 sigma, all rows first (their square
+    // roots then overlap instead of each stalling its row).
+    int rows = 0;
+    for (int iz = z0; iz <= z1; ++iz) {
+      const double dz = iz * z_cell_m_ - z;
+      for (int iy = y0; iy <= y1; ++iy) {
+        const double dy = iy * cell_m_ - p.y();
+        row_rest2_[rows] = reach_m * reach_m - dy * dy - dz * dz;
+        ++rows;
+      }
+    }
+    for (int r = 0; r < rows; ++r) row_rest_[r] = std::sqrt(std::max(row_rest2_[r], 0.0));
+    for (int iz = z0, r = 0; iz <= z1; ++iz) {
+      const int bz = FloorDiv(iz, kBlockZ), lz = iz - bz * kBlockZ;
+      for (int iy = y0; iy <= y1; ++iy, ++r) {
+        if (row_rest2_[r] < 0) continue;
+        const double rest = row_rest_[r];
+        const int row_x0 = std::max(x0, static_cast<int>(std::ceil((p.x() - rest) * inv_cell)));
+        const int row_x1 = std::min(x1, static_cast<int>(std::floor((p.x() + rest) * inv_cell)));
+        const int by = FloorDiv(iy, kBlockXy), ly = iy - by * kBlockXy;
+        const double w_yz = wy_[iy - y0] * wz_[iz - z0];
+        // The node's three sums take w_x (w_yz, w_yz l, w_yz z) in one four-lane step.
+        const Block::Node step{w_yz, w_yz * l, w_yz * z, 0.0};
+        // The row's run of x in each block it crosses.
+        for (int xs = row_x0; xs <= row_x1;) {
+          const int bx = FloorDiv(xs, kBlockXy), lx = xs - bx * kBlockXy;
+          const int xe = std::min(row_x1, bx * kBlockXy + kBlockXy - 1);
+          // A node as one four-lane vector (GCC's vector extension: one multiply-add per node).
+          using Lanes = double __attribute__((vector_size(32)));
+          Lanes* __restrict node = reinterpret_cast<Lanes*>(block_at(bx, by, bz)->nodes + Block::Index(lx, ly, lz));
+          const Lanes lanes = {step.k, step.kl, step.kz, 0.0};
+          const double* __restrict w = wx_.data() + (xs - x0);
+          for (int j = 0; j <= xe - xs; ++j) node[j] += w[j] * lanes;
+          xs = xe + 1;
+        }
+      }
+    }
+  }
+}
+
+FieldSample ConfidenceField::At(int ix, int iy, int iz) const {
+  const int bx = FloorDiv(ix, kBlockXy), by = FloorDiv(iy, kBlockXy), bz = FloorDiv(iz, kBlockZ);
+  FieldSample s;
+  s.mean = std::numeric_limits<double>::quiet_NaN();
+  const Block* b = FindBlock(bx, by, bz);
+  if (!b) return s;
+  const int i = Block::Index(ix - bx * kBlockXy, iy - by * kBlockXy, iz - bz * kBlockZ);
+  s.support = b->nodes[i].k;
+  if (s.support > 0) s.mean = b->nodes[i].kl / s.support;
+  return s;
+}
+
+std::vector<TopCell> ConfidenceField::TopSurface(double min_support) const {
+  // The blocks of each (bx, by) column, top first.
+  std::map<std::pair<int, int>, std::vector<std::pair<int, const Block*>>> columns;
+  for (const auto& [key, block] : blocks_) {
+    const auto part = [&](int shift) { return static_cast<int>((key >> shift) & ((1u << 21) - 1)) - (1 << 20); };
+    columns[{part(0), part(21)}].push_back({part(42), block.get()});
+  }
+  std::vector<TopCell> out;
+  for (auto& [bxy, stack] : columns) {
+    std::sort(stack.begin(), stack.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (int ly = 0; ly < kBlockXy; ++ly) {
+      for (int lx = 0; lx < kBlockXy; ++lx) {
+        // Down from the top to the first node with enough weight — min_support, and half the
+        // column's most: beside a roof's edge the roof's kernels reach out over the ground
+        // below, but with less weight than the ground's own data — then on down while the
+        // weight still grows: the level nearest the surface the data lie on.
+        double column_max = 0;
+        for (const auto& [bz, block] : stack) {
+          for (int lz = 0; lz < kBlockZ; ++lz) column_max = std::max(column_max, block->nodes[Block::Index(lx, ly, lz)].k);
+        }
+        const double enough = std::max(min_support, column_max / 2);
+        const Block* best_block = nullptr;
+        int best_z = 0, best_bz = 0;
+        double best_k = 0;
+        bool climbing = false, done = false;
+        for (const auto& [bz, block] : stack) {
+          for (int lz = kBlockZ - 1; lz >= 0 && !done; --lz) {
+            const double k = block->nodes[Block::Index(lx, ly, lz)].k;
+            if (!climbing) {
+              if (k >= enough && k > 0) climbing = true;
+              else continue;
+            } else if (k <= best_k) {
+              done = true;
+              break;
+            }
+            best_k = k;
+            best_block = block;
+            best_z = lz;
+            best_bz = bz;
+          }
+          if (done) break;
+        }
+        if (!best_block) continue;
+        const int i = Block::Index(lx, ly, best_z);
+        TopCell c;
+        c.ix = bxy.first * kBlockXy + lx;
+        c.iy = bxy.second * kBlockXy + ly;
+        c.iz = best_bz * kBlockZ + best_z;
+        const Block::Node& node = best_block->nodes[i];
+        c.support = node.k;
+        c.mean = node.kl / c.support;
+        c.position_m = Eigen::Vector3d(c.ix * cell_m_, c.iy * cell_m_, node.kz / c.support);
+        out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
+std::size_t ConfidenceField::node_count() const {
+  std::size_t n = 0;
+  for (const auto& [key, block] : blocks_) {
+    n += static_cast<std::size_t>(std::count_if(block->nodes, block->nodes + kBlockNodes, [](const Block::Node& node) { return node.k > 0; }));
+  }
+  return n;
+}
+
+std::size_t ConfidenceField::memory_bytes() const { return blocks_.size() * sizeof(Block); }
+
+FieldSample BruteForceField(const std::vector<FieldObservation>& observations, const Eigen::Vector3d& t,
+                            double kernel_sigma_m) {
+  const double reach = kTruncationSigmas * kernel_sigma_m;
+  double k_sum = 0, kl_sum = 0;
+  for (const FieldObservation& o : observations) {
+    const Eigen::Vector3d d = o.position_m - t;
+    if (d.squaredNorm() > reach * reach) continue;
+    const double k = std::exp(-d.squaredNorm() / (2 * kernel_sigma_m * kernel_sigma_m));
+    k_sum += k;
+    kl_sum += k * o.confidence;
+  }
+  FieldSample s;
+  s.support = k_sum;
+  s.mean = k_sum > 0 ? kl_sum / k_sum : std::numeric_limits<double>::quiet_NaN();
+  return s;
+}
+
+KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, const FieldOptions& options, int max_tests) {
+  KernelFit fit;
+  const int steps = options.fit_sigma_steps;
+  const double ratio = std::pow(options.fit_sigma_max_m / options.fit_sigma_min_m, 1.0 / (steps - 1));
+  for (int i = 0; i < steps; ++i) fit.candidates_m.push_back(options.fit_sigma_min_m * std::pow(ratio, i));
+  // The training side thinned to at most 40,000 points and the tests to max_tests, both by a
+  // fixed stride (deterministic, spread over every frame).
+  std::vector<const FieldObservation*> train, tests;
+  const std::size_t train_stride = std::max<std::size_t>(1, observations.size() / 40000);
+  const std::size_t test_stride = std::max<std::size_t>(1, observations.size() / std::max(1, max_tests));
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    if (!observations[i].position_m.allFinite()) continue;
+    if (i % train_stride == 0) train.push_back(&observations[i]);
+    if (i % test_stride == 0) tests.push_back(&observations[i]);
+  }
+  double best_error = std::numeric_limits<double>::infinity();
+  for (double sigma : fit.candidates_m) {
+    // Hash the training points into cubes of the truncation's reach: a test's neighbours are in
+    // the 27 cubes around its own.
+    const double reach = kTruncationSigmas * sigma;
+    std::unordered_map<uint64_t, std::vector<const FieldObservation*>> cubes;
+    auto cube_of = [reach](const Eigen::Vector3d& p) {
+      return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / reach)), static_cast<int>(std::floor(p.y() / reach)),
+                             static_cast<int>(std::floor(p.z() / reach)));
+    };
+    for (const FieldObservation* o : train) {
+      const Eigen::Vector3i c = cube_of(o->position_m);
+      cubes[BlockKey(c.x(), c.y(), c.z())].push_back(o);
+    }
+    const double inv = 1.0 / (2 * sigma * sigma);
+    double error = 0;
+    for (const FieldObservation* t : tests) {
+      const Eigen::Vector3i c = cube_of(t->position_m);
+      double k_sum = 0, kl_sum = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const auto it = cubes.find(BlockKey(c.x() + dx, c.y() + dy, c.z() + dz));
+            if (it == cubes.end()) continue;
+            for (const FieldObservation* o : it->second) {
+              if (o->frame == t->frame) continue;  // leave the test's whole frame out
+              const Eigen::Vector3d d = o->position_m - t->position_m;
+              if (d.squaredNorm() > reach * reach) continue;
+              const double k = std::exp(-d.squaredNorm() * inv);
+              k_sum += k;
+              kl_sum += k * o->confidence;
+            }
+          }
+      const double e = k_sum > 0 ? kl_sum / k_sum - t->confidence : 1.0;
+      error += e * e;
+    }
+    error = tests.empty() ? std::numeric_limits<double>::quiet_NaN() : error / tests.size();
+    fit.errors.push_back(error);
+    if (error < best_error) {
+      best_error = error;
+      fit.sigma_m = sigma;
+    }
+  }
+  if (!(fit.sigma_m > 0)) fit.sigma_m = fit.candidates_m[steps / 2];  // no data: the ladder's middle
+  return fit;
+}
+
+}  // namespace perch

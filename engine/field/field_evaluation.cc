@@ -1,0 +1,88 @@
+#include "engine/field/field_evaluation.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "engine/session/image_io.h"
+#include "engine/sim/scene.h"
+#include "engine/sim/simulator.h"
+
+namespace perch {
+
+namespace {
+
+// A candidate and a truth cell are on the same surface within this (m): well under the height
+// of anything a vehicle could not land across, well over the field's height error.
+constexpr double kSameSurfaceM = 0.3;
+
+}  // namespace
+
+struct FieldEvaluator::Impl {
+  sim::Scenario scenario;
+  std::unique_ptr<sim::SafeMap> safe;
+  double tolerance_m = 0;
+};
+
+FieldEvaluator::FieldEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+FieldEvaluator::~FieldEvaluator() = default;
+
+Status FieldEvaluator::Create(const Session& session, std::unique_ptr<FieldEvaluator>* out) {
+  out->reset();
+  if (!session.ground_truth || session.ground_truth->scene.empty()) return Status::Ok();
+  const GroundTruth& gt = *session.ground_truth;
+  std::string path;
+  Status s = ResolveInsideFolder(session.folder, gt.scene, &path);
+  if (!s.ok()) return s;
+  auto impl = std::make_unique<Impl>();
+  if (!(s = sim::LoadScenario(path, &impl->scenario)).ok()) return s;
+  impl->safe = std::make_unique<sim::SafeMap>(impl->scenario.scene, gt.vehicle_radius_m, gt.ground_cutoff_m,
+                                              gt.planarity_tolerance_m);
+  impl->tolerance_m = gt.planarity_tolerance_m;
+  out->reset(new FieldEvaluator(std::move(impl)));
+  return Status::Ok();
+}
+
+FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const {
+  FieldEvaluation e;
+  e.has_ground_truth = true;
+  e.candidates = static_cast<int>(candidates.size());
+  const sim::SafeMap& safe = *impl_->safe;
+  const double cell = field.cell_m(), truth_cell = safe.cell_m();
+  // Precision: the candidate's square sampled at the truth's own spacing, edges included.
+  const int samples = static_cast<int>(std::ceil(cell / truth_cell)) + 1;
+  int precise = 0;
+  for (const LandingCandidate& c : candidates) {
+    bool all_safe = true;
+    for (int j = 0; j < samples && all_safe; ++j) {
+      for (int i = 0; i < samples && all_safe; ++i) {
+        const double x = c.position_m.x() + (i / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
+        const double y = c.position_m.y() + (j / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
+        // On the surface the candidate stands for (its height is the reconstruction's, a
+        // centimetre or two off the truth), and safe there.
+        const double top = impl_->scenario.scene.TopAt(x, y);
+        all_safe = std::abs(c.position_m.z() - top) <= kSameSurfaceM && safe.IsSafe(Eigen::Vector3d(x, y, top));
+      }
+    }
+    precise += all_safe;
+  }
+  e.candidate_precision = candidates.empty() ? std::nan("") : static_cast<double>(precise) / candidates.size();
+  // Coverage: each truly safe truth cell inside a candidate cell on its surface.
+  std::map<std::pair<int, int>, double> candidate_z;
+  for (const LandingCandidate& c : candidates) candidate_z[{c.ix, c.iy}] = c.position_m.z();
+  long long total = 0, covered = 0, observed = 0;
+  safe.ForEachSafeCell([&](double x, double y, double top_z) {
+    ++total;
+    const int ix = static_cast<int>(std::lround(x / cell)), iy = static_cast<int>(std::lround(y / cell));
+    const auto it = candidate_z.find({ix, iy});
+    covered += it != candidate_z.end() && std::abs(it->second - top_z) <= kSameSurfaceM;
+    observed += field.AtPoint(Eigen::Vector3d(x, y, top_z)).support > 0;
+  });
+  e.safe_roof_area_m2 = total * truth_cell * truth_cell;
+  e.safe_roof_coverage = total ? static_cast<double>(covered) / total : std::nan("");
+  e.safe_roof_observed = total ? static_cast<double>(observed) / total : std::nan("");
+  e.safe_roof_coverage_of_observed = observed ? static_cast<double>(covered) / observed : std::nan("");
+  return e;
+}
+
+}  // namespace perch

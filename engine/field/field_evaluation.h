@@ -1,0 +1,46 @@
+// The confidence field's candidates against a simulated session's truth (its scene's safe map:
+// a disc of the vehicle's radius on a level, landable top surface):
+//   candidate_precision      the share of candidate cells whose whole square is truly safe, on
+//                            the surface the candidate's height is on (within 0.3 m)
+//   safe_roof_coverage       the share of the truly safe rooftop area inside candidate cells
+//                            (on the same surface)
+//   safe_roof_observed       the share of that area with any field weight at all: what the flight
+//                            saw, the bound on the coverage
+//   safe_roof_coverage_of_observed   coverage / observed: how much of what was seen is found
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/field/confidence_field.h"
+#include "engine/field/site_selector.h"
+#include "engine/session/session.h"
+
+namespace perch {
+
+struct FieldEvaluation {
+  bool has_ground_truth = false;
+  double candidate_precision = 0;  // NaN without candidates
+  double safe_roof_coverage = 0;
+  double safe_roof_observed = 0;
+  double safe_roof_coverage_of_observed = 0;
+  int candidates = 0;
+  double safe_roof_area_m2 = 0;
+};
+
+// Loads the session's scene and builds its safe map once (a status names the scene file when it
+// cannot be read).
+class FieldEvaluator {
+ public:
+  static Status Create(const Session& session, std::unique_ptr<FieldEvaluator>* out);
+  ~FieldEvaluator();
+  FieldEvaluation Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const;
+
+ private:
+  struct Impl;
+  explicit FieldEvaluator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace perch

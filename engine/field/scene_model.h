@@ -1,0 +1,62 @@
+// The scene model: the world points of every stereo pair accumulated into an OctoMap occupancy
+// octree (resolution configurable) and a 2.5-D height map of its top surface — for the 3D view,
+// for the planner's sensor model (where a future camera ray meets the scene) and for collision
+// checks of trajectories. A voxel counts as occupied once min_hits points of different frames
+// have fallen in it (a stray disparity of one frame does not make an obstacle).
+//
+//   SceneModel scene(options.scene);
+//   scene.Add(pair.points_world);                 // per valid pair
+//   double z;  if (scene.HeightAt(x, y, &z)) ...  // top of the scene there
+//   Eigen::Vector3d hit;  if (scene.CastRay(origin, direction, 50.0, &hit)) ...
+//   Status s = scene.WriteOctoMap("out/scene.bt");
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/options.h"
+#include "engine/core/status.h"
+
+namespace perch {
+
+struct SceneModelOptions {
+  // Voxel edge of the octree and cell of the height map, m.
+  double resolution_m = 0.10;
+  // Points (from different frames) a voxel needs to count as occupied.
+  int min_hits = 2;
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const;
+};
+
+class SceneModel {
+ public:
+  explicit SceneModel(const SceneModelOptions& options);
+  ~SceneModel();
+  SceneModel(SceneModel&&) noexcept;
+  SceneModel& operator=(SceneModel&&) noexcept;
+
+  // One frame's world points: each voxel they touch gets one hit, however many of the frame's
+  // points fall in it.
+  void Add(const std::vector<Eigen::Vector3f>& points_world);
+  // The top of the occupied voxels in the column holding (x, y): the upper face of the highest.
+  bool HeightAt(double x, double y, double* z) const;
+  // The first occupied voxel along a ray (direction need not be unit), within max_range_m.
+  bool CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range_m,
+               Eigen::Vector3d* hit) const;
+  std::size_t occupied_voxels() const;
+  // The occupied voxels' centres (the 3D view's layer).
+  std::vector<Eigen::Vector3f> OccupiedCentres() const;
+  double resolution_m() const;
+  // OctoMap's binary format (.bt: occupied / free bits), written atomically.
+  Status WriteOctoMap(const std::string& path) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace perch

@@ -1,0 +1,43 @@
+#include "engine/field/site_selector.h"
+
+#include <algorithm>
+
+namespace perch {
+
+std::vector<LandingCandidate> FindCandidates(const ConfidenceField& field, const FieldOptions& options) {
+  std::vector<LandingCandidate> out;
+  for (const TopCell& c : field.TopSurface(options.site_min_support)) {
+    if (!(c.mean >= options.site_min_confidence) || c.support < options.site_min_support) continue;
+    out.push_back({c.position_m, c.mean, c.support, c.ix, c.iy});
+  }
+  std::sort(out.begin(), out.end(), [](const LandingCandidate& a, const LandingCandidate& b) {
+    if (a.confidence != b.confidence) return a.confidence > b.confidence;
+    return a.ix != b.ix ? a.ix < b.ix : a.iy < b.iy;
+  });
+  return out;
+}
+
+std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
+                                      const Eigen::Vector3d& interest_point_m, double cell_m) {
+  const LandingCandidate* best = nullptr;
+  double best_distance = 0;
+  // The list is sorted by confidence, so the first of equally near candidates is the more
+  // confident one.
+  for (const LandingCandidate& c : candidates) {
+    const double d = (c.position_m - interest_point_m).norm();
+    if (!best || d < best_distance) {
+      best = &c;
+      best_distance = d;
+    }
+  }
+  if (!best) return std::nullopt;
+  LandingSite site;
+  site.cell = *best;
+  site.distance_to_interest_m = best_distance;
+  const Eigen::Vector3d half(cell_m / 2, cell_m / 2, 0);
+  site.lower_m = best->position_m - half;
+  site.upper_m = best->position_m + half;
+  return site;
+}
+
+}  // namespace perch

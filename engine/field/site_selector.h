@@ -1,0 +1,39 @@
+// Candidate landing sites from the confidence field and the choice among them (Sect. II-C):
+// the field's top surface discretised into cells; a cell is a candidate when its mean is at least
+// site_min_confidence with at least site_min_support of kernel weight; candidates are sorted by
+// mean, and the site is the candidate nearest the interest point (ties: the more confident).
+//
+//   std::vector<LandingCandidate> candidates = FindCandidates(field, options.field);
+//   std::optional<LandingSite> site = ChooseSite(candidates, interest_point, field.cell_m());
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/field/confidence_field.h"
+
+namespace perch {
+
+struct LandingCandidate {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // the cell's centre on the surface
+  double confidence = 0;                                  // the field's mean there
+  double support = 0;                                     // K_T
+  int ix = 0, iy = 0;                                     // the cell
+};
+
+struct LandingSite {
+  LandingCandidate cell;
+  double distance_to_interest_m = 0;
+  // The planner's terminal bounds s_f- and s_f+ (Eq. 6): the cell's box in x and y, its surface
+  // height in z (the vehicle lands on it).
+  Eigen::Vector3d lower_m = Eigen::Vector3d::Zero(), upper_m = Eigen::Vector3d::Zero();
+};
+
+// Sorted by confidence, most confident first (ties: by cell, for a stable order).
+std::vector<LandingCandidate> FindCandidates(const ConfidenceField& field, const FieldOptions& options);
+std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
+                                      const Eigen::Vector3d& interest_point_m, double cell_m);
+
+}  // namespace perch
