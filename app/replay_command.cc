@@ -1,7 +1,8 @@
 // perch replay SESSION --out DIR [--options FILE]: perception over every frame of a session,
 // with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply, and with
 // --write-maps each stereo frame's landing map and confidence map as
-// DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index).
+// DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index);
+// --interest X,Y,Z moves the point the landing site is chosen near.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,7 +25,17 @@ struct ReplayArgs {
   std::string out;
   std::string options_file;
   bool write_maps = false;
+  std::string interest;  // "X,Y,Z" in the world frame, m
 };
+
+// "X,Y,Z" (metres, the session's world frame) -> the point; false when it is not three numbers.
+bool ParsePoint(const std::string& text, Eigen::Vector3d* p) {
+  double x, y, z;
+  char tail;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) return false;
+  *p = Eigen::Vector3d(x, y, z);
+  return p->allFinite();
+}
 
 // Writes each frame's maps as it is processed; the first failure stops the writing (the replay
 // itself goes on) and is reported at the end.
@@ -72,6 +83,14 @@ int RunReplay(const ReplayArgs& args) {
     return kExitFailure;
   }
   Pipeline pipeline(options);
+  if (!args.interest.empty()) {
+    Eigen::Vector3d interest;
+    if (!ParsePoint(args.interest, &interest)) {
+      std::cerr << "perch replay: --interest " << args.interest << ": expected three numbers X,Y,Z in metres\n";
+      return kExitFailure;
+    }
+    pipeline.SetInterestPoint(interest);
+  }
   ReplayReport report;
   std::optional<MapWriter> maps;
   if (args.write_maps) {
@@ -100,6 +119,11 @@ int RunReplay(const ReplayArgs& args) {
   }
   std::cout << "report: " << args.out << "/report.json (" << report.stereo.pairs_used << " stereo pairs of "
             << report.stereo.frames << " frames, " << report.cloud_points << " cloud points)\n";
+  if (report.field.site) {
+    const Eigen::Vector3d& p = report.field.site->cell.position_m;
+    std::printf("landing site: (%.2f, %.2f, %.2f) m, confidence %.2f, %.2f m from the interest point\n", p.x(), p.y(),
+                p.z(), report.field.site->cell.confidence, report.field.site->distance_to_interest_m);
+  }
   return kExitOk;
 }
 
@@ -112,6 +136,8 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output folder (report.json, options.json, cloud.ply)")->required();
   cmd->add_option("--options", args->options_file, "Options JSON (see perch config --dump-defaults)");
   cmd->add_flag("--write-maps", args->write_maps, "Write each stereo frame's landing and confidence maps as PNG into DIR/maps");
+  cmd->add_option("--interest", args->interest,
+                  "The point the vehicle must watch, X,Y,Z in metres (world frame); default: the session's suggested one");
   return {cmd, [args]() { return RunReplay(*args); }};
 }
 

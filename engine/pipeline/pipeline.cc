@@ -12,6 +12,8 @@
 #include "engine/core/file_util.h"
 #include "engine/core/log.h"
 #include "engine/core/statistics.h"
+#include "engine/field/field_export.h"
+#include "engine/field/field_sampling.h"
 #include "engine/pipeline/stereo_evaluation.h"
 #include "engine/session/image_io.h"
 
@@ -36,12 +38,32 @@ class ScopedThreadCount {
   int previous_;
 };
 
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 Pipeline::Pipeline(PipelineOptions options)
-    : options_(std::move(options)), cloud_(std::make_unique<PointCloudAccumulator>(options_.stereo.cloud_voxel_m)) {}
+    : options_(std::move(options)),
+      cloud_(std::make_unique<PointCloudAccumulator>(options_.stereo.cloud_voxel_m)),
+      scene_(std::make_unique<SceneModel>(options_.scene)) {}
 
 Pipeline::~Pipeline() = default;
+
+std::optional<Eigen::Vector3d> Pipeline::InterestPointFor(const Session& session) const {
+  return interest_point_m_ ? interest_point_m_ : session.suggested_interest_point_m;
+}
+
+std::optional<LandingSite> Pipeline::ChooseSiteFor(const std::vector<LandingCandidate>& candidates,
+                                                   const Session& session) const {
+  if (candidates.empty() || !field_) return std::nullopt;
+  const std::optional<Eigen::Vector3d> interest = InterestPointFor(session);
+  // Without an interest point the most confident candidate (the list's first) is the site.
+  std::optional<LandingSite> site = ChooseSite(candidates, interest.value_or(candidates.front().position_m), field_->cell_m());
+  if (site && !interest) site->distance_to_interest_m = std::nan("");
+  return site;
+}
 
 Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
                         ReplayReport* report) {
@@ -60,6 +82,37 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   if (session.ground_truth) landing_evaluator.emplace(session, &truth, session.ground_truth->ground_cutoff_m);
   LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
+  // The field waits for its kernel: with kernel_sigma_m 0 the first fit_frames mapped frames'
+  // observations are kept, the kernel fitted on them, and then they are the field's first data.
+  FieldReport& field_report = report->field;
+  field_.reset();
+  scene_ = std::make_unique<SceneModel>(options_.scene);
+  std::vector<FieldObservation> fit_buffer, frame_observations;
+  int fit_frames_seen = 0;
+  auto create_field = [&]() {
+    double sigma = options_.field.kernel_sigma_m;
+    if (sigma <= 0) {
+      field_report.fit = FitKernelSigma(fit_buffer, options_.field);
+      field_report.kernel_fitted = true;
+      sigma = field_report.fit.sigma_m;
+      PERCH_LOG(kInfo, "field") << "kernel sigma " << sigma << " m fitted on " << fit_buffer.size()
+                                << " observations of " << fit_frames_seen << " frames";
+    }
+    field_ = std::make_unique<ConfidenceField>(options_.field, sigma);
+    field_->Add(fit_buffer);
+    fit_buffer = {};
+  };
+  auto publish_field = [&](int frame) {
+    if (!observer || !field_) return;
+    auto snapshot = std::make_shared<FieldSnapshot>();
+    snapshot->frame = frame;
+    snapshot->kernel_sigma_m = field_->kernel_sigma_m();
+    snapshot->cell_m = field_->cell_m();
+    snapshot->top = field_->TopSurface(options_.field.site_min_support);
+    snapshot->candidates = FindCandidates(*field_, options_.field);
+    snapshot->site = ChooseSiteFor(snapshot->candidates, session);
+    observer->OnField(std::move(snapshot));
+  };
   double baseline_sum = 0, reprojection_sum = 0;
   std::vector<double> row_offsets_px;
   const int n = static_cast<int>(session.frames.size());
@@ -89,6 +142,25 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
         landing.best_world_m = map.best_world_m;
       }
       if (landing_evaluator) landing_evaluator->Add(pair, map);
+      frame_observations.clear();
+      SampleLandingMap(map, i, options_.field.sample_stride_px, &frame_observations);
+      if (!field_) {
+        fit_buffer.insert(fit_buffer.end(), frame_observations.begin(), frame_observations.end());
+        // The fit counts frames that saw a landing site: over the approach's open ground every
+        // confidence is 0, and any kernel predicts zeros perfectly.
+        const bool saw_a_site = std::any_of(frame_observations.begin(), frame_observations.end(),
+                                            [](const FieldObservation& o) { return o.confidence > 0; });
+        fit_frames_seen += saw_a_site;
+        if (options_.field.kernel_sigma_m > 0 || fit_frames_seen >= options_.field.fit_frames) create_field();
+      } else {
+        const auto field_start = std::chrono::steady_clock::now();
+        field_->Add(frame_observations);
+        report->timings_ms["field_update"].push_back(MillisecondsSince(field_start));
+      }
+      const auto scene_start = std::chrono::steady_clock::now();
+      scene_->Add(pair.points_world);
+      report->timings_ms["scene_update"].push_back(MillisecondsSince(scene_start));
+      if (field_ && landing.frames_mapped % kFieldSnapshotFrames == 0) publish_field(i);
       ++stereo.pairs_used;
       baseline_sum += pair.baseline_m;
       reprojection_sum += pair.motion.reprojection_error_px;
@@ -114,6 +186,27 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   stereo.row_offset_px_median = Median(row_offsets_px);
   evaluator.Summarise(&stereo);
   if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
+  if (!field_ && !fit_buffer.empty()) create_field();  // a short run: fit on what there is
+  if (field_) {
+    field_report.has_field = true;
+    field_report.kernel_sigma_m = field_->kernel_sigma_m();
+    field_report.cell_m = field_->cell_m();
+    field_report.observations = field_->observations();
+    field_report.nodes = field_->node_count();
+    field_report.memory_bytes = field_->memory_bytes();
+    field_report.candidates = FindCandidates(*field_, options_.field);
+    field_report.interest_point_m = InterestPointFor(session);
+    field_report.site = ChooseSiteFor(field_report.candidates, session);
+    std::unique_ptr<FieldEvaluator> field_evaluator;
+    const Status truth_status = FieldEvaluator::Create(session, &field_evaluator);
+    if (!truth_status.ok()) {
+      PERCH_LOG(kWarning, "field") << "no evaluation of the candidates: " << truth_status.message();
+    } else if (field_evaluator) {
+      field_report.evaluation = field_evaluator->Evaluate(*field_, field_report.candidates);
+    }
+    publish_field(n - 1);
+  }
+  field_report.scene_voxels = scene_->occupied_voxels();
   report->cloud_points = cloud_->size();
   return Status::Ok();
 }
@@ -167,6 +260,43 @@ std::string ReplayReportToJson(const ReplayReport& r) {
     }
     doc["evaluation"]["fn_causes"] = causes;
   }
+  const FieldReport& f = r.field;
+  auto vec = [](const Eigen::Vector3d& p) { return Json::array({p.x(), p.y(), p.z()}); };
+  if (f.has_field) {
+    Json candidates = Json::array();
+    for (const LandingCandidate& c : f.candidates) candidates.push_back({{"position_m", vec(c.position_m)}, {"confidence", c.confidence}});
+    Json field{{"kernel_sigma_m", f.kernel_sigma_m},
+               {"kernel_fitted", f.kernel_fitted},
+               {"cell_m", f.cell_m},
+               {"observations", f.observations},
+               {"nodes", f.nodes},
+               {"memory_bytes", f.memory_bytes},
+               {"interest_point_m", f.interest_point_m ? vec(*f.interest_point_m) : Json(nullptr)},
+               {"candidates", candidates}};
+    if (f.kernel_fitted) {
+      Json errors = Json::array();
+      for (double e : f.fit.errors) errors.push_back(Number(e));
+      field["fit"] = {{"sigma_candidates_m", f.fit.candidates_m}, {"leave_one_frame_out_mse", errors}};
+    }
+    if (f.evaluation.has_ground_truth) {
+      field["candidate_precision"] = Number(f.evaluation.candidate_precision);
+      field["safe_roof_coverage"] = Number(f.evaluation.safe_roof_coverage);
+      field["safe_roof_observed"] = Number(f.evaluation.safe_roof_observed);
+      field["safe_roof_coverage_of_observed"] = Number(f.evaluation.safe_roof_coverage_of_observed);
+      field["safe_roof_area_m2"] = Number(f.evaluation.safe_roof_area_m2);
+    }
+    doc["field"] = field;
+  }
+  if (f.site) {
+    Json site{{"position_m", vec(f.site->cell.position_m)},
+              {"confidence", f.site->cell.confidence},
+              {"support", f.site->cell.support},
+              {"distance_to_interest_m", Number(f.site->distance_to_interest_m)},
+              {"terminal_bounds_m", {{"lower", vec(f.site->lower_m)}, {"upper", vec(f.site->upper_m)}}}};
+    site["interest_point_m"] = f.interest_point_m ? vec(*f.interest_point_m) : Json(nullptr);
+    doc["site"] = site;
+  }
+  doc["scene"] = {{"occupied_voxels", f.scene_voxels}};
   doc["cloud_points"] = r.cloud_points;
   doc["timing_ms"] = timing;
   return doc.dump(2) + "\n";
@@ -183,6 +313,14 @@ Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& opt
   if (pipeline.cloud().size() > 0) {  // a session without a single stereo pair has no cloud
     s = pipeline.cloud().WritePly((out / "cloud.ply").string());
     if (!s.ok()) return s;
+  }
+  if (const ConfidenceField* field = pipeline.field()) {
+    const std::vector<TopCell> top = field->TopSurface(0.0);  // every cell with data
+    if (!(s = WriteFileAtomically((out / "field.csv").string(), FieldCsv(top))).ok()) return s;
+    if (!(s = WriteFileAtomically((out / "field.vtk").string(), FieldVtkImage(top, field->cell_m()))).ok()) return s;
+  }
+  if (pipeline.scene().occupied_voxels() > 0 && !(s = pipeline.scene().WriteOctoMap((out / "scene.bt").string())).ok()) {
+    return s;
   }
   // The report last: its presence says the run's outputs are complete.
   return WriteFileAtomically((out / "report.json").string(), ReplayReportToJson(report));

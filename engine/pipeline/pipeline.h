@@ -10,6 +10,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,10 @@
 #include "engine/core/cancel.h"
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
+#include "engine/field/confidence_field.h"
+#include "engine/field/field_evaluation.h"
+#include "engine/field/scene_model.h"
+#include "engine/field/site_selector.h"
 #include "engine/landing/landing_evaluation.h"
 #include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline_options.h"
@@ -33,9 +38,21 @@ struct FrameResult {
   const LandingMap* landing = nullptr;  // the pair's landing map (valid pairs only), same lifetime
 };
 
+// The confidence field as it stands after a frame (Sect. II-C): immutable, shared with the
+// observers (the GUI draws it from another thread).
+struct FieldSnapshot {
+  int frame = 0;
+  double kernel_sigma_m = 0, cell_m = 0;
+  std::vector<TopCell> top;                  // the field's top surface: mean and weight per cell
+  std::vector<LandingCandidate> candidates;  // most confident first
+  std::optional<LandingSite> site;           // nearest the interest point
+};
+
 class PipelineObserver : public ProgressObserver {
  public:
   virtual void OnFrame(const FrameResult& frame) {}
+  // Every Pipeline::kFieldSnapshotFrames mapped frames once the field exists, and at the end.
+  virtual void OnField(std::shared_ptr<const FieldSnapshot> field) {}
   void OnProgress(double fraction, std::string_view stage) override {}
 };
 
@@ -69,12 +86,28 @@ struct LandingReport {
   Eigen::Vector3d best_world_m = Eigen::Vector3d::Zero();
 };
 
+// The confidence field, its candidates and the chosen site at the end of a run (Sect. II-C).
+struct FieldReport {
+  bool has_field = false;
+  double kernel_sigma_m = 0, cell_m = 0;
+  bool kernel_fitted = false;  // sigma_k from the fit (else from the options)
+  KernelFit fit;
+  long long observations = 0;
+  std::size_t nodes = 0, memory_bytes = 0;
+  std::vector<LandingCandidate> candidates;  // most confident first
+  std::optional<LandingSite> site;
+  std::optional<Eigen::Vector3d> interest_point_m;  // the run's (the session's suggestion by default)
+  FieldEvaluation evaluation;                       // with the session's truth
+  std::size_t scene_voxels = 0;                     // occupied OctoMap voxels
+};
+
 struct ReplayReport {
   std::string session;
   std::string session_name;
   StereoReport stereo;
   LandingReport landing;
   LandingEvaluation evaluation;  // against the ground truth, when the session has one
+  FieldReport field;
   std::map<std::string, std::vector<double>> timings_ms;  // per stage, one sample per frame
   std::size_t cloud_points = 0;
 };
@@ -83,19 +116,32 @@ class Pipeline {
  public:
   explicit Pipeline(PipelineOptions options);
   ~Pipeline();
+  static constexpr int kFieldSnapshotFrames = 10;
+  // The point the vehicle must watch; unset: the session's suggested one, and without that the
+  // most confident candidate is the site.
+  void SetInterestPoint(std::optional<Eigen::Vector3d> interest_point_m) { interest_point_m_ = interest_point_m; }
   Status Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
                 ReplayReport* report);
   const PointCloudAccumulator& cloud() const { return *cloud_; }
+  const ConfidenceField* field() const { return field_.get(); }  // null before the first run's fit
+  const SceneModel& scene() const { return *scene_; }
   const PipelineOptions& options() const { return options_; }
 
  private:
+  std::optional<Eigen::Vector3d> InterestPointFor(const Session& session) const;
+  std::optional<LandingSite> ChooseSiteFor(const std::vector<LandingCandidate>& candidates, const Session& session) const;
+
   PipelineOptions options_;
+  std::optional<Eigen::Vector3d> interest_point_m_;
   std::unique_ptr<PointCloudAccumulator> cloud_;
+  std::unique_ptr<ConfidenceField> field_;
+  std::unique_ptr<SceneModel> scene_;
 };
 
 std::string ReplayReportToJson(const ReplayReport& report);
-// DIR/report.json, DIR/options.json (the options used, so the run can be repeated) and
-// DIR/cloud.ply, each written atomically; DIR is created if missing.
+// DIR/report.json, DIR/options.json (the options used, so the run can be repeated),
+// DIR/cloud.ply, and with a field DIR/field.csv, DIR/field.vtk and DIR/scene.bt (the OctoMap),
+// each written atomically; DIR is created if missing.
 Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& options,
                           const Pipeline& pipeline, const std::string& dir);
 

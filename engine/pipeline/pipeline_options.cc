@@ -15,6 +15,8 @@ void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("run", "How the run itself behaves: threads and logging", VisitSection(run));
   v.Section("stereo", "Dense motion stereo (Sect. II-A): frame list, tracking, pair selection, motion, matching", VisitSection(stereo));
   v.Section("landing", "Landing-site detection (Sect. II-B): ground cut-off, kernel, confidence, labels", VisitSection(landing));
+  v.Section("field", "Landing-confidence field (Sect. II-C): sampling, kernel width and its fit, grid, candidate sites", VisitSection(field));
+  v.Section("scene", "Scene model: OctoMap occupancy and height map of the reconstruction", VisitSection(scene));
 }
 
 bool PipelineOptions::Check(std::string* error) const {
@@ -29,6 +31,14 @@ bool PipelineOptions::Check(std::string* error) const {
   }
   if (!landing.Check(&section_error)) {
     if (error) *error = "landing." + section_error;
+    return false;
+  }
+  if (!field.Check(&section_error)) {
+    if (error) *error = "field." + section_error;
+    return false;
+  }
+  if (!scene.Check(&section_error)) {
+    if (error) *error = "scene." + section_error;
     return false;
   }
   return true;

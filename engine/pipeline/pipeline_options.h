@@ -11,6 +11,8 @@
 #include <string>
 
 #include "engine/core/options.h"
+#include "engine/field/confidence_field.h"
+#include "engine/field/scene_model.h"
 #include "engine/landing/landing_map.h"
 #include "engine/stereo/stereo_frontend.h"
 
@@ -31,6 +33,8 @@ struct PipelineOptions {
   RunOptions run;
   StereoOptions stereo;
   LandingMapOptions landing;
+  FieldOptions field;
+  SceneModelOptions scene;
 
   void VisitFields(OptionsVisitor& v);
   // Runs every section's Check; the message names the key with its section: "run.threads: ...".

@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -155,8 +156,19 @@ TEST(PerchCliTest, ReplayWritesLandingMapsAndRefusesAnOutputThatIsAFile) {
   const std::string session = dir.File("box");
   ASSERT_EQ(Perch("simulate box --frames 40 --out " + session).exit_code, 0);
   const std::string out = dir.File("replay");
-  CommandResult r = Perch("replay " + session + " --out " + out + " --write-maps");
+  CommandResult r = Perch("replay " + session + " --out " + out + " --write-maps --interest 0.2,-0.1,0.27");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(testing::ReadAll(out + "/report.json"));
+  // The interest point given is the run's (the short flight's field may hold no site yet).
+  ASSERT_TRUE(report.contains("field")) << r.output;
+  EXPECT_EQ(report["field"]["interest_point_m"], nlohmann::json::parse("[0.2, -0.1, 0.27]"));
+  if (report.contains("site")) EXPECT_EQ(report["site"]["interest_point_m"], report["field"]["interest_point_m"]);
+  for (const char* bad_point : {"1,2", "a,b,c", "1,2,3,4"}) {
+    CommandResult bad = Perch("replay " + session + " --out " + dir.File("bad") + " --interest " + bad_point);
+    EXPECT_EQ(bad.exit_code, 1) << bad_point;
+    EXPECT_THAT(bad.output, HasSubstr("--interest " + std::string(bad_point))) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.File("bad") + "/report.json"));
+  }
   int landing = 0, confidence = 0;
   for (const auto& entry : std::filesystem::directory_iterator(out + "/maps")) {
     const std::string name = entry.path().filename().string();

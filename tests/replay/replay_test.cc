@@ -75,7 +75,9 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &report).ok());
   const std::string out = dir_->File("out");
   ASSERT_TRUE(WriteReplayOutputs(report, options, pipeline, out).ok());
-  for (const char* f : {"report.json", "options.json", "cloud.ply"}) EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  for (const char* f : {"report.json", "options.json", "cloud.ply", "field.csv", "field.vtk", "scene.bt"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
   const auto doc = nlohmann::json::parse(testing::ReadAll(out + "/report.json"));
   for (const char* key : {"pairs_used", "valid_fraction", "row_offset_px_median", "depth_error_median_m", "expected_depth_accuracy_m",
                           "rotation_error_deg_median", "translation_direction_error_deg_median", "session_poses"}) {
@@ -83,6 +85,13 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   }
   EXPECT_TRUE(doc["stereo"]["session_poses"].contains("baseline_error_median_m"));
   EXPECT_TRUE(doc["timing_ms"]["stereo_front_end"]["median"].is_number());
+  EXPECT_TRUE(doc["timing_ms"]["field_update"]["median"].is_number());
+  for (const char* key : {"kernel_sigma_m", "candidates", "candidate_precision", "safe_roof_coverage"}) {
+    EXPECT_TRUE(doc["field"].contains(key)) << key;
+  }
+  for (const char* key : {"position_m", "confidence", "interest_point_m", "distance_to_interest_m"}) {
+    EXPECT_TRUE(doc["site"].contains(key)) << key;
+  }
   PipelineOptions again;
   EXPECT_TRUE(ReadOptionsFile(out + "/options.json", &again).ok());  // the run can be repeated
 }
@@ -125,6 +134,24 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   ASSERT_TRUE(report.landing.has_best);
   EXPECT_NEAR(report.landing.best_world_m.z(), 0.27, 0.05);  // on the box top
   EXPECT_LT(report.landing.best_world_m.head<2>().norm(), 0.285);
+  // The field over the frames: its candidates are on the box top, truly safe, and the site is
+  // the one nearest the interest point — the session's suggestion, or one set on the pipeline.
+  const FieldReport& f = report.field;
+  ASSERT_TRUE(f.has_field);
+  ASSERT_FALSE(f.candidates.empty());
+  EXPECT_GE(f.evaluation.candidate_precision, 0.99);
+  EXPECT_GT(f.evaluation.safe_roof_coverage, 0.0);
+  EXPECT_LE(f.evaluation.safe_roof_coverage, f.evaluation.safe_roof_observed);
+  for (const LandingCandidate& c : f.candidates) {
+    EXPECT_NEAR(c.position_m.z(), 0.27, 0.05);
+    EXPECT_LT(c.position_m.head<2>().lpNorm<Eigen::Infinity>(), 0.285);
+  }
+  ASSERT_TRUE(f.site.has_value() && f.interest_point_m.has_value());
+  for (const LandingCandidate& c : f.candidates) {
+    EXPECT_GE((c.position_m - *f.interest_point_m).norm() + 1e-12, f.site->distance_to_interest_m);
+  }
+  const Eigen::Vector3d east(1.0, 0.0, 0.27), west(-1.0, 0.0, 0.27);
+  EXPECT_GT(ChooseSite(f.candidates, east, f.cell_m)->cell.position_m.x(), ChooseSite(f.candidates, west, f.cell_m)->cell.position_m.x());
   const auto doc = nlohmann::json::parse(ReplayReportToJson(report));
   for (const char* key : {"frames_visible", "frames_successful", "success_rate", "fp_rate", "fn_rate",
                           "best_point_height_error_m"}) {
