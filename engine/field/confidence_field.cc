@@ -52,11 +52,11 @@ uint64_t BlockKey(int bx, int by, int bz) {
 // exp(-(a + j c)^2 / (2 s^2)) for j = 0 .. count - 1 by the recurrence of a sampled Gaussian:
 // w_{j+1} = w_j r_j with r_j = exp(-((2 (a + j c) c + c^2) / (2 s^2))) = r_0 q^j, q = exp(-c^2 / s^2).
 // Two exponentials per axis instead of one per node.
-void SampledGaussian(double a, double c, double s, int count, double* w) {
+// `c2`: exp(-c^2 / (2 s^2)) and `q`: its square, the same for every observation.
+void SampledGaussian(double a, double c, double s, double c2, double q, int count, double* w) {
   const double inv = 1.0 / (2 * s * s);
   double value = std::exp(-a * a * inv);
-  double ratio = std::exp(-(2 * a * c + c * c) * inv);
-  const double q = std::exp(-2 * c * c * inv);
+  double ratio = std::exp(-2 * a * c * inv) * c2;
   for (int j = 0; j < count; ++j) {
     w[j] = value;
     value *= ratio;
@@ -86,6 +86,8 @@ ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigm
   wy_.resize(2 * reach_xy_ + 1);
   wz_.resize(2 * reach_z_ + 1);
   row_rest2_.resize(wy_.size() * wz_.size());
+  step_xy_ = std::exp(-cell_m_ * cell_m_ / (2 * sigma_m_ * sigma_m_));
+  step_z_ = std::exp(-z_cell_m_ * z_cell_m_ / (2 * sigma_m_ * sigma_m_));
   row_rest_.resize(row_rest2_.size());
 }
 
@@ -141,9 +143,9 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
     const int z1 = static_cast<int>(std::floor((p.z() + reach_m) * inv_z_cell));
     const int nx = x1 - x0 + 1, ny = y1 - y0 + 1, nz = z1 - z0 + 1;
     if (nx <= 0 || ny <= 0 || nz <= 0) continue;
-    SampledGaussian(x0 * cell_m_ - p.x(), cell_m_, sigma_m_, nx, wx_.data());
-    SampledGaussian(y0 * cell_m_ - p.y(), cell_m_, sigma_m_, ny, wy_.data());
-    SampledGaussian(z0 * z_cell_m_ - p.z(), z_cell_m_, sigma_m_, nz, wz_.data());
+    SampledGaussian(x0 * cell_m_ - p.x(), cell_m_, sigma_m_, step_xy_, step_xy_ * step_xy_, nx, wx_.data());
+    SampledGaussian(y0 * cell_m_ - p.y(), cell_m_, sigma_m_, step_xy_, step_xy_ * step_xy_, ny, wy_.data());
+    SampledGaussian(z0 * z_cell_m_ - p.z(), z_cell_m_, sigma_m_, step_z_, step_z_ * step_z_, nz, wz_.data());
     const double l = o.confidence, z = p.z();
     // Each row's run of x inside the sphere of radius 3 sigma, all rows first (their square
     // roots then overlap instead of each stalling its row).

@@ -118,6 +118,7 @@ class ConfidenceField {
 
   double sigma_m_, cell_m_, z_cell_m_;
   int reach_xy_, reach_z_;  // nodes within 3 sigma of a point, per side
+  double step_xy_ = 0, step_z_ = 0;  // the kernel one node spacing away, exp(-c^2 / (2 sigma^2))
   std::unordered_map<uint64_t, std::unique_ptr<Block>> blocks_;
   long long observations_ = 0;
   std::vector<double> wx_, wy_, wz_;  // one observation's kernel factors per axis (scratch)

@@ -157,38 +157,12 @@ void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
   disparity.copyTo(*filled);
   if (max_area <= 0) return;
   const int width = disparity.cols, height = disparity.rows;
-  struct Run {
-    int y, x_begin, x_end;
-  };
-  thread_local std::vector<Run> runs;
+  thread_local std::vector<PixelRun> runs;
   thread_local DisjointSets holes;  // one element per run, sized by its pixels
-  thread_local std::vector<int> above, current;  // run of each pixel of the previous / this row, -1: none
-  runs.clear();
-  holes.Clear();
-  above.assign(width, -1);
-  current.assign(width, -1);
-  for (int y = 0; y < height; ++y) {
-    const float* d = disparity.ptr<float>(y);
-    for (int x = 0; x < width;) {
-      if (d[x] > 0) {
-        current[x++] = -1;
-        continue;
-      }
-      const int id = static_cast<int>(runs.size());
-      const int x_begin = x;
-      while (x < width && !(d[x] > 0)) current[x++] = id;
-      runs.push_back({y, x_begin, x});
-      holes.Add(x - x_begin);
-      int joined = -1;  // consecutive pixels mostly meet the same run above
-      for (int k = x_begin; k < x; ++k) {
-        const int b = above[k];
-        if (b < 0 || b == joined) continue;
-        holes.Unite(id, b);
-        joined = b;
-      }
-    }
-    std::swap(above, current);
-  }
+  thread_local std::vector<int> above, current;
+  auto invalid = [&](int y, int x) { return !(disparity.ptr<float>(y)[x] > 0); };
+  auto always = [](int, int) { return true; };
+  ConnectRuns(width, height, invalid, always, always, &runs, &holes, &above, &current);
   // Per small hole (indexed by its root run): the lowest, highest and summed contact disparities.
   const int count = holes.count();
   thread_local std::vector<float> low, high;
@@ -207,7 +181,7 @@ void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
   for (int i = 0; i < count; ++i) {
     const int root = holes.Find(i);
     if (holes.SetSize(root) > max_area) continue;
-    const Run& r = runs[i];
+    const PixelRun& r = runs[i];
     const float* d = disparity.ptr<float>(r.y);
     if (r.x_begin > 0) touch(root, d[r.x_begin - 1]);  // runs are maximal: their ends are valid
     if (r.x_end < width) touch(root, d[r.x_end]);
@@ -222,7 +196,7 @@ void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
   for (int i = 0; i < count; ++i) {
     const int root = holes.Find(i);
     if (contacts[root] == 0 || high[root] - low[root] > max_border_range_px) continue;
-    const Run& r = runs[i];
+    const PixelRun& r = runs[i];
     std::fill(filled->ptr<float>(r.y) + r.x_begin, filled->ptr<float>(r.y) + r.x_end,
               static_cast<float>(sum[root] / contacts[root]));
   }

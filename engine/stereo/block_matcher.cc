@@ -536,40 +536,16 @@ void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity) {
   CV_Assert(disparity->type() == CV_32FC1);
   const int width = disparity->cols, height = disparity->rows;
   const float max_diff = static_cast<float>(max_diff_px);
-  struct Run {
-    int y, x_begin, x_end;
-  };
-  thread_local std::vector<Run> runs;
+  thread_local std::vector<PixelRun> runs;
   thread_local DisjointSets regions;  // one element per run, sized by its pixels
-  thread_local std::vector<int> above, current;  // run of each pixel of the previous / this row, -1: none
-  runs.clear();
-  regions.Clear();
-  above.assign(width, -1);
-  current.assign(width, -1);
-  for (int y = 0; y < height; ++y) {
-    const float* d = disparity->ptr<float>(y);
-    const float* u = disparity->ptr<float>(std::max(y - 1, 0));
-    for (int x = 0; x < width;) {
-      if (!(d[x] > 0)) {
-        current[x++] = -1;
-        continue;
-      }
-      const int id = static_cast<int>(runs.size());
-      const int x_begin = x;
-      current[x++] = id;
-      while (x < width && d[x] > 0 && std::abs(d[x] - d[x - 1]) <= max_diff) current[x++] = id;
-      runs.push_back({y, x_begin, x});
-      regions.Add(x - x_begin);
-      int joined = -1;  // the run above last joined: consecutive pixels mostly meet the same one
-      for (int k = x_begin; k < x && y > 0; ++k) {
-        const int b = above[k];
-        if (b < 0 || b == joined || std::abs(d[k] - u[k]) > max_diff) continue;
-        regions.Unite(id, b);
-        joined = b;
-      }
-    }
-    std::swap(above, current);
-  }
+  thread_local std::vector<int> above, current;
+  const cv::Mat& d = *disparity;
+  // Valid pixels, joined along a row and down a column where the step stays within max_diff.
+  ConnectRuns(
+      width, height, [&](int y, int x) { return d.ptr<float>(y)[x] > 0; },
+      [&](int y, int x) { return std::abs(d.ptr<float>(y)[x] - d.ptr<float>(y)[x - 1]) <= max_diff; },
+      [&](int y, int x) { return std::abs(d.ptr<float>(y)[x] - d.ptr<float>(y - 1)[x]) <= max_diff; }, &runs, &regions,
+      &above, &current);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (regions.SetSize(static_cast<int>(i)) > max_size) continue;
     float* d = disparity->ptr<float>(runs[i].y);
