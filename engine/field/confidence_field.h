@@ -41,7 +41,8 @@ struct FieldOptions {
   int sample_stride_px = 8;
   // sigma_k of Eq. 2; 0: fitted by leave-one-frame-out cross-validation on the observations of
   // the run's first frames, up to the fit_frames-th frame that saw a safe site (see
-  // FitKernelSigma; frames of open ground only teach it nothing).
+  // FitKernelSigma; frames of open ground alone teach it nothing, and of those only the latest
+  // 2 fit_frames are kept for it).
   double kernel_sigma_m = 0.0;
   int fit_frames = 12;
   // The candidates the fit chooses among, m (a geometric ladder from min to max).

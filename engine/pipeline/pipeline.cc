@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -82,25 +83,31 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   if (session.ground_truth) landing_evaluator.emplace(session, &truth, session.ground_truth->ground_cutoff_m);
   LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
-  // The field waits for its kernel: with kernel_sigma_m 0 the first fit_frames mapped frames'
-  // observations are kept, the kernel fitted on them, and then they are the field's first data.
+  // The field waits for its kernel: with kernel_sigma_m 0 the observations are kept until
+  // fit_frames frames have seen a safe site, the kernel is fitted on them, and then they are the
+  // field's first data. Of the frames without a site (a long approach over open ground) only
+  // the latest 2 fit_frames are kept: the buffer stays bounded, and what it drops is ground the
+  // field would only have called unsafe.
   FieldReport& field_report = report->field;
   field_.reset();
   scene_ = std::make_unique<SceneModel>(options_.scene);
-  std::vector<FieldObservation> fit_buffer, frame_observations;
-  int fit_frames_seen = 0;
+  std::deque<std::pair<bool, std::vector<FieldObservation>>> buffered_frames;  // (saw a site, observations)
+  std::vector<FieldObservation> frame_observations;
+  int fit_frames_seen = 0, fit_frames_without_site = 0;
   auto create_field = [&]() {
+    std::vector<FieldObservation> fit_buffer;
+    for (const auto& [site, observations] : buffered_frames) fit_buffer.insert(fit_buffer.end(), observations.begin(), observations.end());
     double sigma = options_.field.kernel_sigma_m;
     if (sigma <= 0) {
       field_report.fit = FitKernelSigma(fit_buffer, options_.field);
       field_report.kernel_fitted = true;
       sigma = field_report.fit.sigma_m;
-      PERCH_LOG(kInfo, "field") << "kernel sigma " << sigma << " m fitted on " << fit_buffer.size()
-                                << " observations of " << fit_frames_seen << " frames";
+      PERCH_LOG(kInfo, "field") << "kernel sigma " << sigma << " m fitted on " << fit_buffer.size() << " observations of "
+                                << buffered_frames.size() << " frames, " << fit_frames_seen << " of them with a safe site";
     }
     field_ = std::make_unique<ConfidenceField>(options_.field, sigma);
     field_->Add(fit_buffer);
-    fit_buffer = {};
+    buffered_frames.clear();
   };
   auto publish_field = [&](int frame) {
     if (!observer || !field_) return;
@@ -145,12 +152,17 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
       frame_observations.clear();
       SampleLandingMap(map, i, options_.field.sample_stride_px, &frame_observations);
       if (!field_) {
-        fit_buffer.insert(fit_buffer.end(), frame_observations.begin(), frame_observations.end());
         // The fit counts frames that saw a landing site: over the approach's open ground every
         // confidence is 0, and any kernel predicts zeros perfectly.
         const bool saw_a_site = std::any_of(frame_observations.begin(), frame_observations.end(),
                                             [](const FieldObservation& o) { return o.confidence > 0; });
+        buffered_frames.emplace_back(saw_a_site, frame_observations);
         fit_frames_seen += saw_a_site;
+        if (!saw_a_site && ++fit_frames_without_site > 2 * options_.field.fit_frames) {
+          const auto oldest = std::find_if(buffered_frames.begin(), buffered_frames.end(), [](const auto& f) { return !f.first; });
+          buffered_frames.erase(oldest);
+          --fit_frames_without_site;
+        }
         if (options_.field.kernel_sigma_m > 0 || fit_frames_seen >= options_.field.fit_frames) create_field();
       } else {
         const auto field_start = std::chrono::steady_clock::now();
@@ -186,7 +198,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   stereo.row_offset_px_median = Median(row_offsets_px);
   evaluator.Summarise(&stereo);
   if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
-  if (!field_ && !fit_buffer.empty()) create_field();  // a short run: fit on what there is
+  if (!field_ && !buffered_frames.empty()) create_field();  // a short run: fit on what there is
   if (field_) {
     field_report.has_field = true;
     field_report.kernel_sigma_m = field_->kernel_sigma_m();
