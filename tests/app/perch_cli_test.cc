@@ -162,7 +162,9 @@ TEST(PerchCliTest, ReplayWritesLandingMapsAndRefusesAnOutputThatIsAFile) {
   // The interest point given is the run's (the short flight's field may hold no site yet).
   ASSERT_TRUE(report.contains("field")) << r.output;
   EXPECT_EQ(report["field"]["interest_point_m"], nlohmann::json::parse("[0.2, -0.1, 0.27]"));
-  if (report.contains("site")) EXPECT_EQ(report["site"]["interest_point_m"], report["field"]["interest_point_m"]);
+  if (report.contains("site")) {
+    EXPECT_EQ(report["site"]["interest_point_m"], report["field"]["interest_point_m"]);
+  }
   for (const char* bad_point : {"1,2", "a,b,c", "1,2,3,4"}) {
     CommandResult bad = Perch("replay " + session + " --out " + dir.File("bad") + " --interest " + bad_point);
     EXPECT_EQ(bad.exit_code, 1) << bad_point;

@@ -182,7 +182,9 @@ TEST_F(RoofField, CandidatesAreTheSafeHalfAndTheSiteIsNearestTheInterestPoint) {
     EXPECT_LT(c.position_m.x(), 0.2) << "a candidate on the unsafe half";
     EXPECT_NEAR(c.position_m.z(), 3.0, 0.05);
     EXPECT_GE(c.confidence, options_.site_min_confidence);
-    if (i > 0) EXPECT_GE(candidates[i - 1].confidence, c.confidence);  // sorted
+    if (i > 0) {
+      EXPECT_GE(candidates[i - 1].confidence, c.confidence);  // sorted
+    }
   }
   // The interest point off the roof's right edge: the site is the candidate nearest it.
   const Eigen::Vector3d interest(3.0, 1.0, 3.0);
