@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+
 namespace perch {
 
 std::string FieldCsv(const std::vector<TopCell>& top) {
@@ -62,6 +64,51 @@ std::string FieldVtkImage(const std::vector<TopCell>& top, double cell_m) {
   scalars("support", support);
   scalars("height_m", height);
   return out.str();
+}
+
+cv::Mat RenderFieldTopView(const std::vector<TopCell>& top, const std::vector<LandingCandidate>& candidates,
+                           const std::optional<LandingSite>& site, const std::optional<Eigen::Vector3d>& interest_point_m,
+                           double cell_m, int pixels_per_cell) {
+  if (top.empty()) return cv::Mat(1, 1, CV_8UC3, cv::Scalar(0, 0, 0));
+  int x0 = top[0].ix, x1 = x0, y0 = top[0].iy, y1 = y0;
+  for (const TopCell& c : top) {
+    x0 = std::min(x0, c.ix);
+    x1 = std::max(x1, c.ix);
+    y0 = std::min(y0, c.iy);
+    y1 = std::max(y1, c.iy);
+  }
+  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  const int k = std::max(1, std::min(pixels_per_cell, 2000 / std::max(nx, ny)));
+  // North up: image row 0 is the largest y.
+  auto pixel = [&](double x_m, double y_m) {
+    return cv::Point(static_cast<int>(std::lround((x_m / cell_m - x0 + 0.5) * k)),
+                     static_cast<int>(std::lround((y1 - y_m / cell_m + 0.5) * k)));
+  };
+  cv::Mat mean(ny, nx, CV_8UC1, cv::Scalar(0)), known(ny, nx, CV_8UC1, cv::Scalar(0));
+  for (const TopCell& c : top) {
+    mean.at<uint8_t>(y1 - c.iy, c.ix - x0) = cv::saturate_cast<uint8_t>(255 * c.mean);
+    known.at<uint8_t>(y1 - c.iy, c.ix - x0) = 255;
+  }
+  cv::Mat coloured;
+  cv::applyColorMap(mean, coloured, cv::COLORMAP_VIRIDIS);
+  coloured.setTo(cv::Scalar(0, 0, 0), known == 0);
+  cv::Mat out;
+  cv::resize(coloured, out, cv::Size(nx * k, ny * k), 0, 0, cv::INTER_NEAREST);
+  // Candidates: the outline of their union, in white.
+  cv::Mat is_candidate(ny, nx, CV_8UC1, cv::Scalar(0));
+  for (const LandingCandidate& c : candidates) {
+    if (c.ix >= x0 && c.ix <= x1 && c.iy >= y0 && c.iy <= y1) is_candidate.at<uint8_t>(y1 - c.iy, c.ix - x0) = 255;
+  }
+  cv::Mat big, eroded;
+  cv::resize(is_candidate, big, out.size(), 0, 0, cv::INTER_NEAREST);
+  cv::erode(big, eroded, cv::Mat());
+  out.setTo(cv::Scalar(255, 255, 255), big & ~eroded);
+  if (site) cv::circle(out, pixel(site->cell.position_m.x(), site->cell.position_m.y()), std::max(4, 2 * k), cv::Scalar(0, 0, 255), -1);
+  if (interest_point_m) {
+    cv::drawMarker(out, pixel(interest_point_m->x(), interest_point_m->y()), cv::Scalar(0, 0, 255), cv::MARKER_CROSS,
+                   std::max(12, 6 * k), 2);
+  }
+  return out;
 }
 
 }  // namespace perch

@@ -3,16 +3,27 @@
 //   VTK   a legacy-format image (STRUCTURED_POINTS) over the cells' bounding box in x and y,
 //         spacing cell_m, with point scalars mean (NaN without data), support and height_m
 //         (ParaView and VTK read it as vtkImageData)
+//   PNG   a top view (north up): the mean in viridis (black without data), candidate cells
+//         outlined in white, the site in red and the interest point as a cross
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include <opencv2/core.hpp>
+
 #include "engine/field/confidence_field.h"
+#include "engine/field/site_selector.h"
 
 namespace perch {
 
 std::string FieldCsv(const std::vector<TopCell>& top);
 std::string FieldVtkImage(const std::vector<TopCell>& top, double cell_m);
+// BGR, `pixels_per_cell` pixels a cell (at most 2000 px a side).
+cv::Mat RenderFieldTopView(const std::vector<TopCell>& top, const std::vector<LandingCandidate>& candidates,
+                           const std::optional<LandingSite>& site, const std::optional<Eigen::Vector3d>& interest_point_m,
+                           double cell_m, int pixels_per_cell = 4);
 
 }  // namespace perch

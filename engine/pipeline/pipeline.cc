@@ -330,6 +330,9 @@ Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& opt
     const std::vector<TopCell> top = field->TopSurface(0.0);  // every cell with data
     if (!(s = WriteFileAtomically((out / "field.csv").string(), FieldCsv(top))).ok()) return s;
     if (!(s = WriteFileAtomically((out / "field.vtk").string(), FieldVtkImage(top, field->cell_m()))).ok()) return s;
+    const FieldReport& f = report.field;
+    const cv::Mat view = RenderFieldTopView(top, f.candidates, f.site, f.interest_point_m, field->cell_m());
+    if (!(s = WritePng((out / "field.png").string(), view)).ok()) return s;
   }
   if (pipeline.scene().occupied_voxels() > 0 && !(s = pipeline.scene().WriteOctoMap((out / "scene.bt").string())).ok()) {
     return s;

@@ -140,7 +140,8 @@ class Pipeline {
 
 std::string ReplayReportToJson(const ReplayReport& report);
 // DIR/report.json, DIR/options.json (the options used, so the run can be repeated),
-// DIR/cloud.ply, and with a field DIR/field.csv, DIR/field.vtk and DIR/scene.bt (the OctoMap),
+// DIR/cloud.ply, and with a field DIR/field.csv, DIR/field.vtk, DIR/field.png (a top view) and
+// DIR/scene.bt (the OctoMap),
 // each written atomically; DIR is created if missing.
 Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& options,
                           const Pipeline& pipeline, const std::string& dir);

@@ -75,7 +75,7 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &report).ok());
   const std::string out = dir_->File("out");
   ASSERT_TRUE(WriteReplayOutputs(report, options, pipeline, out).ok());
-  for (const char* f : {"report.json", "options.json", "cloud.ply", "field.csv", "field.vtk", "scene.bt"}) {
+  for (const char* f : {"report.json", "options.json", "cloud.ply", "field.csv", "field.vtk", "field.png", "scene.bt"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
   const auto doc = nlohmann::json::parse(testing::ReadAll(out + "/report.json"));
