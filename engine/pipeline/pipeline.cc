@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -13,6 +12,7 @@
 #include "engine/core/file_util.h"
 #include "engine/core/log.h"
 #include "engine/core/statistics.h"
+#include "engine/field/field_builder.h"
 #include "engine/field/field_export.h"
 #include "engine/field/field_sampling.h"
 #include "engine/pipeline/stereo_evaluation.h"
@@ -57,11 +57,11 @@ std::optional<Eigen::Vector3d> Pipeline::InterestPointFor(const Session& session
 }
 
 std::optional<LandingSite> Pipeline::ChooseSiteFor(const std::vector<LandingCandidate>& candidates,
-                                                   const Session& session) const {
-  if (candidates.empty() || !field_) return std::nullopt;
+                                                   const Session& session, double cell_m) const {
+  if (candidates.empty()) return std::nullopt;
   const std::optional<Eigen::Vector3d> interest = InterestPointFor(session);
   // Without an interest point the most confident candidate (the list's first) is the site.
-  std::optional<LandingSite> site = ChooseSite(candidates, interest.value_or(candidates.front().position_m), field_->cell_m());
+  std::optional<LandingSite> site = ChooseSite(candidates, interest.value_or(candidates.front().position_m), cell_m);
   if (site && !interest) site->distance_to_interest_m = std::nan("");
   return site;
 }
@@ -83,41 +83,22 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   if (session.ground_truth) landing_evaluator.emplace(session, &truth, session.ground_truth->ground_cutoff_m);
   LandingReport& landing = report->landing;
   StereoReport& stereo = report->stereo;
-  // The field waits for its kernel: with kernel_sigma_m 0 the observations are kept until
-  // fit_frames frames have seen a safe site, the kernel is fitted on them, and then they are the
-  // field's first data. Of the frames without a site (a long approach over open ground) only
-  // the latest 2 fit_frames are kept: the buffer stays bounded, and what it drops is ground the
-  // field would only have called unsafe.
+  // The field (its kernel fitted on the first frames that saw a site) and the scene model.
   FieldReport& field_report = report->field;
   field_.reset();
+  FieldBuilder field_builder(options_.field);
   scene_ = std::make_unique<SceneModel>(options_.scene);
-  std::deque<std::pair<bool, std::vector<FieldObservation>>> buffered_frames;  // (saw a site, observations)
   std::vector<FieldObservation> frame_observations;
-  int fit_frames_seen = 0, fit_frames_without_site = 0;
-  auto create_field = [&]() {
-    std::vector<FieldObservation> fit_buffer;
-    for (const auto& [site, observations] : buffered_frames) fit_buffer.insert(fit_buffer.end(), observations.begin(), observations.end());
-    double sigma = options_.field.kernel_sigma_m;
-    if (sigma <= 0) {
-      field_report.fit = FitKernelSigma(fit_buffer, options_.field);
-      field_report.kernel_fitted = true;
-      sigma = field_report.fit.sigma_m;
-      PERCH_LOG(kInfo, "field") << "kernel sigma " << sigma << " m fitted on " << fit_buffer.size() << " observations of "
-                                << buffered_frames.size() << " frames, " << fit_frames_seen << " of them with a safe site";
-    }
-    field_ = std::make_unique<ConfidenceField>(options_.field, sigma);
-    field_->Add(fit_buffer);
-    buffered_frames.clear();
-  };
   auto publish_field = [&](int frame) {
-    if (!observer || !field_) return;
+    const ConfidenceField* field = field_builder.field();
+    if (!observer || !field) return;
     auto snapshot = std::make_shared<FieldSnapshot>();
     snapshot->frame = frame;
-    snapshot->kernel_sigma_m = field_->kernel_sigma_m();
-    snapshot->cell_m = field_->cell_m();
-    snapshot->top = field_->TopSurface(options_.field.site_min_support);
-    snapshot->candidates = FindCandidates(*field_, options_.field);
-    snapshot->site = ChooseSiteFor(snapshot->candidates, session);
+    snapshot->kernel_sigma_m = field->kernel_sigma_m();
+    snapshot->cell_m = field->cell_m();
+    snapshot->top = field->TopSurface(options_.field.site_min_support);
+    snapshot->candidates = FindCandidates(*field, options_.field);
+    snapshot->site = ChooseSiteFor(snapshot->candidates, session, field->cell_m());
     observer->OnField(std::move(snapshot));
   };
   double baseline_sum = 0, reprojection_sum = 0;
@@ -151,28 +132,14 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
       if (landing_evaluator) landing_evaluator->Add(pair, map);
       frame_observations.clear();
       SampleLandingMap(map, i, options_.field.sample_stride_px, &frame_observations);
-      if (!field_) {
-        // The fit counts frames that saw a landing site: over the approach's open ground every
-        // confidence is 0, and any kernel predicts zeros perfectly.
-        const bool saw_a_site = std::any_of(frame_observations.begin(), frame_observations.end(),
-                                            [](const FieldObservation& o) { return o.confidence > 0; });
-        buffered_frames.emplace_back(saw_a_site, frame_observations);
-        fit_frames_seen += saw_a_site;
-        if (!saw_a_site && ++fit_frames_without_site > 2 * options_.field.fit_frames) {
-          const auto oldest = std::find_if(buffered_frames.begin(), buffered_frames.end(), [](const auto& f) { return !f.first; });
-          buffered_frames.erase(oldest);
-          --fit_frames_without_site;
-        }
-        if (options_.field.kernel_sigma_m > 0 || fit_frames_seen >= options_.field.fit_frames) create_field();
-      } else {
-        const auto field_start = std::chrono::steady_clock::now();
-        field_->Add(frame_observations);
+      const auto field_start = std::chrono::steady_clock::now();
+      if (field_builder.AddFrame(frame_observations)) {  // timed once the field exists
         report->timings_ms["field_update"].push_back(MillisecondsSince(field_start));
       }
       const auto scene_start = std::chrono::steady_clock::now();
       scene_->Add(pair.points_world);
       report->timings_ms["scene_update"].push_back(MillisecondsSince(scene_start));
-      if (field_ && landing.frames_mapped % kFieldSnapshotFrames == 0) publish_field(i);
+      if (landing.frames_mapped % kFieldSnapshotFrames == 0) publish_field(i);
       ++stereo.pairs_used;
       baseline_sum += pair.baseline_m;
       reprojection_sum += pair.motion.reprojection_error_px;
@@ -198,7 +165,11 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   stereo.row_offset_px_median = Median(row_offsets_px);
   evaluator.Summarise(&stereo);
   if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
-  if (!field_ && !buffered_frames.empty()) create_field();  // a short run: fit on what there is
+  field_builder.Finish();  // a short run: fit on what there is
+  publish_field(n - 1);
+  field_report.kernel_fitted = field_builder.kernel_fitted();
+  field_report.fit = field_builder.fit();
+  field_ = field_builder.TakeField();
   if (field_) {
     field_report.has_field = true;
     field_report.kernel_sigma_m = field_->kernel_sigma_m();
@@ -208,7 +179,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     field_report.memory_bytes = field_->memory_bytes();
     field_report.candidates = FindCandidates(*field_, options_.field);
     field_report.interest_point_m = InterestPointFor(session);
-    field_report.site = ChooseSiteFor(field_report.candidates, session);
+    field_report.site = ChooseSiteFor(field_report.candidates, session, field_->cell_m());
     std::unique_ptr<FieldEvaluator> field_evaluator;
     const Status truth_status = FieldEvaluator::Create(session, &field_evaluator);
     if (!truth_status.ok()) {
@@ -216,7 +187,6 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     } else if (field_evaluator) {
       field_report.evaluation = field_evaluator->Evaluate(*field_, field_report.candidates);
     }
-    publish_field(n - 1);
   }
   field_report.scene_voxels = scene_->occupied_voxels();
   report->cloud_points = cloud_->size();

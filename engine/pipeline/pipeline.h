@@ -129,7 +129,8 @@ class Pipeline {
 
  private:
   std::optional<Eigen::Vector3d> InterestPointFor(const Session& session) const;
-  std::optional<LandingSite> ChooseSiteFor(const std::vector<LandingCandidate>& candidates, const Session& session) const;
+  std::optional<LandingSite> ChooseSiteFor(const std::vector<LandingCandidate>& candidates, const Session& session,
+                                           double cell_m) const;
 
   PipelineOptions options_;
   std::optional<Eigen::Vector3d> interest_point_m_;

@@ -9,6 +9,7 @@
 
 #include "engine/core/options.h"
 #include "engine/field/confidence_field.h"
+#include "engine/field/field_builder.h"
 #include "engine/field/field_export.h"
 #include "engine/field/field_sampling.h"
 #include "engine/field/scene_model.h"
@@ -131,6 +132,44 @@ TEST(ConfidenceFieldTest, KernelFitFollowsTheScaleOfTheData) {
   // The chosen candidate has the least error.
   const auto best = std::min_element(fast.errors.begin(), fast.errors.end());
   EXPECT_EQ(fast.candidates_m[best - fast.errors.begin()], fast.sigma_m);
+}
+
+// A long approach over open ground, then the roof: the fit waits for the frames that saw a site
+// and keeps only the latest 2 fit_frames of the others.
+TEST(FieldBuilderTest, TheFitWaitsForSitesAndTheBufferStaysBounded) {
+  std::mt19937 rng(6);
+  FieldOptions options;
+  options.fit_frames = 3;
+  FieldBuilder builder(options);
+  auto frame = [&](int index, bool site) {
+    std::vector<FieldObservation> f = RandomObservations(200, index, &rng);
+    for (FieldObservation& o : f) o.confidence = site ? o.confidence : 0.0;
+    return f;
+  };
+  int index = 0;
+  for (; index < 10; ++index) EXPECT_FALSE(builder.AddFrame(frame(index, false)));
+  EXPECT_EQ(builder.field(), nullptr);
+  for (int k = 0; k < 3; ++k, ++index) EXPECT_FALSE(builder.AddFrame(frame(index, true)));
+  ASSERT_NE(builder.field(), nullptr);  // the third frame with a site made it
+  EXPECT_TRUE(builder.kernel_fitted());
+  EXPECT_EQ(builder.field()->kernel_sigma_m(), builder.fit().sigma_m);
+  EXPECT_EQ(builder.field()->observations(), (2 * 3 + 3) * 200);  // 6 of the 10 site-less frames dropped
+  EXPECT_TRUE(builder.AddFrame(frame(index, true)));
+  EXPECT_EQ(builder.field()->observations(), (2 * 3 + 4) * 200);
+  // With the kernel given, the first frame makes the field; a run too short for the fit makes
+  // it at the end from what there is.
+  options.kernel_sigma_m = 0.3;
+  FieldBuilder given(options);
+  given.AddFrame(frame(0, false));
+  ASSERT_NE(given.field(), nullptr);
+  EXPECT_FALSE(given.kernel_fitted());
+  options.kernel_sigma_m = 0;
+  FieldBuilder short_run(options);
+  short_run.AddFrame(frame(0, true));
+  EXPECT_EQ(short_run.field(), nullptr);
+  short_run.Finish();
+  ASSERT_NE(short_run.field(), nullptr);
+  EXPECT_EQ(short_run.field()->observations(), 200);
 }
 
 // Ground (l = 0) around and under a roof 3 m up (l = 1 on its left half, 0 on its right): the
