@@ -20,8 +20,8 @@ bool SceneModelOptions::Check(std::string* error) const { return CheckFieldSpecs
 
 namespace {
 
-// Log-odds of one hit (OctoMap's default hit probability 0.7) and the occupancy threshold that
-// min_hits of them reach.
+// The probability a hit stands for (OctoMap's default): each adds its log-odds to the voxel,
+// and the occupancy threshold is set just below what min_hits of them reach.
 constexpr float kHitProbability = 0.7f;
 
 uint64_t ColumnKey(const octomap::OcTreeKey& k) { return static_cast<uint64_t>(k[0]) << 16 | k[1]; }

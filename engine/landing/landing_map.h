@@ -134,8 +134,8 @@ struct LandingMap {
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
 
 // The maximum (minimum) of `in` (CV_32FC1) over the square of half-width n around each pixel,
-// outside the image ignored: the van Herk / Gil-Werman filter, O(1) per pixel for any n (what
-// cv::dilate / cv::erode with a rectangle give, at a cost that grows with the rectangle).
+// outside the image ignored (what cv::dilate / cv::erode with a rectangle give): by doubling,
+// 2 log2(2n + 1) vectorised operations per pixel, streamed through the image once.
 void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out);
 void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out);
 
