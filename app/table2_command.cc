@@ -99,8 +99,8 @@ Status EnsureSession(const sim::Scenario& scenario, double altitude_m, const std
 
 Json RowJson(const Row& row, const PipelineOptions& options, const ReplayReport& report) {
   const LandingEvaluation& e = report.evaluation;
-  // The false negatives' causes as the replay report writes them.
-  const Json causes = Json::parse(ReplayReportToJson(report))["evaluation"]["fn_causes"];
+  Json causes = Json::object();
+  for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = Number(share);
   return Json{{"scenario", row.scenario},
               {"altitude_m", row.altitude_m},
               {"depth_accuracy_m", row.depth_accuracy_m},

@@ -4,9 +4,9 @@
 
 namespace perch {
 
-std::vector<LandingCandidate> FindCandidates(const ConfidenceField& field, const FieldOptions& options) {
+std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, const FieldOptions& options) {
   std::vector<LandingCandidate> out;
-  for (const TopCell& c : field.TopSurface(options.site_min_support)) {
+  for (const TopCell& c : top) {
     if (!(c.mean >= options.site_min_confidence) || c.support < options.site_min_support) continue;
     out.push_back({c.position_m, c.mean, c.support, c.ix, c.iy});
   }

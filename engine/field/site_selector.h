@@ -3,7 +3,8 @@
 // site_min_confidence with at least site_min_support of kernel weight; candidates are sorted by
 // mean, and the site is the candidate nearest the interest point (ties: the more confident).
 //
-//   std::vector<LandingCandidate> candidates = FindCandidates(field, options.field);
+//   std::vector<LandingCandidate> candidates =
+//       FindCandidates(field.TopSurface(options.field.site_min_support), options.field);
 //   std::optional<LandingSite> site = ChooseSite(candidates, interest_point, field.cell_m());
 #pragma once
 
@@ -31,8 +32,9 @@ struct LandingSite {
   Eigen::Vector3d lower_m = Eigen::Vector3d::Zero(), upper_m = Eigen::Vector3d::Zero();
 };
 
-// Sorted by confidence, most confident first (ties: by cell, for a stable order).
-std::vector<LandingCandidate> FindCandidates(const ConfidenceField& field, const FieldOptions& options);
+// From the field's top surface (ConfidenceField::TopSurface); sorted by confidence, most
+// confident first (ties: by cell, for a stable order).
+std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, const FieldOptions& options);
 std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
                                       const Eigen::Vector3d& interest_point_m, double cell_m);
 

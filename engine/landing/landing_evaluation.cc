@@ -122,6 +122,14 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   }
 }
 
+std::vector<std::pair<const char*, double>> NamedFnCauses(const LandingEvaluation& e) {
+  std::vector<std::pair<const char*, double>> out;
+  for (int r = 0; r < kLandingReasonCount; ++r) {
+    if (r != static_cast<int>(LandingReason::kSafe)) out.emplace_back(ReasonName(static_cast<LandingReason>(r)), e.fn_causes[r]);
+  }
+  return out;
+}
+
 LandingEvaluation LandingEvaluator::Summarise() const {
   LandingEvaluation e;
   e.has_ground_truth = session_.ground_truth.has_value();

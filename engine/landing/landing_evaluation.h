@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -44,6 +45,9 @@ struct LandingEvaluation {
   // safe zone that the map rejected for it (they sum to fn_rate).
   std::array<double, kLandingReasonCount> fn_causes{};
 };
+
+// fn_causes named as the reports write them (ReasonName), every reason but kSafe.
+std::vector<std::pair<const char*, double>> NamedFnCauses(const LandingEvaluation& e);
 
 class LandingEvaluator {
  public:

@@ -97,7 +97,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     snapshot->kernel_sigma_m = field->kernel_sigma_m();
     snapshot->cell_m = field->cell_m();
     snapshot->top = field->TopSurface(options_.field.site_min_support);
-    snapshot->candidates = FindCandidates(*field, options_.field);
+    snapshot->candidates = FindCandidates(snapshot->top, options_.field);
     snapshot->site = ChooseSiteFor(snapshot->candidates, session, field->cell_m());
     observer->OnField(std::move(snapshot));
   };
@@ -177,7 +177,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     field_report.observations = field_->observations();
     field_report.nodes = field_->node_count();
     field_report.memory_bytes = field_->memory_bytes();
-    field_report.candidates = FindCandidates(*field_, options_.field);
+    field_report.candidates = FindCandidates(field_->TopSurface(options_.field.site_min_support), options_.field);
     field_report.interest_point_m = InterestPointFor(session);
     field_report.site = ChooseSiteFor(field_report.candidates, session, field_->cell_m());
     std::unique_ptr<FieldEvaluator> field_evaluator;
@@ -237,9 +237,7 @@ std::string ReplayReportToJson(const ReplayReport& r) {
                          {"depth_accuracy_m", Number(e.depth_accuracy_m)},
                          {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)}};
     Json causes = Json::object();
-    for (int c = 0; c < kLandingReasonCount; ++c) {
-      if (c != static_cast<int>(LandingReason::kSafe)) causes[ReasonName(static_cast<LandingReason>(c))] = Number(e.fn_causes[c]);
-    }
+    for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = Number(share);
     doc["evaluation"]["fn_causes"] = causes;
   }
   const FieldReport& f = r.field;

@@ -20,28 +20,15 @@ void PipelineOptions::VisitFields(OptionsVisitor& v) {
 }
 
 bool PipelineOptions::Check(std::string* error) const {
-  std::string section_error;
-  if (!run.Check(&section_error)) {
-    if (error) *error = "run." + section_error;
+  // Each section in order; the first failure's message is prefixed with its section's key.
+  auto section = [error](const char* name, const auto& options) {
+    std::string section_error;
+    if (options.Check(&section_error)) return true;
+    if (error) *error = std::string(name) + "." + section_error;
     return false;
-  }
-  if (!stereo.Check(&section_error)) {
-    if (error) *error = "stereo." + section_error;
-    return false;
-  }
-  if (!landing.Check(&section_error)) {
-    if (error) *error = "landing." + section_error;
-    return false;
-  }
-  if (!field.Check(&section_error)) {
-    if (error) *error = "field." + section_error;
-    return false;
-  }
-  if (!scene.Check(&section_error)) {
-    if (error) *error = "scene." + section_error;
-    return false;
-  }
-  return true;
+  };
+  return section("run", run) && section("stereo", stereo) && section("landing", landing) && section("field", field) &&
+         section("scene", scene);
 }
 
 }  // namespace perch

@@ -214,7 +214,7 @@ TEST_F(RoofField, TopSurfaceIsTheRoofAndTheGroundAroundIt) {
 }
 
 TEST_F(RoofField, CandidatesAreTheSafeHalfAndTheSiteIsNearestTheInterestPoint) {
-  const std::vector<LandingCandidate> candidates = FindCandidates(*field_, options_);
+  const std::vector<LandingCandidate> candidates = FindCandidates(field_->TopSurface(options_.site_min_support), options_);
   ASSERT_FALSE(candidates.empty());
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const LandingCandidate& c = candidates[i];
