@@ -5,6 +5,9 @@ set(CMAKE_AUTORCC ON)
 add_library(perch_ui STATIC
   main_window.cc main_window.h
   vtk_view.cc vtk_view.h
+  frame_record.cc frame_record.h
+  pipeline_worker.cc pipeline_worker.h
+  process_tuning.cc process_tuning.h
   image_view.cc image_view.h
   log_panel.cc log_panel.h
   parameters_panel.cc parameters_panel.h

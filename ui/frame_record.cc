@@ -1,0 +1,101 @@
+#include "ui/frame_record.h"
+
+#include <cmath>
+
+#include "engine/pipeline/pipeline.h"
+
+namespace perch::ui {
+
+std::size_t FrameRecord::bytes() const {
+  std::size_t total = sizeof(FrameRecord) + reject_reason.size();
+  for (const cv::Mat* m : {&image, &labels, &reasons, &confidence, &disparity, &height_cm}) {
+    total += m->total() * m->elemSize();
+  }
+  return total;
+}
+
+PixelReading ReadPixel(const FrameRecord& record, int u, int v) {
+  PixelReading r;
+  if (record.labels.empty() || u < 0 || v < 0 || u >= record.labels.cols || v >= record.labels.rows) return r;
+  r.valid = true;
+  r.label = static_cast<LandingLabel>(record.labels.at<uint8_t>(v, u));
+  r.reason = static_cast<LandingReason>(record.reasons.at<uint8_t>(v, u));
+  r.confidence = record.confidence.at<uint8_t>(v, u) / 255.0;
+  r.disparity_px = record.disparity.at<uint16_t>(v, u) / static_cast<double>(FrameRecord::kDisparityScale);
+  const int16_t h = record.height_cm.at<int16_t>(v, u);
+  r.has_height = h != FrameRecord::kNoHeight;
+  r.height_m = r.has_height ? h / 100.0 : 0.0;
+  return r;
+}
+
+std::shared_ptr<const FrameRecord> MakeFrameRecord(const FrameResult& frame, double ground_level_m) {
+  auto record = std::make_shared<FrameRecord>();
+  record->index = frame.index;
+  record->timestamp_s = frame.timestamp_s;
+  const StereoPair* pair = frame.stereo;
+  record->has_pair = pair && pair->valid && frame.landing;
+  if (!record->has_pair) {
+    if (pair) record->reject_reason = pair->reject_reason;
+    return record;
+  }
+  const LandingMap& map = *frame.landing;
+  record->reference = pair->reference;
+  record->image = pair->left.clone();
+  record->labels = map.labels.clone();
+  record->reasons = map.reasons.clone();
+  map.confidence.convertTo(record->confidence, CV_8UC1, 255.0);
+  // 1/16 px: the matcher's sub-pixel steps are coarser; 16 x the 112 px search fits in 16 bits.
+  pair->disparity.convertTo(record->disparity, CV_16UC1, FrameRecord::kDisparityScale);
+  record->height_cm.create(map.world.size(), CV_16SC1);
+  for (int v = 0; v < map.world.rows; ++v) {
+    const cv::Vec3f* p = map.world.ptr<cv::Vec3f>(v);
+    int16_t* h = record->height_cm.ptr<int16_t>(v);
+    for (int u = 0; u < map.world.cols; ++u) {
+      const double cm = (p[u][2] - ground_level_m) * 100.0;
+      h[u] = std::isfinite(cm) && std::abs(cm) < 32000 ? static_cast<int16_t>(std::lround(cm)) : FrameRecord::kNoHeight;
+    }
+  }
+  record->has_best = map.has_best;
+  record->best_px = map.best_px;
+  record->best_confidence = map.best_confidence;
+  record->world_from_camera = pair->world_from_reference;
+  record->focal_px = pair->K_rect(0, 0);
+  return record;
+}
+
+void FrameCache::Insert(std::shared_ptr<const FrameRecord> record) {
+  const int index = record->index;
+  auto found = records_.find(index);
+  if (found != records_.end()) {
+    bytes_ -= found->second.record->bytes();
+    uses_.erase(found->second.use);
+    records_.erase(found);
+  }
+  bytes_ += record->bytes();
+  uses_.push_front(index);
+  records_[index] = Entry{std::move(record), uses_.begin()};
+  // Evict the least recently used, never the frame just inserted.
+  while (bytes_ > budget_bytes_ && uses_.size() > 1) {
+    const int oldest = uses_.back();
+    uses_.pop_back();
+    auto it = records_.find(oldest);
+    bytes_ -= it->second.record->bytes();
+    records_.erase(it);
+    ++evicted_;
+  }
+}
+
+std::shared_ptr<const FrameRecord> FrameCache::Find(int index) {
+  auto it = records_.find(index);
+  if (it == records_.end()) return nullptr;
+  uses_.splice(uses_.begin(), uses_, it->second.use);
+  return it->second.record;
+}
+
+void FrameCache::Clear() {
+  records_.clear();
+  uses_.clear();
+  bytes_ = 0;
+}
+
+}  // namespace perch::ui
