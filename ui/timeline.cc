@@ -1,0 +1,180 @@
+#include "ui/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QStyle>
+#include <QTimer>
+#include <QToolButton>
+
+namespace perch::ui {
+namespace {
+constexpr double kMinSpeed = 0.25, kMaxSpeed = 8.0;
+constexpr int kTickMs = 15;          // playback's clock: finer than a 30 Hz camera's frames
+constexpr int kScrubberStepsPerS = 100;  // the scrubber's resolution: 10 ms of flight time
+}  // namespace
+
+Timeline::Timeline(QWidget* parent) : QWidget(parent) {
+  setObjectName("timeline");
+  auto* layout = new QHBoxLayout(this);
+  layout->setContentsMargins(6, 2, 6, 2);
+  auto button = [&](QStyle::StandardPixmap icon, const QString& tip, const char* name) {
+    auto* b = new QToolButton(this);
+    b->setIcon(style()->standardIcon(icon));
+    b->setToolTip(tip);
+    b->setObjectName(name);
+    b->setAutoRaise(true);
+    layout->addWidget(b);
+    return b;
+  };
+  back_ = button(QStyle::SP_MediaSeekBackward, tr("One frame back (,)"), "stepBack");
+  play_ = button(QStyle::SP_MediaPlay, tr("Play / pause (Space)"), "playPause");
+  forward_ = button(QStyle::SP_MediaSeekForward, tr("One frame forward (.)"), "stepForward");
+  connect(back_, &QToolButton::clicked, this, &Timeline::StepBack);
+  connect(play_, &QToolButton::clicked, this, &Timeline::TogglePlay);
+  connect(forward_, &QToolButton::clicked, this, &Timeline::StepForward);
+
+  speed_box_ = new QComboBox(this);
+  speed_box_->setObjectName("speed");
+  speed_box_->setToolTip(tr("Playback speed, in the flight's own time"));
+  for (double s : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) speed_box_->addItem(QString("%1×").arg(s), s);
+  speed_box_->setCurrentIndex(2);
+  connect(speed_box_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { SetSpeed(speed_box_->itemData(i).toDouble()); });
+  layout->addWidget(speed_box_);
+
+  scrubber_ = new QSlider(Qt::Horizontal, this);
+  scrubber_->setObjectName("scrubber");
+  scrubber_->setToolTip(tr("Flight time"));
+  connect(scrubber_, &QSlider::valueChanged, this,
+          [this](int value) { JumpToTime(value / static_cast<double>(kScrubberStepsPerS)); });
+  layout->addWidget(scrubber_, 1);
+
+  time_box_ = new QDoubleSpinBox(this);
+  time_box_->setObjectName("jumpToTime");
+  time_box_->setSuffix(" s");
+  time_box_->setDecimals(2);
+  time_box_->setKeyboardTracking(false);
+  time_box_->setToolTip(tr("Jump to a flight time"));
+  connect(time_box_, &QDoubleSpinBox::valueChanged, this, &Timeline::JumpToTime);
+  layout->addWidget(time_box_);
+
+  position_ = new QLabel(this);
+  position_->setObjectName("position");
+  position_->setMinimumWidth(150);
+  layout->addWidget(position_);
+
+  timer_ = new QTimer(this);
+  timer_->setInterval(kTickMs);
+  connect(timer_, &QTimer::timeout, this, &Timeline::Tick);
+  UpdateControls();
+}
+
+void Timeline::SetFrameTimes(const std::vector<double>& times_s) {
+  Pause();
+  times_s_ = times_s;
+  processed_ = 0;
+  current_ = 0;
+  play_time_s_ = times_s_.empty() ? 0 : times_s_.front();
+  UpdateControls();
+  if (!times_s_.empty()) emit CurrentFrameChanged(0);
+}
+
+void Timeline::SetProcessedFrames(int count) {
+  processed_ = std::clamp(count, 0, frame_count());
+  UpdateControls();
+}
+
+int Timeline::Limit() const { return std::max(0, std::min(processed_, frame_count()) - 1); }
+
+int Timeline::FrameAt(double time_s) const {
+  if (times_s_.empty()) return 0;
+  const auto after = std::upper_bound(times_s_.begin(), times_s_.end(), time_s);
+  return std::max(0, static_cast<int>(after - times_s_.begin()) - 1);
+}
+
+void Timeline::Play() {
+  if (times_s_.empty() || playing_) return;
+  if (current_ >= frame_count() - 1) SetCurrentFrame(0);  // at the end: play from the start
+  playing_ = true;
+  play_time_s_ = times_s_[current_];
+  clock_.start();
+  timer_->start();
+  UpdateControls();
+}
+
+void Timeline::Pause() {
+  playing_ = false;
+  timer_->stop();
+  UpdateControls();
+}
+
+void Timeline::TogglePlay() { playing_ ? Pause() : Play(); }
+
+void Timeline::StepForward() {
+  Pause();
+  SetCurrentFrame(std::min(current_ + 1, Limit()));
+}
+
+void Timeline::StepBack() {
+  Pause();
+  SetCurrentFrame(current_ - 1);
+}
+
+void Timeline::SetSpeed(double speed) {
+  speed_ = std::clamp(speed, kMinSpeed, kMaxSpeed);
+  const QSignalBlocker block(speed_box_);
+  const int i = speed_box_->findData(speed_);
+  if (i >= 0) speed_box_->setCurrentIndex(i);
+}
+
+void Timeline::SetCurrentFrame(int index) {
+  if (times_s_.empty()) return;
+  index = std::clamp(index, 0, frame_count() - 1);
+  if (index == current_) return UpdateControls();
+  current_ = index;
+  if (!playing_) play_time_s_ = times_s_[current_];
+  UpdateControls();
+  emit CurrentFrameChanged(current_);
+}
+
+void Timeline::JumpToTime(double time_s) { SetCurrentFrame(FrameAt(time_s)); }
+
+void Timeline::Tick() {
+  // Flight time advances with the wall clock times the speed; at the processed frontier it
+  // waits (and resumes as frames arrive); at the session's end playback stops.
+  const double elapsed_s = clock_.restart() / 1000.0;
+  const double frontier_s = times_s_[Limit()];
+  play_time_s_ = std::min(play_time_s_ + elapsed_s * speed_, std::max(frontier_s, times_s_[current_]));
+  const int next = std::min(FrameAt(play_time_s_), Limit());
+  if (next != current_) {
+    current_ = next;
+    UpdateControls();
+    emit CurrentFrameChanged(current_);
+  }
+  if (current_ >= frame_count() - 1) Pause();
+}
+
+void Timeline::UpdateControls() {
+  const bool has = !times_s_.empty();
+  const double start = has ? times_s_.front() : 0, end = has ? times_s_.back() : 0;
+  for (QWidget* w : std::initializer_list<QWidget*>{play_, back_, forward_, scrubber_, time_box_}) w->setEnabled(has);
+  play_->setIcon(style()->standardIcon(playing_ ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  const QSignalBlocker block_scrubber(scrubber_), block_time(time_box_);
+  scrubber_->setRange(static_cast<int>(std::floor(start * kScrubberStepsPerS)),
+                      static_cast<int>(std::ceil(end * kScrubberStepsPerS)));
+  time_box_->setRange(start, end);
+  const double t = has ? times_s_[current_] : 0;
+  scrubber_->setValue(static_cast<int>(std::lround(t * kScrubberStepsPerS)));
+  time_box_->setValue(t);
+  position_->setText(has ? tr("frame %1 / %2 · %3 processed").arg(current_ + 1).arg(frame_count()).arg(processed_)
+                         : tr("no session"));
+}
+
+}  // namespace perch::ui
