@@ -1,8 +1,13 @@
 #include "ui/vtk_view.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <numeric>
 
 #include <QMouseEvent>
+#include <QPointer>
+#include <QTimer>
 #include <QWheelEvent>
 
 #include <vtkActor.h>
@@ -25,6 +30,19 @@
 #include <vtkCellData.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkCellPicker.h>
+#include <vtkCoordinate.h>
+#include <vtkFloatArray.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkLODActor.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/pipeline/pipeline.h"
+#include "ui/pipeline_worker.h"
 
 namespace perch::ui {
 namespace {
@@ -35,6 +53,11 @@ constexpr int kGridHalfExtentM = 20;
 constexpr int kMajorEveryM = 5;
 constexpr unsigned char kMinorRgb[3] = {112, 128, 146};
 constexpr unsigned char kMajorRgb[3] = {165, 184, 204};
+// While a replay runs the cloud draws every kReplayStride-th point: in software OpenGL (no GPU)
+// a repaint of a million points takes longer than the GUI thread may stall. Afterwards one
+// chunk every kRefineIntervalMs goes back to all its points.
+constexpr std::size_t kReplayStride = 8;
+constexpr int kRefineIntervalMs = 40;
 
 vtkSmartPointer<vtkPolyData> MakeGroundGrid() {
   vtkNew<vtkPoints> points;
@@ -63,7 +86,84 @@ vtkSmartPointer<vtkPolyData> MakeGroundGrid() {
   return grid;
 }
 
+// Viridis (perceptually uniform, as the landing maps use it) as 256 RGB entries, from OpenCV.
+const cv::Mat& Viridis() {
+  static const cv::Mat rgb = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), bgr, out;
+    for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+    cv::applyColorMap(ramp, bgr, cv::COLORMAP_VIRIDIS);
+    cv::cvtColor(bgr, out, cv::COLOR_BGR2RGB);
+    return out;
+  }();
+  return rgb;
+}
+
+vtkSmartPointer<vtkLookupTable> ViridisTable(double low, double high) {
+  auto table = vtkSmartPointer<vtkLookupTable>::New();
+  table->SetNumberOfTableValues(256);
+  table->SetRange(low, high);
+  for (int i = 0; i < 256; ++i) {
+    const cv::Vec3b c = Viridis().at<cv::Vec3b>(0, i);
+    table->SetTableValue(i, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+  }
+  table->Build();
+  return table;
+}
+
+// Every `stride`-th point as a poly data of vertices. Filled through raw arrays: a million
+// points in a few milliseconds, where a SetPoint and an InsertNextCell per point take ten times as long.
+vtkSmartPointer<vtkPolyData> PointsPolyData(const std::vector<Eigen::Vector3f>& positions, std::size_t stride = 1) {
+  const std::size_t n = (positions.size() + stride - 1) / stride;
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  float* out = xyz->GetPointer(0);
+  for (std::size_t i = 0; i < n; ++i) std::memcpy(out + 3 * i, positions[i * stride].data(), 3 * sizeof(float));
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<vtkTypeInt32Array> offsets, connectivity;  // vertex i is point i
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(n + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
+  std::iota(offsets->GetPointer(0), offsets->GetPointer(0) + n + 1, 0);
+  std::iota(connectivity->GetPointer(0), connectivity->GetPointer(0) + n, 0);
+  vtkNew<vtkCellArray> vertices;
+  vertices->SetData(offsets, connectivity);
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetVerts(vertices);
+  return data;
+}
+
+vtkSmartPointer<vtkUnsignedCharArray> Colours(std::size_t count) {
+  auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colours->SetNumberOfComponents(3);
+  colours->SetName("colour");
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(count));
+  return colours;
+}
+
+void SetMapperInput(vtkActor* actor, vtkPolyData* data) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data);
+  mapper->SetScalarModeToUsePointData();
+  actor->SetMapper(mapper);
+}
 }  // namespace
+
+const char* SceneLayerName(SceneLayer layer) {
+  switch (layer) {
+    case SceneLayer::kCloud: return "Point cloud";
+    case SceneLayer::kVoxels: return "OctoMap voxels";
+    case SceneLayer::kField: return "Confidence field";
+    case SceneLayer::kCandidates: return "Candidate sites";
+    case SceneLayer::kSite: return "Selected site";
+    case SceneLayer::kInterest: return "Interest point";
+    case SceneLayer::kCamera: return "Camera frustum";
+    case SceneLayer::kPath: return "Flown path";
+    case SceneLayer::kGrid: return "Ground grid";
+  }
+  return "";
+}
 
 struct VtkView::Impl {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
@@ -73,7 +173,86 @@ struct VtkView::Impl {
   vtkNew<vtkActor> grid;
   vtkNew<vtkAxesActor> axes;
   vtkNew<vtkActor> path;
+  // The cloud as chunks, one per scene update with the points it added: an update uploads only
+  // its own points (replacing one big data set stalled the GUI thread for 100s of ms in
+  // software OpenGL). Each chunk is a LOD actor: a random subset while the view moves, so a
+  // million points stay interactive.
+  struct Chunk {
+    vtkSmartPointer<vtkActor> actor;  // a vtkLODActor once whole
+    std::shared_ptr<const SceneSnapshot> scene;  // its points (shared with the worker: no copy)
+    bool thinned = false;            // drawing every kReplayStride-th point
+  };
+  bool replay_running = false;
+  QTimer* refine = nullptr;  // after a replay: one chunk at a time back to all its points
+  std::vector<Chunk> chunks;
+  std::size_t point_count = 0;  // in all chunks
+  std::vector<Eigen::Vector3f> voxel_centres;
+  double point_size = 2.0;
+  float height_low = 0, height_high = 1;  // the height colour scale, metres
+  vtkNew<vtkActor> voxels, field, candidates, top_candidates, site, interest, camera;
+  vtkNew<vtkScalarBarActor> field_bar;
+  vtkNew<vtkCellPicker> picker;
+  // Grey by default: the field's viridis then stands out against the cloud.
+  CloudColouring colouring = CloudColouring::kIntensity;
+  std::array<bool, kSceneLayerCount> visible{};
+  bool follow = false;
+  bool has_camera = false;
+  Eigen::Vector3d vehicle_m = Eigen::Vector3d::Zero();
+  int field_cells = 0, candidates_shown = 0;
+  QPoint press_position;
+  bool dragged = false;
   int frames_rendered = 0;
+
+  vtkProp* Layer(SceneLayer layer) {
+    switch (layer) {
+      case SceneLayer::kCloud: return nullptr;  // the chunks
+      case SceneLayer::kVoxels: return voxels;
+      case SceneLayer::kField: return field;
+      case SceneLayer::kCandidates: return candidates;
+      case SceneLayer::kSite: return site;
+      case SceneLayer::kInterest: return interest;
+      case SceneLayer::kCamera: return camera;
+      case SceneLayer::kPath: return path;
+      case SceneLayer::kGrid: return grid;
+    }
+    return nullptr;
+  }
+  // Stand-ins of every kind of layer, drawn in the first frame only: in software OpenGL the
+  // shaders a layer needs take 100s of ms to compile, and they compile when the window first
+  // shows instead of when a replay delivers the layer (a stall of the GUI thread).
+  std::vector<vtkSmartPointer<vtkProp>> warm_up;
+  // The chunk's actor, replacing the one it had: thinned, a plain actor (few points, and every
+  // new LOD actor builds its levels at its first render: time the replay's repaints lack);
+  // whole, a LOD actor (a random subset while the view moves).
+  void MakeChunkActor(Chunk* chunk) {
+    if (chunk->actor) renderer->RemoveActor(chunk->actor);
+    if (chunk->thinned) {
+      chunk->actor = vtkSmartPointer<vtkActor>::New();
+    } else {
+      auto lod = vtkSmartPointer<vtkLODActor>::New();
+      lod->SetNumberOfCloudPoints(static_cast<int>(std::max<std::size_t>(2000, chunk->scene->points.size() / 8)));
+      chunk->actor = lod;
+    }
+    chunk->actor->GetProperty()->SetPointSize(static_cast<float>(point_size));
+    chunk->actor->GetProperty()->LightingOff();
+    SetMapperInput(chunk->actor, ChunkData(*chunk));
+    renderer->AddActor(chunk->actor);
+  }
+  // A chunk's points (every kReplayStride-th while thinned) with their colours.
+  vtkSmartPointer<vtkPolyData> ChunkData(const Chunk& chunk) const;
+  // The colours of every stride-th point of a scene update, as the colouring says.
+  vtkSmartPointer<vtkUnsignedCharArray> CloudColours(const SceneSnapshot& scene, std::size_t stride) const;
+  // A layer shows when the analyst wants it and it has content.
+  void Apply(SceneLayer layer, bool has_content) {
+    const bool on = visible[static_cast<int>(layer)] && has_content;
+    if (layer == SceneLayer::kCloud) {
+      for (Chunk& c : chunks) c.actor->SetVisibility(on);
+      return;
+    }
+    Layer(layer)->SetVisibility(on);
+    if (layer == SceneLayer::kCandidates) top_candidates->SetVisibility(on);
+    if (layer == SceneLayer::kField) field_bar->SetVisibility(on);
+  }
 };
 
 VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_unique<Impl>()) {
@@ -126,12 +305,107 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_uniqu
   d.path->GetProperty()->SetColor(1.0, 0.75, 0.2);  // amber: the flown path
   d.path->GetProperty()->SetLineWidth(2.0);
   d.path->GetProperty()->SetPointSize(4.0);
-  d.path->GetProperty()->SetRenderPointsAsSpheres(true);
   d.path->GetProperty()->LightingOff();
   d.path->VisibilityOff();
   d.renderer->AddActor(d.path);
-
+  d.visible.fill(true);
+  d.visible[static_cast<int>(SceneLayer::kVoxels)] = false;  // the cloud shows the same, finer
+  d.voxels->GetProperty()->SetColor(0.75, 0.78, 0.85);
+  d.voxels->GetProperty()->SetPointSize(5.0);
+  d.voxels->GetProperty()->LightingOff();
+  // Everything opaque: translucency costs extra full-window passes, and in software OpenGL each
+  // repaint then takes longer than the GUI thread may stall.
+  d.field->GetProperty()->LightingOff();
+  d.candidates->GetProperty()->SetColor(1.0, 1.0, 1.0);
+  d.candidates->GetProperty()->SetPointSize(3.0);
+  d.candidates->GetProperty()->LightingOff();
+  d.candidates->PickableOff();
+  d.top_candidates->GetProperty()->SetColor(1.0, 0.35, 0.85);  // magenta: the ten best
+  d.top_candidates->GetProperty()->SetPointSize(9.0);
+  d.top_candidates->PickableOff();
+  d.site->GetProperty()->SetColor(0.0, 0.9, 1.0);  // cyan: the chosen site
+  d.site->PickableOff();
+  d.interest->GetProperty()->SetColor(1.0, 0.25, 0.2);  // red: the point to watch
+  d.interest->PickableOff();
+  d.camera->GetProperty()->SetColor(1.0, 0.75, 0.2);
+  d.camera->GetProperty()->SetLineWidth(2.0);
+  d.camera->GetProperty()->LightingOff();
+  d.camera->PickableOff();
+  d.path->PickableOff();
+  d.field_bar->SetTitle("field");
+  d.field_bar->GetTitleTextProperty()->SetFontSize(12);
+  d.field_bar->GetLabelTextProperty()->SetFontSize(11);
+  d.field_bar->UnconstrainedFontSizeOn();
+  d.field_bar->SetNumberOfLabels(3);
+  d.field_bar->SetLookupTable(ViridisTable(0, 1));
+  d.field_bar->SetMaximumWidthInPixels(70);
+  d.field_bar->SetMaximumHeightInPixels(260);
+  d.field_bar->SetPosition(0.88, 0.05);
+  for (vtkProp* prop : std::initializer_list<vtkProp*>{d.voxels, d.field, d.candidates, d.top_candidates,
+                                                        d.site, d.interest, d.camera}) {
+    prop->VisibilityOff();
+    d.renderer->AddActor(prop);
+  }
+  d.field_bar->VisibilityOff();
+  d.renderer->AddActor2D(d.field_bar);
+  d.picker->SetTolerance(0.004);  // of the window's diagonal: about 6 px on a laptop screen
+  AddWarmUpProps();
+  d.refine = new QTimer(this);
+  d.refine->setInterval(kRefineIntervalMs);
+  connect(d.refine, &QTimer::timeout, this, &VtkView::RefineOneChunk);
   ResetView();
+}
+
+// One point with a colour (the cloud, the candidates), one degenerate quad with colours (the
+// field), a sphere (the site) and the scale bar: nothing shows (the quad has no
+// area, the point sits under the axes' origin), but their shaders are built.
+void VtkView::AddWarmUpProps() {
+  Impl& d = *impl_;
+  auto point = PointsPolyData({Eigen::Vector3f::Zero()});
+  auto colour = Colours(1);
+  colour->SetTypedTuple(0, kMinorRgb);
+  point->GetPointData()->SetScalars(colour);
+  auto cloud = vtkSmartPointer<vtkLODActor>::New();
+  SetMapperInput(cloud, point);
+  cloud->GetProperty()->LightingOff();
+  vtkNew<vtkPoints> corners;
+  for (int k = 0; k < 4; ++k) corners->InsertNextPoint(0, 0, 0);
+  vtkNew<vtkCellArray> quad;
+  const vtkIdType ids[4] = {0, 1, 2, 3};
+  quad->InsertNextCell(4, ids);
+  auto quad_colours = Colours(4);
+  for (int k = 0; k < 4; ++k) quad_colours->SetTypedTuple(k, kMinorRgb);
+  vtkNew<vtkPolyData> surface;
+  surface->SetPoints(corners);
+  surface->SetPolys(quad);
+  surface->GetPointData()->SetScalars(quad_colours);
+  vtkNew<vtkPolyDataMapper> surface_mapper;
+  surface_mapper->SetInputData(surface);
+  surface_mapper->SetColorModeToDirectScalars();
+  auto field = vtkSmartPointer<vtkActor>::New();
+  field->SetMapper(surface_mapper);
+  field->GetProperty()->LightingOff();
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(1e-4);
+  vtkNew<vtkPolyDataMapper> sphere_mapper;
+  sphere_mapper->SetInputConnection(sphere->GetOutputPort());
+  auto ball = vtkSmartPointer<vtkActor>::New();
+  ball->SetMapper(sphere_mapper);
+  for (vtkActor* a : {static_cast<vtkActor*>(cloud), field.Get(), ball.Get()}) {
+    a->PickableOff();
+    d.renderer->AddActor(a);
+  }
+  d.warm_up = {cloud, field, ball};
+  d.field_bar->VisibilityOn();
+}
+
+void VtkView::RemoveWarmUpProps() {
+  Impl& d = *impl_;
+  if (d.warm_up.empty()) return;
+  for (vtkProp* p : d.warm_up) d.renderer->RemoveViewProp(p);
+  d.warm_up.clear();
+  d.field_bar->SetVisibility(d.field_cells > 0 && d.visible[static_cast<int>(SceneLayer::kField)]);
+  update();
 }
 
 VtkView::~VtkView() {
@@ -151,11 +425,21 @@ void VtkView::ResetView() {
 }
 
 void VtkView::TopView() {
-  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  Impl& d = *impl_;
+  vtkCamera* camera = d.renderer->GetActiveCamera();
   camera->SetFocalPoint(0, 0, 0);
   camera->SetPosition(0, 0, 60);
   camera->SetViewUp(0, 1, 0);
-  impl_->renderer->ResetCameraClippingRange();
+  // Straight down on the content, fitted (VTK's fit keeps the direction); the grid and the axes
+  // stay out of the bounds.
+  d.grid->VisibilityOff();
+  d.axes->VisibilityOff();
+  double b[6];
+  d.renderer->ComputeVisiblePropBounds(b);
+  if (b[0] <= b[1]) d.renderer->ResetCamera(b);
+  d.grid->VisibilityOn();
+  d.axes->VisibilityOn();
+  d.renderer->ResetCameraClippingRange();
   update();
 }
 
@@ -179,7 +463,7 @@ void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) 
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(data);
   impl_->path->SetMapper(mapper);
-  impl_->path->SetVisibility(!centres.empty());
+  impl_->Apply(SceneLayer::kPath, !centres.empty());
   FitAll();
 }
 
@@ -187,8 +471,18 @@ void VtkView::FitAll() {
   Impl& d = *impl_;
   d.grid->VisibilityOff();  // the grid is a reference, not content: keep it out of the bounds
   d.axes->VisibilityOff();
-  const bool content = d.path->GetVisibility();
-  if (content) d.renderer->ResetCamera();
+  const bool cloud = !d.chunks.empty() && d.chunks.front().actor->GetVisibility();
+  const bool content = d.path->GetVisibility() || cloud || d.field->GetVisibility();
+  if (content) {
+    d.renderer->ResetCamera();
+    // Axes a tenth of the content's size (2 m over a building, 30 cm over the box).
+    double b[6];
+    d.renderer->ComputeVisiblePropBounds(b);
+    const double size = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+    const double length = std::clamp(size / 10, 0.2, 5.0);
+    d.axes->SetTotalLength(length, length, length);
+    d.axes->SetCylinderRadius(0.01);
+  }
   d.grid->VisibilityOn();
   d.axes->VisibilityOn();
   if (!content) return ResetView();
@@ -235,6 +529,7 @@ void VtkView::paintGL() {
   impl_->renderer->ResetCameraClippingRange();
   w->Render();
   state->Pop();
+  if (!impl_->warm_up.empty()) QTimer::singleShot(0, this, &VtkView::RemoveWarmUpProps);
   ++impl_->frames_rendered;
   emit FrameRendered();
 }
@@ -268,11 +563,25 @@ void VtkView::ForwardMouse(QMouseEvent* event, bool press) {
   update();
 }
 
-void VtkView::mousePressEvent(QMouseEvent* event) { ForwardMouse(event, true); }
+void VtkView::mousePressEvent(QMouseEvent* event) {
+  impl_->press_position = event->position().toPoint();
+  impl_->dragged = false;
+  ForwardMouse(event, true);
+}
 
-void VtkView::mouseReleaseEvent(QMouseEvent* event) { ForwardMouse(event, false); }
+void VtkView::mouseReleaseEvent(QMouseEvent* event) {
+  ForwardMouse(event, false);
+  // A click without a drag picks (a drag orbits, pans or zooms).
+  if (event->button() != Qt::LeftButton || impl_->dragged) return;
+  Eigen::Vector3d world;
+  if (PickAt(event->position().toPoint(), &world)) emit PointPicked(world.x(), world.y(), world.z());
+}
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {
+  constexpr int kDragThresholdPx = 4;
+  if ((event->position().toPoint() - impl_->press_position).manhattanLength() > kDragThresholdPx) {
+    impl_->dragged = true;
+  }
   SetEventPosition(event->position(), event->modifiers());
   impl_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent, nullptr);
   update();
@@ -286,5 +595,331 @@ void VtkView::wheelEvent(QWheelEvent* event) {
   if (steps < 0) i->InvokeEvent(vtkCommand::MouseWheelBackwardEvent, nullptr);
   update();
 }
+
+void VtkView::ShowScene(std::shared_ptr<const SceneSnapshot> scene) {
+  Impl& d = *impl_;
+  if (!scene) return;
+  if (scene->first_point == 0 && d.point_count > 0) ClearCloud();  // a new run starts over
+  if (scene->first_point != d.point_count) return;  // not the continuation of what is shown
+  if (!scene->points.empty()) {
+    Impl::Chunk chunk;
+    chunk.scene = scene;
+    chunk.thinned = d.replay_running;
+    d.point_count += scene->points.size();
+    d.chunks.push_back(chunk);
+    if (d.chunks.size() == 1) UpdateHeightScale();  // later chunks keep the first one's scale
+    d.MakeChunkActor(&d.chunks.back());
+  }
+  d.voxel_centres = scene->voxels;
+  if (d.visible[static_cast<int>(SceneLayer::kVoxels)]) ShowVoxels();
+  d.Apply(SceneLayer::kCloud, d.point_count > 0);
+  d.Apply(SceneLayer::kVoxels, !d.voxel_centres.empty());
+  update();
+}
+
+void VtkView::ClearCloud() {
+  Impl& d = *impl_;
+  for (Impl::Chunk& c : d.chunks) d.renderer->RemoveActor(c.actor);
+  d.chunks.clear();
+  d.point_count = 0;
+  d.voxel_centres.clear();
+  d.Apply(SceneLayer::kVoxels, false);
+  update();
+}
+
+void VtkView::ShowVoxels() {
+  Impl& d = *impl_;
+  SetMapperInput(d.voxels, PointsPolyData(d.voxel_centres));
+  d.voxels->GetMapper()->ScalarVisibilityOff();
+}
+
+// The 1st and 99th percentile of the cloud's heights (a stray point does not flatten the
+// scale), estimated on every 16th point.
+void VtkView::UpdateHeightScale() {
+  Impl& d = *impl_;
+  std::vector<float> sample;
+  for (const Impl::Chunk& c : d.chunks) {
+    for (std::size_t i = 0; i < c.scene->points.size(); i += 16) sample.push_back(c.scene->points[i].z());
+  }
+  if (sample.empty()) return;
+  const std::size_t a = sample.size() / 100, b = sample.size() - 1 - sample.size() / 100;
+  std::nth_element(sample.begin(), sample.begin() + a, sample.end());
+  d.height_low = sample[a];
+  std::nth_element(sample.begin(), sample.begin() + b, sample.end());
+  d.height_high = std::max(sample[b], d.height_low + 0.01f);
+}
+
+vtkSmartPointer<vtkPolyData> VtkView::Impl::ChunkData(const Chunk& chunk) const {
+  const std::size_t stride = chunk.thinned ? kReplayStride : 1;
+  std::vector<Eigen::Vector3f> drawn;
+  const std::vector<Eigen::Vector3f>& all = chunk.scene->points;
+  vtkSmartPointer<vtkPolyData> data;
+  if (stride == 1) {
+    data = PointsPolyData(all);
+  } else {
+    std::vector<Eigen::Vector3f> drawn;
+    drawn.reserve(all.size() / stride + 1);
+    for (std::size_t i = 0; i < all.size(); i += stride) drawn.push_back(all[i]);
+    data = PointsPolyData(drawn);
+  }
+  data->GetPointData()->SetScalars(CloudColours(*chunk.scene, stride));
+  return data;
+}
+
+vtkSmartPointer<vtkUnsignedCharArray> VtkView::Impl::CloudColours(const SceneSnapshot& scene,
+                                                                  std::size_t stride) const {
+  const Impl& d = *this;
+  const std::size_t count = scene.points.size();
+  auto colours = Colours((count + stride - 1) / stride);
+  unsigned char* rgb = colours->GetPointer(0);
+  const float scale = 255 / (d.height_high - d.height_low);
+  for (std::size_t i = 0; i < count; i += stride, rgb += 3) {
+    if (d.colouring == CloudColouring::kIntensity) {
+      rgb[0] = rgb[1] = rgb[2] = i < scene.intensity.size() ? scene.intensity[i] : 128;
+      continue;
+    }
+    const int k = std::clamp(static_cast<int>((scene.points[i].z() - d.height_low) * scale), 0, 255);
+    const cv::Vec3b c = Viridis().at<cv::Vec3b>(0, k);
+    rgb[0] = c[0];
+    rgb[1] = c[1];
+    rgb[2] = c[2];
+  }
+  return colours;
+}
+
+// Every chunk again (the analyst changed the colouring): the height scale of the whole cloud.
+void VtkView::RecolourCloud() {
+  Impl& d = *impl_;
+  UpdateHeightScale();
+  for (Impl::Chunk& c : d.chunks) SetMapperInput(c.actor, d.ChunkData(c));
+  update();
+}
+
+void VtkView::SetReplayRunning(bool running) {
+  Impl& d = *impl_;
+  d.replay_running = running;
+  if (running) {
+    d.refine->stop();
+  } else {
+    d.refine->start();
+  }
+}
+
+void VtkView::RefineOneChunk() {
+  Impl& d = *impl_;
+  for (Impl::Chunk& c : d.chunks) {
+    if (!c.thinned) continue;
+    c.thinned = false;
+    d.MakeChunkActor(&c);
+    c.actor->SetVisibility(d.visible[static_cast<int>(SceneLayer::kCloud)]);
+    update();
+    return;
+  }
+  d.refine->stop();  // all chunks whole
+}
+
+void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
+  Impl& d = *impl_;
+  if (!field) return;
+  // The top surface: one quad per cell at its height (a centimetre up, over the cloud's points
+  // of the same surface), coloured by the field's mean.
+  const double h = field->cell_m / 2;
+  constexpr double kSurfaceLiftM = 0.01;
+  // Colours are mapped here (viridis, as the scale bar shows it) and drawn as they are: the
+  // mapper then needs no lookup pass, and keeps one shader from snapshot to snapshot.
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> quads;
+  auto colours = Colours(4 * field->top.size());
+  unsigned char* rgb = colours->GetPointer(0);
+  for (const TopCell& c : field->top) {
+    const Eigen::Vector3d& p = c.position_m;
+    vtkIdType ids[4];
+    const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+    const cv::Vec3b colour = Viridis().at<cv::Vec3b>(0, std::clamp(static_cast<int>(c.mean * 255 + 0.5), 0, 255));
+    for (int k = 0; k < 4; ++k, rgb += 3) {
+      ids[k] = points->InsertNextPoint(p.x() + corners[k][0], p.y() + corners[k][1], p.z() + kSurfaceLiftM);
+      std::memcpy(rgb, &colour[0], 3);
+    }
+    quads->InsertNextCell(4, ids);
+  }
+  vtkNew<vtkPolyData> surface;
+  surface->SetPoints(points);
+  surface->SetPolys(quads);
+  surface->GetPointData()->SetScalars(colours);
+  if (!d.field->GetMapper()) {
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetScalarModeToUsePointData();
+    mapper->SetColorModeToDirectScalars();
+    d.field->SetMapper(mapper);
+  }
+  vtkPolyDataMapper::SafeDownCast(d.field->GetMapper())->SetInputData(surface);
+  d.field_cells = static_cast<int>(field->top.size());
+  // Candidates just above the surface (so they are not hidden in it); the ten best larger.
+  constexpr float kLiftM = 0.03f;
+  constexpr std::size_t kTopRanked = 10;
+  std::vector<Eigen::Vector3f> all, top;
+  for (std::size_t i = 0; i < field->candidates.size(); ++i) {
+    const Eigen::Vector3f p = field->candidates[i].position_m.cast<float>() + Eigen::Vector3f(0, 0, kLiftM);
+    (i < kTopRanked ? top : all).push_back(p);
+  }
+  SetMapperInput(d.candidates, PointsPolyData(all));
+  SetMapperInput(d.top_candidates, PointsPolyData(top));
+  d.candidates_shown = static_cast<int>(field->candidates.size());
+  d.Apply(SceneLayer::kField, d.field_cells > 0);
+  d.Apply(SceneLayer::kCandidates, d.candidates_shown > 0);
+  ShowSite(field->site);
+}
+
+void VtkView::ShowSite(const std::optional<LandingSite>& site) {
+  Impl& d = *impl_;
+  if (site) {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(site->cell.position_m.x(), site->cell.position_m.y(), site->cell.position_m.z() + 0.1);
+    sphere->SetRadius(0.15);  // about a small vehicle's radius, metres
+    sphere->SetThetaResolution(24);
+    sphere->SetPhiResolution(16);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(sphere->GetOutputPort());
+    d.site->SetMapper(mapper);
+  }
+  d.Apply(SceneLayer::kSite, site.has_value());
+  update();
+}
+
+void VtkView::ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m) {
+  Impl& d = *impl_;
+  if (point_m) {
+    // A sphere on the point and a plumb line down to the ground, so its height reads at a glance.
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(point_m->x(), point_m->y(), point_m->z());
+    sphere->SetRadius(0.12);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(sphere->GetOutputPort());
+    d.interest->SetMapper(mapper);
+  }
+  d.Apply(SceneLayer::kInterest, point_m.has_value());
+  update();
+}
+
+void VtkView::ShowCamera(const Pose& world_from_camera, double focal_px, int width, int height) {
+  Impl& d = *impl_;
+  if (focal_px <= 0 || width <= 0 || height <= 0) return;
+  // The frustum to a depth of a third of the altitude above z = 0 (at least 0.5 m).
+  const Eigen::Vector3d c = world_from_camera.translation;
+  const double depth = std::max(0.5, c.z() / 3);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  const vtkIdType apex = points->InsertNextPoint(c.x(), c.y(), c.z());
+  const double corners[4][2] = {{0, 0}, {double(width), 0}, {double(width), double(height)}, {0, double(height)}};
+  vtkIdType ids[4];
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d ray((corners[k][0] - width / 2.0) / focal_px, (corners[k][1] - height / 2.0) / focal_px, 1);
+    const Eigen::Vector3d p = world_from_camera * (ray * depth);
+    ids[k] = points->InsertNextPoint(p.x(), p.y(), p.z());
+    const vtkIdType edge[2] = {apex, ids[k]};
+    lines->InsertNextCell(2, edge);
+  }
+  const vtkIdType rim[5] = {ids[0], ids[1], ids[2], ids[3], ids[0]};
+  lines->InsertNextCell(5, rim);
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetLines(lines);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data);
+  d.camera->SetMapper(mapper);
+  d.Apply(SceneLayer::kCamera, true);
+  // Following: move the camera with the vehicle, keeping the view's direction and distance.
+  if (d.follow && d.has_camera) {
+    vtkCamera* view = d.renderer->GetActiveCamera();
+    double focal[3], position[3];
+    view->GetFocalPoint(focal);
+    view->GetPosition(position);
+    const Eigen::Vector3d shift = c - d.vehicle_m;
+    view->SetFocalPoint(focal[0] + shift.x(), focal[1] + shift.y(), focal[2] + shift.z());
+    view->SetPosition(position[0] + shift.x(), position[1] + shift.y(), position[2] + shift.z());
+  }
+  d.vehicle_m = c;
+  d.has_camera = true;
+  update();
+}
+
+void VtkView::SetCloudColouring(CloudColouring colouring) {
+  impl_->colouring = colouring;
+  RecolourCloud();
+}
+
+void VtkView::SetPointSize(double pixels) {
+  impl_->point_size = pixels;
+  for (Impl::Chunk& c : impl_->chunks) c.actor->GetProperty()->SetPointSize(static_cast<float>(pixels));
+  update();
+}
+
+void VtkView::SetLayerVisible(SceneLayer layer, bool visible) {
+  Impl& d = *impl_;
+  d.visible[static_cast<int>(layer)] = visible;
+  bool content = true;
+  switch (layer) {
+    case SceneLayer::kCloud: content = d.point_count > 0; break;
+    case SceneLayer::kVoxels:
+      content = !d.voxel_centres.empty();
+      if (visible && content) ShowVoxels();
+      break;
+    case SceneLayer::kField: content = d.field_cells > 0; break;
+    case SceneLayer::kCandidates: content = d.candidates_shown > 0; break;
+    case SceneLayer::kCamera: content = d.has_camera; break;
+    case SceneLayer::kSite:
+    case SceneLayer::kInterest:
+    case SceneLayer::kPath: content = vtkActor::SafeDownCast(d.Layer(layer))->GetMapper() != nullptr; break;
+    case SceneLayer::kGrid: break;
+  }
+  d.Apply(layer, content);
+  update();
+}
+
+bool VtkView::layer_visible(SceneLayer layer) const { return impl_->visible[static_cast<int>(layer)]; }
+
+void VtkView::SetFollowVehicle(bool follow) { impl_->follow = follow; }
+
+bool VtkView::PickAt(const QPoint& position, Eigen::Vector3d* world_m) const {
+  Impl& d = *impl_;
+  const qreal ratio = devicePixelRatioF();
+  const int x = static_cast<int>(position.x() * ratio), y = static_cast<int>((height() - position.y()) * ratio);
+  d.picker->InitializePickList();
+  d.picker->PickFromListOn();
+  // The field's surface first (a polygon: an exact hit), then the cloud and the voxels (points:
+  // within the picker's tolerance).
+  bool hit = false;
+  if (d.field->GetVisibility()) {
+    d.picker->AddPickList(d.field);
+    hit = d.picker->Pick(x, y, 0, d.renderer);
+  }
+  if (!hit) {
+    d.picker->InitializePickList();
+    for (Impl::Chunk& c : d.chunks) {
+      if (c.actor->GetVisibility()) d.picker->AddPickList(c.actor);
+    }
+    if (d.voxels->GetVisibility()) d.picker->AddPickList(d.voxels);
+    hit = d.picker->GetPickList()->GetNumberOfItems() > 0 && d.picker->Pick(x, y, 0, d.renderer);
+  }
+  if (!hit) return false;
+  double p[3];
+  d.picker->GetPickPosition(p);
+  *world_m = Eigen::Vector3d(p[0], p[1], p[2]);
+  return true;
+}
+
+bool VtkView::ProjectToView(const Eigen::Vector3d& world_m, QPoint* position) const {
+  vtkNew<vtkCoordinate> coordinate;
+  coordinate->SetCoordinateSystemToWorld();
+  coordinate->SetValue(world_m.x(), world_m.y(), world_m.z());
+  double* display = coordinate->GetComputedDoubleDisplayValue(impl_->renderer);
+  const qreal ratio = devicePixelRatioF();
+  *position = QPoint(static_cast<int>(display[0] / ratio), static_cast<int>(height() - display[1] / ratio));
+  return rect().contains(*position);
+}
+
+int VtkView::cloud_points() const { return static_cast<int>(impl_->point_count); }
+int VtkView::field_cells() const { return impl_->field_cells; }
+int VtkView::candidate_count() const { return impl_->candidates_shown; }
 
 }  // namespace perch::ui

@@ -11,11 +11,29 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <QOpenGLWidget>
+#include <QPoint>
+
+#include <Eigen/Core>
+
+#include "engine/core/geometry.h"
+#include "engine/field/site_selector.h"
+
+namespace perch {
+struct FieldSnapshot;
+}
 
 namespace perch::ui {
+
+struct SceneSnapshot;
+
+// The 3D view's layers, each shown or hidden on its own (the layer list).
+enum class SceneLayer { kCloud, kVoxels, kField, kCandidates, kSite, kInterest, kCamera, kPath, kGrid };
+constexpr int kSceneLayerCount = 9;
+const char* SceneLayerName(SceneLayer layer);  // "Point cloud", …
 
 class VtkView : public QOpenGLWidget {
   Q_OBJECT
@@ -36,8 +54,40 @@ class VtkView : public QOpenGLWidget {
   // Frames every visible layer (the grid stays out of the bounds: it is only a reference).
   void FitAll();
 
+  // Adds the points a scene update brought (it continues the cloud shown, or with its first
+  // point 0 starts a new one) and shows the OctoMap's voxels.
+  void ShowScene(std::shared_ptr<const SceneSnapshot> scene);
+  void ClearCloud();
+  // While a replay runs new cloud points are drawn thinned; when it ends they are filled in,
+  // a chunk at a time (see kReplayStride).
+  void SetReplayRunning(bool running);
+  // The field's top surface in viridis with a scale bar, and its ranked candidates (the best
+  // ten larger).
+  void ShowField(std::shared_ptr<const FieldSnapshot> field);
+  void ShowSite(const std::optional<LandingSite>& site);
+  void ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
+  // The current frame's camera as a frustum (`focal_px`, `width` x `height` of its image).
+  void ShowCamera(const Pose& world_from_camera, double focal_px, int width, int height);
+  enum class CloudColouring { kHeight, kIntensity };
+  void SetCloudColouring(CloudColouring colouring);
+  void SetPointSize(double pixels);
+  void SetLayerVisible(SceneLayer layer, bool visible);
+  bool layer_visible(SceneLayer layer) const;
+  // Keep the camera's focal point on the vehicle as frames are shown.
+  void SetFollowVehicle(bool follow);
+  // The world point under a view position (logical pixels), on the cloud, the field or the
+  // voxels; what a click places the interest point with.
+  bool PickAt(const QPoint& position, Eigen::Vector3d* world_m) const;
+  // The world point's position in the view (logical pixels); false when it is behind the camera.
+  bool ProjectToView(const Eigen::Vector3d& world_m, QPoint* position) const;
+  int cloud_points() const;
+  int field_cells() const;
+  int candidate_count() const;
+
  signals:
   void FrameRendered();
+  // A click (press and release without a drag) on a point of the scene.
+  void PointPicked(double x_m, double y_m, double z_m);
 
  protected:
   void initializeGL() override;
@@ -51,6 +101,12 @@ class VtkView : public QOpenGLWidget {
  private:
   void SetEventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers);
   void ForwardMouse(QMouseEvent* event, bool press);
+  void RecolourCloud();
+  void AddWarmUpProps();
+  void RefineOneChunk();
+  void RemoveWarmUpProps();
+  void UpdateHeightScale();
+  void ShowVoxels();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
