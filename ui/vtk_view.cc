@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include <QMouseEvent>
@@ -201,6 +202,9 @@ struct VtkView::Impl {
   int field_cells = 0, candidates_shown = 0;
   QPoint press_position;
   bool dragged = false;
+  bool camera_moved = false;  // by the analyst (a drag or the wheel) since the last fit
+  std::shared_ptr<const FieldSnapshot> field_snapshot;  // the one shown
+  double field_floor = 0.05;  // cells of a lower mean are not drawn
   int frames_rendered = 0;
 
   vtkProp* Layer(SceneLayer layer) {
@@ -316,8 +320,8 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_uniqu
   // Everything opaque: translucency costs extra full-window passes, and in software OpenGL each
   // repaint then takes longer than the GUI thread may stall.
   d.field->GetProperty()->LightingOff();
-  d.candidates->GetProperty()->SetColor(1.0, 1.0, 1.0);
-  d.candidates->GetProperty()->SetPointSize(3.0);
+  d.candidates->GetProperty()->SetColor(0.95, 0.75, 0.95);  // pale magenta: every other candidate
+  d.candidates->GetProperty()->SetPointSize(1.5);
   d.candidates->GetProperty()->LightingOff();
   d.candidates->PickableOff();
   d.top_candidates->GetProperty()->SetColor(1.0, 0.35, 0.85);  // magenta: the ten best
@@ -430,20 +434,15 @@ void VtkView::TopView() {
   camera->SetFocalPoint(0, 0, 0);
   camera->SetPosition(0, 0, 60);
   camera->SetViewUp(0, 1, 0);
-  // Straight down on the content, fitted (VTK's fit keeps the direction); the grid and the axes
-  // stay out of the bounds.
-  d.grid->VisibilityOff();
-  d.axes->VisibilityOff();
   double b[6];
-  d.renderer->ComputeVisiblePropBounds(b);
-  if (b[0] <= b[1]) d.renderer->ResetCamera(b);
-  d.grid->VisibilityOn();
-  d.axes->VisibilityOn();
+  if (ContentBounds(b)) d.renderer->ResetCamera(b);  // straight down on the content, fitted
   d.renderer->ResetCameraClippingRange();
   update();
 }
 
 int VtkView::frames_rendered() const { return impl_->frames_rendered; }
+
+bool VtkView::camera_moved() const { return impl_->camera_moved; }
 
 void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) {
   vtkNew<vtkPoints> points;
@@ -467,37 +466,60 @@ void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) 
   FitAll();
 }
 
+// What FitAll frames: the flown path, the field, and the cloud between its 1st and 99th
+// percentile on each axis (a few stray far points would otherwise shrink the scene to a dot).
+bool VtkView::ContentBounds(double bounds[6]) const {
+  const Impl& d = *impl_;
+  bounds[0] = bounds[2] = bounds[4] = std::numeric_limits<double>::max();
+  bounds[1] = bounds[3] = bounds[5] = -std::numeric_limits<double>::max();
+  auto merge = [&](const double* b) {
+    for (int k = 0; k < 3; ++k) {
+      bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
+      bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
+    }
+  };
+  for (vtkActor* a : {d.path.Get(), d.field.Get()}) {
+    if (a->GetVisibility() && a->GetMapper()) merge(a->GetBounds());
+  }
+  const bool cloud = !d.chunks.empty() && d.chunks.front().actor->GetVisibility();
+  if (cloud) {
+    std::vector<float> axis[3];
+    for (const Impl::Chunk& c : d.chunks) {
+      for (std::size_t i = 0; i < c.scene->points.size(); i += 16) {
+        for (int k = 0; k < 3; ++k) axis[k].push_back(c.scene->points[i][k]);
+      }
+    }
+    double b[6];
+    for (int k = 0; k < 3 && !axis[0].empty(); ++k) {
+      std::vector<float>& v = axis[k];
+      const std::size_t lo = v.size() / 100, hi = v.size() - 1 - v.size() / 100;
+      std::nth_element(v.begin(), v.begin() + lo, v.end());
+      b[2 * k] = v[lo];
+      std::nth_element(v.begin(), v.begin() + hi, v.end());
+      b[2 * k + 1] = v[hi];
+    }
+    if (!axis[0].empty()) merge(b);
+  }
+  return bounds[0] <= bounds[1];
+}
+
 void VtkView::FitAll() {
   Impl& d = *impl_;
-  d.grid->VisibilityOff();  // the grid is a reference, not content: keep it out of the bounds
-  d.axes->VisibilityOff();
-  const bool cloud = !d.chunks.empty() && d.chunks.front().actor->GetVisibility();
-  const bool content = d.path->GetVisibility() || cloud || d.field->GetVisibility();
-  if (content) {
-    d.renderer->ResetCamera();
-    // Axes a tenth of the content's size (2 m over a building, 30 cm over the box).
-    double b[6];
-    d.renderer->ComputeVisiblePropBounds(b);
-    const double size = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
-    const double length = std::clamp(size / 10, 0.2, 5.0);
-    d.axes->SetTotalLength(length, length, length);
-    d.axes->SetCylinderRadius(0.01);
-  }
-  d.grid->VisibilityOn();
-  d.axes->VisibilityOn();
-  if (!content) return ResetView();
-  // Keep the oblique look from the south-east, a little further out than VTK's tight fit.
+  d.camera_moved = false;
+  double b[6];
+  if (!ContentBounds(b)) return ResetView();
+  // The oblique look from the south-east, a little further out than VTK's tight fit.
   vtkCamera* camera = d.renderer->GetActiveCamera();
-  double focal[3], position[3];
-  camera->GetFocalPoint(focal);
-  camera->GetPosition(position);
-  const double distance = std::sqrt(std::pow(position[0] - focal[0], 2) + std::pow(position[1] - focal[1], 2) +
-                                    std::pow(position[2] - focal[2], 2));
-  const double dir[3] = {0.55, -0.7, 0.45};
-  const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-  camera->SetPosition(focal[0] + 1.2 * distance * dir[0] / norm, focal[1] + 1.2 * distance * dir[1] / norm,
-                      focal[2] + 1.2 * distance * dir[2] / norm);
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetPosition(0.55, -0.7, 0.45);
   camera->SetViewUp(0, 0, 1);
+  d.renderer->ResetCamera(b);
+  camera->Dolly(1 / 1.2);
+  // Axes a tenth of the content's size (2 m over a building, 30 cm over the box).
+  const double size = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+  const double length = std::clamp(size / 10, 0.2, 5.0);
+  d.axes->SetTotalLength(length, length, length);
+  d.axes->SetCylinderRadius(0.01);
   d.renderer->ResetCameraClippingRange();
   update();
 }
@@ -579,8 +601,10 @@ void VtkView::mouseReleaseEvent(QMouseEvent* event) {
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {
   constexpr int kDragThresholdPx = 4;
-  if ((event->position().toPoint() - impl_->press_position).manhattanLength() > kDragThresholdPx) {
+  if ((event->position().toPoint() - impl_->press_position).manhattanLength() > kDragThresholdPx &&
+      event->buttons() != Qt::NoButton) {
     impl_->dragged = true;
+    impl_->camera_moved = true;
   }
   SetEventPosition(event->position(), event->modifiers());
   impl_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent, nullptr);
@@ -588,6 +612,7 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void VtkView::wheelEvent(QWheelEvent* event) {
+  impl_->camera_moved = true;
   SetEventPosition(event->position(), event->modifiers());
   vtkGenericRenderWindowInteractor* i = impl_->interactor;
   const int steps = event->angleDelta().y();
@@ -721,17 +746,24 @@ void VtkView::RefineOneChunk() {
 void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
   Impl& d = *impl_;
   if (!field) return;
-  // The top surface: one quad per cell at its height (a centimetre up, over the cloud's points
-  // of the same surface), coloured by the field's mean.
+  d.field_snapshot = field;
+  // The top surface: one quad per cell at its height, coloured by the field's mean, a few cm up
+  // (over the cloud's noise). The quads tile (smaller ones vanish when a cell is under a pixel
+  // across); cells under the display floor are left out, so the cloud shows there (the ground,
+  // where the field is 0) — an opaque cover would hide it, and translucency costs too much in
+  // software OpenGL.
+  constexpr double kSurfaceLiftM = 0.05;
   const double h = field->cell_m / 2;
-  constexpr double kSurfaceLiftM = 0.01;
   // Colours are mapped here (viridis, as the scale bar shows it) and drawn as they are: the
   // mapper then needs no lookup pass, and keeps one shader from snapshot to snapshot.
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> quads;
-  auto colours = Colours(4 * field->top.size());
+  const auto shown = std::count_if(field->top.begin(), field->top.end(),
+                                   [&](const TopCell& c) { return c.mean >= d.field_floor; });
+  auto colours = Colours(4 * static_cast<std::size_t>(shown));
   unsigned char* rgb = colours->GetPointer(0);
   for (const TopCell& c : field->top) {
+    if (c.mean < d.field_floor) continue;
     const Eigen::Vector3d& p = c.position_m;
     vtkIdType ids[4];
     const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
@@ -753,7 +785,7 @@ void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
     d.field->SetMapper(mapper);
   }
   vtkPolyDataMapper::SafeDownCast(d.field->GetMapper())->SetInputData(surface);
-  d.field_cells = static_cast<int>(field->top.size());
+  d.field_cells = static_cast<int>(shown);
   // Candidates just above the surface (so they are not hidden in it); the ten best larger.
   constexpr float kLiftM = 0.03f;
   constexpr std::size_t kTopRanked = 10;
@@ -879,6 +911,11 @@ void VtkView::SetLayerVisible(SceneLayer layer, bool visible) {
 bool VtkView::layer_visible(SceneLayer layer) const { return impl_->visible[static_cast<int>(layer)]; }
 
 void VtkView::SetFollowVehicle(bool follow) { impl_->follow = follow; }
+
+void VtkView::SetFieldFloor(double floor) {
+  impl_->field_floor = floor;
+  if (impl_->field_snapshot) ShowField(impl_->field_snapshot);
+}
 
 bool VtkView::PickAt(const QPoint& position, Eigen::Vector3d* world_m) const {
   Impl& d = *impl_;

@@ -46,6 +46,8 @@ class VtkView : public QOpenGLWidget {
   void ResetView();
   // Looking straight down with north up: the analyst's map view.
   void TopView();
+  // Whether the analyst moved the camera (drag or wheel) since the last FitAll.
+  bool camera_moved() const;
   // Number of completed renders; 0 until the first frame is on screen.
   int frames_rendered() const;
   // The flown path of the camera (world frame, metres) as a line with a dot per frame; empty
@@ -75,13 +77,15 @@ class VtkView : public QOpenGLWidget {
   bool layer_visible(SceneLayer layer) const;
   // Keep the camera's focal point on the vehicle as frames are shown.
   void SetFollowVehicle(bool follow);
+  // Field cells whose mean is under `floor` are not drawn (the cloud shows there); 0: all.
+  void SetFieldFloor(double floor);
   // The world point under a view position (logical pixels), on the cloud, the field or the
   // voxels; what a click places the interest point with.
   bool PickAt(const QPoint& position, Eigen::Vector3d* world_m) const;
   // The world point's position in the view (logical pixels); false when it is behind the camera.
   bool ProjectToView(const Eigen::Vector3d& world_m, QPoint* position) const;
   int cloud_points() const;
-  int field_cells() const;
+  int field_cells() const;  // drawn
   int candidate_count() const;
 
  signals:
@@ -102,6 +106,7 @@ class VtkView : public QOpenGLWidget {
   void SetEventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers);
   void ForwardMouse(QMouseEvent* event, bool press);
   void RecolourCloud();
+  bool ContentBounds(double bounds[6]) const;
   void AddWarmUpProps();
   void RefineOneChunk();
   void RemoveWarmUpProps();
