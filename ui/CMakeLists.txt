@@ -8,6 +8,7 @@ add_library(perch_ui STATIC
   frame_record.cc frame_record.h
   pipeline_worker.cc pipeline_worker.h
   process_tuning.cc process_tuning.h
+  theme.cc theme.h
   timeline.cc timeline.h
   workspace.cc workspace.h
   image_view.cc image_view.h

@@ -28,10 +28,17 @@ function(perch_gui_test name)
 endfunction()
 
 perch_gui_test(gui_smoke_test SOURCES gui_smoke_test.cc LIBS Qt6::Gui GTest::gtest_main)
-target_compile_definitions(gui_smoke_test PRIVATE PERCH_GUI_PATH="$<TARGET_FILE:perch-gui>")
-add_dependencies(gui_smoke_test perch-gui)
+target_compile_definitions(gui_smoke_test PRIVATE PERCH_GUI_PATH="$<TARGET_FILE:perch-gui>"
+  PERCH_CLI_PATH="$<TARGET_FILE:perch>")
+add_dependencies(gui_smoke_test perch-gui perch)
 
 perch_gui_test(main_window_test SOURCES main_window_test.cc gui_test_main.cc
   LIBS perch_ui perch::sim Qt6::Test)
 target_compile_definitions(main_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")
+
+perch_gui_test(replay_window_test SOURCES replay_window_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim Qt6::Test)
+target_compile_definitions(replay_window_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")

@@ -1,5 +1,6 @@
-// Starts the real perch-gui with --screenshot in a real window (the test runs under xvfb-run)
-// and checks the picture: the right size, not blank, and the 3D ground grid drawn in the view.
+// Starts the real perch-gui with --screenshot (and --replay) in a real window (the test runs under
+// xvfb-run) and checks the picture: the right size, not blank, the 3D ground grid drawn in the
+// view, and after a replay the reconstruction in colour.
 #include <cstdlib>
 #include <string>
 
@@ -78,6 +79,42 @@ TEST(GuiSmokeTest, ANonSessionFolderIsRefused) {
   std::string output;
   EXPECT_EQ(RunGui(dir.path().string() + " --screenshot " + dir.File("w.png"), &output), 2);
   EXPECT_NE(output.find("session.json: missing"), std::string::npos) << output;
+  EXPECT_NE(output.find("not a valid session"), std::string::npos) << output;
+}
+
+// --replay --screenshot: a short box flight replayed to its end, then the picture; the field and
+// the cloud colour the 3D view (the ground grid alone is grey).
+TEST(GuiSmokeTest, ReplayScreenshotShowsTheReconstruction) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  testing::TempDir dir;
+  const std::string session = dir.File("box");
+  testing::CommandResult simulated =
+      testing::RunCommand(std::string(PERCH_CLI_PATH) + " simulate box --frames 60 --out " + session);
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.output;
+  const std::string png = dir.File("replayed.png");
+  std::string output;
+  ASSERT_EQ(RunGui(session + " --replay --screenshot " + png, &output), 0) << output;
+  QImage image(QString::fromStdString(png));
+  ASSERT_FALSE(image.isNull()) << png;
+  EXPECT_GE(image.width(), 1280);
+  EXPECT_GE(image.height(), 720);
+  const QRect centre(image.width() / 3, image.height() / 4, image.width() / 3, image.height() / 3);
+  int saturated = 0, total = 0;
+  for (int y = centre.top(); y <= centre.bottom(); ++y) {
+    for (int x = centre.left(); x <= centre.right(); ++x, ++total) {
+      if (QColor(image.pixel(x, y)).hsvSaturation() > 120) ++saturated;
+    }
+  }
+  EXPECT_GT(saturated, total / 50) << "no coloured field in the 3D view";
+}
+
+TEST(GuiSmokeTest, ReplayOfAnInvalidSessionFailsWithTheValidatorsMessage) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  testing::TempDir dir;
+  dir.Write("session.json", "{\"schema_version\": 7}");
+  std::string output;
+  EXPECT_EQ(RunGui(dir.path().string() + " --replay --screenshot " + dir.File("w.png"), &output), 2);
+  EXPECT_NE(output.find("unknown schema_version 7"), std::string::npos) << output;
   EXPECT_NE(output.find("not a valid session"), std::string::npos) << output;
 }
 

@@ -6,7 +6,10 @@
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 
+#include "ui/process_tuning.h"
+
 int main(int argc, char** argv) {
+  perch::ui::TuneAllocatorForResponsiveness();  // as perch-gui's main does
   ::testing::InitGoogleTest(&argc, argv);
   QSurfaceFormat format;
   format.setVersion(3, 2);
