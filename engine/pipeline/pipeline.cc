@@ -97,6 +97,12 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     snapshot->kernel_sigma_m = field->kernel_sigma_m();
     snapshot->cell_m = field->cell_m();
     snapshot->top = field->TopSurface(options_.field.site_min_support);
+    snapshot->surface_z_m.reserve(snapshot->top.size());
+    for (const TopCell& cell : snapshot->top) {
+      double z = cell.position_m.z();
+      scene_->HeightAt(cell.position_m.x(), cell.position_m.y(), &z);
+      snapshot->surface_z_m.push_back(static_cast<float>(z));
+    }
     snapshot->candidates = FindCandidates(snapshot->top, options_.field);
     snapshot->site = ChooseSiteFor(snapshot->candidates, session, field->cell_m());
     observer->OnField(std::move(snapshot));

@@ -44,6 +44,10 @@ struct FieldSnapshot {
   int frame = 0;
   double kernel_sigma_m = 0, cell_m = 0;
   std::vector<TopCell> top;                  // the field's top surface: mean and weight per cell
+  // Per top cell, the scene model's surface height there, m (the field's nodes are 3 sigma
+  // apart in z, so a node can sit well under the surface it describes); the node's z where the
+  // scene has no column. For drawing the field on the surface.
+  std::vector<float> surface_z_m;
   std::vector<LandingCandidate> candidates;  // most confident first
   std::optional<LandingSite> site;           // nearest the interest point
 };
