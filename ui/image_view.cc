@@ -41,17 +41,6 @@ const char* ReasonText(LandingReason reason) {
   return "";
 }
 
-const char* LabelText(LandingLabel label) {
-  switch (label) {
-    case LandingLabel::kNone: return "no data";
-    case LandingLabel::kBelowRooftop: return "below rooftop";
-    case LandingLabel::kUnsafe: return "on rooftop but unsafe";
-    case LandingLabel::kInsufficientSpace: return "insufficient space";
-    case LandingLabel::kSafe: return "safe landing area";
-  }
-  return "";
-}
-
 // `values` CV_8UC1 through a perceptually uniform OpenCV colour map into RGB.
 cv::Mat ColourMapped(const cv::Mat& values, int colormap) {
   cv::Mat bgr, rgb;
@@ -166,7 +155,7 @@ QString ImageView::LegendHtml() const {
       for (LandingLabel l : {LandingLabel::kBelowRooftop, LandingLabel::kUnsafe, LandingLabel::kInsufficientSpace,
                              LandingLabel::kSafe}) {
         rows += QString("<td bgcolor='%1' width='14'>&nbsp;</td><td>&nbsp;%2&nbsp;&nbsp;</td>")
-                    .arg(LabelColour(l).name(), tr(LabelText(l)));
+                    .arg(LabelColour(l).name(), tr(LabelName(l)));
       }
       return QString("<table cellspacing='2'><tr>%1<td>✕ best point</td></tr></table>").arg(rows);
     }
@@ -182,7 +171,7 @@ QString ImageView::InspectPixel(int u, int v) const {
   if (!record_ || !record_->has_pair) return {};
   const PixelReading p = ReadPixel(*record_, u, v);
   if (!p.valid) return {};
-  QString text = tr("(%1, %2)  %3").arg(u).arg(v).arg(tr(LabelText(p.label)));
+  QString text = tr("(%1, %2)  %3").arg(u).arg(v).arg(tr(LabelName(p.label)));
   if (p.disparity_px > 0) text += tr(" · disparity %1 px").arg(p.disparity_px, 0, 'f', 2);
   if (p.has_height) text += tr(" · height %1 m").arg(p.height_m, 0, 'f', 2);
   if (p.label == LandingLabel::kUnsafe || p.label == LandingLabel::kInsufficientSpace ||

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include <QMouseEvent>
 #include <QPointer>
@@ -135,6 +136,20 @@ vtkSmartPointer<vtkPolyData> PointsPolyData(const std::vector<Eigen::Vector3f>& 
   return data;
 }
 
+// `actor` becomes a sphere of `radius_m` at `centre_m`.
+void SetSphere(vtkActor* actor, const Eigen::Vector3d& centre_m, double radius_m) {
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(centre_m.x(), centre_m.y(), centre_m.z());
+  sphere->SetRadius(radius_m);
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(16);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(sphere->GetOutputPort());
+  actor->SetMapper(mapper);
+}
+
+long long CellKey(int ix, int iy) { return (static_cast<long long>(ix) << 32) ^ static_cast<uint32_t>(iy); }
+
 vtkSmartPointer<vtkUnsignedCharArray> Colours(std::size_t count) {
   auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
   colours->SetNumberOfComponents(3);
@@ -156,7 +171,7 @@ const char* SceneLayerName(SceneLayer layer) {
     case SceneLayer::kCloud: return "Point cloud";
     case SceneLayer::kVoxels: return "OctoMap voxels";
     case SceneLayer::kField: return "Confidence field";
-    case SceneLayer::kCandidates: return "Candidate sites";
+    case SceneLayer::kCandidates: return "Candidate sites (the 100 best)";
     case SceneLayer::kSite: return "Selected site";
     case SceneLayer::kInterest: return "Interest point";
     case SceneLayer::kCamera: return "Camera frustum";
@@ -188,7 +203,8 @@ struct VtkView::Impl {
   std::vector<Chunk> chunks;
   std::size_t point_count = 0;  // in all chunks
   std::vector<Eigen::Vector3f> voxel_centres;
-  double point_size = 2.0;
+  double point_size = 2.0;   // logical pixels
+  double pixel_ratio = 1.0;  // framebuffer pixels per logical pixel
   float height_low = 0, height_high = 1;  // the height colour scale, metres
   vtkNew<vtkActor> voxels, field, candidates, top_candidates, site, interest, camera;
   vtkNew<vtkScalarBarActor> field_bar;
@@ -197,6 +213,7 @@ struct VtkView::Impl {
   CloudColouring colouring = CloudColouring::kIntensity;
   std::array<bool, kSceneLayerCount> visible{};
   bool follow = false;
+  bool has_site = false, has_interest = false;
   bool has_camera = false;
   Eigen::Vector3d vehicle_m = Eigen::Vector3d::Zero();
   int field_cells = 0, candidates_shown = 0;
@@ -237,7 +254,7 @@ struct VtkView::Impl {
       lod->SetNumberOfCloudPoints(static_cast<int>(std::max<std::size_t>(2000, chunk->scene->points.size() / 8)));
       chunk->actor = lod;
     }
-    chunk->actor->GetProperty()->SetPointSize(static_cast<float>(point_size));
+    chunk->actor->GetProperty()->SetPointSize(static_cast<float>(point_size * pixel_ratio));
     chunk->actor->GetProperty()->LightingOff();
     SetMapperInput(chunk->actor, ChunkData(*chunk));
     renderer->AddActor(chunk->actor);
@@ -320,8 +337,8 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_uniqu
   // Everything opaque: translucency costs extra full-window passes, and in software OpenGL each
   // repaint then takes longer than the GUI thread may stall.
   d.field->GetProperty()->LightingOff();
-  d.candidates->GetProperty()->SetColor(0.95, 0.75, 0.95);  // pale magenta: every other candidate
-  d.candidates->GetProperty()->SetPointSize(1.5);
+  d.candidates->GetProperty()->SetColor(1.0, 1.0, 1.0);  // white: the next ninety
+  d.candidates->GetProperty()->SetPointSize(4.0);
   d.candidates->GetProperty()->LightingOff();
   d.candidates->PickableOff();
   d.top_candidates->GetProperty()->SetColor(1.0, 0.35, 0.85);  // magenta: the ten best
@@ -524,6 +541,29 @@ void VtkView::FitAll() {
   update();
 }
 
+// VTK sizes text, points and lines in framebuffer pixels: at 200 % they would draw half as
+// large as the widgets around them.
+void VtkView::ScaleForPixelRatio(double ratio) {
+  Impl& d = *impl_;
+  if (ratio == d.pixel_ratio) return;
+  d.pixel_ratio = ratio;
+  d.field_bar->GetTitleTextProperty()->SetFontSize(static_cast<int>(12 * ratio));
+  d.field_bar->GetLabelTextProperty()->SetFontSize(static_cast<int>(11 * ratio));
+  d.field_bar->SetMaximumWidthInPixels(static_cast<int>(70 * ratio));
+  d.field_bar->SetMaximumHeightInPixels(static_cast<int>(260 * ratio));
+  for (vtkCaptionActor2D* caption : {d.axes->GetXAxisCaptionActor2D(), d.axes->GetYAxisCaptionActor2D(),
+                                     d.axes->GetZAxisCaptionActor2D()}) {
+    caption->GetCaptionTextProperty()->SetFontSize(static_cast<int>(14 * ratio));
+  }
+  d.path->GetProperty()->SetLineWidth(static_cast<float>(2 * ratio));
+  d.path->GetProperty()->SetPointSize(static_cast<float>(4 * ratio));
+  d.camera->GetProperty()->SetLineWidth(static_cast<float>(2 * ratio));
+  d.candidates->GetProperty()->SetPointSize(static_cast<float>(4 * ratio));
+  d.top_candidates->GetProperty()->SetPointSize(static_cast<float>(9 * ratio));
+  d.voxels->GetProperty()->SetPointSize(static_cast<float>(5 * ratio));
+  SetPointSize(d.point_size);
+}
+
 void VtkView::initializeGL() {
   vtkGenericOpenGLRenderWindow* w = impl_->window;
   w->SetReadyForRendering(false);
@@ -535,6 +575,7 @@ void VtkView::initializeGL() {
 void VtkView::resizeGL(int width, int height) {
   // Qt passes device-independent pixels; the framebuffer has devicePixelRatio times as many.
   const qreal ratio = devicePixelRatioF();
+  ScaleForPixelRatio(ratio);
   const int w = static_cast<int>(width * ratio + 0.5);
   const int h = static_cast<int>(height * ratio + 0.5);
   impl_->window->SetSize(w, h);
@@ -762,9 +803,12 @@ void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
                                    [&](const TopCell& c) { return c.mean >= d.field_floor; });
   auto colours = Colours(4 * static_cast<std::size_t>(shown));
   unsigned char* rgb = colours->GetPointer(0);
-  for (const TopCell& c : field->top) {
+  const bool has_surface = field->surface_z_m.size() == field->top.size();
+  for (std::size_t i = 0; i < field->top.size(); ++i) {
+    const TopCell& c = field->top[i];
     if (c.mean < d.field_floor) continue;
-    const Eigen::Vector3d& p = c.position_m;
+    Eigen::Vector3d p = c.position_m;
+    if (has_surface) p.z() = field->surface_z_m[i];  // on the surface, not at the node
     vtkIdType ids[4];
     const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
     const cv::Vec3b colour = Viridis().at<cv::Vec3b>(0, std::clamp(static_cast<int>(c.mean * 255 + 0.5), 0, 255));
@@ -786,12 +830,20 @@ void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
   }
   vtkPolyDataMapper::SafeDownCast(d.field->GetMapper())->SetInputData(surface);
   d.field_cells = static_cast<int>(shown);
-  // Candidates just above the surface (so they are not hidden in it); the ten best larger.
+  // The best kRankedShown candidates just above the surface, the best kTopRanked larger (all
+  // of them, thousands on a roof, would cover the field they come from).
   constexpr float kLiftM = 0.03f;
-  constexpr std::size_t kTopRanked = 10;
+  constexpr std::size_t kTopRanked = 10, kRankedShown = 100;
+  std::unordered_map<long long, float> surface_z;  // cell -> the surface height under it
+  for (std::size_t i = 0; has_surface && i < field->top.size(); ++i) {
+    surface_z[CellKey(field->top[i].ix, field->top[i].iy)] = field->surface_z_m[i];
+  }
   std::vector<Eigen::Vector3f> all, top;
-  for (std::size_t i = 0; i < field->candidates.size(); ++i) {
-    const Eigen::Vector3f p = field->candidates[i].position_m.cast<float>() + Eigen::Vector3f(0, 0, kLiftM);
+  for (std::size_t i = 0; i < std::min(field->candidates.size(), kRankedShown); ++i) {
+    const LandingCandidate& c = field->candidates[i];
+    Eigen::Vector3f p = c.position_m.cast<float>();
+    if (auto it = surface_z.find(CellKey(c.ix, c.iy)); it != surface_z.end()) p.z() = it->second;
+    p.z() += kLiftM + static_cast<float>(kSurfaceLiftM);
     (i < kTopRanked ? top : all).push_back(p);
   }
   SetMapperInput(d.candidates, PointsPolyData(all));
@@ -804,32 +856,18 @@ void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
 
 void VtkView::ShowSite(const std::optional<LandingSite>& site) {
   Impl& d = *impl_;
-  if (site) {
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(site->cell.position_m.x(), site->cell.position_m.y(), site->cell.position_m.z() + 0.1);
-    sphere->SetRadius(0.15);  // about a small vehicle's radius, metres
-    sphere->SetThetaResolution(24);
-    sphere->SetPhiResolution(16);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(sphere->GetOutputPort());
-    d.site->SetMapper(mapper);
-  }
-  d.Apply(SceneLayer::kSite, site.has_value());
+  // A sphere about a small vehicle's radius (0.15 m), just over the cell.
+  if (site) SetSphere(d.site, site->cell.position_m + Eigen::Vector3d(0, 0, 0.1), 0.15);
+  d.has_site = site.has_value();
+  d.Apply(SceneLayer::kSite, d.has_site);
   update();
 }
 
 void VtkView::ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m) {
   Impl& d = *impl_;
-  if (point_m) {
-    // A sphere on the point and a plumb line down to the ground, so its height reads at a glance.
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(point_m->x(), point_m->y(), point_m->z());
-    sphere->SetRadius(0.12);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(sphere->GetOutputPort());
-    d.interest->SetMapper(mapper);
-  }
-  d.Apply(SceneLayer::kInterest, point_m.has_value());
+  if (point_m) SetSphere(d.interest, *point_m, 0.12);
+  d.has_interest = point_m.has_value();
+  d.Apply(SceneLayer::kInterest, d.has_interest);
   update();
 }
 
@@ -882,7 +920,9 @@ void VtkView::SetCloudColouring(CloudColouring colouring) {
 
 void VtkView::SetPointSize(double pixels) {
   impl_->point_size = pixels;
-  for (Impl::Chunk& c : impl_->chunks) c.actor->GetProperty()->SetPointSize(static_cast<float>(pixels));
+  for (Impl::Chunk& c : impl_->chunks) {
+    c.actor->GetProperty()->SetPointSize(static_cast<float>(pixels * impl_->pixel_ratio));
+  }
   update();
 }
 
@@ -899,9 +939,9 @@ void VtkView::SetLayerVisible(SceneLayer layer, bool visible) {
     case SceneLayer::kField: content = d.field_cells > 0; break;
     case SceneLayer::kCandidates: content = d.candidates_shown > 0; break;
     case SceneLayer::kCamera: content = d.has_camera; break;
-    case SceneLayer::kSite:
-    case SceneLayer::kInterest:
-    case SceneLayer::kPath: content = vtkActor::SafeDownCast(d.Layer(layer))->GetMapper() != nullptr; break;
+    case SceneLayer::kSite: content = d.has_site; break;
+    case SceneLayer::kInterest: content = d.has_interest; break;
+    case SceneLayer::kPath: content = d.path->GetMapper() != nullptr; break;
     case SceneLayer::kGrid: break;
   }
   d.Apply(layer, content);

@@ -86,7 +86,7 @@ class VtkView : public QOpenGLWidget {
   bool ProjectToView(const Eigen::Vector3d& world_m, QPoint* position) const;
   int cloud_points() const;
   int field_cells() const;  // drawn
-  int candidate_count() const;
+  int candidate_count() const;  // the field's candidates (the best 100 are drawn)
 
  signals:
   void FrameRendered();
@@ -106,6 +106,7 @@ class VtkView : public QOpenGLWidget {
   void SetEventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers);
   void ForwardMouse(QMouseEvent* event, bool press);
   void RecolourCloud();
+  void ScaleForPixelRatio(double ratio);
   bool ContentBounds(double bounds[6]) const;
   void AddWarmUpProps();
   void RefineOneChunk();
