@@ -33,8 +33,8 @@ if [[ ! -f "$session/session.json" ]]; then
   mkdir -p "$build/sessions"
   "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session"
 fi
-# The GUI on the session when there is a display; otherwise the headless replay.
+# The GUI replaying the session when there is a display; otherwise the headless replay.
 if [[ -n "${DISPLAY:-}" ]]; then
-  exec "$build/bin/perch-gui" "$session"
+  exec "$build/bin/perch-gui" "$session" --replay
 fi
 "$build/bin/perch" replay "$session" --out "$build/replay/building-6.51"
