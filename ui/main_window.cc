@@ -516,6 +516,7 @@ bool MainWindow::StartReplay() {
 
 void MainWindow::ClearPendingViewUpdates() {
   display_target_ = -1;
+  pending_camera_.reset();
   pending_field_.reset();
   pending_scenes_.clear();
   pending_result_.reset();
@@ -590,10 +591,15 @@ void MainWindow::UpdateViewsOnce() {
     } else {
       ShowFrame(target);
     }
+  } else if (pending_camera_) {
+    const PendingCamera c = *std::exchange(pending_camera_, std::nullopt);
+    scene_view_->ShowCamera(c.world_from_camera, c.focal_px, c.width, c.height);
   } else if (pending_result_) {
     FinishRun(std::move(pending_result_));
   }
-  if (pending_field_ || !pending_scenes_.empty() || display_target_ >= 0 || pending_result_) ScheduleViewUpdate();
+  if (pending_field_ || !pending_scenes_.empty() || display_target_ >= 0 || pending_camera_ || pending_result_) {
+    ScheduleViewUpdate();
+  }
 }
 
 void MainWindow::FinishRun(std::shared_ptr<const RunResult> result) {
@@ -622,7 +628,7 @@ void MainWindow::ShowFrame(int index) {
   cv::Mat grey;
   if (record && record->has_pair) {
     grey = record->image;
-    scene_view_->ShowCamera(record->world_from_camera, record->focal_px, grey.cols, grey.rows);
+    pending_camera_ = PendingCamera{record->world_from_camera, record->focal_px, grey.cols, grey.rows};
   } else {
     // No maps for this frame (no pair, or not processed yet): the raw image, decoded now.
     const Frame& frame = session_->frames[index];
@@ -630,10 +636,11 @@ void MainWindow::ShowFrame(int index) {
     if (!s.ok()) {
       PERCH_LOG(kWarning, "gui") << s.message();
     }
-    const double f = session_->camera.fx;
-    scene_view_->ShowCamera(frame.world_from_camera, f, session_->camera.width, session_->camera.height);
+    pending_camera_ =
+        PendingCamera{frame.world_from_camera, session_->camera.fx, session_->camera.width, session_->camera.height};
   }
   image_view_->ShowFrame(grey, record);
+  ScheduleViewUpdate();  // the frustum on the next tick: the two views then repaint apart
   // What the frame holds, until the cursor asks about a pixel.
   if (!record) {
     inspector_->setText(tr("Frame %1 is not processed yet").arg(index + 1));

@@ -198,6 +198,12 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const FieldSnapshot> pending_field_;
   std::deque<std::shared_ptr<const SceneSnapshot>> pending_scenes_;
   std::shared_ptr<const RunResult> pending_result_;
+  struct PendingCamera {  // the shown frame's camera, for the 3D view's frustum
+    Pose world_from_camera;
+    double focal_px;
+    int width, height;
+  };
+  std::optional<PendingCamera> pending_camera_;
   bool dirty_ = false;
   bool applying_workspace_ = false;  // options applied from a workspace: no re-run, no edit
   std::function<bool(const QString&)> recovery_prompt_;

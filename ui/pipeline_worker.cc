@@ -6,8 +6,8 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <unordered_set>
 
 #include "engine/core/log.h"
@@ -93,7 +93,6 @@ class WorkerObserver : public PipelineObserver {
     scene->frame = last_frame_;
     cloud_.TakeNew(scene.get());
     scene->voxels = pipeline_->scene().OccupiedCentres();
-    scene->voxel_m = pipeline_->scene().resolution_m();
     emit worker_->SceneUpdated(request_.generation, std::move(scene));
   }
 
@@ -106,10 +105,11 @@ class WorkerObserver : public PipelineObserver {
   int last_frame_ = 0;
 };
 
-// The run yields to the GUI thread and the renderer's threads when the cores are busy (a nice
-// of 10 gets about a tenth of a core against a busy normal thread): on a two-core machine with
-// software OpenGL, a run at normal priority kept the window from repainting for 100s of ms.
-// Linux applies a nice value to the calling thread alone.
+// The run yields to the GUI thread and the renderer's threads when both cores are busy (nice
+// 10: about a tenth of a core against a busy thread of nice 0), so the window is drawn first.
+// On this 2-core machine with software OpenGL the stall test measured 60-100 ms with it and
+// 80-110 ms without, within its run-to-run noise; a replay in the window takes about twice
+// the CLI's time either way (the drawing). Linux applies a nice value to the calling thread.
 void LowerThisThreadsPriority() {
   constexpr int kWorkerNice = 10;
   if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice) != 0) {

@@ -37,7 +37,6 @@ struct SceneSnapshot {
   std::vector<Eigen::Vector3f> points;   // world, metres
   std::vector<uint8_t> intensity;        // the grey value each point was seen with
   std::vector<Eigen::Vector3f> voxels;   // the OctoMap's occupied voxel centres
-  double voxel_m = 0;                    // the OctoMap's resolution
 };
 
 struct RunRequest {
