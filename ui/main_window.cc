@@ -517,6 +517,7 @@ bool MainWindow::StartReplay() {
 void MainWindow::ClearPendingViewUpdates() {
   display_target_ = -1;
   pending_camera_.reset();
+  pending_progress_.reset();
   pending_field_.reset();
   pending_scenes_.clear();
   pending_result_.reset();
@@ -535,7 +536,7 @@ void MainWindow::OnFrameProcessed(int generation, std::shared_ptr<const FrameRec
       display_target_ >= 0 || (timeline_->current_frame() >= processed_ - 1 && !timeline_->playing());
   cache_.Insert(std::move(record));
   processed_ = std::max(processed_, index + 1);
-  timeline_->SetProcessedFrames(processed_);
+  ScheduleViewUpdate();  // the timeline learns of it on the tick (every repaint costs a window composition)
   if (!following && index != timeline_->current_frame()) return;
   display_target_ = index;
   ScheduleViewUpdate();
@@ -556,7 +557,8 @@ void MainWindow::OnScene(int generation, std::shared_ptr<const SceneSnapshot> sc
 void MainWindow::OnProgress(int generation, double fraction, const QString& stage, double eta_s) {
   if (generation != generation_) return;
   const QString eta = eta_s >= 0 ? tr(" · %1 s left").arg(static_cast<int>(std::lround(eta_s))) : QString();
-  ShowProgress(fraction, stage + eta);
+  pending_progress_ = std::make_pair(fraction, stage + eta);  // shown on the tick
+  ScheduleViewUpdate();
 }
 
 void MainWindow::OnFinished(std::shared_ptr<const RunResult> result) {
@@ -574,6 +576,12 @@ void MainWindow::ScheduleViewUpdate() {
 }
 
 void MainWindow::UpdateViewsOnce() {
+  // The cheap updates ride along with whatever else this tick draws: one repaint for all.
+  if (timeline_->processed_frames() != processed_) timeline_->SetProcessedFrames(processed_);
+  if (pending_progress_) {
+    const auto [fraction, stage] = *std::exchange(pending_progress_, std::nullopt);
+    if (running_) ShowProgress(fraction, stage);
+  }
   if (pending_field_) {
     field_ = std::move(pending_field_);
     scene_view_->ShowField(field_);

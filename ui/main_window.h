@@ -204,6 +204,7 @@ class MainWindow : public QMainWindow {
     int width, height;
   };
   std::optional<PendingCamera> pending_camera_;
+  std::optional<std::pair<double, QString>> pending_progress_;  // fraction, stage
   bool dirty_ = false;
   bool applying_workspace_ = false;  // options applied from a workspace: no re-run, no edit
   std::function<bool(const QString&)> recovery_prompt_;

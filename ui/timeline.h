@@ -33,6 +33,7 @@ class Timeline : public QWidget {
   // Frames 0 .. count - 1 have results; playback and stepping stop at the last of them.
   void SetProcessedFrames(int count);
   int current_frame() const { return current_; }
+  int processed_frames() const { return processed_; }
   int frame_count() const { return static_cast<int>(times_s_.size()); }
   bool playing() const { return playing_; }
   double speed() const { return speed_; }

@@ -8,9 +8,11 @@ else()
   set(PERCH_GUI_TEST_WRAPPER "")
 endif()
 
-# perch_gui_test(NAME SOURCES ...): one CTest test per GoogleTest case, each under its own Xvfb.
+# perch_gui_test(NAME SOURCES ... [SERIAL_FILTER PATTERN]): one CTest test per GoogleTest case,
+# each under its own Xvfb. Cases matching SERIAL_FILTER run with nothing else beside them (timing
+# measurements: a test sharing the 2 cores with another replay measures the neighbour).
 function(perch_gui_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SERIAL_FILTER" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
@@ -20,8 +22,19 @@ function(perch_gui_test name)
   # xvfb-run wrapper. Discovery at test time, so building needs no X server.
   set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${PERCH_GUI_TEST_WRAPPER}")
   # One X server at a time: two `xvfb-run -a` started together can pick the same display.
+  set(filter "*")
+  if(ARG_SERIAL_FILTER)
+    set(filter "-${ARG_SERIAL_FILTER}")
+    gtest_discover_tests(${name}
+      TEST_PREFIX "gui."
+      TEST_FILTER "${ARG_SERIAL_FILTER}"
+      PROPERTIES LABELS "gui" TIMEOUT 180 RUN_SERIAL TRUE
+      DISCOVERY_TIMEOUT 60
+      DISCOVERY_MODE PRE_TEST)
+  endif()
   gtest_discover_tests(${name}
     TEST_PREFIX "gui."
+    TEST_FILTER "${filter}"
     PROPERTIES LABELS "gui" TIMEOUT 180 RESOURCE_LOCK x_display
     DISCOVERY_TIMEOUT 60
     DISCOVERY_MODE PRE_TEST)
@@ -38,7 +51,7 @@ target_compile_definitions(main_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")
 
 perch_gui_test(replay_window_test SOURCES replay_window_test.cc gui_test_main.cc
-  LIBS perch_ui perch::sim Qt6::Test)
+  LIBS perch_ui perch::sim Qt6::Test SERIAL_FILTER "*NeverStalls*")
 target_compile_definitions(replay_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
   PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")
