@@ -683,7 +683,6 @@ void MainWindow::ChooseSiteAgain() {
   }
   scene_view_->ShowSite(site_);
   UpdateSitePanel();
-  emit SiteChanged();
 }
 
 void MainWindow::BuildLayersDock() {

@@ -1,6 +1,6 @@
 // Perch's main window: the 3D scene in the centre; docks for the camera image with its landing
-// map, the layers, the landing site, the parameters and the log; the timeline below; a status
-// bar with the engine's progress, ETA and Cancel. Replays run on a PipelineWorker in its own
+// map, the layers, the landing site, the notes, the parameters and the log; the timeline below;
+// a status bar with the engine's progress, ETA and Cancel. Replays run on a PipelineWorker in its own
 // thread; the window only observes them, caches every processed frame (scrubbing back is
 // instant) and keeps the interest point as an undoable edit. Layout and geometry are kept
 // between runs.
@@ -109,8 +109,7 @@ class MainWindow : public QMainWindow {
   void ResetLayout();
 
  signals:
-  void ReplayFinished(bool ok);
-  void SiteChanged();
+  void ReplayFinished(bool ok);  // once the views show the run's end
 
  protected:
   void closeEvent(QCloseEvent* event) override;

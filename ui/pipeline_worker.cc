@@ -125,7 +125,6 @@ void PipelineWorker::Run(const RunRequest& request) {
   LowerThisThreadsPriority();
   auto result = std::make_shared<RunResult>();
   result->generation = request.generation;
-  emit Started(request.generation, static_cast<int>(request.session.frames.size()));
   Pipeline pipeline(request.options);
   pipeline.SetInterestPoint(request.interest_point_m);
   WorkerObserver observer(this, request, &pipeline);
@@ -133,7 +132,6 @@ void PipelineWorker::Run(const RunRequest& request) {
   result->ok = s.ok();
   result->cancelled = s.code() == StatusCode::kCancelled;
   result->message = QString::fromStdString(s.message());
-  result->interest_point_m = result->report.field.interest_point_m;
   if (s.ok()) observer.PublishScene();  // the final cloud, also when the run built no field
   emit Finished(result);
 }

@@ -54,7 +54,6 @@ struct RunResult {
   bool ok = false, cancelled = false;
   QString message;
   ReplayReport report;
-  std::optional<Eigen::Vector3d> interest_point_m;
 };
 
 class PipelineWorker : public QObject {
@@ -64,13 +63,12 @@ class PipelineWorker : public QObject {
   explicit PipelineWorker(QObject* parent = nullptr);
 
  public slots:
-  // On the worker's thread. Emits Started, then per frame FrameProcessed and Progress, a
+  // On the worker's thread. Emits per frame FrameProcessed and Progress, a
   // FieldUpdated and SceneUpdated every Pipeline::kFieldSnapshotFrames mapped frames, and
   // Finished once.
   void Run(const perch::ui::RunRequest& request);
 
  signals:
-  void Started(int generation, int frames);
   void FrameProcessed(int generation, std::shared_ptr<const perch::ui::FrameRecord> record);
   void FieldUpdated(int generation, std::shared_ptr<const perch::FieldSnapshot> field);
   void SceneUpdated(int generation, std::shared_ptr<const perch::ui::SceneSnapshot> scene);
