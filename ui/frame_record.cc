@@ -81,7 +81,6 @@ void FrameCache::Insert(std::shared_ptr<const FrameRecord> record) {
     auto it = records_.find(oldest);
     bytes_ -= it->second.record->bytes();
     records_.erase(it);
-    ++evicted_;
   }
 }
 

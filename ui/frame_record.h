@@ -69,19 +69,16 @@ class FrameCache {
   void Insert(std::shared_ptr<const FrameRecord> record);
   // Null when the frame was never processed or has been evicted; marks it recently used.
   std::shared_ptr<const FrameRecord> Find(int index);
-  bool Contains(int index) const { return records_.count(index) > 0; }
   void Clear();
   std::size_t size() const { return records_.size(); }
   std::size_t bytes() const { return bytes_; }
-  std::size_t evicted() const { return evicted_; }
-  int last_index() const { return records_.empty() ? -1 : records_.rbegin()->first; }
 
  private:
   struct Entry {
     std::shared_ptr<const FrameRecord> record;
     std::list<int>::iterator use;
   };
-  std::size_t budget_bytes_, bytes_ = 0, evicted_ = 0;
+  std::size_t budget_bytes_, bytes_ = 0;
   std::map<int, Entry> records_;
   std::list<int> uses_;  // most recently used first
 };

@@ -114,13 +114,16 @@ void ImageView::Render() {
   const FrameRecord* r = record_.get();
   const bool maps = r && r->has_pair && r->labels.size() == grey_.size();
   if (maps && overlay_ == Overlay::kLanding) {
+    // The colours by label once per frame, not per pixel (a frame is 360 k pixels).
+    QColor colour_of[static_cast<int>(LandingLabel::kSafe) + 1];
+    for (int l = 0; l <= static_cast<int>(LandingLabel::kSafe); ++l) colour_of[l] = LabelColour(static_cast<LandingLabel>(l));
+    const double a = kLabelOpacity;
     for (int v = 0; v < rgb.rows; ++v) {
       const uint8_t* label = r->labels.ptr<uint8_t>(v);
       cv::Vec3b* o = rgb.ptr<cv::Vec3b>(v);
       for (int u = 0; u < rgb.cols; ++u) {
-        if (label[u] == 0) continue;
-        const QColor c = LabelColour(static_cast<LandingLabel>(label[u]));
-        const double a = kLabelOpacity;
+        if (label[u] == 0 || label[u] > static_cast<int>(LandingLabel::kSafe)) continue;
+        const QColor& c = colour_of[label[u]];
         o[u] = cv::Vec3b(static_cast<uint8_t>(o[u][0] * (1 - a) + c.red() * a),
                          static_cast<uint8_t>(o[u][1] * (1 - a) + c.green() * a),
                          static_cast<uint8_t>(o[u][2] * (1 - a) + c.blue() * a));
