@@ -20,7 +20,7 @@
 namespace {
 
 // VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication
-// exists so every QOpenGLWidget (and the shared context) gets it.
+// exists so the 3D view's window (and the shared context) gets it.
 void SetDefaultSurfaceFormat() {
   QSurfaceFormat format;
   format.setRenderableType(QSurfaceFormat::OpenGL);
@@ -36,7 +36,7 @@ void SetDefaultSurfaceFormat() {
 // whole window and quits with 0 (1 when the file cannot be written or nothing rendered).
 void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
   constexpr int kTimeoutMs = 60000;  // software OpenGL on a loaded 2-core machine can be slow
-  window->scene_view()->update();  // a render after whatever the window shows now
+  window->scene_view()->RequestRender();  // a render after whatever the window shows now
   auto* timeout = new QTimer(window);
   timeout->setSingleShot(true);
   QObject::connect(timeout, &QTimer::timeout, window, [] {
@@ -49,7 +49,7 @@ void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
       [window, path, timeout] {
         timeout->stop();
         QTimer::singleShot(300, window, [window, path] {
-          const QPixmap shot = window->grab();
+          const QPixmap shot = window->Snapshot();
           if (shot.isNull() || !shot.save(path, "PNG")) {
             std::fprintf(stderr, "perch-gui: cannot write the screenshot %s\n", qPrintable(path));
             QApplication::exit(1);

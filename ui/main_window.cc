@@ -30,6 +30,7 @@
 #include <QInputDialog>
 #include <QListWidget>
 #include <QMimeData>
+#include <QPainter>
 #include <QProcess>
 #include <QPlainTextEdit>
 #include <QPushButton>
@@ -796,6 +797,14 @@ void MainWindow::dropEvent(QDropEvent* event) {
   QFileInfo info(urls.front().toLocalFile());
   OpenSessionReporting(info.isDir() ? info.absoluteFilePath() : info.absolutePath());  // a folder, or its session.json
   event->acceptProposedAction();
+}
+
+QPixmap MainWindow::Snapshot() {
+  QPixmap shot = grab();
+  if (!scene_view_->isVisible() || scene_view_->window() != this) return shot;  // hidden, or floating
+  QPainter painter(&shot);
+  painter.drawImage(QRect(scene_view_->mapTo(this, QPoint(0, 0)), scene_view_->size()), scene_view_->GrabScene());
+  return shot;
 }
 
 void MainWindow::ShowProgress(double fraction, const QString& stage) {

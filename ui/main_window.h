@@ -16,6 +16,7 @@
 #include <optional>
 
 #include <QMainWindow>
+#include <QPixmap>
 #include <QThread>
 
 #include <Eigen/Core>
@@ -62,6 +63,9 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   VtkView* scene_view() const { return scene_view_; }
+  // The whole window as it is on screen, the 3D view included (it is a native window, which
+  // QWidget::grab leaves out).
+  QPixmap Snapshot();
   ImageView* image_view() const { return image_view_; }
   LogPanel* log_panel() const { return log_panel_; }
   ParametersPanel* parameters_panel() const { return parameters_panel_; }

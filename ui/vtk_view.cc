@@ -8,6 +8,8 @@
 #include <unordered_map>
 
 #include <QMouseEvent>
+#include <QOpenGLWindow>
+#include <QVBoxLayout>
 #include <QPointer>
 #include <QTimer>
 #include <QWheelEvent>
@@ -276,16 +278,42 @@ struct VtkView::Impl {
   }
 };
 
-VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_unique<Impl>()) {
+// The native window VTK draws in. Its mouse and wheel events go to the VtkView's handlers (the
+// window fills the widget: their coordinates are the same), so a click reaches the same code
+// whether it lands on the window or is sent to the widget.
+class VtkView::Surface : public QOpenGLWindow {
+ public:
+  explicit Surface(VtkView* owner) : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate), owner_(owner) {}
+
+ protected:
+  void initializeGL() override { owner_->InitializeGl(); }
+  void resizeGL(int width, int height) override { owner_->ResizeGl(width, height); }
+  void paintGL() override { owner_->PaintGl(); }
+  void mousePressEvent(QMouseEvent* event) override { owner_->mousePressEvent(event); }
+  void mouseReleaseEvent(QMouseEvent* event) override { owner_->mouseReleaseEvent(event); }
+  void mouseMoveEvent(QMouseEvent* event) override { owner_->mouseMoveEvent(event); }
+  void wheelEvent(QWheelEvent* event) override { owner_->wheelEvent(event); }
+
+ private:
+  VtkView* owner_;
+};
+
+VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   setObjectName("vtkView");
-  setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
+  surface_ = new Surface(this);
+  QWidget* container = QWidget::createWindowContainer(surface_, this);
+  container->setObjectName("vtkViewSurface");
+  container->setFocusPolicy(Qt::StrongFocus);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(container);
 
   Impl& d = *impl_;
-  // Qt owns the OpenGL context and the framebuffer; VTK renders into whatever Qt has bound.
+  // Qt owns the OpenGL context and the window; VTK renders into whatever Qt has bound.
   d.window->SetOwnContext(false);
   d.window->SetFrameBlitModeToBlitToCurrent();
-  d.window->SetMultiSamples(0);  // QOpenGLWidget's framebuffer does the multisampling
+  d.window->SetMultiSamples(0);  // the window's own format does the multisampling
   d.window->AddRenderer(d.renderer);
   d.interactor->SetRenderWindow(d.window);
   d.interactor->SetInteractorStyle(d.style);
@@ -426,13 +454,26 @@ void VtkView::RemoveWarmUpProps() {
   for (vtkProp* p : d.warm_up) d.renderer->RemoveViewProp(p);
   d.warm_up.clear();
   d.field_bar->SetVisibility(d.field_cells > 0 && d.visible[static_cast<int>(SceneLayer::kField)]);
-  update();
+  RequestRender();
 }
 
 VtkView::~VtkView() {
-  makeCurrent();
-  impl_->window->Finalize();
-  doneCurrent();
+  // The surface (a grandchild) outlives this body: VTK frees its OpenGL objects in its context.
+  if (surface_->isValid()) {
+    surface_->makeCurrent();
+    impl_->window->Finalize();
+    surface_->doneCurrent();
+  }
+}
+
+void VtkView::RequestRender() { surface_->update(); }
+
+QWindow* VtkView::surface_window() const { return surface_; }
+
+QImage VtkView::GrabScene() {
+  QImage image = surface_->grabFramebuffer();
+  image.setDevicePixelRatio(surface_->devicePixelRatio());
+  return image;
 }
 
 void VtkView::ResetView() {
@@ -442,7 +483,7 @@ void VtkView::ResetView() {
   camera->SetViewUp(0, 0, 1);
   camera->SetViewAngle(40);
   impl_->renderer->ResetCameraClippingRange();
-  update();
+  RequestRender();
 }
 
 void VtkView::TopView() {
@@ -454,7 +495,7 @@ void VtkView::TopView() {
   double b[6];
   if (ContentBounds(b)) d.renderer->ResetCamera(b);  // straight down on the content, fitted
   d.renderer->ResetCameraClippingRange();
-  update();
+  RequestRender();
 }
 
 int VtkView::frames_rendered() const { return impl_->frames_rendered; }
@@ -538,7 +579,7 @@ void VtkView::FitAll() {
   d.axes->SetTotalLength(length, length, length);
   d.axes->SetCylinderRadius(0.01);
   d.renderer->ResetCameraClippingRange();
-  update();
+  RequestRender();
 }
 
 // VTK sizes text, points and lines in framebuffer pixels: at 200 % they would draw half as
@@ -564,7 +605,7 @@ void VtkView::ScaleForPixelRatio(double ratio) {
   SetPointSize(d.point_size);
 }
 
-void VtkView::initializeGL() {
+void VtkView::InitializeGl() {
   vtkGenericOpenGLRenderWindow* w = impl_->window;
   w->SetReadyForRendering(false);
   w->SetIsCurrent(true);
@@ -572,9 +613,9 @@ void VtkView::initializeGL() {
   w->SetReadyForRendering(true);
 }
 
-void VtkView::resizeGL(int width, int height) {
+void VtkView::ResizeGl(int width, int height) {
   // Qt passes device-independent pixels; the framebuffer has devicePixelRatio times as many.
-  const qreal ratio = devicePixelRatioF();
+  const qreal ratio = surface_->devicePixelRatio();
   ScaleForPixelRatio(ratio);
   const int w = static_cast<int>(width * ratio + 0.5);
   const int h = static_cast<int>(height * ratio + 0.5);
@@ -582,7 +623,7 @@ void VtkView::resizeGL(int width, int height) {
   impl_->interactor->SetSize(w, h);
 }
 
-void VtkView::paintGL() {
+void VtkView::PaintGl() {
   vtkGenericOpenGLRenderWindow* w = impl_->window;
   w->SetIsCurrent(true);
   // Qt and VTK share the context: VTK's cached state must be re-read and Qt's restored.
@@ -623,7 +664,7 @@ void VtkView::ForwardMouse(QMouseEvent* event, bool press) {
       return;
   }
   impl_->interactor->InvokeEvent(vtk_event, nullptr);
-  update();
+  RequestRender();
 }
 
 void VtkView::mousePressEvent(QMouseEvent* event) {
@@ -649,7 +690,7 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
   }
   SetEventPosition(event->position(), event->modifiers());
   impl_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent, nullptr);
-  update();
+  RequestRender();
 }
 
 void VtkView::wheelEvent(QWheelEvent* event) {
@@ -659,7 +700,7 @@ void VtkView::wheelEvent(QWheelEvent* event) {
   const int steps = event->angleDelta().y();
   if (steps > 0) i->InvokeEvent(vtkCommand::MouseWheelForwardEvent, nullptr);
   if (steps < 0) i->InvokeEvent(vtkCommand::MouseWheelBackwardEvent, nullptr);
-  update();
+  RequestRender();
 }
 
 void VtkView::ShowScene(std::shared_ptr<const SceneSnapshot> scene) {
@@ -680,7 +721,7 @@ void VtkView::ShowScene(std::shared_ptr<const SceneSnapshot> scene) {
   if (d.visible[static_cast<int>(SceneLayer::kVoxels)]) ShowVoxels();
   d.Apply(SceneLayer::kCloud, d.point_count > 0);
   d.Apply(SceneLayer::kVoxels, !d.voxel_centres.empty());
-  update();
+  RequestRender();
 }
 
 void VtkView::ClearCloud() {
@@ -690,7 +731,7 @@ void VtkView::ClearCloud() {
   d.point_count = 0;
   d.voxel_centres.clear();
   d.Apply(SceneLayer::kVoxels, false);
-  update();
+  RequestRender();
 }
 
 void VtkView::ShowVoxels() {
@@ -758,7 +799,7 @@ void VtkView::RecolourCloud() {
   Impl& d = *impl_;
   UpdateHeightScale();
   for (Impl::Chunk& c : d.chunks) SetMapperInput(c.actor, d.ChunkData(c));
-  update();
+  RequestRender();
 }
 
 void VtkView::SetReplayRunning(bool running) {
@@ -778,7 +819,7 @@ void VtkView::RefineOneChunk() {
     c.thinned = false;
     d.MakeChunkActor(&c);
     c.actor->SetVisibility(d.visible[static_cast<int>(SceneLayer::kCloud)]);
-    update();
+    RequestRender();
     return;
   }
   d.refine->stop();  // all chunks whole
@@ -860,7 +901,7 @@ void VtkView::ShowSite(const std::optional<LandingSite>& site) {
   if (site) SetSphere(d.site, site->cell.position_m + Eigen::Vector3d(0, 0, 0.1), 0.15);
   d.has_site = site.has_value();
   d.Apply(SceneLayer::kSite, d.has_site);
-  update();
+  RequestRender();
 }
 
 void VtkView::ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m) {
@@ -868,7 +909,7 @@ void VtkView::ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m) {
   if (point_m) SetSphere(d.interest, *point_m, 0.12);
   d.has_interest = point_m.has_value();
   d.Apply(SceneLayer::kInterest, d.has_interest);
-  update();
+  RequestRender();
 }
 
 void VtkView::ShowCamera(const Pose& world_from_camera, double focal_px, int width, int height) {
@@ -910,7 +951,7 @@ void VtkView::ShowCamera(const Pose& world_from_camera, double focal_px, int wid
   }
   d.vehicle_m = c;
   d.has_camera = true;
-  update();
+  RequestRender();
 }
 
 void VtkView::SetCloudColouring(CloudColouring colouring) {
@@ -923,7 +964,7 @@ void VtkView::SetPointSize(double pixels) {
   for (Impl::Chunk& c : impl_->chunks) {
     c.actor->GetProperty()->SetPointSize(static_cast<float>(pixels * impl_->pixel_ratio));
   }
-  update();
+  RequestRender();
 }
 
 void VtkView::SetLayerVisible(SceneLayer layer, bool visible) {
@@ -945,7 +986,7 @@ void VtkView::SetLayerVisible(SceneLayer layer, bool visible) {
     case SceneLayer::kGrid: break;
   }
   d.Apply(layer, content);
-  update();
+  RequestRender();
 }
 
 bool VtkView::layer_visible(SceneLayer layer) const { return impl_->visible[static_cast<int>(layer)]; }

@@ -1,6 +1,13 @@
-// The 3D scene view: VTK rendering inside a QOpenGLWidget through vtkGenericOpenGLRenderWindow.
-// Debian's VTK Qt modules are Qt 5 builds, so the Qt 6 bridge is written here (design.md,
-// platform facts). VTK headers stay in the .cc: they are slow to compile.
+// The 3D scene view: VTK rendering through vtkGenericOpenGLRenderWindow into a native OpenGL
+// window (a QOpenGLWindow) that the widget holds in a window container. Debian's VTK Qt modules
+// are Qt 5 builds, so the Qt 6 bridge is written here (design.md, platform facts). VTK headers
+// stay in the .cc: they are slow to compile.
+//
+// Why a native window and not a QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole main
+// window with OpenGL on every repaint of any widget; without a GPU (Mesa's software OpenGL) each
+// composition of a 1920×1200 window took 12–35 ms, several times a frame, and the GUI thread
+// stalled for 60–150 ms during a replay. In its own window the scene renders only when it
+// changes and the widgets around it flush as plain images.
 //
 // Mouse: left drag orbits, middle drag (or Shift + left) pans, right drag or the wheel zooms.
 //
@@ -14,7 +21,10 @@
 #include <optional>
 #include <vector>
 
-#include <QOpenGLWidget>
+#include <QImage>
+#include <QWidget>
+
+class QWindow;
 #include <QPoint>
 
 #include <Eigen/Core>
@@ -35,7 +45,7 @@ enum class SceneLayer { kCloud, kVoxels, kField, kCandidates, kSite, kInterest, 
 constexpr int kSceneLayerCount = 9;
 const char* SceneLayerName(SceneLayer layer);  // "Point cloud", …
 
-class VtkView : public QOpenGLWidget {
+class VtkView : public QWidget {
   Q_OBJECT
 
  public:
@@ -87,6 +97,14 @@ class VtkView : public QOpenGLWidget {
   int cloud_points() const;
   int field_cells() const;  // drawn
   int candidate_count() const;  // the field's candidates (the best 100 are drawn)
+  // The scene as it is on screen (device pixels, with the device pixel ratio set): a native
+  // window is not part of QWidget::grab, so window snapshots paint this over the view's place.
+  QImage GrabScene();
+  // A repaint of the scene on the next turn of the event loop (QWidget::update repaints only
+  // the widget around the native window).
+  void RequestRender();
+  // The native window the scene draws in: where the analyst's mouse events arrive.
+  QWindow* surface_window() const;
 
  signals:
   void FrameRendered();
@@ -94,15 +112,16 @@ class VtkView : public QOpenGLWidget {
   void PointPicked(double x_m, double y_m, double z_m);
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int width, int height) override;
-  void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
 
  private:
+  class Surface;  // the native OpenGL window (in the .cc); it calls the three below
+  void InitializeGl();
+  void ResizeGl(int width, int height);
+  void PaintGl();
   void SetEventPosition(const QPointF& position, Qt::KeyboardModifiers modifiers);
   void ForwardMouse(QMouseEvent* event, bool press);
   void RecolourCloud();
@@ -115,6 +134,7 @@ class VtkView : public QOpenGLWidget {
   void ShowVoxels();
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Surface* surface_ = nullptr;  // owned by its window container, a child of this widget
 };
 
 }  // namespace perch::ui

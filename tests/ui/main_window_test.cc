@@ -11,6 +11,7 @@
 #include <QSpinBox>
 #include <QTest>
 #include <QWheelEvent>
+#include <QWindow>
 
 #include <filesystem>
 
@@ -44,10 +45,13 @@ TEST_F(MainWindowTest, SceneViewRendersWhenShown) {
   // Interaction repaints: an orbit drag must produce further frames.
   const int before = window.scene_view()->frames_rendered();
   VtkView* view = window.scene_view();
+  // On the native window the scene draws in, where the analyst's mouse events arrive.
+  QWindow* surface = view->surface_window();
   const QPoint c = view->rect().center();
-  QTest::mousePress(view, Qt::LeftButton, {}, c);
-  QTest::mouseMove(view, c + QPoint(40, 10));
-  QTest::mouseRelease(view, Qt::LeftButton, {}, c + QPoint(40, 10));
+  QTest::mousePress(surface, Qt::LeftButton, {}, c);
+  QTest::mouseMove(surface, c + QPoint(40, 10));
+  QTest::mouseRelease(surface, Qt::LeftButton, {}, c + QPoint(40, 10));
+  EXPECT_TRUE(view->camera_moved());  // the drag reached the view's handlers
   EXPECT_TRUE(QTest::qWaitFor([&] { return view->frames_rendered() > before; }, 10000));
 }
 

@@ -11,6 +11,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QPlainTextEdit>
+#include <QWindow>
 #include <QSignalSpy>
 #include <QTest>
 #include <QTimer>
@@ -214,7 +215,8 @@ TEST_F(ReplayWindowTest, AClickPlacesTheInterestPointAndTheSiteFollows) {
   QPoint at;
   ASSERT_TRUE(view->ProjectToView(target.position_m, &at));
   const int edits = window_->undo_stack()->count();
-  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
+  // On the native window the scene draws in, where a real click arrives.
+  QTest::mouseClick(view->surface_window(), Qt::LeftButton, Qt::NoModifier, at);
   ASSERT_EQ(window_->undo_stack()->count(), edits + 1);
   ASSERT_TRUE(window_->interest_point().has_value());
   const Eigen::Vector3d picked = *window_->interest_point();
