@@ -405,8 +405,8 @@ VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   ResetView();
 }
 
-// One point with a colour (the cloud, the candidates), one degenerate quad with colours (the
-// field), a sphere (the site) and the scale bar: nothing shows (the quad has no
+// One point with a colour (the cloud), one of the actor's colour (the candidates), one
+// degenerate quad with colours (the field), a sphere (the site) and the scale bar: nothing shows (the quad has no
 // area, the point sits under the axes' origin), but their shaders are built.
 void VtkView::AddWarmUpProps() {
   Impl& d = *impl_;
@@ -440,11 +440,15 @@ void VtkView::AddWarmUpProps() {
   sphere_mapper->SetInputConnection(sphere->GetOutputPort());
   auto ball = vtkSmartPointer<vtkActor>::New();
   ball->SetMapper(sphere_mapper);
-  for (vtkActor* a : {static_cast<vtkActor*>(cloud), field.Get(), ball.Get()}) {
+  // Points of one colour without scalars (the candidates): a shader of their own.
+  auto marks = vtkSmartPointer<vtkActor>::New();
+  SetMapperInput(marks, PointsPolyData({Eigen::Vector3f::Zero()}));
+  marks->GetProperty()->LightingOff();
+  for (vtkActor* a : {static_cast<vtkActor*>(cloud), field.Get(), ball.Get(), marks.Get()}) {
     a->PickableOff();
     d.renderer->AddActor(a);
   }
-  d.warm_up = {cloud, field, ball};
+  d.warm_up = {cloud, field, ball, marks};
   d.field_bar->VisibilityOn();
 }
 
