@@ -7,7 +7,6 @@
 #include <QCommandLineParser>
 #include <QPixmap>
 #include <QStatusBar>
-#include <QSurfaceFormat>
 #include <QTimer>
 
 #include "engine/core/version.h"
@@ -18,19 +17,6 @@
 #include "ui/vtk_view.h"
 
 namespace {
-
-// VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication
-// exists so the 3D view's window (and the shared context) gets it.
-void SetDefaultSurfaceFormat() {
-  QSurfaceFormat format;
-  format.setRenderableType(QSurfaceFormat::OpenGL);
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setStencilBufferSize(8);
-  format.setSamples(4);
-  QSurfaceFormat::setDefaultFormat(format);
-}
 
 // Waits for the 3D view's first completed frame, then for the event loop to settle, grabs the
 // whole window and quits with 0 (1 when the file cannot be written or nothing rendered).
@@ -66,7 +52,7 @@ void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
 
 int main(int argc, char** argv) {
   perch::ui::TuneAllocatorForResponsiveness();
-  SetDefaultSurfaceFormat();
+  perch::ui::SetSceneSurfaceFormat();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("Perch");
   QApplication::setApplicationName("perch-gui");

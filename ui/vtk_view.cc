@@ -9,6 +9,7 @@
 
 #include <QMouseEvent>
 #include <QOpenGLWindow>
+#include <QSurfaceFormat>
 #include <QVBoxLayout>
 #include <QPointer>
 #include <QTimer>
@@ -167,6 +168,17 @@ void SetMapperInput(vtkActor* actor, vtkPolyData* data) {
   actor->SetMapper(mapper);
 }
 }  // namespace
+
+void SetSceneSurfaceFormat() {
+  QSurfaceFormat format;
+  format.setRenderableType(QSurfaceFormat::OpenGL);
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(format);
+}
 
 const char* SceneLayerName(SceneLayer layer) {
   switch (layer) {

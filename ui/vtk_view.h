@@ -45,6 +45,11 @@ enum class SceneLayer { kCloud, kVoxels, kField, kCandidates, kSite, kInterest, 
 constexpr int kSceneLayerCount = 9;
 const char* SceneLayerName(SceneLayer layer);  // "Point cloud", …
 
+// The OpenGL format the view needs (VTK's OpenGL2 backend: a 3.2 core profile, depth, stencil,
+// 4x multisampling), as the default for every window: call before the QApplication exists.
+// perch-gui and the GUI tests both call it, so the tests draw what the analyst sees.
+void SetSceneSurfaceFormat();
+
 class VtkView : public QWidget {
   Q_OBJECT
 

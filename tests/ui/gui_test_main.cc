@@ -4,18 +4,14 @@
 
 #include <QApplication>
 #include <QStandardPaths>
-#include <QSurfaceFormat>
 
 #include "ui/process_tuning.h"
+#include "ui/vtk_view.h"
 
 int main(int argc, char** argv) {
   perch::ui::TuneAllocatorForResponsiveness();  // as perch-gui's main does
   ::testing::InitGoogleTest(&argc, argv);
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
+  perch::ui::SetSceneSurfaceFormat();  // as perch-gui's main does
   QStandardPaths::setTestModeEnabled(true);
   QApplication app(argc, argv);
   QApplication::setOrganizationName("PerchTest");
