@@ -2,7 +2,9 @@
 // with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply, and with
 // --write-maps each stereo frame's landing map and confidence map as
 // DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index);
-// --interest X,Y,Z moves the point the landing site is chosen near.
+// --interest X,Y,Z moves the point the landing site is chosen near; --first-frame N starts the
+// work at frame index N (the frames before it only tracked: what the GUI's "apply from this
+// frame" runs).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -26,6 +28,7 @@ struct ReplayArgs {
   std::string options_file;
   bool write_maps = false;
   std::string interest;  // "X,Y,Z" in the world frame, m
+  int first_frame = 0;   // Pipeline::SetFirstFrame
 };
 
 // "X,Y,Z" (metres, the session's world frame) -> the point; false when it is not three numbers.
@@ -82,7 +85,14 @@ int RunReplay(const ReplayArgs& args) {
     std::cerr << "perch replay: " << args.session << ": not a valid session\n";
     return kExitFailure;
   }
+  const int frames = static_cast<int>(session->frames.size());
+  if (args.first_frame < 0 || args.first_frame >= frames) {
+    std::cerr << "perch replay: --first-frame " << args.first_frame << ": the session " << args.session << " has frames 0 to "
+              << frames - 1 << "\n";
+    return kExitFailure;
+  }
   Pipeline pipeline(options);
+  pipeline.SetFirstFrame(args.first_frame);
   if (!args.interest.empty()) {
     Eigen::Vector3d interest;
     if (!ParsePoint(args.interest, &interest)) {
@@ -138,6 +148,8 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_flag("--write-maps", args->write_maps, "Write each stereo frame's landing and confidence maps as PNG into DIR/maps");
   cmd->add_option("--interest", args->interest,
                   "The point the vehicle must watch, X,Y,Z in metres (world frame); default: the session's suggested one");
+  cmd->add_option("--first-frame", args->first_frame,
+                  "Start the work at this frame index (0-based); the frames before it are only tracked, so it pairs as in a whole run");
   return {cmd, [args]() { return RunReplay(*args); }};
 }
 

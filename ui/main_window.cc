@@ -1,5 +1,6 @@
 #include "ui/main_window.h"
 
+#include <algorithm>
 #include <utility>
 
 #include <QAction>
@@ -116,9 +117,10 @@ MainWindow::MainWindow(bool persist_layout, QWidget* parent)
     if (auto level = ParseLogLevel(options.run.log_level)) SetLogLevel(*level);
     if (applying_workspace_) return;
     MarkDirty();
-    // New perception or field options: run again; the timeline stays where the analyst is
-    // and the cached frames are replaced as the new run reaches them.
-    if (session_) StartReplay();
+    // New perception or field options: run again from the frame the analyst is on (the
+    // frames before it keep their results); the cached frames after it are replaced as the
+    // new run reaches them.
+    if (session_) StartReplay(timeline_->current_frame());
   });
   display_timer_ = new QTimer(this);
   display_timer_->setSingleShot(true);
@@ -374,6 +376,7 @@ bool MainWindow::OpenSession(const QString& folder, QString* problems) {
   setWindowTitle(QString("Perch — %1").arg(QFileInfo(folder).fileName()));
   cache_.Clear();
   processed_ = 0;
+  current_options_from_ = 0;
   field_.reset();
   site_.reset();
   last_result_.reset();
@@ -494,10 +497,13 @@ void MainWindow::RunCliThenOpen(const QStringList& args, const QString& folder, 
   process->start();
 }
 
-bool MainWindow::StartReplay() {
+bool MainWindow::StartReplay(int first_frame) {
   if (!session_) return false;
   CancelReplay();
+  // Only from a frame the earlier runs reached: the ones before it must have their results.
+  first_frame = std::max(0, std::min({first_frame, processed_, static_cast<int>(session_->frames.size()) - 1}));
   RunRequest request;
+  request.first_frame = first_frame;
   request.session = *session_;
   request.options = parameters_panel_->applied();
   request.interest_point_m = interest_m_;
@@ -505,9 +511,10 @@ bool MainWindow::StartReplay() {
   cancel_ = CancelToken();
   request.cancel = cancel_;
   running_ = true;
-  processed_ = 0;
+  processed_ = first_frame;
+  current_options_from_ = first_frame;
   ClearPendingViewUpdates();
-  timeline_->SetProcessedFrames(0);
+  timeline_->SetProcessedFrames(first_frame);
   cancel_button_->show();
   scene_view_->SetReplayRunning(true);
   ShowProgress(0, tr("starting"));
@@ -625,8 +632,9 @@ void MainWindow::FinishRun(std::shared_ptr<const RunResult> result) {
     PERCH_LOG(kError, "gui") << result->message.toStdString();
   } else {
     const ReplayReport& r = result->report;
-    stage_label_->setText(tr("Replayed: %1 stereo pairs of %2 frames, %3 candidate sites")
-                              .arg(r.stereo.pairs_used).arg(r.stereo.frames).arg(r.field.candidates.size()));
+    const QString from = r.first_frame > 0 ? tr(" from frame %1 on (the earlier frames keep their results)").arg(r.first_frame + 1) : QString();
+    stage_label_->setText(tr("Replayed%1: %2 stereo pairs of %3 frames, %4 candidate sites")
+                              .arg(from).arg(r.stereo.pairs_used).arg(r.stereo.frames).arg(r.field.candidates.size()));
   }
   emit ReplayFinished(result->ok);
 }
@@ -651,13 +659,15 @@ void MainWindow::ShowFrame(int index) {
   image_view_->ShowFrame(grey, record);
   ScheduleViewUpdate();  // the frustum on the next tick: the two views then repaint apart
   // What the frame holds, until the cursor asks about a pixel.
+  const QString earlier = record && index < current_options_from_ ? tr(" (processed with earlier parameters)") : QString();
   if (!record) {
     inspector_->setText(tr("Frame %1 is not processed yet").arg(index + 1));
   } else if (!record->has_pair) {
-    inspector_->setText(tr("Frame %1: no stereo pair: %2").arg(index + 1).arg(QString::fromStdString(record->reject_reason)));
+    inspector_->setText(tr("Frame %1%2: no stereo pair: %3").arg(index + 1).arg(earlier, QString::fromStdString(record->reject_reason)));
   } else {
-    inspector_->setText(tr("Frame %1, paired with frame %2; %3 — hover to inspect a pixel")
+    inspector_->setText(tr("Frame %1%2, paired with frame %3; %4 — hover to inspect a pixel")
                             .arg(index + 1)
+                            .arg(earlier)
                             .arg(record->reference + 1)
                             .arg(record->has_best ? tr("best confidence %1").arg(record->best_confidence, 0, 'f', 2)
                                                   : tr("no safe pixel")));

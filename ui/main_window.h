@@ -95,9 +95,11 @@ class MainWindow : public QMainWindow {
   bool OpenSession(const QString& folder, QString* problems);
 
  public slots:
-  // Replays the open session with the applied options from the first frame (a running replay is
-  // cancelled first). False without a session.
-  bool StartReplay();
+  // Replays the open session with the applied options (a running replay is cancelled first),
+  // from `first_frame` on: the frames before it keep what the earlier runs found, and the
+  // reconstruction and the field start again there (Pipeline::SetFirstFrame). False without a
+  // session.
+  bool StartReplay(int first_frame = 0);
   void CancelReplay();
   // Shows a frame in every view (the timeline's current frame).
   void ShowFrame(int index);
@@ -187,7 +189,8 @@ class MainWindow : public QMainWindow {
   CancelToken cancel_;
   bool running_ = false;
   FrameCache cache_;
-  int processed_ = 0;  // frames 0 .. processed_ - 1 reported by the current run
+  int processed_ = 0;  // frames 0 .. processed_ - 1 reported by the current run (or before it)
+  int current_options_from_ = 0;  // the frames before it were processed with earlier options
   std::shared_ptr<const FieldSnapshot> field_;
   std::optional<Eigen::Vector3d> interest_m_;
   std::optional<LandingSite> site_;

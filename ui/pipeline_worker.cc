@@ -127,6 +127,7 @@ void PipelineWorker::Run(const RunRequest& request) {
   result->generation = request.generation;
   Pipeline pipeline(request.options);
   pipeline.SetInterestPoint(request.interest_point_m);
+  pipeline.SetFirstFrame(request.first_frame);
   WorkerObserver observer(this, request, &pipeline);
   const Status s = pipeline.Replay(request.session, &observer, request.cancel, &result->report);
   result->ok = s.ok();

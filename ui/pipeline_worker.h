@@ -45,6 +45,7 @@ struct RunRequest {
   std::optional<Eigen::Vector3d> interest_point_m;
   int generation = 0;  // echoed in every signal, so results of an abandoned run can be told apart
   CancelToken cancel;  // the caller keeps a copy: Cancel() on it stops the run at its next frame
+  int first_frame = 0;  // where the work starts (Pipeline::SetFirstFrame); 0: the whole session
   double display_voxel_m = 0.04;           // the 3D view's cloud: one point per voxel of this size
   std::size_t display_point_budget = 1500000;  // and at most this many points
 };

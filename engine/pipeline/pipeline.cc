@@ -110,15 +110,27 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
   double baseline_sum = 0, reprojection_sum = 0;
   std::vector<double> row_offsets_px;
   const int n = static_cast<int>(session.frames.size());
-  for (int i = 0; i < n; ++i) {
+  const int first = std::min(first_frame_, n);
+  report->first_frame = first;
+  auto decode = [&](int i, cv::Mat* image) {
+    const auto read_start = std::chrono::steady_clock::now();
+    const Status s = DecodeImage((std::filesystem::path(session.folder) / session.frames[i].image).string(), true, image);
+    report->timings_ms["decode"].push_back(MillisecondsSince(read_start));
+    return s;
+  };
+  // Before the first frame: the frame list only (see SetFirstFrame).
+  for (int i = std::max(0, first - options_.stereo.frame_list_length); i < first; ++i) {
+    if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
+    cv::Mat image;
+    if (Status s = decode(i, &image); !s.ok()) return s;
+    front.Remember(i, image, session.frames[i].world_from_camera);
+    if (observer) observer->OnProgress(0, "tracking up to frame " + std::to_string(first + 1));
+  }
+  for (int i = first; i < n; ++i) {
     if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
     const Frame& frame = session.frames[i];
     cv::Mat image;
-    const auto read_start = std::chrono::steady_clock::now();
-    Status s = DecodeImage((std::filesystem::path(session.folder) / frame.image).string(), true, &image);
-    if (!s.ok()) return s;
-    report->timings_ms["decode"].push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start).count());
+    if (Status s = decode(i, &image); !s.ok()) return s;
     const StereoPair pair = front.Process(i, image, frame.world_from_camera);
     ++stereo.frames;
     report->timings_ms["stereo_front_end"].push_back(pair.timings.total_ms());
@@ -163,7 +175,7 @@ Status Pipeline::Replay(const Session& session, PipelineObserver* observer, cons
     }
     if (observer) {
       observer->OnFrame(FrameResult{i, frame.timestamp_s, &pair, pair.valid ? &map : nullptr});
-      observer->OnProgress((i + 1.0) / n, "stereo");
+      observer->OnProgress((i + 1.0 - first) / (n - first), "stereo");
     }
   }
   stereo.baseline_m_mean = stereo.pairs_used ? baseline_sum / stereo.pairs_used : std::nan("");
@@ -230,7 +242,8 @@ std::string ReplayReportToJson(const ReplayReport& r) {
   for (const auto& [stage, samples] : r.timings_ms) {
     timing[stage] = {{"median", Number(Median(samples))}, {"samples", samples.size()}};
   }
-  Json doc{{"session", r.session}, {"session_name", r.session_name}, {"stereo", stereo}, {"landing", landing}};
+  Json doc{{"session", r.session},   {"session_name", r.session_name}, {"first_frame", r.first_frame},
+           {"stereo", stereo},         {"landing", landing}};
   if (r.evaluation.has_ground_truth) {
     const LandingEvaluation& e = r.evaluation;
     doc["evaluation"] = {{"frames_visible", e.frames_visible},

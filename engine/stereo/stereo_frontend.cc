@@ -74,20 +74,37 @@ StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& o
   }
 }
 
-StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& world_from_camera) {
-  StereoPair pair;
-  pair.current = index;
+StereoFrontEnd::Entry StereoFrontEnd::Prepare(int index, const cv::Mat& image, const Pose& world_from_camera,
+                                              StereoTimings* timings) {
   auto start = std::chrono::steady_clock::now();
   Entry entry{index, world_from_camera, {}, {}};
   if (map_x_.empty()) entry.undistorted = image;
   else cv::remap(image, entry.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  pair.timings.undistort_ms = MillisecondsSince(start);
-
+  timings->undistort_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   entry.tracks = tracker_.Track(entry.undistorted);
-  pair.timings.track_ms = MillisecondsSince(start);
+  timings->track_ms = MillisecondsSince(start);
+  return entry;
+}
 
-  start = std::chrono::steady_clock::now();
+void StereoFrontEnd::Keep(Entry entry) {
+  frames_.push_back(std::move(entry));
+  while (static_cast<int>(frames_.size()) > options_.frame_list_length) frames_.pop_front();
+}
+
+StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& world_from_camera) {
+  return Step(index, image, world_from_camera, /*dense=*/true);
+}
+
+void StereoFrontEnd::Remember(int index, const cv::Mat& image, const Pose& world_from_camera) {
+  Step(index, image, world_from_camera, /*dense=*/false);
+}
+
+StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense) {
+  StereoPair pair;
+  pair.current = index;
+  Entry entry = Prepare(index, image, world_from_camera, &pair.timings);
+  auto start = std::chrono::steady_clock::now();
   const Entry* reference = nullptr;
   const bool selected = SelectReference(entry, &pair, &reference);
   pair.timings.select_ms = MillisecondsSince(start);
@@ -101,23 +118,32 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
     } else {
       pair.motion = *motion;
       UpdateScale(&pair);
-      start = std::chrono::steady_clock::now();
-      Rectify(*reference, entry, &pair);
-      pair.timings.rectify_ms = MillisecondsSince(start);
-      start = std::chrono::steady_clock::now();
-      pair.min_disparity_px = GroundMinDisparity(pair);
-      matcher_.Compute(pair.left, pair.right, &pair.disparity, pair.min_disparity_px);
-      pair.timings.match_ms = MillisecondsSince(start);
-      start = std::chrono::steady_clock::now();
-      Triangulate(&pair);
-      pair.timings.triangulate_ms = MillisecondsSince(start);
-      pair.valid = true;
+      if (dense) {
+        Densify(*reference, entry, &pair);
+      } else {
+        pair.world_from_reference = reference->world_from_camera;  // what Rectify would set
+      }
+      // Without the dense part too: the relief and the scale filter learn from the tracks as
+      // in a whole run, and later frames select their references with them.
       UpdateRelief(pair);
     }
   }
-  frames_.push_back(std::move(entry));
-  while (static_cast<int>(frames_.size()) > options_.frame_list_length) frames_.pop_front();
+  Keep(std::move(entry));
   return pair;
+}
+
+void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, StereoPair* pair) {
+  auto start = std::chrono::steady_clock::now();
+  Rectify(reference, current, pair);
+  pair->timings.rectify_ms = MillisecondsSince(start);
+  start = std::chrono::steady_clock::now();
+  pair->min_disparity_px = GroundMinDisparity(*pair);
+  matcher_.Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
+  pair->timings.match_ms = MillisecondsSince(start);
+  start = std::chrono::steady_clock::now();
+  Triangulate(pair);
+  pair->timings.triangulate_ms = MillisecondsSince(start);
+  pair->valid = true;
 }
 
 bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const {

@@ -100,6 +100,12 @@ class StereoFrontEnd {
   StereoFrontEnd(const CameraModel& camera, const StereoOptions& options);
   // `image`: the raw 8-bit grey frame; `world_from_camera`: the estimator's pose.
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
+  // Process without the dense part: undistorts and tracks the frame, selects its reference and
+  // estimates the relative motion (so the scale filter and the relief learn as in a whole run),
+  // keeps it in the frame list, but rectifies, matches and triangulates nothing. For starting a
+  // replay part way through a session: the frames before its first one prepare the state the
+  // first one is processed in (about a tenth of Process's time).
+  void Remember(int index, const cv::Mat& image, const Pose& world_from_camera);
   // The ideal pinhole of the undistorted frames.
   const Eigen::Matrix3d& K() const { return K_; }
   // The scene's relief as last measured (see StereoOptions::target_depth_accuracy_m).
@@ -112,6 +118,11 @@ class StereoFrontEnd {
     cv::Mat undistorted;
     TrackedFrame tracks;
   };
+  StereoPair Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense);
+  // Rectifies, matches and triangulates a pair whose motion is known; it is then valid.
+  void Densify(const Entry& reference, const Entry& current, StereoPair* pair);
+  Entry Prepare(int index, const cv::Mat& image, const Pose& world_from_camera, StereoTimings* timings);
+  void Keep(Entry entry);  // at the end of the frame list, dropping what falls off its start
   bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
   void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;

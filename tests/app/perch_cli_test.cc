@@ -171,6 +171,20 @@ TEST(PerchCliTest, ReplayWritesLandingMapsAndRefusesAnOutputThatIsAFile) {
     EXPECT_THAT(bad.output, HasSubstr("--interest " + std::string(bad_point))) << bad.output;
     EXPECT_FALSE(std::filesystem::exists(dir.File("bad") + "/report.json"));
   }
+  // --first-frame: the work starts there (the report says so); a frame the session lacks is
+  // refused with the session's range, nothing written.
+  CommandResult part = Perch("replay " + session + " --out " + dir.File("part") + " --first-frame 30");
+  ASSERT_EQ(part.exit_code, 0) << part.output;
+  const auto part_report = nlohmann::json::parse(testing::ReadAll(dir.File("part") + "/report.json"));
+  EXPECT_EQ(part_report["first_frame"], 30);
+  EXPECT_EQ(part_report["stereo"]["frames"], 10);
+  for (const char* bad_frame : {"-1", "40"}) {
+    CommandResult bad = Perch("replay " + session + " --out " + dir.File("bad") + " --first-frame " + bad_frame);
+    EXPECT_EQ(bad.exit_code, 1) << bad_frame;
+    EXPECT_THAT(bad.output, HasSubstr("--first-frame " + std::string(bad_frame) + ": the session")) << bad.output;
+    EXPECT_THAT(bad.output, HasSubstr("has frames 0 to 39")) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.File("bad") + "/report.json"));
+  }
   int landing = 0, confidence = 0;
   for (const auto& entry : std::filesystem::directory_iterator(out + "/maps")) {
     const std::string name = entry.path().filename().string();

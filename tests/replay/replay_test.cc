@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
@@ -216,6 +217,48 @@ TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
   EXPECT_THAT(observer.seen, ::testing::Each(1));
   EXPECT_EQ(observer.seen.size(), 3u);
   EXPECT_EQ(cv::getNumThreads(), 2) << "restored after the run";
+}
+
+// A replay started part way through: the frames before its first one are only tracked, so the
+// first frame pairs with the reference a whole run pairs it with; nothing before it is reported.
+TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
+  ValidationReport validation;
+  const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
+  ASSERT_TRUE(session.has_value());
+  struct Pairs : PipelineObserver {
+    std::map<int, int> reference;  // frame -> the frame it paired with, -1: no pair
+    void OnFrame(const FrameResult& frame) override {
+      reference[frame.index] = frame.stereo->valid ? frame.stereo->reference : -1;
+    }
+  };
+  Pairs whole, part;
+  ReplayReport whole_report, part_report;
+  ASSERT_TRUE(Pipeline(PipelineOptions{}).Replay(*session, &whole, CancelToken(), &whole_report).ok());
+  // The first frame of the part run: one that a whole run pairs, well into the flight.
+  int first = -1;
+  for (const auto& [frame, reference] : whole.reference) {
+    if (frame >= 45 && reference >= 0) {
+      first = frame;
+      break;
+    }
+  }
+  ASSERT_GE(first, 0);
+  Pipeline pipeline(PipelineOptions{});
+  pipeline.SetFirstFrame(first);
+  ASSERT_TRUE(pipeline.Replay(*session, &part, CancelToken(), &part_report).ok());
+  EXPECT_EQ(part_report.first_frame, first);
+  EXPECT_EQ(part_report.stereo.frames, 90 - first);
+  ASSERT_FALSE(part.reference.empty());
+  EXPECT_EQ(part.reference.begin()->first, first);  // nothing reported before it
+  EXPECT_EQ(part.reference.at(first), whole.reference.at(first));
+  // From there on both runs map the same frames (the part run's tracks began later: the
+  // reference of a pair may differ, the pairing does not).
+  int both = 0, only_one = 0;
+  for (int i = first; i < 90; ++i) ((whole.reference.at(i) >= 0) == (part.reference.at(i) >= 0) ? both : only_one)++;
+  EXPECT_LE(only_one, (90 - first) / 10) << both;
+  EXPECT_GT(part_report.cloud_points, 0u);
+  EXPECT_LT(part_report.cloud_points, whole_report.cloud_points);  // the frames before it add nothing
+  EXPECT_EQ(ReplayReportToJson(part_report).find("\"first_frame\": " + std::to_string(first)) != std::string::npos, true);
 }
 
 }  // namespace

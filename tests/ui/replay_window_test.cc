@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QFile>
 #include <QPlainTextEdit>
 #include <QWindow>
@@ -285,6 +287,51 @@ TEST_F(ReplayWindowTest, TheGuiSiteIsTheReplaySite) {
   EXPECT_EQ(window_->site()->cell.position_m, report.field.site->cell.position_m);
   EXPECT_EQ(window_->site()->cell.confidence, report.field.site->cell.confidence);
   EXPECT_EQ(window_->last_result()->report.field.candidates.size(), report.field.candidates.size());
+}
+
+// Applying new options (the Parameters panel's Apply) re-runs from the frame the analyst is
+// on: the frames before it keep their results, the later ones are processed again, and the
+// site is what the engine finds over the same frames (`perch replay --first-frame`).
+TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
+  Open(BuildingSession());
+  ReplayToTheEnd();
+  const int frames = static_cast<int>(window_->session()->frames.size());
+  const int from = 70;
+  window_->timeline()->SetCurrentFrame(from);
+  const std::shared_ptr<const FrameRecord> before = window_->frame_cache().Find(from - 10);
+  const std::shared_ptr<const FrameRecord> after = window_->frame_cache().Find(from + 10);
+  ASSERT_TRUE(before && after);
+  auto* radius = qobject_cast<QDoubleSpinBox*>(window_->parameters_panel()->EditorFor("landing.vehicle_radius_m"));
+  ASSERT_NE(radius, nullptr);
+  radius->setValue(radius->value() * 1.25);
+  QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
+  ASSERT_TRUE(window_->parameters_panel()->Apply());
+  ASSERT_TRUE(finished.wait(kReplayTimeoutMs));
+  ASSERT_TRUE(finished.front().front().toBool());
+  const ReplayReport& gui = window_->last_result()->report;
+  EXPECT_EQ(gui.first_frame, from);
+  EXPECT_EQ(gui.stereo.frames, frames - from);
+  EXPECT_EQ(window_->frame_cache().Find(from - 10), before);  // kept
+  EXPECT_NE(window_->frame_cache().Find(from + 10), after);   // processed again
+  EXPECT_EQ(window_->timeline()->current_frame(), frames - 1);  // the views followed the run
+  window_->timeline()->SetCurrentFrame(from - 10);
+  const auto* inspector = window_->findChild<QLabel*>("inspector");
+  ASSERT_NE(inspector, nullptr);
+  EXPECT_THAT(inspector->text().toStdString(), ::testing::HasSubstr("earlier parameters"));
+  // The engine over the same frames with the same options.
+  ValidationReport validation;
+  const std::optional<Session> session = LoadSession(BuildingSession(), &validation, LoadOptions());
+  ASSERT_TRUE(session.has_value());
+  Pipeline pipeline(window_->parameters_panel()->applied());
+  pipeline.SetFirstFrame(from);
+  ReplayReport direct;
+  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &direct).ok());
+  EXPECT_EQ(gui.stereo.pairs_used, direct.stereo.pairs_used);
+  ASSERT_EQ(gui.field.site.has_value(), direct.field.site.has_value());
+  if (direct.field.site) {
+    EXPECT_EQ(gui.field.site->cell.position_m, direct.field.site->cell.position_m);
+  }
+  EXPECT_EQ(gui.field.candidates.size(), direct.field.candidates.size());
 }
 
 TEST_F(ReplayWindowTest, TheGuiThreadNeverStallsDuringAReplay) {
