@@ -75,12 +75,15 @@ class WorkerObserver : public PipelineObserver {
   void OnFrame(const FrameResult& frame) override {
     emit worker_->FrameProcessed(request_.generation,
                                  MakeFrameRecord(frame, request_.options.stereo.ground_level_m));
-    if (frame.stereo && frame.stereo->valid) cloud_.Add(*frame.stereo);
     last_frame_ = frame.index;
+    if (!frame.stereo || !frame.stereo->valid) return;
+    cloud_.Add(*frame.stereo);
+    // The reconstruction grows in the view from the first pairs on, on the field's cadence
+    // but not waiting for it (the field exists only once its kernel is fitted).
+    if (++mapped_frames_ % Pipeline::kFieldSnapshotFrames == 0) PublishScene();
   }
   void OnField(std::shared_ptr<const FieldSnapshot> field) override {
     emit worker_->FieldUpdated(request_.generation, field);
-    PublishScene();
   }
   void OnProgress(double fraction, std::string_view stage) override {
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -103,6 +106,7 @@ class WorkerObserver : public PipelineObserver {
   DisplayCloud cloud_;
   std::chrono::steady_clock::time_point start_;
   int last_frame_ = 0;
+  int mapped_frames_ = 0;  // frames with a stereo pair so far
 };
 
 // The run yields to the GUI thread and the renderer's threads when both cores are busy (nice

@@ -64,9 +64,9 @@ class PipelineWorker : public QObject {
   explicit PipelineWorker(QObject* parent = nullptr);
 
  public slots:
-  // On the worker's thread. Emits per frame FrameProcessed and Progress, a
-  // FieldUpdated and SceneUpdated every Pipeline::kFieldSnapshotFrames mapped frames, and
-  // Finished once.
+  // On the worker's thread. Emits per frame FrameProcessed and Progress, SceneUpdated every
+  // Pipeline::kFieldSnapshotFrames mapped frames, FieldUpdated as often once the field exists
+  // (its kernel fitted), and Finished once.
   void Run(const perch::ui::RunRequest& request);
 
  signals:
