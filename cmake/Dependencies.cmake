@@ -35,7 +35,7 @@ if(PERCH_BUILD_GUI)
   # Rendering only: no GUISupportQt / RenderingQt (Qt 5 builds in Debian).
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel FiltersSources InteractionStyle
-    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType RenderingLOD)
+    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType)
 endif()
 
 if(PERCH_BUILD_TESTS)

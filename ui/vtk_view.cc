@@ -39,7 +39,6 @@
 #include <vtkCoordinate.h>
 #include <vtkFloatArray.h>
 #include <vtkTypeInt32Array.h>
-#include <vtkLODActor.h>
 #include <vtkLookupTable.h>
 #include <vtkPointData.h>
 #include <vtkScalarBarActor.h>
@@ -58,11 +57,17 @@ constexpr int kGridHalfExtentM = 20;
 constexpr int kMajorEveryM = 5;
 constexpr unsigned char kMinorRgb[3] = {112, 128, 146};
 constexpr unsigned char kMajorRgb[3] = {165, 184, 204};
-// While a replay runs the cloud draws every kReplayStride-th point: in software OpenGL (no GPU)
-// a repaint of a million points takes longer than the GUI thread may stall. Afterwards one
-// chunk every kRefineIntervalMs goes back to all its points.
-constexpr std::size_t kReplayStride = 8;
+// The cloud's two levels of detail. While anything changes (a replay, a drag, the timeline
+// stepping) it draws every kCoarseStride-th point: in software OpenGL (no GPU) half a million
+// points take 60-80 ms a repaint, an eighth of them about 20. When the view has been still for
+// kSettleMs it goes back to all points, a chunk every kRefineIntervalMs the first time (each
+// chunk's points are uploaded once), all chunks in one repaint after that.
+constexpr std::size_t kCoarseStride = 8;
+constexpr int kSettleMs = 300;
 constexpr int kRefineIntervalMs = 40;
+// A scene update's points go into chunks of at most this many: a chunk's first upload in one
+// repaint (300 k points took 110 ms).
+constexpr std::size_t kChunkPoints = 50000;
 
 vtkSmartPointer<vtkPolyData> MakeGroundGrid() {
   vtkNew<vtkPoints> points;
@@ -205,15 +210,18 @@ struct VtkView::Impl {
   vtkNew<vtkActor> path;
   // The cloud as chunks, one per scene update with the points it added: an update uploads only
   // its own points (replacing one big data set stalled the GUI thread for 100s of ms in
-  // software OpenGL). Each chunk is a LOD actor: a random subset while the view moves, so a
+  // software OpenGL). Each chunk has a coarse and a fine mapper (see kCoarseStride), so a
   // million points stay interactive.
   struct Chunk {
-    vtkSmartPointer<vtkActor> actor;  // a vtkLODActor once whole
-    std::shared_ptr<const SceneSnapshot> scene;  // its points (shared with the worker: no copy)
-    bool thinned = false;            // drawing every kReplayStride-th point
+    vtkSmartPointer<vtkActor> actor;
+    vtkSmartPointer<vtkPolyDataMapper> coarse, fine;  // fine: built when first shown
+    std::shared_ptr<const SceneSnapshot> scene;       // its points (shared with the worker: no copy)
+    std::size_t begin = 0, end = 0;                   // the scene's points it draws
+    bool fine_shown = false;
   };
-  bool replay_running = false;
-  QTimer* refine = nullptr;  // after a replay: one chunk at a time back to all its points
+  bool replay_running = false;  // coarse until it ends, whatever the pauses
+  QTimer* settle = nullptr;  // single shot, kSettleMs after the last change: then refine
+  QTimer* refine = nullptr;  // one chunk per tick to its fine mapper
   std::vector<Chunk> chunks;
   std::size_t point_count = 0;  // in all chunks
   std::vector<Eigen::Vector3f> voxel_centres;
@@ -256,27 +264,34 @@ struct VtkView::Impl {
   // shaders a layer needs take 100s of ms to compile, and they compile when the window first
   // shows instead of when a replay delivers the layer (a stall of the GUI thread).
   std::vector<vtkSmartPointer<vtkProp>> warm_up;
-  // The chunk's actor, replacing the one it had: thinned, a plain actor (few points, and every
-  // new LOD actor builds its levels at its first render: time the replay's repaints lack);
-  // whole, a LOD actor (a random subset while the view moves).
+  // A new chunk's actor, drawn coarse.
   void MakeChunkActor(Chunk* chunk) {
-    if (chunk->actor) renderer->RemoveActor(chunk->actor);
-    if (chunk->thinned) {
-      chunk->actor = vtkSmartPointer<vtkActor>::New();
-    } else {
-      auto lod = vtkSmartPointer<vtkLODActor>::New();
-      lod->SetNumberOfCloudPoints(static_cast<int>(std::max<std::size_t>(2000, chunk->scene->points.size() / 8)));
-      chunk->actor = lod;
-    }
+    chunk->actor = vtkSmartPointer<vtkActor>::New();
     chunk->actor->GetProperty()->SetPointSize(static_cast<float>(point_size * pixel_ratio));
     chunk->actor->GetProperty()->LightingOff();
-    SetMapperInput(chunk->actor, ChunkData(*chunk));
+    MakeCoarseMapper(chunk);
     renderer->AddActor(chunk->actor);
   }
-  // A chunk's points (every kReplayStride-th while thinned) with their colours.
-  vtkSmartPointer<vtkPolyData> ChunkData(const Chunk& chunk) const;
+  // The chunk's coarse mapper anew (a new chunk, or new colours); the fine one is then rebuilt
+  // when next shown.
+  void MakeCoarseMapper(Chunk* chunk) {
+    chunk->coarse = ChunkMapper(*chunk, kCoarseStride);
+    chunk->fine = nullptr;
+    chunk->fine_shown = false;
+    chunk->actor->SetMapper(chunk->coarse);
+  }
+  // Every chunk coarse: cheap, their coarse points are on the renderer already.
+  void ShowCoarse() {
+    for (Chunk& c : chunks) {
+      if (!c.fine_shown) continue;
+      c.actor->SetMapper(c.coarse);
+      c.fine_shown = false;
+    }
+  }
+  // A mapper of every stride-th point of a chunk with its colour.
+  vtkSmartPointer<vtkPolyDataMapper> ChunkMapper(const Chunk& chunk, std::size_t stride) const;
   // The colours of every stride-th point of a scene update, as the colouring says.
-  vtkSmartPointer<vtkUnsignedCharArray> CloudColours(const SceneSnapshot& scene, std::size_t stride) const;
+  vtkSmartPointer<vtkUnsignedCharArray> CloudColours(const Chunk& chunk, std::size_t stride) const;
   // A layer shows when the analyst wants it and it has content.
   void Apply(SceneLayer layer, bool has_content) {
     const bool on = visible[static_cast<int>(layer)] && has_content;
@@ -411,6 +426,12 @@ VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   d.renderer->AddActor2D(d.field_bar);
   d.picker->SetTolerance(0.004);  // of the window's diagonal: about 6 px on a laptop screen
   AddWarmUpProps();
+  d.settle = new QTimer(this);
+  d.settle->setSingleShot(true);
+  d.settle->setInterval(kSettleMs);
+  connect(d.settle, &QTimer::timeout, this, [this] {
+    if (!impl_->replay_running) impl_->refine->start();
+  });
   d.refine = new QTimer(this);
   d.refine->setInterval(kRefineIntervalMs);
   connect(d.refine, &QTimer::timeout, this, &VtkView::RefineOneChunk);
@@ -426,7 +447,7 @@ void VtkView::AddWarmUpProps() {
   auto colour = Colours(1);
   colour->SetTypedTuple(0, kMinorRgb);
   point->GetPointData()->SetScalars(colour);
-  auto cloud = vtkSmartPointer<vtkLODActor>::New();
+  auto cloud = vtkSmartPointer<vtkActor>::New();
   SetMapperInput(cloud, point);
   cloud->GetProperty()->LightingOff();
   vtkNew<vtkPoints> corners;
@@ -482,7 +503,6 @@ VtkView::~VtkView() {
   }
 }
 
-void VtkView::RequestRender() { surface_->update(); }
 
 QWindow* VtkView::surface_window() const { return surface_; }
 
@@ -559,7 +579,7 @@ bool VtkView::ContentBounds(double bounds[6]) const {
   if (cloud) {
     std::vector<float> axis[3];
     for (const Impl::Chunk& c : d.chunks) {
-      for (std::size_t i = 0; i < c.scene->points.size(); i += 16) {
+      for (std::size_t i = c.begin; i < c.end; i += 16) {
         for (int k = 0; k < 3; ++k) axis[k].push_back(c.scene->points[i][k]);
       }
     }
@@ -724,15 +744,17 @@ void VtkView::ShowScene(std::shared_ptr<const SceneSnapshot> scene) {
   if (!scene) return;
   if (scene->first_point == 0 && d.point_count > 0) ClearCloud();  // a new run starts over
   if (scene->first_point != d.point_count) return;  // not the continuation of what is shown
-  if (!scene->points.empty()) {
+  const bool first = d.chunks.empty();
+  for (std::size_t begin = 0; begin < scene->points.size(); begin += kChunkPoints) {
     Impl::Chunk chunk;
     chunk.scene = scene;
-    chunk.thinned = d.replay_running;
-    d.point_count += scene->points.size();
+    chunk.begin = begin;
+    chunk.end = std::min(begin + kChunkPoints, scene->points.size());
     d.chunks.push_back(chunk);
-    if (d.chunks.size() == 1) UpdateHeightScale();  // later chunks keep the first one's scale
-    d.MakeChunkActor(&d.chunks.back());
   }
+  d.point_count += scene->points.size();
+  if (first) UpdateHeightScale();  // later updates keep the first one's scale
+  for (std::size_t i = d.chunks.size(); i-- > 0 && d.chunks[i].scene == scene;) d.MakeChunkActor(&d.chunks[i]);
   d.voxel_centres = scene->voxels;
   if (d.visible[static_cast<int>(SceneLayer::kVoxels)]) ShowVoxels();
   d.Apply(SceneLayer::kCloud, d.point_count > 0);
@@ -762,7 +784,7 @@ void VtkView::UpdateHeightScale() {
   Impl& d = *impl_;
   std::vector<float> sample;
   for (const Impl::Chunk& c : d.chunks) {
-    for (std::size_t i = 0; i < c.scene->points.size(); i += 16) sample.push_back(c.scene->points[i].z());
+    for (std::size_t i = c.begin; i < c.end; i += 16) sample.push_back(c.scene->points[i].z());
   }
   if (sample.empty()) return;
   const std::size_t a = sample.size() / 100, b = sample.size() - 1 - sample.size() / 100;
@@ -772,31 +794,26 @@ void VtkView::UpdateHeightScale() {
   d.height_high = std::max(sample[b], d.height_low + 0.01f);
 }
 
-vtkSmartPointer<vtkPolyData> VtkView::Impl::ChunkData(const Chunk& chunk) const {
-  const std::size_t stride = chunk.thinned ? kReplayStride : 1;
-  std::vector<Eigen::Vector3f> drawn;
+vtkSmartPointer<vtkPolyDataMapper> VtkView::Impl::ChunkMapper(const Chunk& chunk, std::size_t stride) const {
   const std::vector<Eigen::Vector3f>& all = chunk.scene->points;
-  vtkSmartPointer<vtkPolyData> data;
-  if (stride == 1) {
-    data = PointsPolyData(all);
-  } else {
-    std::vector<Eigen::Vector3f> drawn;
-    drawn.reserve(all.size() / stride + 1);
-    for (std::size_t i = 0; i < all.size(); i += stride) drawn.push_back(all[i]);
-    data = PointsPolyData(drawn);
-  }
-  data->GetPointData()->SetScalars(CloudColours(*chunk.scene, stride));
-  return data;
+  std::vector<Eigen::Vector3f> drawn;
+  drawn.reserve((chunk.end - chunk.begin) / stride + 1);
+  for (std::size_t i = chunk.begin; i < chunk.end; i += stride) drawn.push_back(all[i]);
+  vtkSmartPointer<vtkPolyData> data = PointsPolyData(drawn);
+  data->GetPointData()->SetScalars(CloudColours(chunk, stride));
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(data);
+  mapper->SetScalarModeToUsePointData();
+  return mapper;
 }
 
-vtkSmartPointer<vtkUnsignedCharArray> VtkView::Impl::CloudColours(const SceneSnapshot& scene,
-                                                                  std::size_t stride) const {
+vtkSmartPointer<vtkUnsignedCharArray> VtkView::Impl::CloudColours(const Chunk& chunk, std::size_t stride) const {
   const Impl& d = *this;
-  const std::size_t count = scene.points.size();
-  auto colours = Colours((count + stride - 1) / stride);
+  const SceneSnapshot& scene = *chunk.scene;
+  auto colours = Colours((chunk.end - chunk.begin + stride - 1) / stride);
   unsigned char* rgb = colours->GetPointer(0);
   const float scale = 255 / (d.height_high - d.height_low);
-  for (std::size_t i = 0; i < count; i += stride, rgb += 3) {
+  for (std::size_t i = chunk.begin; i < chunk.end; i += stride, rgb += 3) {
     if (d.colouring == CloudColouring::kIntensity) {
       rgb[0] = rgb[1] = rgb[2] = i < scene.intensity.size() ? scene.intensity[i] : 128;
       continue;
@@ -814,31 +831,40 @@ vtkSmartPointer<vtkUnsignedCharArray> VtkView::Impl::CloudColours(const SceneSna
 void VtkView::RecolourCloud() {
   Impl& d = *impl_;
   UpdateHeightScale();
-  for (Impl::Chunk& c : d.chunks) SetMapperInput(c.actor, d.ChunkData(c));
+  for (Impl::Chunk& c : d.chunks) d.MakeCoarseMapper(&c);
   RequestRender();
 }
 
 void VtkView::SetReplayRunning(bool running) {
-  Impl& d = *impl_;
-  d.replay_running = running;
-  if (running) {
-    d.refine->stop();
-  } else {
-    d.refine->start();
-  }
+  impl_->replay_running = running;
+  RequestRender();  // coarse now; when it has ended, fine once the view is still
 }
 
+void VtkView::RequestRender() {
+  Impl& d = *impl_;
+  d.refine->stop();
+  d.ShowCoarse();
+  d.settle->start();  // again: kSettleMs after the last change
+  surface_->update();
+}
+
+// Chunks whose fine points were uploaded before all go fine in this repaint; of the others one
+// is uploaded per tick.
 void VtkView::RefineOneChunk() {
   Impl& d = *impl_;
+  bool uploaded_one = false;
   for (Impl::Chunk& c : d.chunks) {
-    if (!c.thinned) continue;
-    c.thinned = false;
-    d.MakeChunkActor(&c);
-    c.actor->SetVisibility(d.visible[static_cast<int>(SceneLayer::kCloud)]);
-    RequestRender();
-    return;
+    if (c.fine_shown) continue;
+    if (!c.fine) {
+      if (uploaded_one) continue;
+      c.fine = d.ChunkMapper(c, 1);
+      uploaded_one = true;
+    }
+    c.actor->SetMapper(c.fine);
+    c.fine_shown = true;
   }
-  d.refine->stop();  // all chunks whole
+  if (!uploaded_one) d.refine->stop();  // the last pass
+  surface_->update();  // not RequestRender: that is for changes, and would go coarse again
 }
 
 void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {

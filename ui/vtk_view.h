@@ -75,8 +75,8 @@ class VtkView : public QWidget {
   // point 0 starts a new one) and shows the OctoMap's voxels.
   void ShowScene(std::shared_ptr<const SceneSnapshot> scene);
   void ClearCloud();
-  // While a replay runs new cloud points are drawn thinned; when it ends they are filled in,
-  // a chunk at a time (see kReplayStride).
+  // While a replay runs the cloud is drawn coarse (as while anything changes); when it has
+  // ended it is filled in once the view is still (see kCoarseStride).
   void SetReplayRunning(bool running);
   // The field's top surface in viridis with a scale bar, and its ranked candidates (the best
   // ten larger).
@@ -105,8 +105,9 @@ class VtkView : public QWidget {
   // The scene as it is on screen (device pixels, with the device pixel ratio set): a native
   // window is not part of QWidget::grab, so window snapshots paint this over the view's place.
   QImage GrabScene();
-  // A repaint of the scene on the next turn of the event loop (QWidget::update repaints only
-  // the widget around the native window).
+  // A repaint of the scene on the next turn of the event loop after a change (QWidget::update
+  // repaints only the widget around the native window): the cloud coarse until the view has
+  // been still for a moment, then whole.
   void RequestRender();
   // The native window the scene draws in: where the analyst's mouse events arrive.
   QWindow* surface_window() const;
