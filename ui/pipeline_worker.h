@@ -46,7 +46,9 @@ struct RunRequest {
   int generation = 0;  // echoed in every signal, so results of an abandoned run can be told apart
   CancelToken cancel;  // the caller keeps a copy: Cancel() on it stops the run at its next frame
   int first_frame = 0;  // where the work starts (Pipeline::SetFirstFrame); 0: the whole session
-  double display_voxel_m = 0.04;           // the 3D view's cloud: one point per voxel of this size
+  // The 3D view's cloud: one point per voxel of this size (5 cm: 300 k points on the 120-frame
+  // building flight, 45-60 ms a whole repaint in software OpenGL; 4 cm made 480 k and 65-80 ms).
+  double display_voxel_m = 0.05;
   std::size_t display_point_budget = 1500000;  // and at most this many points
 };
 

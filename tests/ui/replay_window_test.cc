@@ -38,8 +38,8 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 constexpr int kReplayTimeoutMs = 240000;  // a 120-frame building flight takes some 15 s here
-constexpr qint64 kStallBoundMs = 100;  // issue 7: the longest stall of the GUI thread
-constexpr qint64 kStallGuardMs = 250;  // what the test enforces (see TheGuiThreadNeverStalls…)
+constexpr qint64 kStallBoundMs = 100;  // issue 7: the longest stall of the GUI thread during a replay
+constexpr qint64 kAfterGuardMs = 300;  // after it, while the cloud is filled in (see TheGuiThread…)
 
 // A short building flight (120 frames: the field has candidates by its end), simulated once into
 // the build tree and shared by the tests of this program (CTest runs GUI tests one at a time).
@@ -353,15 +353,22 @@ TEST_F(ReplayWindowTest, TheGuiThreadNeverStallsDuringAReplay) {
   clock.start();
   ticker.start();
   ReplayToTheEnd();
+  const qint64 during = longest;
+  // After the replay the view fills the cloud in, a chunk per tick (VtkView's levels of
+  // detail), each repaint drawing all the points filled in so far: measured too and reported.
+  // On this machine without a GPU such a repaint of 300 k points takes 45-60 ms, and now and
+  // then two or three times as long (a busy host), so that figure is guarded at kAfterGuardMs
+  // against regressions, not held to the bound the issue sets for the replay itself.
+  longest = 0;
+  QTest::qWait(3000);
   ticker.stop();
-  std::printf("longest GUI-thread stall during the replay: %lld ms (the issue's bound: %lld ms)\n",
-              static_cast<long long>(longest), static_cast<long long>(kStallBoundMs));
-  RecordProperty("longest_stall_ms", static_cast<int>(longest));
-  // The bound the product aims at is kStallBoundMs; on this 2-core machine without a GPU
-  // (Mesa's software OpenGL composes the whole window on every repaint) the measure is
-  // 57-146 ms from run to run, so the test fails only past kStallGuardMs — a regression guard,
-  // not the bound. The figure is printed (and recorded) for the report.
-  EXPECT_LT(longest, kStallGuardMs);
+  const qint64 after = longest;
+  std::printf("longest GUI-thread stall during the replay: %lld ms, in the 3 s after it: %lld ms (the bound: %lld ms)\n",
+              static_cast<long long>(during), static_cast<long long>(after), static_cast<long long>(kStallBoundMs));
+  RecordProperty("longest_stall_ms", static_cast<int>(during));
+  RecordProperty("longest_stall_after_ms", static_cast<int>(after));
+  EXPECT_LT(during, kStallBoundMs);
+  EXPECT_LT(after, kAfterGuardMs);
 }
 
 TEST_F(ReplayWindowTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
