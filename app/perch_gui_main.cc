@@ -1,10 +1,12 @@
-// perch-gui [SESSION] [--replay] [--screenshot FILE]: the analyst's desktop front end.
+// perch-gui [SESSION] [--replay] [--frame N] [--screenshot FILE]: the analyst's desktop front end.
 // --replay runs the session through the engine at once; with --screenshot the picture is taken
 // when the replay has finished (exit 1 when it fails).
 #include <cstdio>
+#include <memory>
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QElapsedTimer>
 #include <QPixmap>
 #include <QStatusBar>
 #include <QTimer>
@@ -14,38 +16,39 @@
 #include "ui/pipeline_worker.h"
 #include "ui/process_tuning.h"
 #include "ui/theme.h"
+#include "ui/timeline.h"
 #include "ui/vtk_view.h"
 
 namespace {
 
-// Waits for the 3D view's first completed frame, then for the event loop to settle, grabs the
-// whole window and quits with 0 (1 when the file cannot be written or nothing rendered).
+// Waits until the 3D view shows everything at full detail (its cloud is drawn coarse for a
+// moment after each change), grabs the whole window and quits with 0 (1 when the file cannot be
+// written or the view never settles).
 void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
   constexpr int kTimeoutMs = 60000;  // software OpenGL on a loaded 2-core machine can be slow
+  constexpr int kPollMs = 100;
   window->scene_view()->RequestRender();  // a render after whatever the window shows now
-  auto* timeout = new QTimer(window);
-  timeout->setSingleShot(true);
-  QObject::connect(timeout, &QTimer::timeout, window, [] {
-    std::fprintf(stderr, "perch-gui: the 3D view did not render within %d s\n", kTimeoutMs / 1000);
-    QApplication::exit(1);
+  auto* poll = new QTimer(window);
+  auto waited = std::make_shared<QElapsedTimer>();
+  waited->start();
+  QObject::connect(poll, &QTimer::timeout, window, [window, path, poll, waited] {
+    if (!window->scene_view()->at_full_detail()) {
+      if (waited->elapsed() < kTimeoutMs) return;
+      std::fprintf(stderr, "perch-gui: the 3D view did not render within %d s\n", kTimeoutMs / 1000);
+      QApplication::exit(1);
+      return;
+    }
+    poll->stop();
+    const QPixmap shot = window->Snapshot();
+    if (shot.isNull() || !shot.save(path, "PNG")) {
+      std::fprintf(stderr, "perch-gui: cannot write the screenshot %s\n", qPrintable(path));
+      QApplication::exit(1);
+      return;
+    }
+    std::printf("wrote %s (%dx%d)\n", qPrintable(path), shot.width(), shot.height());
+    QApplication::exit(0);
   });
-  timeout->start(kTimeoutMs);
-  QObject::connect(
-      window->scene_view(), &perch::ui::VtkView::FrameRendered, window,
-      [window, path, timeout] {
-        timeout->stop();
-        QTimer::singleShot(300, window, [window, path] {
-          const QPixmap shot = window->Snapshot();
-          if (shot.isNull() || !shot.save(path, "PNG")) {
-            std::fprintf(stderr, "perch-gui: cannot write the screenshot %s\n", qPrintable(path));
-            QApplication::exit(1);
-            return;
-          }
-          std::printf("wrote %s (%dx%d)\n", qPrintable(path), shot.width(), shot.height());
-          QApplication::exit(0);
-        });
-      },
-      Qt::SingleShotConnection);
+  poll->start(kPollMs);
 }
 
 }  // namespace
@@ -75,6 +78,9 @@ int main(int argc, char** argv) {
   parser.addOption(theme_option);
   QCommandLineOption replay_option("replay", "Replay SESSION at once (with --screenshot: shoot when it has finished).");
   parser.addOption(replay_option);
+  QCommandLineOption frame_option("frame", "Show frame N (1 = the first) once SESSION is open, or once the replay has finished.",
+                                  "N");
+  parser.addOption(frame_option);
   parser.process(app);  // --help, --version and unknown options exit here (code 0 / 1)
 
   if (parser.isSet(theme_option) && parser.value(theme_option) != "light" && parser.value(theme_option) != "dark") {
@@ -104,20 +110,33 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  window.show();
-  if (parser.isSet(replay_option)) {
-    if (screenshot) {
-      const QString path = parser.value(screenshot_option);
-      QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path](bool ok) {
-        if (!ok) {
-          const auto& result = window.last_result();
-          std::fprintf(stderr, "perch-gui: the replay failed: %s\n", result ? qPrintable(result->message) : "no result");
-          QApplication::exit(1);
-          return;
-        }
-        ScheduleScreenshot(&window, path);
-      });
+  int frame = -1;  // 0-based; -1: wherever the window goes by itself
+  if (parser.isSet(frame_option)) {
+    bool number = false;
+    const int n = parser.value(frame_option).toInt(&number);
+    const int frames = window.session() ? static_cast<int>(window.session()->frames.size()) : 0;
+    if (!number || n < 1 || n > frames) {
+      std::fprintf(stderr, "perch-gui: --frame %s: %s\n", qPrintable(parser.value(frame_option)),
+                   frames ? qPrintable(QString("the session has frames 1 to %1").arg(frames)) : "needs a SESSION");
+      return 2;
     }
+    frame = n - 1;
+  }
+  window.show();
+  if (frame >= 0 && !parser.isSet(replay_option)) window.timeline()->SetCurrentFrame(frame);
+  if (parser.isSet(replay_option)) {
+    const QString path = screenshot ? parser.value(screenshot_option) : QString();
+    QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path, frame](bool ok) {
+      if (ok && frame >= 0) window.timeline()->SetCurrentFrame(frame);
+      if (path.isEmpty()) return;
+      if (!ok) {
+        const auto& result = window.last_result();
+        std::fprintf(stderr, "perch-gui: the replay failed: %s\n", result ? qPrintable(result->message) : "no result");
+        QApplication::exit(1);
+        return;
+      }
+      ScheduleScreenshot(&window, path);
+    });
     window.StartReplay();
   } else if (screenshot) {
     ScheduleScreenshot(&window, parser.value(screenshot_option));

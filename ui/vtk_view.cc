@@ -222,6 +222,7 @@ struct VtkView::Impl {
   bool replay_running = false;  // coarse until it ends, whatever the pauses
   QTimer* settle = nullptr;  // single shot, kSettleMs after the last change: then refine
   QTimer* refine = nullptr;  // one chunk per tick to its fine mapper
+  bool paint_pending = false;  // an update() not yet painted
   std::vector<Chunk> chunks;
   std::size_t point_count = 0;  // in all chunks
   std::vector<Eigen::Vector3f> voxel_centres;
@@ -536,6 +537,12 @@ void VtkView::TopView() {
 
 int VtkView::frames_rendered() const { return impl_->frames_rendered; }
 
+bool VtkView::at_full_detail() const {
+  const Impl& d = *impl_;
+  if (d.paint_pending || d.settle->isActive() || d.refine->isActive() || d.frames_rendered == 0) return false;
+  return std::all_of(d.chunks.begin(), d.chunks.end(), [](const Impl::Chunk& c) { return c.fine_shown; });
+}
+
 bool VtkView::camera_moved() const { return impl_->camera_moved; }
 
 void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) {
@@ -671,6 +678,7 @@ void VtkView::PaintGl() {
   state->Pop();
   if (!impl_->warm_up.empty()) QTimer::singleShot(0, this, &VtkView::RemoveWarmUpProps);
   ++impl_->frames_rendered;
+  impl_->paint_pending = false;
   emit FrameRendered();
 }
 
@@ -845,6 +853,7 @@ void VtkView::RequestRender() {
   d.refine->stop();
   d.ShowCoarse();
   d.settle->start();  // again: kSettleMs after the last change
+  d.paint_pending = true;
   surface_->update();
 }
 
@@ -864,6 +873,7 @@ void VtkView::RefineOneChunk() {
     c.fine_shown = true;
   }
   if (!uploaded_one) d.refine->stop();  // the last pass
+  d.paint_pending = true;
   surface_->update();  // not RequestRender: that is for changes, and would go coarse again
 }
 

@@ -65,6 +65,9 @@ class VtkView : public QWidget {
   bool camera_moved() const;
   // Number of completed renders; 0 until the first frame is on screen.
   int frames_rendered() const;
+  // Everything on screen at full detail, nothing pending (the view has settled: see
+  // RequestRender). What a snapshot waits for.
+  bool at_full_detail() const;
   // The flown path of the camera (world frame, metres) as a line with a dot per frame; empty
   // clears it. Frames the view on it.
   void ShowFlightPath(const std::vector<std::array<double, 3>>& camera_centres_m);

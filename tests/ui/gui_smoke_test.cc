@@ -2,6 +2,7 @@
 // xvfb-run) and checks the picture: the right size, not blank, the 3D ground grid drawn in the
 // view, and after a replay the reconstruction in colour.
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -93,7 +94,14 @@ TEST(GuiSmokeTest, ReplayScreenshotShowsTheReconstruction) {
   ASSERT_EQ(simulated.exit_code, 0) << simulated.output;
   const std::string png = dir.File("replayed.png");
   std::string output;
-  ASSERT_EQ(RunGui(session + " --replay --screenshot " + png, &output), 0) << output;
+  // --frame: the image dock shows that frame at the end (a frame that does not exist: refused).
+  for (const char* bad : {"0", "61", "x"}) {
+    EXPECT_EQ(RunGui(session + " --replay --frame " + bad + " --screenshot " + png, &output), 2) << bad;
+    EXPECT_NE(output.find(std::string("--frame ") + bad + ": "), std::string::npos) << output;
+  }
+  EXPECT_NE(output.find("the session has frames 1 to 60"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  ASSERT_EQ(RunGui(session + " --replay --frame 30 --screenshot " + png, &output), 0) << output;
   QImage image(QString::fromStdString(png));
   ASSERT_FALSE(image.isNull()) << png;
   EXPECT_GE(image.width(), 1280);
