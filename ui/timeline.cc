@@ -4,12 +4,16 @@
 #include <cmath>
 
 #include <QComboBox>
+#include <QEvent>
+#include <QIcon>
+#include <QPainter>
+#include <QPainterPath>
+#include <QPixmap>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSignalBlocker>
 #include <QSlider>
-#include <QStyle>
 #include <QTimer>
 #include <QToolButton>
 
@@ -18,24 +22,65 @@ namespace {
 constexpr double kMinSpeed = 0.25, kMaxSpeed = 8.0;
 constexpr int kTickMs = 15;          // playback's clock: finer than a 30 Hz camera's frames
 constexpr int kScrubberStepsPerS = 100;  // the scrubber's resolution: 10 ms of flight time
+
+// The transport buttons' glyphs, drawn in the palette's button text colour (the style's
+// standard media icons are fixed dark pixmaps: nearly invisible in the dark theme).
+enum class Glyph { kPlay, kPause, kBack, kForward };
+QIcon GlyphIcon(Glyph glyph, const QPalette& palette) {
+  QIcon icon;
+  for (const QPalette::ColorGroup group : {QPalette::Active, QPalette::Disabled}) {
+    constexpr int kSize = 64;  // drawn large, scaled down crisp at any device pixel ratio
+    QPixmap pixmap(kSize, kSize);
+    pixmap.fill(Qt::transparent);
+    QPainter painter(&pixmap);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(palette.color(group, QPalette::ButtonText));
+    auto triangle = [&](double left, double right) {  // pointing right when left < right
+      QPainterPath path;
+      path.moveTo(left, 12);
+      path.lineTo(right, 32);
+      path.lineTo(left, 52);
+      path.closeSubpath();
+      painter.drawPath(path);
+    };
+    switch (glyph) {
+      case Glyph::kPlay: triangle(18, 50); break;
+      case Glyph::kPause:
+        painter.drawRect(QRectF(17, 12, 11, 40));
+        painter.drawRect(QRectF(36, 12, 11, 40));
+        break;
+      case Glyph::kForward:
+        triangle(10, 34);
+        triangle(32, 56);
+        break;
+      case Glyph::kBack:
+        triangle(54, 30);
+        triangle(32, 8);
+        break;
+    }
+    painter.end();
+    icon.addPixmap(pixmap, group == QPalette::Active ? QIcon::Normal : QIcon::Disabled);
+  }
+  return icon;
+}
 }  // namespace
 
 Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   setObjectName("timeline");
   auto* layout = new QHBoxLayout(this);
   layout->setContentsMargins(6, 2, 6, 2);
-  auto button = [&](QStyle::StandardPixmap icon, const QString& tip, const char* name) {
+  auto button = [&](const QString& tip, const char* name) {
     auto* b = new QToolButton(this);
-    b->setIcon(style()->standardIcon(icon));
     b->setToolTip(tip);
     b->setObjectName(name);
     b->setAutoRaise(true);
     layout->addWidget(b);
     return b;
   };
-  back_ = button(QStyle::SP_MediaSeekBackward, tr("One frame back (,)"), "stepBack");
-  play_ = button(QStyle::SP_MediaPlay, tr("Play / pause (Space)"), "playPause");
-  forward_ = button(QStyle::SP_MediaSeekForward, tr("One frame forward (.)"), "stepForward");
+  back_ = button(tr("One frame back (,)"), "stepBack");
+  play_ = button(tr("Play / pause (Space)"), "playPause");
+  forward_ = button(tr("One frame forward (.)"), "stepForward");
   connect(back_, &QToolButton::clicked, this, &Timeline::StepBack);
   connect(play_, &QToolButton::clicked, this, &Timeline::TogglePlay);
   connect(forward_, &QToolButton::clicked, this, &Timeline::StepForward);
@@ -165,7 +210,7 @@ void Timeline::UpdateControls() {
   const bool has = !times_s_.empty();
   const double start = has ? times_s_.front() : 0, end = has ? times_s_.back() : 0;
   for (QWidget* w : std::initializer_list<QWidget*>{play_, back_, forward_, scrubber_, time_box_}) w->setEnabled(has);
-  play_->setIcon(style()->standardIcon(playing_ ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  UpdateIcons();
   const QSignalBlocker block_scrubber(scrubber_), block_time(time_box_);
   scrubber_->setRange(static_cast<int>(std::floor(start * kScrubberStepsPerS)),
                       static_cast<int>(std::ceil(end * kScrubberStepsPerS)));
@@ -175,6 +220,17 @@ void Timeline::UpdateControls() {
   time_box_->setValue(t);
   position_->setText(has ? tr("frame %1 / %2 · %3 processed").arg(current_ + 1).arg(frame_count()).arg(processed_)
                          : tr("no session"));
+}
+
+void Timeline::UpdateIcons() {
+  back_->setIcon(GlyphIcon(Glyph::kBack, palette()));
+  forward_->setIcon(GlyphIcon(Glyph::kForward, palette()));
+  play_->setIcon(GlyphIcon(playing_ ? Glyph::kPause : Glyph::kPlay, palette()));
+}
+
+void Timeline::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::PaletteChange) UpdateIcons();
+  QWidget::changeEvent(event);
 }
 
 }  // namespace perch::ui

@@ -53,9 +53,13 @@ class Timeline : public QWidget {
  signals:
   void CurrentFrameChanged(int index);
 
+ protected:
+  void changeEvent(QEvent* event) override;  // a new palette: the buttons' icons in its colours
+
  private:
   void Tick();
   void UpdateControls();
+  void UpdateIcons();
   int Limit() const;  // the last frame playback may reach
 
   std::vector<double> times_s_;
