@@ -91,6 +91,13 @@ std::shared_ptr<const FrameRecord> FrameCache::Find(int index) {
   return it->second.record;
 }
 
+void FrameCache::EraseFrom(int first) {
+  for (auto it = records_.lower_bound(first); it != records_.end(); it = records_.erase(it)) {
+    bytes_ -= it->second.record->bytes();
+    uses_.erase(it->second.use);
+  }
+}
+
 void FrameCache::Clear() {
   records_.clear();
   uses_.clear();

@@ -70,6 +70,8 @@ class FrameCache {
   // Null when the frame was never processed or has been evicted; marks it recently used.
   std::shared_ptr<const FrameRecord> Find(int index);
   void Clear();
+  // Drops the frames from `first` on (a new run will process them again).
+  void EraseFrom(int first);
   std::size_t size() const { return records_.size(); }
   std::size_t bytes() const { return bytes_; }
 

@@ -118,8 +118,7 @@ MainWindow::MainWindow(bool persist_layout, QWidget* parent)
     if (applying_workspace_) return;
     MarkDirty();
     // New perception or field options: run again from the frame the analyst is on (the
-    // frames before it keep their results); the cached frames after it are replaced as the
-    // new run reaches them.
+    // frames before it keep their results, the later ones wait for the new run).
     if (session_) StartReplay(timeline_->current_frame());
   });
   display_timer_ = new QTimer(this);
@@ -513,6 +512,7 @@ bool MainWindow::StartReplay(int first_frame) {
   running_ = true;
   processed_ = first_frame;
   current_options_from_ = first_frame;
+  cache_.EraseFrom(first_frame);  // no stale maps when the analyst scrubs ahead of the new run
   ClearPendingViewUpdates();
   timeline_->SetProcessedFrames(first_frame);
   cancel_button_->show();

@@ -306,6 +306,9 @@ TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
   radius->setValue(radius->value() * 1.25);
   QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
   ASSERT_TRUE(window_->parameters_panel()->Apply());
+  // At once: the later frames' old maps are gone (scrubbing ahead of the run shows none).
+  EXPECT_EQ(window_->frame_cache().Find(from + 10), nullptr);
+  EXPECT_EQ(window_->frame_cache().Find(from - 10), before);
   ASSERT_TRUE(finished.wait(kReplayTimeoutMs));
   ASSERT_TRUE(finished.front().front().toBool());
   const ReplayReport& gui = window_->last_result()->report;
@@ -450,6 +453,26 @@ TEST_F(ReplayWindowTest, ClosingWithUnsavedChangesAsks) {
   ASSERT_TRUE(LoadWorkspace(WorkspacePath(QString::fromStdString(folder)), &saved).ok());
   ASSERT_TRUE(saved.interest_point_m.has_value());
   EXPECT_EQ(*saved.interest_point_m, Eigen::Vector3d(2, 2, 3.5));
+}
+
+TEST(FrameCacheTest, EraseFromDropsTheLaterFramesAndWhatTheyWeighed) {
+  FrameCache cache(std::size_t{1} << 30);
+  for (int i = 0; i < 6; ++i) {
+    auto record = std::make_shared<FrameRecord>();
+    record->index = i;
+    record->image = cv::Mat(10, 10 + i, CV_8UC1, cv::Scalar(0));
+    cache.Insert(record);
+  }
+  std::size_t kept_bytes = 0;
+  for (int i = 0; i < 3; ++i) kept_bytes += cache.Find(i)->bytes();
+  cache.EraseFrom(3);
+  EXPECT_EQ(cache.size(), 3u);
+  EXPECT_EQ(cache.bytes(), kept_bytes);
+  EXPECT_EQ(cache.Find(3), nullptr);
+  EXPECT_NE(cache.Find(2), nullptr);
+  cache.EraseFrom(0);
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_EQ(cache.bytes(), 0u);
 }
 
 TEST(WorkspaceFileTest, RejectsDamagedFilesNamingTheFileAndTheField) {
