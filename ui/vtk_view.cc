@@ -440,8 +440,9 @@ VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
 }
 
 // One point with a colour (the cloud), one of the actor's colour (the candidates), one
-// degenerate quad with colours (the field), a sphere (the site) and the scale bar: nothing shows (the quad has no
-// area, the point sits under the axes' origin), but their shaders are built.
+// degenerate quad with colours (the field), a sphere (the site) and the scale bar: nothing
+// shows (the quad has no area, the point sits under the axes' origin), but their shaders are
+// built.
 void VtkView::AddWarmUpProps() {
   Impl& d = *impl_;
   auto point = PointsPolyData({Eigen::Vector3f::Zero()});
@@ -503,7 +504,6 @@ VtkView::~VtkView() {
     surface_->doneCurrent();
   }
 }
-
 
 QWindow* VtkView::surface_window() const { return surface_; }
 
@@ -708,7 +708,7 @@ void VtkView::ForwardMouse(QMouseEvent* event, bool press) {
       return;
   }
   impl_->interactor->InvokeEvent(vtk_event, nullptr);
-  RequestRender();
+  if (impl_->dragged) RequestRender();  // a press or a click moves nothing
 }
 
 void VtkView::mousePressEvent(QMouseEvent* event) {
@@ -734,7 +734,7 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
   }
   SetEventPosition(event->position(), event->modifiers());
   impl_->interactor->InvokeEvent(vtkCommand::MouseMoveEvent, nullptr);
-  RequestRender();
+  if (event->buttons() != Qt::NoButton) RequestRender();  // hovering moves nothing
 }
 
 void VtkView::wheelEvent(QWheelEvent* event) {
