@@ -3,8 +3,8 @@
 // --write-maps each stereo frame's landing map and confidence map as
 // DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index);
 // --interest X,Y,Z moves the point the landing site is chosen near; --first-frame N starts the
-// work at frame index N (the frames before it only tracked: what the GUI's "apply from this
-// frame" runs).
+// work at frame index N (the frames before it tracked, nothing matched: what the GUI's "apply
+// from this frame" runs).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -149,7 +149,7 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_option("--interest", args->interest,
                   "The point the vehicle must watch, X,Y,Z in metres (world frame); default: the session's suggested one");
   cmd->add_option("--first-frame", args->first_frame,
-                  "Start the work at this frame index (0-based); the frames before it are only tracked, so it pairs as in a whole run");
+                  "Start the work at this frame index (0-based); the frames before it are tracked (not matched), so it pairs as in a whole run");
   return {cmd, [args]() { return RunReplay(*args); }};
 }
 

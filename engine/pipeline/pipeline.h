@@ -109,7 +109,7 @@ struct FieldReport {
 struct ReplayReport {
   std::string session;
   std::string session_name;
-  int first_frame = 0;  // the frames before it were only tracked (Pipeline::SetFirstFrame)
+  int first_frame = 0;  // the frames before it: sparse stereo only (Pipeline::SetFirstFrame)
   StereoReport stereo;
   LandingReport landing;
   LandingEvaluation evaluation;  // against the ground truth, when the session has one
@@ -126,10 +126,11 @@ class Pipeline {
   // The point the vehicle must watch; unset: the session's suggested one, and without that the
   // most confident candidate is the site.
   void SetInterestPoint(std::optional<Eigen::Vector3d> interest_point_m) { interest_point_m_ = interest_point_m; }
-  // Where a replay starts its work: the frames before `frame` are only decoded and tracked,
-  // the last StereoOptions::frame_list_length of them (the stereo front end's frame list, so
-  // `frame` pairs with an earlier frame as in a whole run); the maps, the cloud, the field and
-  // the report begin at `frame`. 0, the default: the whole session. The GUI's "apply from this
+  // Where a replay starts its work: the frames before `frame` only go through the stereo front
+  // end's sparse part (StereoFrontEnd::Remember: tracked, their motion estimated, nothing
+  // matched), the last StereoOptions::frame_list_length of them (its frame list, so `frame`
+  // pairs with an earlier frame as in a whole run); the maps, the cloud, the field and the
+  // report begin at `frame`. 0, the default: the whole session. The GUI's "apply from this
   // frame" (new options without processing the frames before the analyst's again).
   void SetFirstFrame(int frame) { first_frame_ = std::max(0, frame); }
   Status Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,

@@ -219,8 +219,9 @@ TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
   EXPECT_EQ(cv::getNumThreads(), 2) << "restored after the run";
 }
 
-// A replay started part way through: the frames before its first one are only tracked, so the
-// first frame pairs with the reference a whole run pairs it with; nothing before it is reported.
+// A replay started part way through: the frames before its first one are tracked (not matched),
+// so the first frame pairs with the reference a whole run pairs it with; nothing before it is
+// reported.
 TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
