@@ -544,10 +544,8 @@ void MainWindow::OnFrameProcessed(int generation, std::shared_ptr<const FrameRec
       display_target_ >= 0 || (timeline_->current_frame() >= processed_ - 1 && !timeline_->playing());
   cache_.Insert(std::move(record));
   processed_ = std::max(processed_, index + 1);
-  ScheduleViewUpdate();  // the timeline learns of it on the tick (every repaint costs a window composition)
-  if (!following && index != timeline_->current_frame()) return;
-  display_target_ = index;
-  ScheduleViewUpdate();
+  ScheduleViewUpdate();  // the timeline (and the views, when they follow) learn of it on the tick
+  if (following || index == timeline_->current_frame()) display_target_ = index;
 }
 
 void MainWindow::OnField(int generation, std::shared_ptr<const FieldSnapshot> field) {
