@@ -63,15 +63,21 @@ const char* ReasonName(LandingReason reason) {
   return "no_disparity";
 }
 
+// Runtime dispatch for the per-pixel passes: AVX2 where the processor has it (twice the lanes,
+// a third less time for the whole map), the baseline build elsewhere.
+#define PERCH_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+
 double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
                          double disparity_px) {
   return vehicle_radius_m * depth_accuracy_m * focal_px / (altitude_m * altitude_m) * disparity_px;
 }
 
-// One pass builds the four integral images (sum and sum of squares of the valid heights in
-// double, the valid count and the count below the cut-off in int): cv::integral would need a
-// converted copy of the heights and three calls.
-void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
+// The four integral images (sum and sum of squares of the valid heights in double, the valid
+// count and the count below the cut-off in int) — cv::integral would need a converted copy of
+// the heights and three calls. Per row: the running sums along it, the row's two halves side by
+// side (a running sum in double waits on each add: two independent chains run in the time of
+// one), then the row above added in a pass that vectorises.
+PERCH_VECTOR_CLONES void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
   CV_Assert(heights.type() == CV_32FC1 && valid.type() == CV_8UC1 && heights.size() == valid.size());
   const int rows = heights.rows, cols = heights.cols;
   sum_.create(rows + 1, cols + 1, CV_64FC1);
@@ -82,48 +88,81 @@ void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, doubl
   sum_sq_.row(0).setTo(0);
   count_.row(0).setTo(0);
   below_.row(0).setTo(0);
+  row_sum_.resize(cols);
+  row_sum_sq_.resize(cols);
+  row_count_.resize(cols);
+  row_below_.resize(cols);
+  double* __restrict rs = row_sum_.data();
+  double* __restrict rq = row_sum_sq_.data();
+  int* __restrict rc = row_count_.data();
+  int* __restrict rb = row_below_.data();
   const float cutoff = static_cast<float>(ground_cutoff_m);
+  const int half = cols / 2;
   for (int v = 0; v < rows; ++v) {
-    const float* h = heights.ptr<float>(v);
-    const uint8_t* ok = valid.ptr<uint8_t>(v);
-    const double *s_up = sum_.ptr<double>(v), *q_up = sum_sq_.ptr<double>(v);
-    const int *c_up = count_.ptr<int>(v), *b_up = below_.ptr<int>(v);
-    double* s = sum_.ptr<double>(v + 1);
-    double* q = sum_sq_.ptr<double>(v + 1);
-    int* c = count_.ptr<int>(v + 1);
-    int* b = below_.ptr<int>(v + 1);
+    const float* __restrict h = heights.ptr<float>(v);
+    const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
+    // Running sums from the row's start (left half) and from its middle (right half).
+    double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
+    int count_l = 0, below_l = 0, count_r = 0, below_r = 0;
+    for (int u = 0; u < half; ++u) {
+      const int w = half + u;
+      const double zl = ok[u] ? h[u] : 0.0, zr = ok[w] ? h[w] : 0.0;
+      sum_l += zl;
+      sq_l += zl * zl;
+      sum_r += zr;
+      sq_r += zr * zr;
+      count_l += ok[u] ? 1 : 0;
+      count_r += ok[w] ? 1 : 0;
+      below_l += ok[u] && h[u] < cutoff ? 1 : 0;
+      below_r += ok[w] && h[w] < cutoff ? 1 : 0;
+      rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l;
+      rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r;
+    }
+    for (int u = 2 * half; u < cols; ++u) {  // an odd width's last pixel
+      const double z = ok[u] ? h[u] : 0.0;
+      sum_r += z;
+      sq_r += z * z;
+      count_r += ok[u] ? 1 : 0;
+      below_r += ok[u] && h[u] < cutoff ? 1 : 0;
+      rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r;
+    }
+    const double *__restrict s_up = sum_.ptr<double>(v), *__restrict q_up = sum_sq_.ptr<double>(v);
+    const int *__restrict c_up = count_.ptr<int>(v), *__restrict b_up = below_.ptr<int>(v);
+    double* __restrict s = sum_.ptr<double>(v + 1);
+    double* __restrict q = sum_sq_.ptr<double>(v + 1);
+    int* __restrict c = count_.ptr<int>(v + 1);
+    int* __restrict b = below_.ptr<int>(v + 1);
     s[0] = q[0] = 0;
     c[0] = b[0] = 0;
-    double row_sum = 0, row_sq = 0;
-    int row_count = 0, row_below = 0;
-    for (int u = 0; u < cols; ++u) {
-      const double z = ok[u] ? h[u] : 0.0;
-      row_sum += z;
-      row_sq += z * z;
-      row_count += ok[u] ? 1 : 0;
-      row_below += ok[u] && h[u] < cutoff ? 1 : 0;
-      s[u + 1] = s_up[u + 1] + row_sum;
-      q[u + 1] = q_up[u + 1] + row_sq;
-      c[u + 1] = c_up[u + 1] + row_count;
-      b[u + 1] = b_up[u + 1] + row_below;
-    }
+    // The right half's sums start at the middle: the left half's totals carry over. (One
+    // image per loop: loops mixing element widths stay scalar.)
+    const double sum_0 = half > 0 ? rs[half - 1] : 0.0, sq_0 = half > 0 ? rq[half - 1] : 0.0;
+    const int count_0 = half > 0 ? rc[half - 1] : 0, below_0 = half > 0 ? rb[half - 1] : 0;
+    for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
+    for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
+    for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? count_0 : 0));
+    for (int u = 0; u < cols; ++u) b[u + 1] = b_up[u + 1] + (rb[u] + (u >= half ? below_0 : 0));
   }
 }
 
-void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum,
+PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum,
                             double* sum_sq) const {
-  const int top = v - n, bottom = v + n + 1;
-  const double *s_top = sum_.ptr<double>(top), *s_bottom = sum_.ptr<double>(bottom);
-  const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
-  const int *c_top = count_.ptr<int>(top), *c_bottom = count_.ptr<int>(bottom);
-  const int *b_top = below_.ptr<int>(top), *b_bottom = below_.ptr<int>(bottom);
-  for (int u = u_begin; u < u_end; ++u) {
-    const int l = u - n, r = u + n + 1;
-    valid[u] = c_bottom[r] - c_top[r] - c_bottom[l] + c_top[l];
-    below[u] = b_bottom[r] - b_top[r] - b_bottom[l] + b_top[l];
-    sum[u] = s_bottom[r] - s_top[r] - s_bottom[l] + s_top[l];
-    sum_sq[u] = q_bottom[r] - q_top[r] - q_bottom[l] + q_top[l];
-  }
+  const int top = v - n, bottom = v + n + 1, side = 2 * n + 1;
+  // The window of u spans integral columns u - n and u + n + 1: corners at offsets 0 and side
+  // from column u - n. One image per loop (loops mixing element widths stay scalar).
+  const int first = u_begin - n, count = u_end - u_begin;
+  const int *__restrict c_top = count_.ptr<int>(top) + first, *__restrict c_bottom = count_.ptr<int>(bottom) + first;
+  const int *__restrict b_top = below_.ptr<int>(top) + first, *__restrict b_bottom = below_.ptr<int>(bottom) + first;
+  const double *__restrict s_top = sum_.ptr<double>(top) + first, *__restrict s_bottom = sum_.ptr<double>(bottom) + first;
+  const double *__restrict q_top = sum_sq_.ptr<double>(top) + first, *__restrict q_bottom = sum_sq_.ptr<double>(bottom) + first;
+  int* __restrict valid_out = valid + u_begin;
+  int* __restrict below_out = below + u_begin;
+  double* __restrict sum_out = sum + u_begin;
+  double* __restrict sum_sq_out = sum_sq + u_begin;
+  for (int i = 0; i < count; ++i) valid_out[i] = c_bottom[i + side] - c_top[i + side] - c_bottom[i] + c_top[i];
+  for (int i = 0; i < count; ++i) below_out[i] = b_bottom[i + side] - b_top[i + side] - b_bottom[i] + b_top[i];
+  for (int i = 0; i < count; ++i) sum_out[i] = s_bottom[i + side] - s_top[i + side] - s_bottom[i] + s_top[i];
+  for (int i = 0; i < count; ++i) sum_sq_out[i] = q_bottom[i + side] - q_top[i + side] - q_bottom[i] + q_top[i];
 }
 
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
@@ -148,21 +187,63 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   return w;
 }
 
+namespace {
+
+// flags[u] = 1 where row `d` has no disparity (not > 0), else 0.
+PERCH_VECTOR_CLONES void InvalidFlags(const float* __restrict d, int width, uint8_t* __restrict flags) {
+  for (int u = 0; u < width; ++u) flags[u] = !(d[u] > 0);
+}
+
+// The first index >= x (and < width) whose 0/1 flag is `wanted`, eight flags at a time; width if
+// none. `flags` is readable to width + 7.
+int NextFlag(const uint8_t* flags, int x, int width, bool wanted) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull;
+  for (; x < width; x += 8) {
+    uint64_t word;
+    std::memcpy(&word, flags + x, sizeof word);
+    if (!wanted) word ^= kOnes;
+    if (word != 0) return std::min(x + __builtin_ctzll(word) / 8, width);
+  }
+  return width;
+}
+
+}  // namespace
+
 // Holes: 4-connected regions of invalid pixels (no disparity > 0), found as runs along the rows
-// joined by union-find wherever a run overlaps one in the row above — one pass over the pixels,
-// where a connected-components labelling writes and rereads a label per pixel. A hole's border
-// is its contacts: each (hole pixel, valid 4-neighbour) pair, read only for small holes.
-void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled) {
+// (a row's flags computed in one vectorised pass, then scanned eight at a time) and joined by
+// union-find wherever a run overlaps one of the row above (both lists are sorted: a merge). The
+// work is per run, not per pixel. A hole's border is its contacts: each (hole pixel, valid
+// 4-neighbour) pair, read only for small holes.
+void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills) {
   CV_Assert(disparity.type() == CV_32FC1);
-  disparity.copyTo(*filled);
+  fills->clear();
   if (max_area <= 0) return;
   const int width = disparity.cols, height = disparity.rows;
   thread_local std::vector<PixelRun> runs;
   thread_local DisjointSets holes;  // one element per run, sized by its pixels
-  thread_local std::vector<int> above, current;
-  auto invalid = [&](int y, int x) { return !(disparity.ptr<float>(y)[x] > 0); };
-  auto always = [](int, int) { return true; };
-  ConnectRuns(width, height, invalid, always, always, &runs, &holes, &above, &current);
+  thread_local std::vector<uint8_t> flags;
+  runs.clear();
+  holes.Clear();
+  flags.assign(width + 8, 0);
+  int above_begin = 0, above_end = 0;  // the previous row's runs
+  for (int y = 0; y < height; ++y) {
+    InvalidFlags(disparity.ptr<float>(y), width, flags.data());
+    const int row_begin = static_cast<int>(runs.size());
+    for (int x = NextFlag(flags.data(), 0, width, true); x < width; x = NextFlag(flags.data(), x, width, true)) {
+      const int end = NextFlag(flags.data(), x, width, false);
+      runs.push_back({y, x, end});
+      holes.Add(end - x);
+      x = end;
+    }
+    const int row_end = static_cast<int>(runs.size());
+    int a = above_begin;
+    for (int i = row_begin; i < row_end; ++i) {
+      while (a < above_end && runs[a].x_end <= runs[i].x_begin) ++a;
+      for (int b = a; b < above_end && runs[b].x_begin < runs[i].x_end; ++b) holes.Unite(i, b);
+    }
+    above_begin = row_begin;
+    above_end = row_end;
+  }
   // Per small hole (indexed by its root run): the lowest, highest and summed contact disparities.
   const int count = holes.count();
   thread_local std::vector<float> low, high;
@@ -172,34 +253,57 @@ void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
   high.assign(count, -1.0f);
   sum.assign(count, 0.0);
   contacts.assign(count, 0);
+  // (Raw pointers: through the thread_local vectors every access reloads them.)
+  float* __restrict low_of = low.data();
+  float* __restrict high_of = high.data();
+  double* __restrict sum_of = sum.data();
+  int* __restrict contacts_of = contacts.data();
   auto touch = [&](int root, float value) {
-    low[root] = std::min(low[root], value);
-    high[root] = std::max(high[root], value);
-    sum[root] += value;
-    ++contacts[root];
+    low_of[root] = std::min(low_of[root], value);
+    high_of[root] = std::max(high_of[root], value);
+    sum_of[root] += value;
+    ++contacts_of[root];
   };
+  const PixelRun* run = runs.data();
   for (int i = 0; i < count; ++i) {
     const int root = holes.Find(i);
     if (holes.SetSize(root) > max_area) continue;
-    const PixelRun& r = runs[i];
+    const PixelRun& r = run[i];
     const float* d = disparity.ptr<float>(r.y);
     if (r.x_begin > 0) touch(root, d[r.x_begin - 1]);  // runs are maximal: their ends are valid
     if (r.x_end < width) touch(root, d[r.x_end]);
     for (int dy : {-1, 1}) {
       if (r.y + dy < 0 || r.y + dy >= height) continue;
+      // The valid pixels over (under) the run, gathered branch-free, then added to the hole.
       const float* n = disparity.ptr<float>(r.y + dy);
+      float lowest = std::numeric_limits<float>::max(), highest = -1.0f, total = 0.0f;
+      int valid = 0;
       for (int x = r.x_begin; x < r.x_end; ++x) {
-        if (n[x] > 0) touch(root, n[x]);
+        const bool ok = n[x] > 0;
+        lowest = std::min(lowest, ok ? n[x] : std::numeric_limits<float>::max());
+        highest = std::max(highest, ok ? n[x] : -1.0f);
+        total += ok ? n[x] : 0.0f;
+        valid += ok;
       }
+      low_of[root] = std::min(low_of[root], lowest);
+      high_of[root] = std::max(high_of[root], highest);
+      sum_of[root] += total;
+      contacts_of[root] += valid;
     }
   }
   for (int i = 0; i < count; ++i) {
     const int root = holes.Find(i);
-    if (contacts[root] == 0 || high[root] - low[root] > max_border_range_px) continue;
+    if (holes.SetSize(root) > max_area || contacts[root] == 0 || high[root] - low[root] > max_border_range_px) continue;
     const PixelRun& r = runs[i];
-    std::fill(filled->ptr<float>(r.y) + r.x_begin, filled->ptr<float>(r.y) + r.x_end,
-              static_cast<float>(sum[root] / contacts[root]));
+    fills->push_back({r.y, r.x_begin, r.x_end, static_cast<float>(sum[root] / contacts[root])});
   }
+}
+
+void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled) {
+  thread_local std::vector<HoleFill> fills;
+  FindSmallHoles(disparity, max_area, max_border_range_px, &fills);
+  disparity.copyTo(*filled);
+  for (const HoleFill& f : fills) std::fill(filled->ptr<float>(f.y) + f.x_begin, filled->ptr<float>(f.y) + f.x_end, f.disparity);
 }
 
 namespace {
@@ -226,51 +330,97 @@ inline float ExpNegative(float x) {
   return p * __builtin_bit_cast(float, (127 - k) << 23);  // 2^-k
 }
 
-// Runtime dispatch for the per-pixel passes: AVX2 where the processor has it (twice the lanes,
-// a third less time for the whole map), the baseline build elsewhere.
-#define PERCH_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+// The label each reason gives.
+constexpr LandingLabel LabelOfReason(LandingReason reason) {
+  switch (reason) {
+    case LandingReason::kNoDisparity: return LandingLabel::kNone;
+    case LandingReason::kGround: return LandingLabel::kBelowRooftop;
+    case LandingReason::kImageBorder:
+    case LandingReason::kMissingData:
+    case LandingReason::kRoofEdge: return LandingLabel::kInsufficientSpace;
+    case LandingReason::kObstacle:
+    case LandingReason::kNotPlanar: return LandingLabel::kUnsafe;
+    case LandingReason::kSafe: return LandingLabel::kSafe;
+  }
+  return LandingLabel::kNone;
+}
 
-// World points under every pixel with a measured disparity (NaN elsewhere), and heights above the
-// ground with their validity under every pixel of `support` (the hole-filled copy, or the
-// measured disparity itself).
-PERCH_VECTOR_CLONES void WorldPoints(const StereoPair& pair, const cv::Mat& measured, const cv::Mat& support,
-                                     double ground_level_m, cv::Mat* world, cv::Mat* heights, cv::Mat* valid) {
-  const double f = pair.K_rect(0, 0), cx = pair.K_rect(0, 2), cy = pair.K_rect(1, 2);
-  const double fb = f * pair.baseline_m;
-  // world = R (reference_from_rect rect) + t, folded into one rotation for the rectified frame.
-  const Eigen::Matrix3d world_from_rect =
-      pair.world_from_reference.rotation.toRotationMatrix() * pair.rect_from_reference.transpose();
-  const Eigen::Vector3d origin = pair.world_from_reference.translation;
+// The same as a table of four bits per reason: a shift and a mask vectorise where a chain of
+// comparisons leaves the loop scalar.
+constexpr uint32_t kLabelOfReason = [] {
+  static_assert(kLandingReasonCount <= 8, "four bits per reason in 32");
+  uint32_t table = 0;
+  for (int r = 0; r < kLandingReasonCount; ++r) {
+    table |= static_cast<uint32_t>(LabelOfReason(static_cast<LandingReason>(r))) << (4 * r);
+  }
+  return table;
+}();
+
+// The world ray of rectified pixel (u, v) per unit of rectified depth is RowStart(v) + u step;
+// the point at disparity d lies at origin + (f b / d) times it. In float: a micrometre at 30 m,
+// and half the time of double.
+struct RectifiedRays {
+  explicit RectifiedRays(const StereoPair& pair)
+      : f(pair.K_rect(0, 0)), cx(pair.K_rect(0, 2)), cy(pair.K_rect(1, 2)),
+        // world = R (reference_from_rect rect) + t, folded into one rotation for the rectified frame
+        world_from_rect(pair.world_from_reference.rotation.toRotationMatrix() * pair.rect_from_reference.transpose()),
+        step((world_from_rect.col(0) / f).cast<float>()),
+        origin(pair.world_from_reference.translation.cast<float>()),
+        fb(static_cast<float>(f * pair.baseline_m)) {}
+  Eigen::Vector3f RowStart(int v) const {
+    return (world_from_rect * Eigen::Vector3d(-cx / f, (v - cy) / f, 1.0)).cast<float>();
+  }
+  double f, cx, cy;
+  Eigen::Matrix3d world_from_rect;
+  Eigen::Vector3f step, origin;
+  float fb;  // f b, px m
+};
+
+// World points under every pixel with a measured disparity (NaN elsewhere), and their heights
+// above the ground with their validity (0 and invalid elsewhere).
+PERCH_VECTOR_CLONES void WorldPoints(const RectifiedRays& rays, const cv::Mat& measured, double ground_level_m,
+                                     cv::Mat* world, cv::Mat* heights, cv::Mat* valid) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   world->create(measured.size(), CV_32FC3);
   heights->create(measured.size(), CV_32FC1);
   valid->create(measured.size(), CV_8UC1);
-  // The world direction of pixel (u, v) at unit rectified depth is row_start + u step: the
-  // point is origin + (f b / d) (row_start + u step). In float: a micrometre at 30 m, and half
-  // the time of double.
-  const Eigen::Vector3f step = (world_from_rect.col(0) / f).cast<float>();
-  const float fb_f = static_cast<float>(fb), ground = static_cast<float>(ground_level_m);
-  const float ox = static_cast<float>(origin.x()), oy = static_cast<float>(origin.y()), oz = static_cast<float>(origin.z());
+  const Eigen::Vector3f step = rays.step, origin = rays.origin;
+  const float fb = rays.fb, ground = static_cast<float>(ground_level_m);
   for (int v = 0; v < measured.rows; ++v) {
     const float* __restrict d = measured.ptr<float>(v);
-    const float* __restrict s = support.ptr<float>(v);
     float* __restrict w = world->ptr<float>(v);
     float* __restrict h = heights->ptr<float>(v);
     uint8_t* __restrict ok = valid->ptr<uint8_t>(v);
-    const Eigen::Vector3f row_start = (world_from_rect * Eigen::Vector3d(-cx / f, (v - cy) / f, 1.0)).cast<float>();
+    const Eigen::Vector3f row_start = rays.RowStart(v);
     for (int u = 0; u < measured.cols; ++u) {
-      const bool has_support = s[u] > 0;
-      const float depth = fb_f / (has_support ? s[u] : 1.0f);
-      const float uf = static_cast<float>(u);
-      const float x = ox + depth * (row_start.x() + uf * step.x());
-      const float y = oy + depth * (row_start.y() + uf * step.y());
-      const float z = oz + depth * (row_start.z() + uf * step.z());
       const bool measured_here = d[u] > 0;
+      const float depth = fb / (measured_here ? d[u] : 1.0f);
+      const float uf = static_cast<float>(u);
+      const float x = origin.x() + depth * (row_start.x() + uf * step.x());
+      const float y = origin.y() + depth * (row_start.y() + uf * step.y());
+      const float z = origin.z() + depth * (row_start.z() + uf * step.z());
       w[3 * u] = measured_here ? x : nan;
       w[3 * u + 1] = measured_here ? y : nan;
       w[3 * u + 2] = measured_here ? z : nan;
-      h[u] = has_support ? z - ground : 0.0f;
-      ok[u] = has_support ? 1 : 0;
+      h[u] = measured_here ? z - ground : 0.0f;
+      ok[u] = measured_here ? 1 : 0;
+    }
+  }
+}
+
+// The heights of the filled holes' pixels at their fill disparity, made valid (their world
+// points stay NaN: nothing was measured there).
+void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills, double ground_level_m, cv::Mat* heights,
+                   cv::Mat* valid) {
+  const float ground = static_cast<float>(ground_level_m);
+  for (const HoleFill& fill : fills) {
+    const Eigen::Vector3f row_start = rays.RowStart(fill.y);
+    const float depth = rays.fb / fill.disparity;
+    float* h = heights->ptr<float>(fill.y);
+    uint8_t* ok = valid->ptr<uint8_t>(fill.y);
+    for (int u = fill.x_begin; u < fill.x_end; ++u) {
+      h[u] = rays.origin.z() + depth * (row_start.z() + static_cast<float>(u) * rays.step.z()) - ground;
+      ok[u] = 1;
     }
   }
 }
@@ -296,12 +446,10 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   }
   // Small holes enclosed by one surface count as that surface in the kernels' support (their
   // world points stay NaN and they get no label: nothing was measured there).
-  const cv::Mat* support_disparity = &disparity;
-  if (options_.max_hole_px > 0) {
-    FillSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &filled_);
-    support_disparity = &filled_;
-  }
-  WorldPoints(pair, disparity, *support_disparity, ground_level_m, &map.world, &heights_, &valid_);
+  const RectifiedRays rays(pair);
+  WorldPoints(rays, disparity, ground_level_m, &map.world, &heights_, &valid_);
+  FindSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &fills_);
+  FilledHeights(rays, fills_, ground_level_m, &heights_, &valid_);
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
   const double h = std::max(pair.world_from_reference.translation.z() - ground_level_m, 1e-3);
@@ -328,6 +476,8 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   mean_.assign(width, 0.0f);
   variance_.assign(width, 0.0f);
   supported_.assign(width, 0);
+  first_reason_.assign(width, 0);
+  run_ends_.assign(width + 8, 1);  // padded: the run scan reads eight flags at a time
   RowConstants k;
   k.kernel_per_disparity = kernel_per_disparity;
   k.exponent_at_ground = exponent_at_ground;
@@ -374,48 +524,47 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   float* __restrict exponent = exponent_.data();
   float* __restrict mean = mean_.data();
   float* __restrict variance = variance_.data();
-  uint8_t* __restrict supported = supported_.data();
+  int* __restrict supported = supported_.data();
+  int* __restrict first_reason = first_reason_.data();
+  uint8_t* __restrict run_ends = run_ends_.data();
   // Without the rise guard its extremes are read from a row of zeros and scaled by 0.
   const float* __restrict highest = k.rise_guard ? highest_.ptr<float>(v) : zeros_.data();
   const float* __restrict lowest = k.rise_guard ? lowest_.ptr<float>(v) : zeros_.data();
   const float rise_scale = k.rise_guard ? 1.0f : 0.0f;
-  constexpr auto kNone = static_cast<uint8_t>(LandingLabel::kNone);
-  constexpr auto kBelow = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
-  constexpr auto kUnsafe = static_cast<uint8_t>(LandingLabel::kUnsafe);
-  constexpr auto kTooSmall = static_cast<uint8_t>(LandingLabel::kInsufficientSpace);
-  constexpr auto kSafe = static_cast<uint8_t>(LandingLabel::kSafe);
+  constexpr int kNoDisparity = static_cast<int>(LandingReason::kNoDisparity);
+  constexpr int kGround = static_cast<int>(LandingReason::kGround);
+  constexpr int kImageBorder = static_cast<int>(LandingReason::kImageBorder);
+  constexpr int kMissingData = static_cast<int>(LandingReason::kMissingData);
+  constexpr int kRoofEdge = static_cast<int>(LandingReason::kRoofEdge);
+  constexpr int kObstacle = static_cast<int>(LandingReason::kObstacle);
+  constexpr int kNotPlanar = static_cast<int>(LandingReason::kNotPlanar);
+  constexpr int kSafeReason = static_cast<int>(LandingReason::kSafe);
+  constexpr int kPending = kLandingReasonCount;  // step 1's mark: the window decides
   // 1. Which pixels get a window, and its half-width: rooftop pixels whose window (Eq. 1's n,
-  //    rounded up, plus the margin) lies in the image. The rest are labelled here.
+  //    rounded up, plus the margin) lies in the image. The others' reasons are settled here
+  //    (kPending: decided by the window in step 3). Branch-free, so that it vectorises.
   for (int u = 0; u < width; ++u) {
-    half_width[u] = -1;
-    window[u] = 0.0f;
-    if (!(d[u] > 0)) {
-      label[u] = kNone;
-      reason[u] = static_cast<uint8_t>(LandingReason::kNoDisparity);
-      continue;
-    }
-    if (z[u] < cutoff) {
-      label[u] = kBelow;
-      reason[u] = static_cast<uint8_t>(LandingReason::kGround);
-      continue;
-    }
+    const bool measured = d[u] > 0;
+    const bool roof = measured & (z[u] >= cutoff);
     const int n = static_cast<int>(std::ceil(kernel_per_disparity * d[u])) + margin;
-    if (u - n < 0 || v - n < 0 || u + n >= width || v + n >= height) {
-      label[u] = kTooSmall;
-      reason[u] = static_cast<uint8_t>(LandingReason::kImageBorder);
-      continue;
-    }
-    half_width[u] = n;
-    window[u] = 1.0f;
-    label[u] = kUnsafe;
+    const bool inside = (u >= n) & (v >= n) & (u + n < width) & (v + n < height);
+    const bool has = roof & inside;
+    half_width[u] = has ? n : -1;
+    window[u] = has ? 1.0f : 0.0f;
+    first_reason[u] = measured ? (roof ? (inside ? kPending : kImageBorder) : kGround) : kNoDisparity;
   }
   // 2a. Window sums along runs of one half-width (the kernel changes slowly along a row), in
   //     loops over contiguous corners that vectorise. Pixels without a window keep stale
-  //     sums: every use below is masked by `window`.
+  //     sums: every use below is masked by `window`. The runs' ends are found eight flags at a
+  //     time.
+  for (int u = 0; u + 1 < width; ++u) run_ends[u] = half_width[u] != half_width[u + 1];
+  run_ends[width - 1] = 1;
   for (int u = 0; u < width;) {
+    int end = u;
+    uint64_t flags;
+    while (std::memcpy(&flags, run_ends + end, sizeof flags), flags == 0) end += 8;  // padded past width
+    end += __builtin_ctzll(flags) / 8 + 1;
     const int n = half_width[u];
-    int end = u + 1;
-    while (end < width && half_width[end] == n) ++end;
     if (n >= 0) stats_.Sums(v, n, u, end, valid_count, below_count, window_sum, window_sum_sq);
     u = end;
   }
@@ -423,10 +572,10 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   //     float the confidence exponent, the rise guard and the support. Loops of one element
   //     width each: the vectoriser takes them one at a time.
   for (int u = 0; u < width; ++u) {
-    const double count = std::max(valid_count[u], 1);
-    const double m = window_sum[u] / count;
+    const double inverse_count = 1.0 / std::max(valid_count[u], 1);
+    const double m = window_sum[u] * inverse_count;
     mean[u] = static_cast<float>(m);
-    variance[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] / count - m * m));
+    variance[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] * inverse_count - m * m));
   }
   // (sqrt in a loop of its own: beside the rest, GCC 12 leaves the loop scalar.)
   for (int u = 0; u < width; ++u) sigma[u] = std::sqrt(variance[u]) * window[u];
@@ -452,27 +601,37 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   }
   // 2c. The confidence of every rooftop window (shown even where the site is too small).
   for (int u = 0; u < width; ++u) confidence[u] = ExpNegative(exponent[u]) * window[u];
-  // 3. Labels and reasons of the pixels with a window: too small, unsafe or safe.
+  // 3. Reasons and labels: a window's verdict (too small, unsafe or safe), step 1's elsewhere;
+  //    the label follows from the reason. With them, branch-free, the row's safe pixels and
+  //    the highest safe confidence (a maximum over the floats' bit patterns, the same order for
+  //    values >= 0, reduces in integers).
+  int safe = 0;
+  int32_t row_best_bits = -1;
   for (int u = 0; u < width; ++u) {
-    if (window[u] == 0) continue;
-    if (supported[u] < 2) {
-      label[u] = kTooSmall;
-      reason[u] = static_cast<uint8_t>(supported[u] == 1 ? LandingReason::kRoofEdge : LandingReason::kMissingData);
-    } else if (confidence[u] < min_safe_confidence) {
-      reason[u] = static_cast<uint8_t>(exponent[u] == kObstacleExponent ? LandingReason::kObstacle : LandingReason::kNotPlanar);
-    } else {
-      label[u] = kSafe;
-      reason[u] = static_cast<uint8_t>(LandingReason::kSafe);
-    }
+    // (Each choice a select of its own: nested conditionals leave the loop scalar.)
+    const int s = supported[u];
+    const int low_confidence = exponent[u] == kObstacleExponent ? kObstacle : kNotPlanar;
+    const int on_roof = confidence[u] < min_safe_confidence ? low_confidence : kSafeReason;
+    const int off_roof = s == 1 ? kRoofEdge : kMissingData;
+    const int verdict = s == 2 ? on_roof : off_roof;
+    const int r = first_reason[u] == kPending ? verdict : first_reason[u];
+    reason[u] = static_cast<uint8_t>(r);
+    label[u] = static_cast<uint8_t>((kLabelOfReason >> (4 * r)) & 0xFu);
+    const bool is_safe = r == kSafeReason;
+    safe += is_safe;
+    row_best_bits = std::max(row_best_bits, is_safe ? __builtin_bit_cast(int32_t, confidence[u]) : -1);
   }
-  // The best safe pixel (ties: the first in raster order).
+  map.safe_pixels += safe;
+  // The best safe pixel (ties: the first in raster order): searched for only in a row that
+  // beats the rows before.
   float& best = *best_confidence;
-  for (int u = 0; u < width; ++u) {
-    if (label[u] != kSafe) continue;
-    ++map.safe_pixels;
-    if (confidence[u] > best) {
-      best = confidence[u];
-      map.best_px = cv::Point(u, v);
+  if (row_best_bits >= 0 && __builtin_bit_cast(float, row_best_bits) > best) {
+    best = __builtin_bit_cast(float, row_best_bits);
+    for (int u = 0; u < width; ++u) {
+      if (reason[u] == kSafeReason && confidence[u] == best) {
+        map.best_px = cv::Point(u, v);
+        break;
+      }
     }
   }
 }

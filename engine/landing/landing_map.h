@@ -128,9 +128,16 @@ struct LandingMap {
   int safe_pixels = 0;
 };
 
-// Copies `disparity` (CV_32FC1, valid > 0) into *filled with every 4-connected hole of at most
-// max_area pixels whose bordering valid disparities span at most max_border_range_px set to the
-// mean over its contacts (each pair of a hole pixel and a valid 4-neighbour counts once).
+// The 4-connected holes of `disparity` (CV_32FC1, valid > 0) of at most max_area pixels whose
+// bordering valid disparities span at most max_border_range_px, as runs along the rows (raster
+// order), each with its hole's fill: the mean over its contacts (each pair of a hole pixel and a
+// valid 4-neighbour counts once).
+struct HoleFill {
+  int y, x_begin, x_end;  // [x_begin, x_end) of row y
+  float disparity;
+};
+void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills);
+// A copy of `disparity` with those holes filled.
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
 
 // The maximum (minimum) of `in` (CV_32FC1) over the square of half-width n around each pixel,
@@ -167,6 +174,8 @@ class KernelStatistics {
 
  private:
   cv::Mat sum_, sum_sq_, count_, below_;  // (rows + 1) x (cols + 1) integral images
+  std::vector<double> row_sum_, row_sum_sq_;  // Reset's running sums along one row
+  std::vector<int> row_count_, row_below_;
 };
 
 // One mapper per thread: it keeps its scratch buffers between frames (fresh pages for the dozen
@@ -196,7 +205,8 @@ class LandingMapper {
   void RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity);
   void LabelRow(const cv::Mat& disparity, int v, const RowConstants& k, LandingMap* map, float* best_confidence);
 
-  cv::Mat heights_, valid_, filled_;
+  cv::Mat heights_, valid_;
+  std::vector<HoleFill> fills_;  // the small holes that count as their surface
   cv::Mat high_input_, low_input_, highest_, lowest_;  // the rise guard's max / min filters
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
@@ -205,7 +215,9 @@ class LandingMapper {
   std::vector<int> half_width_, valid_count_, below_count_;  // one row's windows
   std::vector<double> sum_, sum_sq_;
   std::vector<float> mean_, variance_;
-  std::vector<uint8_t> supported_;  // one row's support test: 2 supported, 1 off the roof, 0 missing data
+  std::vector<int> supported_;     // one row's support test: 2 supported, 1 off the roof, 0 missing data
+  std::vector<int> first_reason_;  // step 1's reasons (LandingReason, or pending a window)
+  std::vector<uint8_t> run_ends_;  // 1 where the row's half-width changes after the pixel
 };
 
 // The labels in the paper's colours over the dimmed grey image, the best point marked with a
