@@ -74,16 +74,26 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
 
 // The four integral images (sum and sum of squares of the valid heights in double, the valid
 // count and the count below the cut-off in int) — cv::integral would need a converted copy of
-// the heights and three calls. Per row: the running sums along it, the row's two halves side by
-// side (a running sum in double waits on each add: two independent chains run in the time of
-// one), then the row above added in a pass that vectorises.
-PERCH_VECTOR_CLONES void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
-  CV_Assert(heights.type() == CV_32FC1 && valid.type() == CV_8UC1 && heights.size() == valid.size());
+// the heights and three calls, and builds the whole frame.
+void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
+  Stream(heights, valid, ground_cutoff_m, heights.rows);
+  PrepareRow(heights.rows);
+}
+
+void KernelStatistics::Stream(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m, int max_half_width) {
+  CV_Assert(heights.type() == CV_32FC1 && valid.type() == CV_8UC1 && heights.size() == valid.size() && max_half_width >= 0);
+  heights_ = &heights;
+  valid_ = &valid;
+  cutoff_ = static_cast<float>(ground_cutoff_m);
   const int rows = heights.rows, cols = heights.cols;
-  sum_.create(rows + 1, cols + 1, CV_64FC1);
-  sum_sq_.create(rows + 1, cols + 1, CV_64FC1);
-  count_.create(rows + 1, cols + 1, CV_32SC1);
-  below_.create(rows + 1, cols + 1, CV_32SC1);
+  max_half_width_ = max_half_width;
+  ring_rows_ = std::min(2 * max_half_width + 2, rows + 1);
+  // The buffers only grow (a frame's ring size follows its largest kernel).
+  const int allocated = std::max(ring_rows_, sum_.cols == cols + 1 ? sum_.rows : 0);
+  sum_.create(allocated, cols + 1, CV_64FC1);
+  sum_sq_.create(allocated, cols + 1, CV_64FC1);
+  count_.create(allocated, cols + 1, CV_32SC1);
+  below_.create(allocated, cols + 1, CV_32SC1);
   sum_.row(0).setTo(0);
   sum_sq_.row(0).setTo(0);
   count_.row(0).setTo(0);
@@ -92,62 +102,74 @@ PERCH_VECTOR_CLONES void KernelStatistics::Reset(const cv::Mat& heights, const c
   row_sum_sq_.resize(cols);
   row_count_.resize(cols);
   row_below_.resize(cols);
+  built_ = 1;
+}
+
+void KernelStatistics::PrepareRow(int v) {
+  const int last = std::min(v + max_half_width_ + 1, heights_->rows);  // the lowest integral row a window of v reads
+  while (built_ <= last) BuildRow(built_++);
+}
+
+// Per row: the running sums along it, the row's two halves side by side (a running sum in
+// double waits on each add: two independent chains run in the time of one), then the row above
+// added in a pass that vectorises.
+PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
+  const int cols = heights_->cols, v = t - 1;  // image row v completes integral row t
   double* __restrict rs = row_sum_.data();
   double* __restrict rq = row_sum_sq_.data();
   int* __restrict rc = row_count_.data();
   int* __restrict rb = row_below_.data();
-  const float cutoff = static_cast<float>(ground_cutoff_m);
+  const float cutoff = cutoff_;
   const int half = cols / 2;
-  for (int v = 0; v < rows; ++v) {
-    const float* __restrict h = heights.ptr<float>(v);
-    const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
-    // Running sums from the row's start (left half) and from its middle (right half).
-    double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
-    int count_l = 0, below_l = 0, count_r = 0, below_r = 0;
-    for (int u = 0; u < half; ++u) {
-      const int w = half + u;
-      const double zl = ok[u] ? h[u] : 0.0, zr = ok[w] ? h[w] : 0.0;
-      sum_l += zl;
-      sq_l += zl * zl;
-      sum_r += zr;
-      sq_r += zr * zr;
-      count_l += ok[u] ? 1 : 0;
-      count_r += ok[w] ? 1 : 0;
-      below_l += ok[u] && h[u] < cutoff ? 1 : 0;
-      below_r += ok[w] && h[w] < cutoff ? 1 : 0;
-      rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l;
-      rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r;
-    }
-    for (int u = 2 * half; u < cols; ++u) {  // an odd width's last pixel
-      const double z = ok[u] ? h[u] : 0.0;
-      sum_r += z;
-      sq_r += z * z;
-      count_r += ok[u] ? 1 : 0;
-      below_r += ok[u] && h[u] < cutoff ? 1 : 0;
-      rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r;
-    }
-    const double *__restrict s_up = sum_.ptr<double>(v), *__restrict q_up = sum_sq_.ptr<double>(v);
-    const int *__restrict c_up = count_.ptr<int>(v), *__restrict b_up = below_.ptr<int>(v);
-    double* __restrict s = sum_.ptr<double>(v + 1);
-    double* __restrict q = sum_sq_.ptr<double>(v + 1);
-    int* __restrict c = count_.ptr<int>(v + 1);
-    int* __restrict b = below_.ptr<int>(v + 1);
-    s[0] = q[0] = 0;
-    c[0] = b[0] = 0;
-    // The right half's sums start at the middle: the left half's totals carry over. (One
-    // image per loop: loops mixing element widths stay scalar.)
-    const double sum_0 = half > 0 ? rs[half - 1] : 0.0, sq_0 = half > 0 ? rq[half - 1] : 0.0;
-    const int count_0 = half > 0 ? rc[half - 1] : 0, below_0 = half > 0 ? rb[half - 1] : 0;
-    for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
-    for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
-    for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? count_0 : 0));
-    for (int u = 0; u < cols; ++u) b[u + 1] = b_up[u + 1] + (rb[u] + (u >= half ? below_0 : 0));
+  const float* __restrict h = heights_->ptr<float>(v);
+  const uint8_t* __restrict ok = valid_->ptr<uint8_t>(v);
+  // Running sums from the row's start (left half) and from its middle (right half).
+  double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
+  int count_l = 0, below_l = 0, count_r = 0, below_r = 0;
+  for (int u = 0; u < half; ++u) {
+    const int w = half + u;
+    const double zl = ok[u] ? h[u] : 0.0, zr = ok[w] ? h[w] : 0.0;
+    sum_l += zl;
+    sq_l += zl * zl;
+    sum_r += zr;
+    sq_r += zr * zr;
+    count_l += ok[u] ? 1 : 0;
+    count_r += ok[w] ? 1 : 0;
+    below_l += ok[u] && h[u] < cutoff ? 1 : 0;
+    below_r += ok[w] && h[w] < cutoff ? 1 : 0;
+    rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l;
+    rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r;
   }
+  for (int u = 2 * half; u < cols; ++u) {  // an odd width's last pixel
+    const double z = ok[u] ? h[u] : 0.0;
+    sum_r += z;
+    sq_r += z * z;
+    count_r += ok[u] ? 1 : 0;
+    below_r += ok[u] && h[u] < cutoff ? 1 : 0;
+    rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r;
+  }
+  const int up = Slot(t - 1), here = Slot(t);
+  const double *__restrict s_up = sum_.ptr<double>(up), *__restrict q_up = sum_sq_.ptr<double>(up);
+  const int *__restrict c_up = count_.ptr<int>(up), *__restrict b_up = below_.ptr<int>(up);
+  double* __restrict s = sum_.ptr<double>(here);
+  double* __restrict q = sum_sq_.ptr<double>(here);
+  int* __restrict c = count_.ptr<int>(here);
+  int* __restrict b = below_.ptr<int>(here);
+  s[0] = q[0] = 0;
+  c[0] = b[0] = 0;
+  // The right half's sums start at the middle: the left half's totals carry over. (One image
+  // per loop: loops mixing element widths stay scalar.)
+  const double sum_0 = half > 0 ? rs[half - 1] : 0.0, sq_0 = half > 0 ? rq[half - 1] : 0.0;
+  const int count_0 = half > 0 ? rc[half - 1] : 0, below_0 = half > 0 ? rb[half - 1] : 0;
+  for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
+  for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
+  for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? count_0 : 0));
+  for (int u = 0; u < cols; ++u) b[u + 1] = b_up[u + 1] + (rb[u] + (u >= half ? below_0 : 0));
 }
 
 PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum,
                             double* sum_sq) const {
-  const int top = v - n, bottom = v + n + 1, side = 2 * n + 1;
+  const int top = Slot(v - n), bottom = Slot(v + n + 1), side = 2 * n + 1;
   // The window of u spans integral columns u - n and u + n + 1: corners at offsets 0 and side
   // from column u - n. One image per loop (loops mixing element widths stay scalar).
   const int first = u_begin - n, count = u_end - u_begin;
@@ -166,23 +188,21 @@ PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u
 }
 
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
-  // The four integral images share one layout: one set of corner offsets serves them all.
-  const std::size_t stride = static_cast<std::size_t>(sum_.cols);
-  const std::size_t top = static_cast<std::size_t>(v - half_width) * stride, bottom = static_cast<std::size_t>(v + half_width + 1) * stride;
-  const std::size_t left = static_cast<std::size_t>(u - half_width), right = static_cast<std::size_t>(u + half_width + 1);
-  const std::size_t a = top + left, b = top + right, c = bottom + left, d = bottom + right;
-  const double* s = sum_.ptr<double>();
-  const double* q = sum_sq_.ptr<double>();
-  const int* n = count_.ptr<int>();
-  const int* below = below_.ptr<int>();
+  const int top = Slot(v - half_width), bottom = Slot(v + half_width + 1);
+  const int left = u - half_width, right = u + half_width + 1;
+  const double *s_top = sum_.ptr<double>(top), *s_bottom = sum_.ptr<double>(bottom);
+  const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
+  const int *n_top = count_.ptr<int>(top), *n_bottom = count_.ptr<int>(bottom);
+  const int *b_top = below_.ptr<int>(top), *b_bottom = below_.ptr<int>(bottom);
   Window w;
   const int side = 2 * half_width + 1;
   w.pixels = side * side;
-  w.valid = n[d] - n[b] - n[c] + n[a];
-  w.below_cutoff = below[d] - below[b] - below[c] + below[a];
+  w.valid = n_bottom[right] - n_top[right] - n_bottom[left] + n_top[left];
+  w.below_cutoff = b_bottom[right] - b_top[right] - b_bottom[left] + b_top[left];
   if (w.valid > 0) {
-    w.mean_m = (s[d] - s[b] - s[c] + s[a]) / w.valid;
-    w.sigma_m = std::sqrt(std::max(0.0, (q[d] - q[b] - q[c] + q[a]) / w.valid - w.mean_m * w.mean_m));
+    w.mean_m = (s_bottom[right] - s_top[right] - s_bottom[left] + s_top[left]) / w.valid;
+    const double sq = q_bottom[right] - q_top[right] - q_bottom[left] + q_top[left];
+    w.sigma_m = std::sqrt(std::max(0.0, sq / w.valid - w.mean_m * w.mean_m));
   }
   return w;
 }
@@ -425,6 +445,23 @@ void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills
   }
 }
 
+// The highest disparity of a rooftop pixel (measured, at or above the cut-off): the frame's
+// largest kernel. The maximum is taken over the floats' bit patterns as integers (the same
+// order for values >= 0, and an integer reduction vectorises where a float one waits on
+// -ffast-math).
+PERCH_VECTOR_CLONES float HighestRooftopDisparity(const cv::Mat& disparity, const cv::Mat& heights, float cutoff) {
+  int32_t highest_bits = 0;
+  for (int v = 0; v < heights.rows; ++v) {
+    const float* __restrict d = disparity.ptr<float>(v);
+    const float* __restrict z = heights.ptr<float>(v);
+    for (int u = 0; u < heights.cols; ++u) {
+      const float rooftop_disparity = (d[u] > 0) & (z[u] >= cutoff) ? d[u] : 0.0f;
+      highest_bits = std::max(highest_bits, __builtin_bit_cast(int32_t, rooftop_disparity));
+    }
+  }
+  return __builtin_bit_cast(float, highest_bits);
+}
+
 }  // namespace
 
 void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, LandingMap* out) {
@@ -461,9 +498,13 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const float inverse_ground_disparity = static_cast<float>(h / (pair.K_rect(0, 0) * pair.baseline_m));
   const float max_rise2_at_ground =
       static_cast<float>(std::pow(options_.max_rise_accuracies * z_acc, 2));
-  stats_.Reset(heights_, valid_, options_.ground_cutoff_m);
+  // The frame's largest kernel bounds the integral rows a row's windows read, and the rise
+  // guard's square.
+  const float highest_disparity = HighestRooftopDisparity(disparity, heights_, static_cast<float>(options_.ground_cutoff_m));
+  const int largest_half_width = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity)) + options_.kernel_margin_px;
+  stats_.Stream(heights_, valid_, options_.ground_cutoff_m, largest_half_width);
   const bool rise_guard = options_.max_rise_accuracies > 0;
-  if (rise_guard) RiseExtremes(disparity, kernel_per_disparity);
+  if (rise_guard) RiseExtremes(largest_half_width);
   const int width = disparity.cols;
   exponent_.assign(width, 0.0f);
   has_window_.assign(width, 0.0f);
@@ -485,7 +526,10 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   k.max_rise2_at_ground = max_rise2_at_ground;
   k.rise_guard = rise_guard;
   float best = -1;
-  for (int v = 0; v < disparity.rows; ++v) LabelRow(disparity, v, k, &map, &best);
+  for (int v = 0; v < disparity.rows; ++v) {
+    stats_.PrepareRow(v);
+    LabelRow(disparity, v, k, &map, &best);
+  }
   if (map.safe_pixels > 0) {
     map.has_best = true;
     map.best_confidence = best;
@@ -650,10 +694,11 @@ __attribute__((always_inline)) inline void Extreme(const float* a, const float* 
   for (int i = 0; i < count; ++i) out[i] = kMaximum ? std::max(a[i], b[i]) : std::min(a[i], b[i]);
 }
 
-template <bool kMaximum>
-__attribute__((always_inline)) inline void SquareExtremeBody(const cv::Mat& in, int n, cv::Mat* out) {
+// `load(v, row)` writes input row v's cols values to row.
+template <bool kMaximum, typename Load>
+__attribute__((always_inline)) inline void SquareExtremeBody(int rows, int cols, int n, Load load, cv::Mat* out) {
   const float neutral = kMaximum ? -std::numeric_limits<float>::max() : std::numeric_limits<float>::max();
-  const int rows = in.rows, cols = in.cols, k = 2 * n + 1;
+  const int k = 2 * n + 1;
   int p = 1, levels = 0;
   while (2 * p <= k) {
     p *= 2;
@@ -679,8 +724,7 @@ __attribute__((always_inline)) inline void SquareExtremeBody(const cv::Mat& in, 
       std::copy(neutral_row.begin(), neutral_row.end(), h);
     } else {
       std::fill(line.begin(), line.begin() + n, neutral);
-      const float* src = in.ptr<float>(t - n);
-      std::copy(src, src + cols, line.begin() + n);
+      load(t - n, line.data() + n);
       std::fill(line.begin() + n + cols, line.end(), neutral);
       float* a = line.data();
       float* b = line_next.data();
@@ -704,52 +748,44 @@ __attribute__((always_inline)) inline void SquareExtremeBody(const cv::Mat& in, 
 
 PERCH_VECTOR_CLONES void SquareMaximum(const cv::Mat& in, int n, cv::Mat* out) {
   CV_Assert(in.type() == CV_32FC1 && n >= 0);
-  SquareExtremeBody<true>(in, n, out);
+  SquareExtremeBody<true>(in.rows, in.cols, n, [&](int v, float* row) { std::copy(in.ptr<float>(v), in.ptr<float>(v) + in.cols, row); }, out);
 }
 
 PERCH_VECTOR_CLONES void SquareMinimum(const cv::Mat& in, int n, cv::Mat* out) {
   CV_Assert(in.type() == CV_32FC1 && n >= 0);
-  SquareExtremeBody<false>(in, n, out);
+  SquareExtremeBody<false>(in.rows, in.cols, n, [&](int v, float* row) { std::copy(in.ptr<float>(v), in.ptr<float>(v) + in.cols, row); }, out);
 }
 
 namespace {
 
-// One pass for the rise guard's inputs — the heights with invalid pixels neutral (the lowest
-// value for the maximum, the highest for the minimum) — and the highest rooftop disparity. That
-// maximum is taken over the floats' bit patterns as integers (the same order for values >= 0,
-// and an integer reduction vectorises where a float one waits on -ffast-math).
-PERCH_VECTOR_CLONES float RiseInputs(const cv::Mat& disparity, const cv::Mat& heights, const cv::Mat& valid, float cutoff,
-                                     cv::Mat* high, cv::Mat* low) {
-  high->create(heights.size(), CV_32FC1);
-  low->create(heights.size(), CV_32FC1);
-  int32_t highest_bits = 0;
-  for (int v = 0; v < heights.rows; ++v) {
-    const float* __restrict d = disparity.ptr<float>(v);
+// The rise guard's filters read the heights themselves, unknown ones neutral (the lowest value
+// for the maximum, the highest for the minimum): no converted copy of the frame.
+template <bool kMaximum>
+__attribute__((always_inline)) inline void SquareExtremeOfKnown(const cv::Mat& heights, const cv::Mat& valid, int n, cv::Mat* out) {
+  const float unknown = kMaximum ? -1e9f : 1e9f;
+  SquareExtremeBody<kMaximum>(heights.rows, heights.cols, n, [&](int v, float* __restrict row) {
     const float* __restrict z = heights.ptr<float>(v);
     const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
-    float* __restrict hi = high->ptr<float>(v);
-    float* __restrict lo = low->ptr<float>(v);
-    for (int u = 0; u < heights.cols; ++u) {
-      const bool known = ok[u] != 0;
-      hi[u] = known ? z[u] : -1e9f;
-      lo[u] = known ? z[u] : 1e9f;
-      const float rooftop_disparity = (d[u] > 0) & (z[u] >= cutoff) ? d[u] : 0.0f;
-      highest_bits = std::max(highest_bits, __builtin_bit_cast(int32_t, rooftop_disparity));
-    }
-  }
-  return __builtin_bit_cast(float, highest_bits);
+    for (int u = 0; u < heights.cols; ++u) row[u] = ok[u] ? z[u] : unknown;
+  }, out);
+}
+
+PERCH_VECTOR_CLONES void HighestKnown(const cv::Mat& heights, const cv::Mat& valid, int n, cv::Mat* out) {
+  SquareExtremeOfKnown<true>(heights, valid, n, out);
+}
+
+PERCH_VECTOR_CLONES void LowestKnown(const cv::Mat& heights, const cv::Mat& valid, int n, cv::Mat* out) {
+  SquareExtremeOfKnown<false>(heights, valid, n, out);
 }
 
 }  // namespace
 
 // The highest and lowest valid height over a square of the largest rooftop kernel around each
 // pixel (a larger window than a pixel's own is conservative: it sees obstacles a little sooner).
-void LandingMapper::RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity) {
-  const float highest_disparity = RiseInputs(disparity, heights_, valid_, static_cast<float>(options_.ground_cutoff_m),
-                                             &high_input_, &low_input_);
-  const int n = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity)) + options_.rise_margin_px;
-  SquareMaximum(high_input_, n, &highest_);
-  SquareMinimum(low_input_, n, &lowest_);
+void LandingMapper::RiseExtremes(int largest_half_width) {
+  const int n = largest_half_width - options_.kernel_margin_px + options_.rise_margin_px;
+  HighestKnown(heights_, valid_, n, &highest_);
+  LowestKnown(heights_, valid_, n, &lowest_);
 }
 
 cv::Mat RenderLandingMap(const cv::Mat& grey, const LandingMap& map) {

@@ -152,14 +152,23 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
 
 // Window statistics of a height field, O(1) per query from integral images. `heights`: CV_32FC1
 // (m above the ground); `valid`: CV_8UC1 (non-zero where the height is known).
+//
+// Whole frame: Reset builds every integral row, and any window inside the image can be asked
+// for. Streamed (the mapper): Stream keeps only a ring of 2 max_half_width + 2 integral rows,
+// built as PrepareRow(v) asks for them; after it, windows centred on row v of half-width up to
+// max_half_width can be asked for. A frame's integral images are a dozen megabytes: written
+// and read back whole they go to memory and back; a ring of them stays in cache.
 class KernelStatistics {
  public:
   KernelStatistics() = default;
   KernelStatistics(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
     Reset(heights, valid, ground_cutoff_m);
   }
-  // Rebuilds the integral images for new data, reusing their buffers.
+  // Rebuilds the integral images for new data, reusing their buffers. `heights` and `valid`
+  // are read, not copied: they must outlive the queries.
   void Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
+  void Stream(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m, int max_half_width);
+  void PrepareRow(int v);
   struct Window {
     int pixels = 0;        // in the window
     int valid = 0;         // with a height
@@ -173,13 +182,22 @@ class KernelStatistics {
   void Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum, double* sum_sq) const;
 
  private:
-  cv::Mat sum_, sum_sq_, count_, below_;  // (rows + 1) x (cols + 1) integral images
-  std::vector<double> row_sum_, row_sum_sq_;  // Reset's running sums along one row
+  void BuildRow(int t);  // integral row t (the sums over image rows 0 .. t - 1) from row t - 1
+  int Slot(int t) const { return t % ring_rows_; }
+
+  const cv::Mat* heights_ = nullptr;
+  const cv::Mat* valid_ = nullptr;
+  float cutoff_ = 0;
+  int max_half_width_ = 0;
+  int ring_rows_ = 0;  // integral rows kept (rows + 1: the whole frame)
+  int built_ = 0;      // integral rows 0 .. built_ - 1 have been built
+  cv::Mat sum_, sum_sq_, count_, below_;  // at least ring_rows_ x (cols + 1): integral row t in slot t % ring_rows_
+  std::vector<double> row_sum_, row_sum_sq_;  // BuildRow's running sums along one row
   std::vector<int> row_count_, row_below_;
 };
 
-// One mapper per thread: it keeps its scratch buffers between frames (fresh pages for the dozen
-// megabytes of a frame's integral images cost more than the map itself on a virtual machine).
+// One mapper per thread: it keeps its scratch buffers between frames (fresh pages for a
+// frame's megabytes of scratch cost more than the map itself on a virtual machine).
 class LandingMapper {
  public:
   explicit LandingMapper(const LandingMapOptions& options) : options_(options) {}
@@ -202,12 +220,12 @@ class LandingMapper {
     float max_rise2_at_ground = 0;     // the rise guard's limit at the ground's depth, squared, m^2
     bool rise_guard = false;
   };
-  void RiseExtremes(const cv::Mat& disparity, double kernel_per_disparity);
+  void RiseExtremes(int largest_half_width);
   void LabelRow(const cv::Mat& disparity, int v, const RowConstants& k, LandingMap* map, float* best_confidence);
 
   cv::Mat heights_, valid_;
   std::vector<HoleFill> fills_;  // the small holes that count as their surface
-  cv::Mat high_input_, low_input_, highest_, lowest_;  // the rise guard's max / min filters
+  cv::Mat highest_, lowest_;  // the rise guard's max / min filters
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0

@@ -91,6 +91,34 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   }
 }
 
+// The mapper's streamed statistics (a ring of 2 n_max + 2 integral rows, built row by row) give
+// every window of every row exactly what the whole-frame integral images give.
+TEST(LandingMapTest, StreamedKernelStatisticsEqualTheWholeFrames) {
+  cv::RNG random(11);
+  cv::Mat heights(61, 47, CV_32FC1), valid(61, 47, CV_8UC1);
+  random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
+  random.fill(valid, cv::RNG::UNIFORM, 0, 2);
+  const double cutoff = 0.2;
+  const KernelStatistics whole(heights, valid, cutoff);
+  for (const int n_max : {0, 3, 9, 40}) {  // 40: the ring would exceed the frame, which it then holds whole
+    KernelStatistics streamed;
+    streamed.Stream(heights, valid, cutoff, n_max);
+    for (int v = 0; v < heights.rows; ++v) {
+      streamed.PrepareRow(v);
+      for (int n = 0; n <= n_max; ++n) {
+        if (v - n < 0 || v + n >= heights.rows || 2 * n + 1 > heights.cols) continue;
+        for (int u = n; u < heights.cols - n; ++u) {
+          const KernelStatistics::Window a = streamed.At(u, v, n), b = whole.At(u, v, n);
+          ASSERT_EQ(a.valid, b.valid) << n_max << " " << u << "," << v << " n " << n;
+          ASSERT_EQ(a.below_cutoff, b.below_cutoff);
+          ASSERT_EQ(a.mean_m, b.mean_m);
+          ASSERT_EQ(a.sigma_m, b.sigma_m);
+        }
+      }
+    }
+  }
+}
+
 // A down-looking camera 5 m above the ground over a 2 m high flat roof ([-1.2, 1.2] x [-1, 1] m)
 // that carries a 0.5 m obstacle and has a patch without disparities; the pair's baseline is the
 // one the pair selection would choose for z_acc = 5 cm, so the kernel is the vehicle's radius.
