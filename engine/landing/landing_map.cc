@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -94,14 +95,17 @@ void KernelStatistics::Stream(const cv::Mat& heights, const cv::Mat& valid, doub
   sum_sq_.create(allocated, cols + 1, CV_64FC1);
   count_.create(allocated, cols + 1, CV_32SC1);
   below_.create(allocated, cols + 1, CV_32SC1);
+  outside_.create(allocated, cols + 1, CV_32SC1);
   sum_.row(0).setTo(0);
   sum_sq_.row(0).setTo(0);
   count_.row(0).setTo(0);
   below_.row(0).setTo(0);
+  outside_.row(0).setTo(0);
   row_sum_.resize(cols);
   row_sum_sq_.resize(cols);
   row_count_.resize(cols);
   row_below_.resize(cols);
+  row_outside_.resize(cols);
   built_ = 1;
 }
 
@@ -119,72 +123,81 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
   double* __restrict rq = row_sum_sq_.data();
   int* __restrict rc = row_count_.data();
   int* __restrict rb = row_below_.data();
+  int* __restrict ro = row_outside_.data();
   const float cutoff = cutoff_;
   const int half = cols / 2;
   const float* __restrict h = heights_->ptr<float>(v);
   const uint8_t* __restrict ok = valid_->ptr<uint8_t>(v);
   // Running sums from the row's start (left half) and from its middle (right half).
   double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
-  int count_l = 0, below_l = 0, count_r = 0, below_r = 0;
+  int count_l = 0, below_l = 0, outside_l = 0, count_r = 0, below_r = 0, outside_r = 0;
   for (int u = 0; u < half; ++u) {
     const int w = half + u;
-    const double zl = ok[u] ? h[u] : 0.0, zr = ok[w] ? h[w] : 0.0;
+    const bool known_l = ok[u] == 1, known_r = ok[w] == 1;
+    const double zl = known_l ? h[u] : 0.0, zr = known_r ? h[w] : 0.0;
     sum_l += zl;
     sq_l += zl * zl;
     sum_r += zr;
     sq_r += zr * zr;
-    count_l += ok[u] ? 1 : 0;
-    count_r += ok[w] ? 1 : 0;
-    below_l += ok[u] && h[u] < cutoff ? 1 : 0;
-    below_r += ok[w] && h[w] < cutoff ? 1 : 0;
-    rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l;
-    rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r;
+    count_l += known_l;
+    count_r += known_r;
+    below_l += known_l && h[u] < cutoff;
+    below_r += known_r && h[w] < cutoff;
+    outside_l += ok[u] == kOutsideView;
+    outside_r += ok[w] == kOutsideView;
+    rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l, ro[u] = outside_l;
+    rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r, ro[w] = outside_r;
   }
   for (int u = 2 * half; u < cols; ++u) {  // an odd width's last pixel
-    const double z = ok[u] ? h[u] : 0.0;
+    const bool known = ok[u] == 1;
+    const double z = known ? h[u] : 0.0;
     sum_r += z;
     sq_r += z * z;
-    count_r += ok[u] ? 1 : 0;
-    below_r += ok[u] && h[u] < cutoff ? 1 : 0;
-    rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r;
+    count_r += known;
+    below_r += known && h[u] < cutoff;
+    outside_r += ok[u] == kOutsideView;
+    rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r, ro[u] = outside_r;
   }
   const int up = Slot(t - 1), here = Slot(t);
   const double *__restrict s_up = sum_.ptr<double>(up), *__restrict q_up = sum_sq_.ptr<double>(up);
   const int *__restrict c_up = count_.ptr<int>(up), *__restrict b_up = below_.ptr<int>(up);
+  const int* __restrict o_up = outside_.ptr<int>(up);
   double* __restrict s = sum_.ptr<double>(here);
   double* __restrict q = sum_sq_.ptr<double>(here);
   int* __restrict c = count_.ptr<int>(here);
   int* __restrict b = below_.ptr<int>(here);
+  int* __restrict o = outside_.ptr<int>(here);
   s[0] = q[0] = 0;
-  c[0] = b[0] = 0;
+  c[0] = b[0] = o[0] = 0;
   // The right half's sums start at the middle: the left half's totals carry over. (One image
   // per loop: loops mixing element widths stay scalar.)
   const double sum_0 = half > 0 ? rs[half - 1] : 0.0, sq_0 = half > 0 ? rq[half - 1] : 0.0;
   const int count_0 = half > 0 ? rc[half - 1] : 0, below_0 = half > 0 ? rb[half - 1] : 0;
+  const int outside_0 = half > 0 ? ro[half - 1] : 0;
   for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
   for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
   for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? count_0 : 0));
   for (int u = 0; u < cols; ++u) b[u + 1] = b_up[u + 1] + (rb[u] + (u >= half ? below_0 : 0));
+  for (int u = 0; u < cols; ++u) o[u + 1] = o_up[u + 1] + (ro[u] + (u >= half ? outside_0 : 0));
 }
 
-PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum,
-                            double* sum_sq) const {
+PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const {
   const int top = Slot(v - n), bottom = Slot(v + n + 1), side = 2 * n + 1;
   // The window of u spans integral columns u - n and u + n + 1: corners at offsets 0 and side
   // from column u - n. One image per loop (loops mixing element widths stay scalar).
   const int first = u_begin - n, count = u_end - u_begin;
-  const int *__restrict c_top = count_.ptr<int>(top) + first, *__restrict c_bottom = count_.ptr<int>(bottom) + first;
-  const int *__restrict b_top = below_.ptr<int>(top) + first, *__restrict b_bottom = below_.ptr<int>(bottom) + first;
-  const double *__restrict s_top = sum_.ptr<double>(top) + first, *__restrict s_bottom = sum_.ptr<double>(bottom) + first;
-  const double *__restrict q_top = sum_sq_.ptr<double>(top) + first, *__restrict q_bottom = sum_sq_.ptr<double>(bottom) + first;
-  int* __restrict valid_out = valid + u_begin;
-  int* __restrict below_out = below + u_begin;
-  double* __restrict sum_out = sum + u_begin;
-  double* __restrict sum_sq_out = sum_sq + u_begin;
-  for (int i = 0; i < count; ++i) valid_out[i] = c_bottom[i + side] - c_top[i + side] - c_bottom[i] + c_top[i];
-  for (int i = 0; i < count; ++i) below_out[i] = b_bottom[i + side] - b_top[i + side] - b_bottom[i] + b_top[i];
-  for (int i = 0; i < count; ++i) sum_out[i] = s_bottom[i + side] - s_top[i + side] - s_bottom[i] + s_top[i];
-  for (int i = 0; i < count; ++i) sum_sq_out[i] = q_bottom[i + side] - q_top[i + side] - q_bottom[i] + q_top[i];
+  auto window_sums = [&](const cv::Mat& integral, auto* result) {
+    using T = std::remove_pointer_t<decltype(result)>;
+    const T* __restrict t = integral.ptr<T>(top) + first;
+    const T* __restrict b = integral.ptr<T>(bottom) + first;
+    T* __restrict o = result + u_begin;
+    for (int i = 0; i < count; ++i) o[i] = b[i + side] - t[i + side] - b[i] + t[i];
+  };
+  window_sums(count_, out.valid);
+  window_sums(below_, out.below);
+  window_sums(outside_, out.outside);
+  window_sums(sum_, out.sum);
+  window_sums(sum_sq_, out.sum_sq);
 }
 
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
@@ -194,11 +207,13 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
   const int *n_top = count_.ptr<int>(top), *n_bottom = count_.ptr<int>(bottom);
   const int *b_top = below_.ptr<int>(top), *b_bottom = below_.ptr<int>(bottom);
+  const int *o_top = outside_.ptr<int>(top), *o_bottom = outside_.ptr<int>(bottom);
   Window w;
   const int side = 2 * half_width + 1;
   w.pixels = side * side;
   w.valid = n_bottom[right] - n_top[right] - n_bottom[left] + n_top[left];
   w.below_cutoff = b_bottom[right] - b_top[right] - b_bottom[left] + b_top[left];
+  w.outside = o_bottom[right] - o_top[right] - o_bottom[left] + o_top[left];
   if (w.valid > 0) {
     w.mean_m = (s_bottom[right] - s_top[right] - s_bottom[left] + s_top[left]) / w.valid;
     const double sq = q_bottom[right] - q_top[right] - q_bottom[left] + q_top[left];
@@ -234,10 +249,12 @@ int NextFlag(const uint8_t* flags, int x, int width, bool wanted) {
 // union-find wherever a run overlaps one of the row above (both lists are sorted: a merge). The
 // work is per run, not per pixel. A hole's border is its contacts: each (hole pixel, valid
 // 4-neighbour) pair, read only for small holes.
-void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills) {
+void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills,
+                    std::vector<PixelRun>* edge_runs) {
   CV_Assert(disparity.type() == CV_32FC1);
   fills->clear();
-  if (max_area <= 0) return;
+  if (edge_runs != nullptr) edge_runs->clear();
+  if (max_area <= 0 && edge_runs == nullptr) return;
   const int width = disparity.cols, height = disparity.rows;
   thread_local std::vector<PixelRun> runs;
   thread_local DisjointSets holes;  // one element per run, sized by its pixels
@@ -264,6 +281,19 @@ void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
     above_begin = row_begin;
     above_end = row_end;
   }
+  if (edge_runs != nullptr) {
+    // A hole reaches the edge when one of its runs touches the first or last row or column.
+    thread_local std::vector<uint8_t> at_edge;
+    at_edge.assign(holes.count(), 0);
+    for (int i = 0; i < holes.count(); ++i) {
+      const PixelRun& r = runs[i];
+      if (r.y == 0 || r.y == height - 1 || r.x_begin == 0 || r.x_end == width) at_edge[holes.Find(i)] = 1;
+    }
+    for (int i = 0; i < holes.count(); ++i) {
+      if (at_edge[holes.Find(i)]) edge_runs->push_back(runs[i]);
+    }
+  }
+  if (max_area <= 0) return;
   // Per small hole (indexed by its root run): the lowest, highest and summed contact disparities.
   const int count = holes.count();
   thread_local std::vector<float> low, high;
@@ -485,8 +515,11 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   // world points stay NaN and they get no label: nothing was measured there).
   const RectifiedRays rays(pair);
   WorldPoints(rays, disparity, ground_level_m, &map.world, &heights_, &valid_);
-  FindSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &fills_);
+  FindSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &fills_, &edge_runs_);
   FilledHeights(rays, fills_, ground_level_m, &heights_, &valid_);
+  for (const PixelRun& r : edge_runs_) {
+    std::fill(valid_.ptr<uint8_t>(r.y) + r.x_begin, valid_.ptr<uint8_t>(r.y) + r.x_end, KernelStatistics::kOutsideView);
+  }
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
   const double h = std::max(pair.world_from_reference.translation.z() - ground_level_m, 1e-3);
@@ -512,6 +545,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   half_width_.assign(width, -1);
   valid_count_.assign(width, 0);
   below_count_.assign(width, 0);
+  outside_count_.assign(width, 0);
   sum_.assign(width, 0.0);
   sum_sq_.assign(width, 0.0);
   mean_.assign(width, 0.0f);
@@ -562,6 +596,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   int* __restrict half_width = half_width_.data();
   int* __restrict valid_count = valid_count_.data();
   int* __restrict below_count = below_count_.data();
+  int* __restrict outside_count = outside_count_.data();
   double* __restrict window_sum = sum_.data();
   double* __restrict window_sum_sq = sum_sq_.data();
   float* __restrict window = has_window_.data();
@@ -571,6 +606,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   int* __restrict supported = supported_.data();
   int* __restrict first_reason = first_reason_.data();
   uint8_t* __restrict run_ends = run_ends_.data();
+  const KernelStatistics::RowSums sums{valid_count, below_count, outside_count, window_sum, window_sum_sq};
   // Without the rise guard its extremes are read from a row of zeros and scaled by 0.
   const float* __restrict highest = k.rise_guard ? highest_.ptr<float>(v) : zeros_.data();
   const float* __restrict lowest = k.rise_guard ? lowest_.ptr<float>(v) : zeros_.data();
@@ -609,7 +645,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     while (std::memcpy(&flags, run_ends + end, sizeof flags), flags == 0) end += 8;  // padded past width
     end += __builtin_ctzll(flags) / 8 + 1;
     const int n = half_width[u];
-    if (n >= 0) stats_.Sums(v, n, u, end, valid_count, below_count, window_sum, window_sum_sq);
+    if (n >= 0) stats_.Sums(v, n, u, end, sums);
     u = end;
   }
   // 2b. Mean and spread (double: E[z^2] - E[z]^2 of heights of metres cancels), then in
@@ -635,13 +671,15 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     exponent[u] = excursion2 * q4 > max_rise2_at_ground ? kObstacleExponent : spread;
   }
   // Support: valid pixels on the rooftop. Missing data and pixels below the cut-off (the
-  // footprint reaching past the roof's edge) both count against it.
+  // footprint reaching past the roof's edge) both count against it; a single pixel outside the
+  // observed view refuses it, as a footprint leaving the image does.
   for (int u = 0; u < width; ++u) {
     const int side = 2 * half_width[u] + 1;
     const float needed = min_valid_fraction * static_cast<float>(side * side);
     const bool enough_data = static_cast<float>(valid_count[u]) >= needed;
     const bool on_roof = static_cast<float>(valid_count[u] - below_count[u]) >= needed;
-    supported[u] = on_roof ? 2 : enough_data ? 1 : 0;  // 2 supported, 1 off the roof, 0 missing data
+    const int support = on_roof ? 2 : enough_data ? 1 : 0;
+    supported[u] = outside_count[u] > 0 ? 3 : support;  // 2 supported, 1 off the roof, 0 missing data, 3 outside
   }
   // 2c. The confidence of every rooftop window (shown even where the site is too small).
   for (int u = 0; u < width; ++u) confidence[u] = ExpNegative(exponent[u]) * window[u];
@@ -657,7 +695,8 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     const int low_confidence = exponent[u] == kObstacleExponent ? kObstacle : kNotPlanar;
     const int on_roof = confidence[u] < min_safe_confidence ? low_confidence : kSafeReason;
     const int off_roof = s == 1 ? kRoofEdge : kMissingData;
-    const int verdict = s == 2 ? on_roof : off_roof;
+    const int refused = s == 3 ? kImageBorder : off_roof;
+    const int verdict = s == 2 ? on_roof : refused;
     const int r = first_reason[u] == kPending ? verdict : first_reason[u];
     reason[u] = static_cast<uint8_t>(r);
     label[u] = static_cast<uint8_t>((kLabelOfReason >> (4 * r)) & 0xFu);
@@ -766,7 +805,7 @@ __attribute__((always_inline)) inline void SquareExtremeOfKnown(const cv::Mat& h
   SquareExtremeBody<kMaximum>(heights.rows, heights.cols, n, [&](int v, float* __restrict row) {
     const float* __restrict z = heights.ptr<float>(v);
     const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
-    for (int u = 0; u < heights.cols; ++u) row[u] = ok[u] ? z[u] : unknown;
+    for (int u = 0; u < heights.cols; ++u) row[u] = ok[u] == 1 ? z[u] : unknown;
   }, out);
 }
 

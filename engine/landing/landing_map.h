@@ -19,8 +19,10 @@
 //                grows as Z^2; a roof at half the altitude is measured four times finer than the
 //                ground). A level plane measured with that accuracy keeps c >= 0.6; an obstacle
 //                or an edge several times higher falls towards 0
-// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, or
-// under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
+// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image — or
+// takes in a pixel of a hole that reaches the frame's edge (the rectified view's blank corners,
+// the strip the other view does not see: nothing was observed there, so nothing can be allowed
+// for, as the 98 % rule does for missing data inside the view) — or under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
 // the matcher has already disabled pixels within half a window of a disparity edge — and a
 // footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
 // by one surface count as that surface, see max_hole_px): insufficient space.
@@ -41,6 +43,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "engine/core/disjoint_sets.h"
 #include "engine/core/options.h"
 #include "engine/stereo/stereo_frontend.h"
 
@@ -99,7 +102,7 @@ enum class LandingLabel : uint8_t {
 enum class LandingReason : uint8_t {
   kNoDisparity = 0,  // nothing measured
   kGround = 1,       // below the ground cut-off
-  kImageBorder = 2,  // the footprint leaves the image
+  kImageBorder = 2,  // the footprint leaves the image, or the part of it the pair observes
   kMissingData = 3,  // under min_valid_fraction of the footprint has a disparity
   kRoofEdge = 4,     // enough data, but too much of it below the cut-off: the footprint leaves the roof
   kObstacle = 5,     // a point of the footprint leaves its mean by more than the rise limit
@@ -136,7 +139,11 @@ struct HoleFill {
   int y, x_begin, x_end;  // [x_begin, x_end) of row y
   float disparity;
 };
-void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills);
+// With `edge_runs`, also the runs of every hole that reaches the image's edge: nothing measured
+// from there to the frame's edge (the rectified view's blank corners, the strip the other view
+// does not see, the matcher's border) — the frame's own edge, as far as a footprint can tell.
+void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills,
+                    std::vector<PixelRun>* edge_runs = nullptr);
 // A copy of `disparity` with those holes filled.
 void FillSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, cv::Mat* filled);
 
@@ -151,7 +158,9 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
                          double disparity_px);
 
 // Window statistics of a height field, O(1) per query from integral images. `heights`: CV_32FC1
-// (m above the ground); `valid`: CV_8UC1 (non-zero where the height is known).
+// (m above the ground); `valid`: CV_8UC1, 1 where the height is known, 0 where it is not, and
+// kOutsideView where nothing can be known: outside the part of the image the pair observes
+// (counted apart, so that a footprint can be refused for reaching it at all).
 //
 // Whole frame: Reset builds every integral row, and any window inside the image can be asked
 // for. Streamed (the mapper): Stream keeps only a ring of 2 max_half_width + 2 integral rows,
@@ -169,17 +178,24 @@ class KernelStatistics {
   void Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
   void Stream(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m, int max_half_width);
   void PrepareRow(int v);
+  static constexpr uint8_t kOutsideView = 2;
   struct Window {
     int pixels = 0;        // in the window
     int valid = 0;         // with a height
     int below_cutoff = 0;  // valid and below the ground cut-off
+    int outside = 0;       // outside the observed view
     double mean_m = 0, sigma_m = 0;  // of the valid heights
   };
   // The square of side 2 half_width + 1 centred on (u, v); it must lie inside the image.
   Window At(int u, int v, int half_width) const;
-  // The raw window sums of row v's pixels u_begin .. u_end - 1, all with half-width n (a loop
-  // that vectorises): valid and below-cut-off counts, sum and sum of squares of the heights.
-  void Sums(int v, int n, int u_begin, int u_end, int* valid, int* below, double* sum, double* sum_sq) const;
+  // The raw window sums of row v's pixels u_begin .. u_end - 1, all with half-width n (loops
+  // that vectorise), written at [u] of each row array: valid, below-cut-off and outside counts,
+  // sum and sum of squares of the heights.
+  struct RowSums {
+    int *valid, *below, *outside;
+    double *sum, *sum_sq;
+  };
+  void Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const;
 
  private:
   void BuildRow(int t);  // integral row t (the sums over image rows 0 .. t - 1) from row t - 1
@@ -191,9 +207,9 @@ class KernelStatistics {
   int max_half_width_ = 0;
   int ring_rows_ = 0;  // integral rows kept (rows + 1: the whole frame)
   int built_ = 0;      // integral rows 0 .. built_ - 1 have been built
-  cv::Mat sum_, sum_sq_, count_, below_;  // at least ring_rows_ x (cols + 1): integral row t in slot t % ring_rows_
+  cv::Mat sum_, sum_sq_, count_, below_, outside_;  // at least ring_rows_ x (cols + 1): integral row t in slot t % ring_rows_
   std::vector<double> row_sum_, row_sum_sq_;  // BuildRow's running sums along one row
-  std::vector<int> row_count_, row_below_;
+  std::vector<int> row_count_, row_below_, row_outside_;
 };
 
 // One mapper per thread: it keeps its scratch buffers between frames (fresh pages for a
@@ -224,16 +240,17 @@ class LandingMapper {
   void LabelRow(const cv::Mat& disparity, int v, const RowConstants& k, LandingMap* map, float* best_confidence);
 
   cv::Mat heights_, valid_;
-  std::vector<HoleFill> fills_;  // the small holes that count as their surface
+  std::vector<HoleFill> fills_;      // the small holes that count as their surface
+  std::vector<PixelRun> edge_runs_;  // the holes that reach the frame's edge: outside the view
   cv::Mat highest_, lowest_;  // the rise guard's max / min filters
   KernelStatistics stats_;
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
   std::vector<float> zeros_;       // the rise guard's extremes when it is off
-  std::vector<int> half_width_, valid_count_, below_count_;  // one row's windows
+  std::vector<int> half_width_, valid_count_, below_count_, outside_count_;  // one row's windows
   std::vector<double> sum_, sum_sq_;
   std::vector<float> mean_, variance_;
-  std::vector<int> supported_;     // one row's support test: 2 supported, 1 off the roof, 0 missing data
+  std::vector<int> supported_;     // one row's support test: 2 supported, 1 off the roof, 0 missing data, 3 outside the view
   std::vector<int> first_reason_;  // step 1's reasons (LandingReason, or pending a window)
   std::vector<uint8_t> run_ends_;  // 1 where the row's half-width changes after the pixel
 };

@@ -78,9 +78,9 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   }
   // The row form the mapper uses gives the same sums along a run of one half-width.
   const int n = 5, v = 20;
-  std::vector<int> valid_count(heights.cols), below_count(heights.cols);
+  std::vector<int> valid_count(heights.cols), below_count(heights.cols), outside_count(heights.cols);
   std::vector<double> sum(heights.cols), sum_sq(heights.cols);
-  stats.Sums(v, n, n, heights.cols - n, valid_count.data(), below_count.data(), sum.data(), sum_sq.data());
+  stats.Sums(v, n, n, heights.cols - n, {valid_count.data(), below_count.data(), outside_count.data(), sum.data(), sum_sq.data()});
   for (int u = n; u < heights.cols - n; ++u) {
     const KernelStatistics::Window w = stats.At(u, v, n);
     EXPECT_EQ(valid_count[u], w.valid) << u;
@@ -240,6 +240,36 @@ TEST_F(ConstructedRoof, SafeAreaKeepsTheVehicleRadiusFromTheEdge) {
   }
   EXPECT_EQ(safe, map.safe_pixels);
   EXPECT_GT(safe, 5000);
+}
+
+// Missing data that reaches the frame's edge is not the roof's to judge: nothing was seen there
+// (the rectified view's blank corners, the strip the other view misses, the matcher's border). A
+// footprint that takes in one such pixel leaves the observed view; the same share of missing
+// data inside the view is within the 98 % rule.
+TEST_F(ConstructedRoof, AFootprintReachingUnobservedPixelsLeavesTheView) {
+  options_.max_hole_px = 0;  // no hole counts as its surface: the rule alone
+  const cv::Point centre = Pixel(0.0, 0.0);
+  // Eq. 1's half-width there (r f / Z = 30 px, rounded up), plus the margin, as the mapper
+  // takes it (in float: the product lands a hair above 30).
+  const float per_disparity = static_cast<float>(KernelHalfWidthPx(kRadius, kZacc, kF, kAltitude, 1.0));
+  const int n = static_cast<int>(std::ceil(per_disparity * pair_.disparity.at<float>(centre))) + options_.kernel_margin_px;
+  ASSERT_GE(n, 31);
+  const int last_column = centre.x + n;
+  // Inside the view: the window's last column missing over the window's own rows (1.6 % of it).
+  StereoPair inside = pair_;
+  inside.disparity = pair_.disparity.clone();
+  inside.disparity(cv::Rect(last_column, centre.y - n, 1, 2 * n + 1)).setTo(0);
+  const LandingMap inside_map = LandingMapper(options_).Compute(inside, 0.0);
+  EXPECT_EQ(static_cast<LandingReason>(inside_map.reasons.at<uint8_t>(centre)), LandingReason::kSafe);
+  // Reaching the frame's edge: the same column missing from the top row to the bottom one.
+  StereoPair outside = pair_;
+  outside.disparity = pair_.disparity.clone();
+  outside.disparity.col(last_column).setTo(0);
+  const LandingMap outside_map = LandingMapper(options_).Compute(outside, 0.0);
+  EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre)), LandingReason::kImageBorder);
+  EXPECT_EQ(static_cast<LandingLabel>(outside_map.labels.at<uint8_t>(centre)), LandingLabel::kInsufficientSpace);
+  // One column further the footprint no longer reaches it.
+  EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre - cv::Point(1, 0))), LandingReason::kSafe);
 }
 
 // A footprint that takes in a sliver of the obstacle: its height spread is small, so only the
