@@ -34,6 +34,8 @@ class DisjointSets {
   }
   // The total size of a's set.
   int SetSize(int a) { return size_[Find(a)]; }
+  // The same for a root (what Find returned, with no Unite since).
+  int SizeOfRoot(int root) const { return size_[root]; }
   int count() const { return static_cast<int>(parent_.size()); }
 
  private:

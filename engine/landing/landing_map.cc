@@ -87,25 +87,22 @@ void KernelStatistics::Stream(const cv::Mat& heights, const cv::Mat& valid, doub
   valid_ = &valid;
   cutoff_ = static_cast<float>(ground_cutoff_m);
   const int rows = heights.rows, cols = heights.cols;
+  // The packed counts hold windows of under 2^21 pixels (see counts_).
+  const long long largest_side = std::min({2LL * max_half_width + 1, static_cast<long long>(rows), static_cast<long long>(cols)});
+  CV_Assert(largest_side * largest_side < (1LL << kBelowShift));
   max_half_width_ = max_half_width;
   ring_rows_ = std::min(2 * max_half_width + 2, rows + 1);
   // The buffers only grow (a frame's ring size follows its largest kernel).
   const int allocated = std::max(ring_rows_, sum_.cols == cols + 1 ? sum_.rows : 0);
   sum_.create(allocated, cols + 1, CV_64FC1);
   sum_sq_.create(allocated, cols + 1, CV_64FC1);
-  count_.create(allocated, cols + 1, CV_32SC1);
-  below_.create(allocated, cols + 1, CV_32SC1);
-  outside_.create(allocated, cols + 1, CV_32SC1);
+  counts_.create(allocated, cols + 1, CV_64FC1);  // 64-bit words, read as uint64_t
   sum_.row(0).setTo(0);
   sum_sq_.row(0).setTo(0);
-  count_.row(0).setTo(0);
-  below_.row(0).setTo(0);
-  outside_.row(0).setTo(0);
+  counts_.row(0).setTo(0);
   row_sum_.resize(cols);
   row_sum_sq_.resize(cols);
-  row_count_.resize(cols);
-  row_below_.resize(cols);
-  row_outside_.resize(cols);
+  row_counts_.resize(cols);
   built_ = 1;
 }
 
@@ -121,64 +118,53 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
   const int cols = heights_->cols, v = t - 1;  // image row v completes integral row t
   double* __restrict rs = row_sum_.data();
   double* __restrict rq = row_sum_sq_.data();
-  int* __restrict rc = row_count_.data();
-  int* __restrict rb = row_below_.data();
-  int* __restrict ro = row_outside_.data();
+  uint64_t* __restrict rc = row_counts_.data();
   const float cutoff = cutoff_;
   const int half = cols / 2;
   const float* __restrict h = heights_->ptr<float>(v);
   const uint8_t* __restrict ok = valid_->ptr<uint8_t>(v);
   // Running sums from the row's start (left half) and from its middle (right half).
+  auto counts_of = [&](int u) {
+    const bool known = ok[u] == 1;
+    return static_cast<uint64_t>(known) | static_cast<uint64_t>(known && h[u] < cutoff) << kBelowShift |
+           static_cast<uint64_t>(ok[u] == kOutsideView) << kOutsideShift;
+  };
   double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
-  int count_l = 0, below_l = 0, outside_l = 0, count_r = 0, below_r = 0, outside_r = 0;
+  uint64_t counts_l = 0, counts_r = 0;
   for (int u = 0; u < half; ++u) {
     const int w = half + u;
-    const bool known_l = ok[u] == 1, known_r = ok[w] == 1;
-    const double zl = known_l ? h[u] : 0.0, zr = known_r ? h[w] : 0.0;
+    const double zl = ok[u] == 1 ? h[u] : 0.0, zr = ok[w] == 1 ? h[w] : 0.0;
     sum_l += zl;
     sq_l += zl * zl;
     sum_r += zr;
     sq_r += zr * zr;
-    count_l += known_l;
-    count_r += known_r;
-    below_l += known_l && h[u] < cutoff;
-    below_r += known_r && h[w] < cutoff;
-    outside_l += ok[u] == kOutsideView;
-    outside_r += ok[w] == kOutsideView;
-    rs[u] = sum_l, rq[u] = sq_l, rc[u] = count_l, rb[u] = below_l, ro[u] = outside_l;
-    rs[w] = sum_r, rq[w] = sq_r, rc[w] = count_r, rb[w] = below_r, ro[w] = outside_r;
+    counts_l += counts_of(u);
+    counts_r += counts_of(w);
+    rs[u] = sum_l, rq[u] = sq_l, rc[u] = counts_l;
+    rs[w] = sum_r, rq[w] = sq_r, rc[w] = counts_r;
   }
   for (int u = 2 * half; u < cols; ++u) {  // an odd width's last pixel
-    const bool known = ok[u] == 1;
-    const double z = known ? h[u] : 0.0;
+    const double z = ok[u] == 1 ? h[u] : 0.0;
     sum_r += z;
     sq_r += z * z;
-    count_r += known;
-    below_r += known && h[u] < cutoff;
-    outside_r += ok[u] == kOutsideView;
-    rs[u] = sum_r, rq[u] = sq_r, rc[u] = count_r, rb[u] = below_r, ro[u] = outside_r;
+    counts_r += counts_of(u);
+    rs[u] = sum_r, rq[u] = sq_r, rc[u] = counts_r;
   }
   const int up = Slot(t - 1), here = Slot(t);
   const double *__restrict s_up = sum_.ptr<double>(up), *__restrict q_up = sum_sq_.ptr<double>(up);
-  const int *__restrict c_up = count_.ptr<int>(up), *__restrict b_up = below_.ptr<int>(up);
-  const int* __restrict o_up = outside_.ptr<int>(up);
+  const uint64_t* __restrict c_up = counts_.ptr<uint64_t>(up);
   double* __restrict s = sum_.ptr<double>(here);
   double* __restrict q = sum_sq_.ptr<double>(here);
-  int* __restrict c = count_.ptr<int>(here);
-  int* __restrict b = below_.ptr<int>(here);
-  int* __restrict o = outside_.ptr<int>(here);
+  uint64_t* __restrict c = counts_.ptr<uint64_t>(here);
   s[0] = q[0] = 0;
-  c[0] = b[0] = o[0] = 0;
+  c[0] = 0;
   // The right half's sums start at the middle: the left half's totals carry over. (One image
   // per loop: loops mixing element widths stay scalar.)
   const double sum_0 = half > 0 ? rs[half - 1] : 0.0, sq_0 = half > 0 ? rq[half - 1] : 0.0;
-  const int count_0 = half > 0 ? rc[half - 1] : 0, below_0 = half > 0 ? rb[half - 1] : 0;
-  const int outside_0 = half > 0 ? ro[half - 1] : 0;
+  const uint64_t counts_0 = half > 0 ? rc[half - 1] : 0;
   for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
   for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
-  for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? count_0 : 0));
-  for (int u = 0; u < cols; ++u) b[u + 1] = b_up[u + 1] + (rb[u] + (u >= half ? below_0 : 0));
-  for (int u = 0; u < cols; ++u) o[u + 1] = o_up[u + 1] + (ro[u] + (u >= half ? outside_0 : 0));
+  for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? counts_0 : 0));
 }
 
 PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const {
@@ -187,15 +173,20 @@ PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u
   // from column u - n. One image per loop (loops mixing element widths stay scalar).
   const int first = u_begin - n, count = u_end - u_begin;
   auto window_sums = [&](const cv::Mat& integral, auto* result) {
-    using T = std::remove_pointer_t<decltype(result)>;
+      using T = std::remove_pointer_t<decltype(result)>;
     const T* __restrict t = integral.ptr<T>(top) + first;
     const T* __restrict b = integral.ptr<T>(bottom) + first;
     T* __restrict o = result + u_begin;
     for (int i = 0; i < count; ++i) o[i] = b[i + side] - t[i + side] - b[i] + t[i];
   };
-  window_sums(count_, out.valid);
-  window_sums(below_, out.below);
-  window_sums(outside_, out.outside);
+  window_sums(counts_, out.counts);
+  const uint64_t* __restrict packed = out.counts + u_begin;
+  int* __restrict valid = out.valid + u_begin;
+  int* __restrict below = out.below + u_begin;
+  int* __restrict outside = out.outside + u_begin;
+  for (int i = 0; i < count; ++i) valid[i] = static_cast<int>(packed[i] & kCountMask);
+  for (int i = 0; i < count; ++i) below[i] = static_cast<int>(packed[i] >> kBelowShift & kCountMask);
+  for (int i = 0; i < count; ++i) outside[i] = static_cast<int>(packed[i] >> kOutsideShift);
   window_sums(sum_, out.sum);
   window_sums(sum_sq_, out.sum_sq);
 }
@@ -205,15 +196,14 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   const int left = u - half_width, right = u + half_width + 1;
   const double *s_top = sum_.ptr<double>(top), *s_bottom = sum_.ptr<double>(bottom);
   const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
-  const int *n_top = count_.ptr<int>(top), *n_bottom = count_.ptr<int>(bottom);
-  const int *b_top = below_.ptr<int>(top), *b_bottom = below_.ptr<int>(bottom);
-  const int *o_top = outside_.ptr<int>(top), *o_bottom = outside_.ptr<int>(bottom);
+  const uint64_t *c_top = counts_.ptr<uint64_t>(top), *c_bottom = counts_.ptr<uint64_t>(bottom);
   Window w;
   const int side = 2 * half_width + 1;
   w.pixels = side * side;
-  w.valid = n_bottom[right] - n_top[right] - n_bottom[left] + n_top[left];
-  w.below_cutoff = b_bottom[right] - b_top[right] - b_bottom[left] + b_top[left];
-  w.outside = o_bottom[right] - o_top[right] - o_bottom[left] + o_top[left];
+  const uint64_t counts = c_bottom[right] - c_top[right] - c_bottom[left] + c_top[left];
+  w.valid = static_cast<int>(counts & kCountMask);
+  w.below_cutoff = static_cast<int>(counts >> kBelowShift & kCountMask);
+  w.outside = static_cast<int>(counts >> kOutsideShift);
   if (w.valid > 0) {
     w.mean_m = (s_bottom[right] - s_top[right] - s_bottom[left] + s_top[left]) / w.valid;
     const double sq = q_bottom[right] - q_top[right] - q_bottom[left] + q_top[left];
@@ -249,6 +239,22 @@ int NextFlag(const uint8_t* flags, int x, int width, bool wanted) {
 // union-find wherever a run overlaps one of the row above (both lists are sorted: a merge). The
 // work is per run, not per pixel. A hole's border is its contacts: each (hole pixel, valid
 // 4-neighbour) pair, read only for small holes.
+namespace {
+
+// FindSmallHoles' buffers, reused between calls.
+struct HoleScratch {
+  std::vector<PixelRun> runs;
+  DisjointSets holes;          // one element per run, sized by its pixels
+  std::vector<uint8_t> flags;  // one row's invalid pixels
+  std::vector<int> root;       // per run, its hole's root run
+  std::vector<uint8_t> at_edge;  // per root
+  std::vector<float> low, high;  // per root: the lowest and highest contact disparities, their sum and count
+  std::vector<double> sum;
+  std::vector<int> contacts;
+};
+
+}  // namespace
+
 void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills,
                     std::vector<PixelRun>* edge_runs) {
   CV_Assert(disparity.type() == CV_32FC1);
@@ -256,72 +262,70 @@ void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
   if (edge_runs != nullptr) edge_runs->clear();
   if (max_area <= 0 && edge_runs == nullptr) return;
   const int width = disparity.cols, height = disparity.rows;
-  thread_local std::vector<PixelRun> runs;
-  thread_local DisjointSets holes;  // one element per run, sized by its pixels
-  thread_local std::vector<uint8_t> flags;
-  runs.clear();
-  holes.Clear();
-  flags.assign(width + 8, 0);
+  thread_local HoleScratch scratch;
+  HoleScratch& s = scratch;
+  s.runs.clear();
+  s.holes.Clear();
+  s.flags.assign(width + 8, 0);
   int above_begin = 0, above_end = 0;  // the previous row's runs
   for (int y = 0; y < height; ++y) {
-    InvalidFlags(disparity.ptr<float>(y), width, flags.data());
-    const int row_begin = static_cast<int>(runs.size());
-    for (int x = NextFlag(flags.data(), 0, width, true); x < width; x = NextFlag(flags.data(), x, width, true)) {
-      const int end = NextFlag(flags.data(), x, width, false);
-      runs.push_back({y, x, end});
-      holes.Add(end - x);
+    InvalidFlags(disparity.ptr<float>(y), width, s.flags.data());
+    const int row_begin = static_cast<int>(s.runs.size());
+    for (int x = NextFlag(s.flags.data(), 0, width, true); x < width; x = NextFlag(s.flags.data(), x, width, true)) {
+      const int end = NextFlag(s.flags.data(), x, width, false);
+      s.runs.push_back({y, x, end});
+      s.holes.Add(end - x);
       x = end;
     }
-    const int row_end = static_cast<int>(runs.size());
+    const int row_end = static_cast<int>(s.runs.size());
     int a = above_begin;
     for (int i = row_begin; i < row_end; ++i) {
-      while (a < above_end && runs[a].x_end <= runs[i].x_begin) ++a;
-      for (int b = a; b < above_end && runs[b].x_begin < runs[i].x_end; ++b) holes.Unite(i, b);
+      while (a < above_end && s.runs[a].x_end <= s.runs[i].x_begin) ++a;
+      for (int b = a; b < above_end && s.runs[b].x_begin < s.runs[i].x_end; ++b) s.holes.Unite(i, b);
     }
     above_begin = row_begin;
     above_end = row_end;
   }
+  // Each run's hole, found once; a hole reaches the edge when one of its runs touches the first
+  // or last row or column.
+  const int count = s.holes.count();
+  const PixelRun* run = s.runs.data();
+  s.root.resize(count);
+  s.at_edge.assign(count, 0);
+  int* __restrict root = s.root.data();
+  for (int i = 0; i < count; ++i) {
+    root[i] = s.holes.Find(i);
+    const PixelRun& r = run[i];
+    s.at_edge[root[i]] |= r.y == 0 || r.y == height - 1 || r.x_begin == 0 || r.x_end == width;
+  }
   if (edge_runs != nullptr) {
-    // A hole reaches the edge when one of its runs touches the first or last row or column.
-    thread_local std::vector<uint8_t> at_edge;
-    at_edge.assign(holes.count(), 0);
-    for (int i = 0; i < holes.count(); ++i) {
-      const PixelRun& r = runs[i];
-      if (r.y == 0 || r.y == height - 1 || r.x_begin == 0 || r.x_end == width) at_edge[holes.Find(i)] = 1;
-    }
-    for (int i = 0; i < holes.count(); ++i) {
-      if (at_edge[holes.Find(i)]) edge_runs->push_back(runs[i]);
+    for (int i = 0; i < count; ++i) {
+      if (s.at_edge[root[i]]) edge_runs->push_back(run[i]);
     }
   }
   if (max_area <= 0) return;
   // Per small hole (indexed by its root run): the lowest, highest and summed contact disparities.
-  const int count = holes.count();
-  thread_local std::vector<float> low, high;
-  thread_local std::vector<double> sum;
-  thread_local std::vector<int> contacts;
-  low.assign(count, std::numeric_limits<float>::max());
-  high.assign(count, -1.0f);
-  sum.assign(count, 0.0);
-  contacts.assign(count, 0);
-  // (Raw pointers: through the thread_local vectors every access reloads them.)
-  float* __restrict low_of = low.data();
-  float* __restrict high_of = high.data();
-  double* __restrict sum_of = sum.data();
-  int* __restrict contacts_of = contacts.data();
-  auto touch = [&](int root, float value) {
-    low_of[root] = std::min(low_of[root], value);
-    high_of[root] = std::max(high_of[root], value);
-    sum_of[root] += value;
-    ++contacts_of[root];
+  s.low.assign(count, std::numeric_limits<float>::max());
+  s.high.assign(count, -1.0f);
+  s.sum.assign(count, 0.0);
+  s.contacts.assign(count, 0);
+  float* __restrict low = s.low.data();
+  float* __restrict high = s.high.data();
+  double* __restrict sum = s.sum.data();
+  int* __restrict contacts = s.contacts.data();
+  auto touch = [&](int hole, float value) {
+    low[hole] = std::min(low[hole], value);
+    high[hole] = std::max(high[hole], value);
+    sum[hole] += value;
+    ++contacts[hole];
   };
-  const PixelRun* run = runs.data();
   for (int i = 0; i < count; ++i) {
-    const int root = holes.Find(i);
-    if (holes.SetSize(root) > max_area) continue;
+    const int hole = root[i];
+    if (s.holes.SizeOfRoot(hole) > max_area) continue;
     const PixelRun& r = run[i];
     const float* d = disparity.ptr<float>(r.y);
-    if (r.x_begin > 0) touch(root, d[r.x_begin - 1]);  // runs are maximal: their ends are valid
-    if (r.x_end < width) touch(root, d[r.x_end]);
+    if (r.x_begin > 0) touch(hole, d[r.x_begin - 1]);  // runs are maximal: their ends are valid
+    if (r.x_end < width) touch(hole, d[r.x_end]);
     for (int dy : {-1, 1}) {
       if (r.y + dy < 0 || r.y + dy >= height) continue;
       // The valid pixels over (under) the run, gathered branch-free, then added to the hole.
@@ -335,17 +339,17 @@ void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_ra
         total += ok ? n[x] : 0.0f;
         valid += ok;
       }
-      low_of[root] = std::min(low_of[root], lowest);
-      high_of[root] = std::max(high_of[root], highest);
-      sum_of[root] += total;
-      contacts_of[root] += valid;
+      low[hole] = std::min(low[hole], lowest);
+      high[hole] = std::max(high[hole], highest);
+      sum[hole] += total;
+      contacts[hole] += valid;
     }
   }
   for (int i = 0; i < count; ++i) {
-    const int root = holes.Find(i);
-    if (holes.SetSize(root) > max_area || contacts[root] == 0 || high[root] - low[root] > max_border_range_px) continue;
-    const PixelRun& r = runs[i];
-    fills->push_back({r.y, r.x_begin, r.x_end, static_cast<float>(sum[root] / contacts[root])});
+    const int hole = root[i];
+    if (s.holes.SizeOfRoot(hole) > max_area || contacts[hole] == 0 || high[hole] - low[hole] > max_border_range_px) continue;
+    const PixelRun& r = run[i];
+    fills->push_back({r.y, r.x_begin, r.x_end, static_cast<float>(sum[hole] / contacts[hole])});
   }
 }
 
@@ -546,6 +550,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   valid_count_.assign(width, 0);
   below_count_.assign(width, 0);
   outside_count_.assign(width, 0);
+  packed_counts_.assign(width, 0);
   sum_.assign(width, 0.0);
   sum_sq_.assign(width, 0.0);
   mean_.assign(width, 0.0f);
@@ -606,7 +611,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   int* __restrict supported = supported_.data();
   int* __restrict first_reason = first_reason_.data();
   uint8_t* __restrict run_ends = run_ends_.data();
-  const KernelStatistics::RowSums sums{valid_count, below_count, outside_count, window_sum, window_sum_sq};
+  const KernelStatistics::RowSums sums{valid_count, below_count, outside_count, window_sum, window_sum_sq, packed_counts_.data()};
   // Without the rise guard its extremes are read from a row of zeros and scaled by 0.
   const float* __restrict highest = k.rise_guard ? highest_.ptr<float>(v) : zeros_.data();
   const float* __restrict lowest = k.rise_guard ? lowest_.ptr<float>(v) : zeros_.data();

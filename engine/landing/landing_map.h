@@ -194,6 +194,7 @@ class KernelStatistics {
   struct RowSums {
     int *valid, *below, *outside;
     double *sum, *sum_sq;
+    uint64_t* counts;  // scratch: the three counts packed (see counts_)
   };
   void Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const;
 
@@ -207,9 +208,17 @@ class KernelStatistics {
   int max_half_width_ = 0;
   int ring_rows_ = 0;  // integral rows kept (rows + 1: the whole frame)
   int built_ = 0;      // integral rows 0 .. built_ - 1 have been built
-  cv::Mat sum_, sum_sq_, count_, below_, outside_;  // at least ring_rows_ x (cols + 1): integral row t in slot t % ring_rows_
+  // Integral images, at least ring_rows_ x (cols + 1), integral row t in slot t % ring_rows_:
+  // the sum and the sum of squares of the known heights, and the three counts — known, known
+  // and below the cut-off, outside the view — packed 21 bits apart in one 64-bit word. A
+  // window's difference of packed words is the packed window counts exactly (the sum is linear
+  // and, modulo 2^64, wraps harmlessly) as long as each window count is below 2^21: a window
+  // of fewer than two million pixels. One running sum along a row instead of three.
+  static constexpr int kBelowShift = 21, kOutsideShift = 42;
+  static constexpr uint64_t kCountMask = (uint64_t{1} << kBelowShift) - 1;
+  cv::Mat sum_, sum_sq_, counts_;
   std::vector<double> row_sum_, row_sum_sq_;  // BuildRow's running sums along one row
-  std::vector<int> row_count_, row_below_, row_outside_;
+  std::vector<uint64_t> row_counts_;
 };
 
 // One mapper per thread: it keeps its scratch buffers between frames (fresh pages for a
@@ -248,6 +257,7 @@ class LandingMapper {
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
   std::vector<float> zeros_;       // the rise guard's extremes when it is off
   std::vector<int> half_width_, valid_count_, below_count_, outside_count_;  // one row's windows
+  std::vector<uint64_t> packed_counts_;
   std::vector<double> sum_, sum_sq_;
   std::vector<float> mean_, variance_;
   std::vector<int> supported_;     // one row's support test: 2 supported, 1 off the roof, 0 missing data, 3 outside the view

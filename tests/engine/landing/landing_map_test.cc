@@ -45,17 +45,18 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   cv::RNG random(9);
   cv::Mat heights(37, 53, CV_32FC1), valid(37, 53, CV_8UC1);
   random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
-  random.fill(valid, cv::RNG::UNIFORM, 0, 2);
+  random.fill(valid, cv::RNG::UNIFORM, 0, 3);  // unknown, known, outside the view
   const double cutoff = 0.2;
   const KernelStatistics stats(heights, valid, cutoff);
   for (int trial = 0; trial < 300; ++trial) {
     const int n = random.uniform(0, 12);
     const int u = random.uniform(n, heights.cols - n), v = random.uniform(n, heights.rows - n);
     double sum = 0, sum_sq = 0;
-    int count = 0, below = 0;
+    int count = 0, below = 0, outside = 0;
     for (int y = v - n; y <= v + n; ++y) {
       for (int x = u - n; x <= u + n; ++x) {
-        if (!valid.at<uint8_t>(y, x)) continue;
+        outside += valid.at<uint8_t>(y, x) == KernelStatistics::kOutsideView;
+        if (valid.at<uint8_t>(y, x) != 1) continue;
         const double z = heights.at<float>(y, x);
         sum += z;
         sum_sq += z * z;
@@ -67,12 +68,13 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
     EXPECT_EQ(w.pixels, (2 * n + 1) * (2 * n + 1));
     ASSERT_EQ(w.valid, count);
     EXPECT_EQ(w.below_cutoff, below);
+    EXPECT_EQ(w.outside, outside);
     if (count == 0) continue;
     const double mean = sum / count;
     double central = 0;  // two-pass variance, the numerically careful reference
     for (int y = v - n; y <= v + n; ++y)
       for (int x = u - n; x <= u + n; ++x)
-        if (valid.at<uint8_t>(y, x)) central += std::pow(heights.at<float>(y, x) - mean, 2);
+        if (valid.at<uint8_t>(y, x) == 1) central += std::pow(heights.at<float>(y, x) - mean, 2);
     EXPECT_NEAR(w.mean_m, mean, 1e-9);
     EXPECT_NEAR(w.sigma_m, std::sqrt(central / count), 1e-6);
   }
@@ -80,11 +82,14 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   const int n = 5, v = 20;
   std::vector<int> valid_count(heights.cols), below_count(heights.cols), outside_count(heights.cols);
   std::vector<double> sum(heights.cols), sum_sq(heights.cols);
-  stats.Sums(v, n, n, heights.cols - n, {valid_count.data(), below_count.data(), outside_count.data(), sum.data(), sum_sq.data()});
+  std::vector<uint64_t> scratch(heights.cols);
+  stats.Sums(v, n, n, heights.cols - n,
+             {valid_count.data(), below_count.data(), outside_count.data(), sum.data(), sum_sq.data(), scratch.data()});
   for (int u = n; u < heights.cols - n; ++u) {
     const KernelStatistics::Window w = stats.At(u, v, n);
     EXPECT_EQ(valid_count[u], w.valid) << u;
     EXPECT_EQ(below_count[u], w.below_cutoff) << u;
+    EXPECT_EQ(outside_count[u], w.outside) << u;
     if (w.valid > 0) {
       EXPECT_NEAR(sum[u] / w.valid, w.mean_m, 1e-9) << u;
     }
@@ -97,7 +102,7 @@ TEST(LandingMapTest, StreamedKernelStatisticsEqualTheWholeFrames) {
   cv::RNG random(11);
   cv::Mat heights(61, 47, CV_32FC1), valid(61, 47, CV_8UC1);
   random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
-  random.fill(valid, cv::RNG::UNIFORM, 0, 2);
+  random.fill(valid, cv::RNG::UNIFORM, 0, 3);
   const double cutoff = 0.2;
   const KernelStatistics whole(heights, valid, cutoff);
   for (const int n_max : {0, 3, 9, 40}) {  // 40: the ring would exceed the frame, which it then holds whole
@@ -111,6 +116,7 @@ TEST(LandingMapTest, StreamedKernelStatisticsEqualTheWholeFrames) {
           const KernelStatistics::Window a = streamed.At(u, v, n), b = whole.At(u, v, n);
           ASSERT_EQ(a.valid, b.valid) << n_max << " " << u << "," << v << " n " << n;
           ASSERT_EQ(a.below_cutoff, b.below_cutoff);
+          ASSERT_EQ(a.outside, b.outside);
           ASSERT_EQ(a.mean_m, b.mean_m);
           ASSERT_EQ(a.sigma_m, b.sigma_m);
         }
