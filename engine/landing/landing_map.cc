@@ -21,6 +21,7 @@ void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("confidence_sigma_factor", confidence_sigma_factor, {"", "sigma0 = factor x z_acc (Z / h)^2 (the target accuracy at the pixel's depth Z) in confidence = exp(-sigma^2 / (2 sigma0^2))", 0.01, 100});
   v.Field("min_safe_confidence", min_safe_confidence, {"", "Rooftop pixels at this confidence or above are safe", 0, 1});
   v.Field("max_rise_accuracies", max_rise_accuracies, {"", "No point of the footprint may leave its mean height by more than this many depth accuracies at its depth, z_acc (Z / h)^2 (an obstacle); 0: off", 0, 100});
+  v.Field("drop_needs_pair", drop_needs_pair, {"", "The rise guard takes a drop below the footprint only from two adjacent valid points that low (a lone low disparity is the matcher's commonest outlier); false: any single point"});
   v.Field("rise_margin_px", rise_margin_px, {"px", "The rise guard looks this much beyond Eq. 1's footprint (the matcher's edge guard hides half a correlation window)", 0, 100});
   v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
   v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
@@ -822,6 +823,31 @@ PERCH_VECTOR_CLONES void LowestKnown(const cv::Mat& heights, const cv::Mat& vali
   SquareExtremeOfKnown<false>(heights, valid, n, out);
 }
 
+// The lowest over the square of each pixel's drop evidence: its known height where its right or
+// its lower neighbour is known and as low (the higher of the two), else none — a low value
+// survives only where two adjacent points are that low. A pair is anchored at its left (upper)
+// pixel: a pair in the square is among those anchored in it, and one anchored at the square's
+// right (lower) edge reaches a pixel beyond, which only makes the guard more careful.
+PERCH_VECTOR_CLONES void LowestKnownPairs(const cv::Mat& heights, const cv::Mat& valid, int n, cv::Mat* out) {
+  constexpr float kUnknown = 1e9f;
+  const int rows = heights.rows, cols = heights.cols;
+  SquareExtremeBody<false>(rows, cols, n, [&](int v, float* __restrict row) {
+    const float* __restrict z = heights.ptr<float>(v);
+    const uint8_t* __restrict ok = valid.ptr<uint8_t>(v);
+    const bool has_below = v + 1 < rows;
+    const float* __restrict z_below = heights.ptr<float>(has_below ? v + 1 : v);
+    const uint8_t* __restrict ok_below = valid.ptr<uint8_t>(has_below ? v + 1 : v);
+    const float below_known = has_below ? 1.0f : 0.0f;  // the last row has no lower neighbour
+    for (int u = 0; u < cols; ++u) {
+      const float here = ok[u] == 1 ? z[u] : kUnknown;
+      const int right_u = u + 1 < cols ? u + 1 : u;
+      const float right = u + 1 < cols && ok[right_u] == 1 ? z[right_u] : kUnknown;
+      const float below = below_known > 0 && ok_below[u] == 1 ? z_below[u] : kUnknown;
+      row[u] = std::min(std::max(here, right), std::max(here, below));
+    }
+  }, out);
+}
+
 }  // namespace
 
 // The highest and lowest valid height over a square of the largest rooftop kernel around each
@@ -829,7 +855,11 @@ PERCH_VECTOR_CLONES void LowestKnown(const cv::Mat& heights, const cv::Mat& vali
 void LandingMapper::RiseExtremes(int largest_half_width) {
   const int n = largest_half_width - options_.kernel_margin_px + options_.rise_margin_px;
   HighestKnown(heights_, valid_, n, &highest_);
-  LowestKnown(heights_, valid_, n, &lowest_);
+  if (options_.drop_needs_pair) {
+    LowestKnownPairs(heights_, valid_, n, &lowest_);
+  } else {
+    LowestKnown(heights_, valid_, n, &lowest_);
+  }
 }
 
 cv::Mat RenderLandingMap(const cv::Mat& grey, const LandingMap& map) {

@@ -27,8 +27,8 @@
 // footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
 // by one surface count as that surface, see max_hole_px): insufficient space.
 // c < min_safe_confidence, or a point of the footprint more than max_rise_accuracies z_acc (Z / h)^2
-// above or below its mean (an obstacle however thin; its confidence is then 0): on rooftop but
-// unsafe. Otherwise safe.
+// above its mean, or two adjacent points that far below it (an obstacle however thin, a drop;
+// its confidence is then 0): on rooftop but unsafe. Otherwise safe.
 //
 //   LandingMapper mapper(options.landing);
 //   LandingMap map;
@@ -78,6 +78,13 @@ struct LandingMapOptions {
   // leaves no disparity within half a correlation window (2 px for SAD5) of an obstacle's edge,
   // so an obstacle that close to the footprint shows only beyond it.
   int rise_margin_px = 2;
+  // A drop (a point below the footprint's mean by more than the rise limit) is taken only from
+  // two adjacent valid points (side by side or one above the other) that are both that low: a
+  // lone low disparity is the matcher's commonest outlier on a textured roof, and a real drop
+  // (a step down, a gap) spans more than a pixel. Box at 1.47 m: the rise guard's share of the
+  // false negatives 18 -> 14 %; demanding 2x2 blocks instead (8 %) let the building at 10.15 m
+  // past the 0.05 % false-positive bound (0.0505 %). false: any single point, as for obstacles.
+  bool drop_needs_pair = true;
   // SAD leaves scattered holes of a few pixels in a textured surface (ambiguous or inconsistent
   // matches). A hole of at most max_hole_px pixels whose border agrees within
   // max_hole_border_range_px is enclosed by one surface and counts as its support; larger holes

@@ -296,6 +296,30 @@ TEST_F(ConstructedRoof, RiseGuardCatchesAnObstacleAtTheFootprintsEdge) {
   EXPECT_EQ(LabelAt(guarded, 0.0, 0.0), LandingLabel::kSafe);  // the open roof stays safe
 }
 
+// A lone low disparity in a footprint (the matcher's commonest outlier) is no drop; two adjacent
+// ones are, and so is the lone one when drops may come from single points.
+TEST_F(ConstructedRoof, ADropNeedsTwoAdjacentLowPoints) {
+  const cv::Point centre = Pixel(0.0, 0.0), probe = centre + cv::Point(10, 10);
+  const float low = static_cast<float>(kF * pair_.baseline_m / (kAltitude - kRoof + 0.3));  // 30 cm below the roof
+  StereoPair lone = pair_;
+  lone.disparity = pair_.disparity.clone();
+  lone.disparity.at<float>(probe) = low;
+  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_).Compute(lone, 0.0).reasons.at<uint8_t>(centre)),
+            LandingReason::kSafe);
+  LandingMapOptions single = options_;
+  single.drop_needs_pair = false;
+  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(single).Compute(lone, 0.0).reasons.at<uint8_t>(centre)),
+            LandingReason::kObstacle);
+  for (const cv::Size pair_size : {cv::Size(2, 1), cv::Size(1, 2)}) {
+    StereoPair two = pair_;
+    two.disparity = pair_.disparity.clone();
+    two.disparity(cv::Rect(probe, pair_size)).setTo(low);
+    EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_).Compute(two, 0.0).reasons.at<uint8_t>(centre)),
+              LandingReason::kObstacle)
+        << pair_size;
+  }
+}
+
 TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
   options_.max_rise_accuracies = 0;  // the spread's confidence alone
   cv::RNG random(4);
