@@ -727,13 +727,16 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
 
 namespace {
 
-// The extreme over a square of side k = 2n + 1 by doubling: with p the largest power of two
-// <= k, log2 p passes of a[i] = op(a[i], a[i + s]), s = 1, 2, 4 … p / 2, leave in a[i] the
-// extreme of the p values from i, and two such spans, overlapping, cover a window of k. Along a
-// row the passes vectorise (where van Herk's running extreme is three dependent comparisons per
-// element); down the columns each level is one more row of a ring buffer per input row, so the
-// whole filter streams through the image once and its working set (about 4p rows) stays in
-// cache.
+// The extreme over a square of side k = 2n + 1, separably. Along a row, by doubling: with p the
+// largest power of two <= k, log2 p passes of a[i] = op(a[i], a[i + s]), s = 1, 2, 4 … p / 2,
+// leave in a[i] the extreme of the p values from i, and two such spans, overlapping, cover a
+// window of k — passes that vectorise, where van Herk's running extreme along a row is three
+// dependent comparisons per element. Down the columns, van Herk / Gil-Werman: the padded rows
+// in blocks of k, each block's running extreme from its start (prefix) and from its end
+// (suffix); a window of k rows starting at offset i of block B is suffix_B[i] with
+// prefix_B+1[i - 1] — three whole-row operations per row whatever k, where doubling takes
+// log2 p + 1. It streams: a block's suffix once the block is in, the outputs of block B as
+// block B + 1's prefix grows; the working set is two blocks of rows.
 template <bool kMaximum>
 __attribute__((always_inline)) inline void Extreme(const float* a, const float* b, int count, float* out) {
   for (int i = 0; i < count; ++i) out[i] = kMaximum ? std::max(a[i], b[i]) : std::min(a[i], b[i]);
@@ -744,48 +747,54 @@ template <bool kMaximum, typename Load>
 __attribute__((always_inline)) inline void SquareExtremeBody(int rows, int cols, int n, Load load, cv::Mat* out) {
   const float neutral = kMaximum ? -std::numeric_limits<float>::max() : std::numeric_limits<float>::max();
   const int k = 2 * n + 1;
-  int p = 1, levels = 0;
-  while (2 * p <= k) {
-    p *= 2;
-    ++levels;
-  }
+  int p = 1;
+  while (2 * p <= k) p *= 2;
   const int shift = k - p;  // the second span's offset: 0 <= shift < p
   const int length = cols + 2 * n;
   // Scratch reused between calls (fresh pages cost more than the filter on a virtual machine).
-  thread_local std::vector<float> line, line_next, neutral_row;
-  thread_local std::vector<std::vector<float>> ring;  // level j: 2^(j+1) rows of cols
+  thread_local std::vector<float> line, line_next, prefix, block, suffix;
   line.resize(length);
   line_next.resize(length);
-  neutral_row.assign(cols, neutral);
-  ring.resize(levels + 1);
-  for (int j = 0; j <= levels; ++j) ring[j].resize(static_cast<std::size_t>(cols) << (j + 1));
-  auto slot = [&](int j, int r) { return ring[j].data() + static_cast<std::size_t>(r & ((2 << j) - 1)) * cols; };
+  prefix.resize(cols);
+  block.resize(static_cast<std::size_t>(k) * cols);   // the current block's rows, row-filtered
+  suffix.resize(static_cast<std::size_t>(k) * cols);  // the previous block's suffix extremes
+  auto row_of = [&](std::vector<float>& rows_buffer, int i) { return rows_buffer.data() + static_cast<std::size_t>(i) * cols; };
   out->create(rows, cols, CV_32FC1);
-  // t: the padded row fed in (rows n .. n + rows - 1 are the image's); level j's row r is the
-  // extreme over padded rows r .. r + 2^j - 1, complete once row r + 2^j - 1 is in.
-  for (int t = 0; t < rows + 2 * n; ++t) {
-    float* h = slot(0, t);
+  // t: the padded row fed in (rows n .. n + rows - 1 are the image's); output row v's window is
+  // padded rows v .. v + k - 1.
+  const int padded = rows + 2 * n;
+  for (int t = 0; t < padded; ++t) {
+    const int b = t / k, j = t % k;
+    float* h = row_of(block, j);
     if (t < n || t >= n + rows) {
-      std::copy(neutral_row.begin(), neutral_row.end(), h);
+      std::fill(h, h + cols, neutral);
     } else {
       std::fill(line.begin(), line.begin() + n, neutral);
       load(t - n, line.data() + n);
       std::fill(line.begin() + n + cols, line.end(), neutral);
       float* a = line.data();
-      float* b = line_next.data();
+      float* c = line_next.data();
       for (int s = 1; s < p; s *= 2) {
-        Extreme<kMaximum>(a, a + s, length - s, b);
-        std::swap(a, b);
+        Extreme<kMaximum>(a, a + s, length - s, c);
+        std::swap(a, c);
       }
       Extreme<kMaximum>(a, a + shift, cols, h);
     }
-    for (int j = 1; j <= levels; ++j) {
-      const int r = t - ((1 << j) - 1);
-      if (r < 0) break;  // the higher levels start later still
-      Extreme<kMaximum>(slot(j - 1, r), slot(j - 1, r + (1 << (j - 1))), cols, slot(j, r));
+    if (j == 0) {
+      std::copy(h, h + cols, prefix.data());
+    } else {
+      Extreme<kMaximum>(prefix.data(), h, cols, prefix.data());
     }
-    const int v = t - (k - 1);  // the output row whose window ends at t
-    if (v >= 0) Extreme<kMaximum>(slot(levels, v), slot(levels, v + shift), cols, out->ptr<float>(v));
+    // Block b - 1's window starting at offset j + 1 ends here, at offset j of block b.
+    const int v = (b - 1) * k + j + 1;
+    if (b >= 1 && j + 1 < k && v < rows) Extreme<kMaximum>(row_of(suffix, j + 1), prefix.data(), cols, out->ptr<float>(v));
+    if (j == k - 1) {
+      // Block b is in: its suffix extremes (in place, from its end), then the window that is
+      // the whole block.
+      for (int i = k - 2; i >= 0; --i) Extreme<kMaximum>(row_of(block, i), row_of(block, i + 1), cols, row_of(block, i));
+      std::swap(block, suffix);
+      if (b * k < rows) std::copy(row_of(suffix, 0), row_of(suffix, 0) + cols, out->ptr<float>(b * k));
+    }
   }
 }
 
