@@ -31,7 +31,8 @@ const char* ReasonText(LandingReason reason) {
   switch (reason) {
     case LandingReason::kNoDisparity: return "no disparity (nothing measured)";
     case LandingReason::kGround: return "ground: below the cut-off";
-    case LandingReason::kImageBorder: return "too small: the footprint leaves the observed image";
+    case LandingReason::kImageBorder: return "too small: the footprint leaves the image";
+    case LandingReason::kOutsideView: return "too small: the footprint reaches a part of the frame neither view observed";
     case LandingReason::kMissingData: return "missing data: too few disparities in the footprint";
     case LandingReason::kRoofEdge: return "edge: the footprint leaves the roof";
     case LandingReason::kObstacle: return "not planar: an obstacle or a drop in the footprint";

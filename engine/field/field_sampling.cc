@@ -11,6 +11,9 @@ void SampleLandingMap(const LandingMap& map, int frame, int stride, std::vector<
     const cv::Vec3f* world = map.world.ptr<cv::Vec3f>(v);
     for (int u = stride / 2; u < map.labels.cols; u += stride) {
       const auto l = static_cast<LandingLabel>(label[u]);
+      // A footprint leaving the image says nothing about the site; one reaching a hole that runs
+      // to the frame's edge (outside_view) still counts against it: such holes also follow
+      // walls and occlusions through the view.
       if (l == LandingLabel::kNone || static_cast<LandingReason>(reason[u]) == LandingReason::kImageBorder) continue;
       const cv::Vec3f& p = world[u];
       if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;

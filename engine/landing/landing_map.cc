@@ -55,6 +55,7 @@ const char* ReasonName(LandingReason reason) {
   switch (reason) {
     case LandingReason::kGround: return "ground";
     case LandingReason::kImageBorder: return "image_border";
+    case LandingReason::kOutsideView: return "outside_view";
     case LandingReason::kMissingData: return "missing_data";
     case LandingReason::kRoofEdge: return "roof_edge";
     case LandingReason::kObstacle: return "obstacle";
@@ -128,7 +129,7 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
   auto counts_of = [&](int u) {
     const bool known = ok[u] == 1;
     return static_cast<uint64_t>(known) | static_cast<uint64_t>(known && h[u] < cutoff) << kBelowShift |
-           static_cast<uint64_t>(ok[u] == kOutsideView) << kOutsideShift;
+           static_cast<uint64_t>(ok[u] == kUnobserved) << kOutsideShift;
   };
   double sum_l = 0, sq_l = 0, sum_r = 0, sq_r = 0;
   uint64_t counts_l = 0, counts_r = 0;
@@ -391,6 +392,7 @@ constexpr LandingLabel LabelOfReason(LandingReason reason) {
     case LandingReason::kNoDisparity: return LandingLabel::kNone;
     case LandingReason::kGround: return LandingLabel::kBelowRooftop;
     case LandingReason::kImageBorder:
+    case LandingReason::kOutsideView:
     case LandingReason::kMissingData:
     case LandingReason::kRoofEdge: return LandingLabel::kInsufficientSpace;
     case LandingReason::kObstacle:
@@ -400,13 +402,15 @@ constexpr LandingLabel LabelOfReason(LandingReason reason) {
   return LandingLabel::kNone;
 }
 
-// The same as a table of four bits per reason: a shift and a mask vectorise where a chain of
+// The same as a table of three bits per reason: a shift and a mask vectorise where a chain of
 // comparisons leaves the loop scalar.
+constexpr int kLabelBits = 3;
 constexpr uint32_t kLabelOfReason = [] {
-  static_assert(kLandingReasonCount <= 8, "four bits per reason in 32");
+  static_assert(kLandingReasonCount * kLabelBits <= 32 && static_cast<int>(LandingLabel::kSafe) < (1 << kLabelBits),
+                "the labels of every reason in 32 bits");
   uint32_t table = 0;
   for (int r = 0; r < kLandingReasonCount; ++r) {
-    table |= static_cast<uint32_t>(LabelOfReason(static_cast<LandingReason>(r))) << (4 * r);
+    table |= static_cast<uint32_t>(LabelOfReason(static_cast<LandingReason>(r))) << (kLabelBits * r);
   }
   return table;
 }();
@@ -523,7 +527,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   FindSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &fills_, &edge_runs_);
   FilledHeights(rays, fills_, ground_level_m, &heights_, &valid_);
   for (const PixelRun& r : edge_runs_) {
-    std::fill(valid_.ptr<uint8_t>(r.y) + r.x_begin, valid_.ptr<uint8_t>(r.y) + r.x_end, KernelStatistics::kOutsideView);
+    std::fill(valid_.ptr<uint8_t>(r.y) + r.x_begin, valid_.ptr<uint8_t>(r.y) + r.x_end, KernelStatistics::kUnobserved);
   }
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
@@ -620,6 +624,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   constexpr int kNoDisparity = static_cast<int>(LandingReason::kNoDisparity);
   constexpr int kGround = static_cast<int>(LandingReason::kGround);
   constexpr int kImageBorder = static_cast<int>(LandingReason::kImageBorder);
+  constexpr int kOutsideView = static_cast<int>(LandingReason::kOutsideView);
   constexpr int kMissingData = static_cast<int>(LandingReason::kMissingData);
   constexpr int kRoofEdge = static_cast<int>(LandingReason::kRoofEdge);
   constexpr int kObstacle = static_cast<int>(LandingReason::kObstacle);
@@ -701,11 +706,11 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
     const int low_confidence = exponent[u] == kObstacleExponent ? kObstacle : kNotPlanar;
     const int on_roof = confidence[u] < min_safe_confidence ? low_confidence : kSafeReason;
     const int off_roof = s == 1 ? kRoofEdge : kMissingData;
-    const int refused = s == 3 ? kImageBorder : off_roof;
+    const int refused = s == 3 ? kOutsideView : off_roof;
     const int verdict = s == 2 ? on_roof : refused;
     const int r = first_reason[u] == kPending ? verdict : first_reason[u];
     reason[u] = static_cast<uint8_t>(r);
-    label[u] = static_cast<uint8_t>((kLabelOfReason >> (4 * r)) & 0xFu);
+    label[u] = static_cast<uint8_t>((kLabelOfReason >> (kLabelBits * r)) & ((1u << kLabelBits) - 1));
     const bool is_safe = r == kSafeReason;
     safe += is_safe;
     row_best_bits = std::max(row_best_bits, is_safe ? __builtin_bit_cast(int32_t, confidence[u]) : -1);

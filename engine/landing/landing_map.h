@@ -19,10 +19,10 @@
 //                grows as Z^2; a roof at half the altitude is measured four times finer than the
 //                ground). A level plane measured with that accuracy keeps c >= 0.6; an obstacle
 //                or an edge several times higher falls towards 0
-// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image — or
+// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, or
 // takes in a pixel of a hole that reaches the frame's edge (the rectified view's blank corners,
 // the strip the other view does not see: nothing was observed there, so nothing can be allowed
-// for, as the 98 % rule does for missing data inside the view) — or under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
+// for, as the 98 % rule does for missing data inside the view), or under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
 // the matcher has already disabled pixels within half a window of a disparity edge — and a
 // footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
 // by one surface count as that surface, see max_hole_px): insufficient space.
@@ -109,14 +109,15 @@ enum class LandingLabel : uint8_t {
 enum class LandingReason : uint8_t {
   kNoDisparity = 0,  // nothing measured
   kGround = 1,       // below the ground cut-off
-  kImageBorder = 2,  // the footprint leaves the image, or the part of it the pair observes
-  kMissingData = 3,  // under min_valid_fraction of the footprint has a disparity
-  kRoofEdge = 4,     // enough data, but too much of it below the cut-off: the footprint leaves the roof
-  kObstacle = 5,     // a point of the footprint leaves its mean by more than the rise limit
-  kNotPlanar = 6,    // the height spread puts the confidence under min_safe_confidence
-  kSafe = 7,
+  kImageBorder = 2,  // the footprint leaves the image
+  kOutsideView = 3,  // it takes in a hole that reaches the frame's edge: a part the pair did not observe
+  kMissingData = 4,  // under min_valid_fraction of the footprint has a disparity
+  kRoofEdge = 5,     // enough data, but too much of it below the cut-off: the footprint leaves the roof
+  kObstacle = 6,     // a point of the footprint leaves its mean by more than the rise limit
+  kNotPlanar = 7,    // the height spread puts the confidence under min_safe_confidence
+  kSafe = 8,
 };
-constexpr int kLandingReasonCount = 8;
+constexpr int kLandingReasonCount = 9;
 const char* ReasonName(LandingReason reason);  // snake_case, as the reports write it
 
 // The paper's Fig. 2 colours (BGR, as OpenCV writes them).
@@ -166,7 +167,7 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
 
 // Window statistics of a height field, O(1) per query from integral images. `heights`: CV_32FC1
 // (m above the ground); `valid`: CV_8UC1, 1 where the height is known, 0 where it is not, and
-// kOutsideView where nothing can be known: outside the part of the image the pair observes
+// kUnobserved where nothing can be known: outside the part of the image the pair observes
 // (counted apart, so that a footprint can be refused for reaching it at all).
 //
 // Whole frame: Reset builds every integral row, and any window inside the image can be asked
@@ -185,7 +186,7 @@ class KernelStatistics {
   void Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m);
   void Stream(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m, int max_half_width);
   void PrepareRow(int v);
-  static constexpr uint8_t kOutsideView = 2;
+  static constexpr uint8_t kUnobserved = 2;
   struct Window {
     int pixels = 0;        // in the window
     int valid = 0;         // with a height

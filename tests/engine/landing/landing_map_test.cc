@@ -55,7 +55,7 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
     int count = 0, below = 0, outside = 0;
     for (int y = v - n; y <= v + n; ++y) {
       for (int x = u - n; x <= u + n; ++x) {
-        outside += valid.at<uint8_t>(y, x) == KernelStatistics::kOutsideView;
+        outside += valid.at<uint8_t>(y, x) == KernelStatistics::kUnobserved;
         if (valid.at<uint8_t>(y, x) != 1) continue;
         const double z = heights.at<float>(y, x);
         sum += z;
@@ -272,7 +272,8 @@ TEST_F(ConstructedRoof, AFootprintReachingUnobservedPixelsLeavesTheView) {
   outside.disparity = pair_.disparity.clone();
   outside.disparity.col(last_column).setTo(0);
   const LandingMap outside_map = LandingMapper(options_).Compute(outside, 0.0);
-  EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre)), LandingReason::kImageBorder);
+  EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre)), LandingReason::kOutsideView);
+  EXPECT_STREQ(ReasonName(LandingReason::kOutsideView), "outside_view");
   EXPECT_EQ(static_cast<LandingLabel>(outside_map.labels.at<uint8_t>(centre)), LandingLabel::kInsufficientSpace);
   // One column further the footprint no longer reaches it.
   EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre - cv::Point(1, 0))), LandingReason::kSafe);
