@@ -236,12 +236,20 @@ TEST_F(ReplayWindowTest, InterestPointEditsUndoAndRedo) {
   ReplayToTheEnd();
   const std::optional<Eigen::Vector3d> suggested = window_->interest_point();
   ASSERT_TRUE(suggested.has_value());
+  // Two interest points 8.5 m apart. The 120-frame flight's candidates cover the roof's west
+  // end only, so the sites are the candidates nearest each, wherever the engine puts them.
   const Eigen::Vector3d a(-4, -2, 3.5), b(4, 1, 3.5);
+  const auto& report = window_->last_result()->report;
+  const std::optional<LandingSite> nearest_a = ChooseSite(report.field.candidates, a, report.field.cell_m);
+  const std::optional<LandingSite> nearest_b = ChooseSite(report.field.candidates, b, report.field.cell_m);
+  ASSERT_TRUE(nearest_a.has_value() && nearest_b.has_value());
   window_->PlaceInterestPoint(a);
   const Eigen::Vector3d site_a = window_->site()->cell.position_m;
   window_->PlaceInterestPoint(b);
   const Eigen::Vector3d site_b = window_->site()->cell.position_m;
-  EXPECT_GT((site_a - site_b).norm(), 2.0);  // opposite ends of the roof
+  EXPECT_EQ(site_a, nearest_a->cell.position_m);
+  EXPECT_EQ(site_b, nearest_b->cell.position_m);
+  EXPECT_GT((site_a - site_b).norm(), 1.0) << site_a.transpose() << " / " << site_b.transpose();
   window_->undo_stack()->undo();
   EXPECT_EQ(*window_->interest_point(), a);
   EXPECT_EQ(window_->site()->cell.position_m, site_a);
