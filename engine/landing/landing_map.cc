@@ -170,6 +170,7 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
 }
 
 PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const {
+  CV_Assert(v + n + 1 < built_ && built_ - (v - n) <= ring_rows_);  // the ring holds the window's rows
   const int top = Slot(v - n), bottom = Slot(v + n + 1), side = 2 * n + 1;
   // The window of u spans integral columns u - n and u + n + 1: corners at offsets 0 and side
   // from column u - n. One image per loop (loops mixing element widths stay scalar).
@@ -541,9 +542,11 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const float max_rise2_at_ground =
       static_cast<float>(std::pow(options_.max_rise_accuracies * z_acc, 2));
   // The frame's largest kernel bounds the integral rows a row's windows read, and the rise
-  // guard's square.
+  // guard's square. In float, as LabelRow takes each pixel's (a product rounded up in float
+  // can exceed the one in double by a pixel, and the ring would then miss a row).
   const float highest_disparity = HighestRooftopDisparity(disparity, heights_, static_cast<float>(options_.ground_cutoff_m));
-  const int largest_half_width = static_cast<int>(std::ceil(kernel_per_disparity * highest_disparity)) + options_.kernel_margin_px;
+  const int largest_half_width =
+      static_cast<int>(std::ceil(static_cast<float>(kernel_per_disparity) * highest_disparity)) + options_.kernel_margin_px;
   stats_.Stream(heights_, valid_, options_.ground_cutoff_m, largest_half_width);
   const bool rise_guard = options_.max_rise_accuracies > 0;
   if (rise_guard) RiseExtremes(largest_half_width);

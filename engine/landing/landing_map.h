@@ -19,13 +19,14 @@
 //                grows as Z^2; a roof at half the altitude is measured four times finer than the
 //                ground). A level plane measured with that accuracy keeps c >= 0.6; an obstacle
 //                or an edge several times higher falls towards 0
-// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image, or
-// takes in a pixel of a hole that reaches the frame's edge (the rectified view's blank corners,
-// the strip the other view does not see: nothing was observed there, so nothing can be allowed
-// for, as the 98 % rule does for missing data inside the view), or under min_valid_fraction of its pixels are valid and on the rooftop (missing data is unsafe —
-// the matcher has already disabled pixels within half a window of a disparity edge — and a
-// footprint reaching past the roof's edge takes in pixels below the cut-off; small holes enclosed
-// by one surface count as that surface, see max_hole_px): insufficient space.
+// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image
+// (image_border), or takes in a pixel of a hole that reaches the frame's edge (outside_view: the
+// rectified view's blank corners, the strip the other view does not see — nothing was observed
+// there, so none of it can be allowed for as the 98 % rule allows for missing data inside the
+// view), or under min_valid_fraction of its pixels are valid and on the rooftop (missing data
+// is unsafe — the matcher has already disabled pixels within half a window of a disparity edge
+// — and a footprint reaching past the roof's edge takes in pixels below the cut-off; small
+// holes enclosed by one surface count as that surface, see max_hole_px): insufficient space.
 // c < min_safe_confidence, or a point of the footprint more than max_rise_accuracies z_acc (Z / h)^2
 // above its mean, or two adjacent points that far below it (an obstacle however thin, a drop;
 // its confidence is then 0): on rooftop but unsafe. Otherwise safe.
