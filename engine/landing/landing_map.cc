@@ -66,8 +66,8 @@ const char* ReasonName(LandingReason reason) {
   return "no_disparity";
 }
 
-// Runtime dispatch for the per-pixel passes: AVX2 where the processor has it (twice the lanes,
-// a third less time for the whole map), the baseline build elsewhere.
+// Runtime dispatch for the per-pixel passes: AVX-512 (x86-64-v4) or AVX2 where the processor has
+// them (AVX2 takes a third off the whole map, AVX-512 about 5 % more), the baseline build elsewhere.
 #define PERCH_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 
 double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, double focal_px, double altitude_m,
@@ -75,9 +75,9 @@ double KernelHalfWidthPx(double vehicle_radius_m, double depth_accuracy_m, doubl
   return vehicle_radius_m * depth_accuracy_m * focal_px / (altitude_m * altitude_m) * disparity_px;
 }
 
-// The four integral images (sum and sum of squares of the valid heights in double, the valid
-// count and the count below the cut-off in int) — cv::integral would need a converted copy of
-// the heights and three calls, and builds the whole frame.
+// The integral images (sum and sum of squares of the known heights in double, the three counts
+// packed in one 64-bit word) — cv::integral would need a converted copy of the heights and a
+// call per image, and builds the whole frame. Reset is the stream with a ring of every row.
 void KernelStatistics::Reset(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m) {
   Stream(heights, valid, ground_cutoff_m, heights.rows);
   PrepareRow(heights.rows);
@@ -176,7 +176,7 @@ PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u
   // from column u - n. One image per loop (loops mixing element widths stay scalar).
   const int first = u_begin - n, count = u_end - u_begin;
   auto window_sums = [&](const cv::Mat& integral, auto* result) {
-      using T = std::remove_pointer_t<decltype(result)>;
+    using T = std::remove_pointer_t<decltype(result)>;
     const T* __restrict t = integral.ptr<T>(top) + first;
     const T* __restrict b = integral.ptr<T>(bottom) + first;
     T* __restrict o = result + u_begin;
@@ -237,11 +237,6 @@ int NextFlag(const uint8_t* flags, int x, int width, bool wanted) {
 
 }  // namespace
 
-// Holes: 4-connected regions of invalid pixels (no disparity > 0), found as runs along the rows
-// (a row's flags computed in one vectorised pass, then scanned eight at a time) and joined by
-// union-find wherever a run overlaps one of the row above (both lists are sorted: a merge). The
-// work is per run, not per pixel. A hole's border is its contacts: each (hole pixel, valid
-// 4-neighbour) pair, read only for small holes.
 namespace {
 
 // FindSmallHoles' buffers, reused between calls.
@@ -258,6 +253,11 @@ struct HoleScratch {
 
 }  // namespace
 
+// Holes: 4-connected regions of invalid pixels (no disparity > 0), found as runs along the rows
+// (a row's flags computed in one vectorised pass, then scanned eight at a time) and joined by
+// union-find wherever a run overlaps one of the row above (both lists are sorted: a merge). The
+// work is per run, not per pixel. A hole's border is its contacts: each (hole pixel, valid
+// 4-neighbour) pair, read only for small holes.
 void FindSmallHoles(const cv::Mat& disparity, int max_area, double max_border_range_px, std::vector<HoleFill>* fills,
                     std::vector<PixelRun>* edge_runs) {
   CV_Assert(disparity.type() == CV_32FC1);
@@ -854,12 +854,11 @@ PERCH_VECTOR_CLONES void LowestKnownPairs(const cv::Mat& heights, const cv::Mat&
     const bool has_below = v + 1 < rows;
     const float* __restrict z_below = heights.ptr<float>(has_below ? v + 1 : v);
     const uint8_t* __restrict ok_below = valid.ptr<uint8_t>(has_below ? v + 1 : v);
-    const float below_known = has_below ? 1.0f : 0.0f;  // the last row has no lower neighbour
     for (int u = 0; u < cols; ++u) {
       const float here = ok[u] == 1 ? z[u] : kUnknown;
       const int right_u = u + 1 < cols ? u + 1 : u;
       const float right = u + 1 < cols && ok[right_u] == 1 ? z[right_u] : kUnknown;
-      const float below = below_known > 0 && ok_below[u] == 1 ? z_below[u] : kUnknown;
+      const float below = has_below && ok_below[u] == 1 ? z_below[u] : kUnknown;  // the last row has none
       row[u] = std::min(std::max(here, right), std::max(here, below));
     }
   }, out);
