@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 
 namespace perch::cli {
@@ -17,8 +20,7 @@ std::vector<std::string> ScenarioSearchDirs() {
   return dirs;
 }
 
-TerminalProgress::TerminalProgress()
-    : tty_(::isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()) {}
+TerminalProgress::TerminalProgress() : tty_(::isatty(STDERR_FILENO)) {}
 
 TerminalProgress::~TerminalProgress() {
   if (tty_ && last_permille_ >= 0) std::fputc('\n', stderr);
@@ -28,9 +30,8 @@ void TerminalProgress::OnProgress(double fraction, std::string_view stage) {
   const int permille = static_cast<int>(fraction * 1000);
   if (permille == last_permille_) return;
   last_permille_ = permille;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double eta = fraction > 0.01 ? elapsed * (1 - fraction) / fraction : 0;
+  const double elapsed = clock_.elapsed_s();
+  const double eta = std::max(0.0, clock_.SecondsLeft(fraction));
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
@@ -44,5 +45,43 @@ void TerminalProgress::OnProgress(double fraction, std::string_view stage) {
                  stage.data(), elapsed);
   }
 }
+
+namespace {
+// What the handler may touch: a token (its flag is a lock-free atomic, so setting it is
+// async-signal-safe) and a flag of its own.
+const CancelToken* g_interrupt_token = nullptr;
+volatile std::sig_atomic_t g_interrupted = 0;
+struct sigaction g_previous_int, g_previous_term;
+
+void OnInterrupt(int signal) {
+  if (g_interrupted) {  // a second one: the user means it
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
+  g_interrupted = 1;
+  if (g_interrupt_token) g_interrupt_token->Cancel();
+}
+}  // namespace
+
+InterruptCancels::InterruptCancels(CancelToken token) {
+  static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler sets an atomic flag");
+  g_interrupt_token = new CancelToken(std::move(token));
+  g_interrupted = 0;
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &g_previous_int);
+  sigaction(SIGTERM, &action, &g_previous_term);
+}
+
+InterruptCancels::~InterruptCancels() {
+  sigaction(SIGINT, &g_previous_int, nullptr);
+  sigaction(SIGTERM, &g_previous_term, nullptr);
+  delete g_interrupt_token;
+  g_interrupt_token = nullptr;
+}
+
+bool InterruptCancels::interrupted() const { return g_interrupted != 0; }
 
 }  // namespace perch::cli

@@ -1,10 +1,10 @@
-// Pieces the CLI's subcommands share: where the data files are, a terminal progress bar.
+// Pieces the CLI's subcommands share: where the data files are, a terminal progress bar, Ctrl-C.
 #pragma once
 
-#include <chrono>
 #include <string>
 #include <vector>
 
+#include "engine/core/cancel.h"
 #include "engine/core/progress.h"
 
 namespace perch::cli {
@@ -25,7 +25,20 @@ class TerminalProgress : public ProgressObserver {
   bool tty_;
   int last_decile_ = -1;
   int last_permille_ = -1;
-  std::chrono::steady_clock::time_point start_;
+  EtaClock clock_;
+};
+
+// While it lives, Ctrl-C (SIGINT) and SIGTERM cancel `token` instead of killing the process: the
+// engine stops at its next frame, the command cleans up (a staged output folder is removed) and
+// exits with kExitInterrupted. A second Ctrl-C kills at once. One at a time.
+class InterruptCancels {
+ public:
+  explicit InterruptCancels(CancelToken token);
+  ~InterruptCancels();
+  InterruptCancels(const InterruptCancels&) = delete;
+  InterruptCancels& operator=(const InterruptCancels&) = delete;
+  // Whether a signal arrived.
+  bool interrupted() const;
 };
 
 }  // namespace perch::cli

@@ -1,6 +1,7 @@
 // The subcommands of the `perch` CLI. Each registers its CLI11 options and returns the function
 // that runs it; the exit code convention is 0 success, 1 the input or the run failed (the
-// message says why), 2 the command line was wrong.
+// message says why), 2 the command line was wrong, 130 interrupted (Ctrl-C: nothing half
+// written is left behind).
 #pragma once
 
 #include <functional>
@@ -20,6 +21,7 @@ struct Command {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
+inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
 
 Command AddConfigCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);

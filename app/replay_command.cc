@@ -1,10 +1,12 @@
 // perch replay SESSION --out DIR [--options FILE]: perception over every frame of a session,
-// with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply, and with
-// --write-maps each stereo frame's landing map and confidence map as
-// DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame index);
+// with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply (and the
+// field's files), and with --write-maps each stereo frame's landing map and confidence map as
+// DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame number);
 // --interest X,Y,Z moves the point the landing site is chosen near; --first-frame N starts the
-// work at frame index N (the frames before it tracked, nothing matched: what the GUI's "apply
-// from this frame" runs).
+// work at frame N (the frames before it tracked, nothing matched: what the GUI's "apply from
+// this frame" runs). The options: the defaults, then the session's suggestions, then FILE, then
+// the flags (PipelineOptions). DIR is written as a whole (staged, then renamed into place):
+// Ctrl-C or a failure leaves what was there before.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,8 +18,11 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "engine/core/cancel.h"
+#include "engine/core/staged_folder.h"
+#include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/image_io.h"
+#include "engine/stereo/stereo_frontend.h"
 
 namespace perch::cli {
 namespace {
@@ -28,7 +33,8 @@ struct ReplayArgs {
   std::string options_file;
   bool write_maps = false;
   std::string interest;  // "X,Y,Z" in the world frame, m
-  int first_frame = 0;   // Pipeline::SetFirstFrame
+  int first_frame = 0;   // MissionOptions::first_frame
+  CLI::Option* first_frame_option = nullptr;  // given on the command line?
 };
 
 // "X,Y,Z" (metres, the session's world frame) -> the point; false when it is not three numbers.
@@ -68,15 +74,41 @@ class MapWriter {
   Status status_ = Status::Ok();
 };
 
-int RunReplay(const ReplayArgs& args) {
-  PipelineOptions options;
+// The run's options by the precedence rule: defaults < the session's suggestions < FILE < flags.
+bool ResolveOptions(const ReplayArgs& args, const Session& session, PipelineOptions* options) {
+  *options = OptionsForSession(session);
   if (!args.options_file.empty()) {
-    const Status s = ReadOptionsFile(args.options_file, &options);
+    const Status s = ReadOptionsFile(args.options_file, options);
     if (!s.ok()) {
       std::cerr << s.message() << "\n";
-      return kExitFailure;
+      return false;
     }
   }
+  if (!args.interest.empty()) {
+    Eigen::Vector3d interest;
+    if (!ParsePoint(args.interest, &interest)) {
+      std::cerr << "perch replay: --interest " << args.interest << ": expected three numbers X,Y,Z in metres\n";
+      return false;
+    }
+    options->mission.interest_point_m = interest;
+  }
+  const bool first_given = args.first_frame_option && args.first_frame_option->count() > 0;
+  if (first_given) options->mission.first_frame = args.first_frame;
+  const int frames = static_cast<int>(session.frames.size());
+  if (options->mission.first_frame < 0 || options->mission.first_frame >= frames) {
+    std::cerr << "perch replay: " << (first_given ? "--first-frame " : "mission.first_frame ") << options->mission.first_frame
+              << ": the session " << args.session << " has frames 0 to " << frames - 1 << "\n";
+    return false;
+  }
+  std::string error;
+  if (!options->Check(&error)) {
+    std::cerr << "perch replay: " << error << "\n";
+    return false;
+  }
+  return true;
+}
+
+int RunReplay(const ReplayArgs& args) {
   // Every pipeline entry point refuses an invalid session with the validator's messages.
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(args.session, &validation);
@@ -85,26 +117,16 @@ int RunReplay(const ReplayArgs& args) {
     std::cerr << "perch replay: " << args.session << ": not a valid session\n";
     return kExitFailure;
   }
-  const int frames = static_cast<int>(session->frames.size());
-  if (args.first_frame < 0 || args.first_frame >= frames) {
-    std::cerr << "perch replay: --first-frame " << args.first_frame << ": the session " << args.session << " has frames 0 to "
-              << frames - 1 << "\n";
+  PipelineOptions options;
+  if (!ResolveOptions(args, *session, &options)) return kExitFailure;
+  auto out = StagedFolder::Begin(args.out, StagedFolder::kReplace, RunFolderReplaceable);
+  if (!out.ok()) {
+    std::cerr << "perch replay: " << out.status().message() << "\n";
     return kExitFailure;
   }
-  Pipeline pipeline(options);
-  pipeline.SetFirstFrame(args.first_frame);
-  if (!args.interest.empty()) {
-    Eigen::Vector3d interest;
-    if (!ParsePoint(args.interest, &interest)) {
-      std::cerr << "perch replay: --interest " << args.interest << ": expected three numbers X,Y,Z in metres\n";
-      return kExitFailure;
-    }
-    pipeline.SetInterestPoint(interest);
-  }
-  ReplayReport report;
   std::optional<MapWriter> maps;
   if (args.write_maps) {
-    maps.emplace((std::filesystem::path(args.out) / "maps").string());
+    maps.emplace((*out)->Path("maps"));
     const Status prepared = maps->Prepare();
     if (!prepared.ok()) {
       std::cerr << "perch replay: " << prepared.message() << "\n";
@@ -120,15 +142,27 @@ int RunReplay(const ReplayArgs& args) {
     }
   } observer;
   observer.maps = maps ? &*maps : nullptr;
-  Status s = pipeline.Replay(*session, &observer, CancelToken(), &report);
+  CancelToken cancel;
+  const InterruptCancels interrupt(cancel);
+  Pipeline pipeline(options);
+  RunResult result;
+  Status s = pipeline.Replay(*session, &observer, cancel, &result);
+  if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
+    std::cerr << "\nperch replay: interrupted (" << s.message() << "); " << args.out << " left as it was\n";
+    return kExitInterrupted;
+  }
   if (s.ok() && maps) s = maps->status();
-  if (s.ok()) s = WriteReplayOutputs(report, options, pipeline, args.out);
+  if (s.ok()) s = WriteRunOutputs(result, (*out)->staging());
+  if (s.ok()) s = (*out)->Commit();
   if (!s.ok()) {
     std::cerr << "perch replay: " << s.message() << "\n";
     return kExitFailure;
   }
+  const RunReport& report = result.report;
   std::cout << "report: " << args.out << "/report.json (" << report.stereo.pairs_used << " stereo pairs of "
-            << report.stereo.frames << " frames, " << report.cloud_points << " cloud points)\n";
+            << report.stereo.frames << " frames, " << report.cloud_points << " cloud points";
+  if (report.frames_skipped > 0) std::cout << ", " << report.frames_skipped << " frames skipped";
+  std::cout << ")\n";
   if (report.field.site) {
     const Eigen::Vector3d& p = report.field.site->cell.position_m;
     std::printf("landing site: (%.2f, %.2f, %.2f) m, confidence %.2f, %.2f m from the interest point\n", p.x(), p.y(),
@@ -148,8 +182,9 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_flag("--write-maps", args->write_maps, "Write each stereo frame's landing and confidence maps as PNG into DIR/maps");
   cmd->add_option("--interest", args->interest,
                   "The point the vehicle must watch, X,Y,Z in metres (world frame); default: the session's suggested one");
-  cmd->add_option("--first-frame", args->first_frame,
-                  "Start the work at this frame index (0-based); the frames before it are tracked (not matched), so it pairs as in a whole run");
+  args->first_frame_option = cmd->add_option(
+      "--first-frame", args->first_frame,
+      "Start the work at frame N (frames are numbered from 0, as the session's images); the frames before it are tracked (not matched), so it pairs as in a whole run");
   return {cmd, [args]() { return RunReplay(*args); }};
 }
 

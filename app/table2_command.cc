@@ -5,11 +5,12 @@
 // already there is reused), replayed with the row's options into DIR/NAME (report.json,
 // options.json, cloud.ply), and summarised in DIR/table2.json beside the paper's figures.
 //
-// Per row the options differ from the defaults only where the experiment fixes them: the target
-// depth accuracy, the vehicle radius and ground cut-off of the scenario's ground truth (13 cm and
-// 20 cm indoors, as in the paper), and a disparity search range that holds the landing target's
-// top (the scenario's "box" or "roof" shape) with a quarter of margin — the paper's operators
-// equally sized their stereo range to the experiment.
+// Per row the options are the session's (its vehicle and its suggested ground cut-off: 13 cm and
+// 20 cm indoors, as in the paper) and differ from them only where the experiment fixes them: the
+// target depth accuracy, and a disparity search range that holds the landing target's top (the
+// scenario's "box" or "roof" shape) with a quarter of margin — the paper's operators equally
+// sized their stereo range to the experiment. Ctrl-C stops it cleanly (exit 130): the rows done
+// are complete, the current one is not written, table2.json only when every row is done.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include "app/commands.h"
 #include "engine/core/cancel.h"
 #include "engine/core/file_util.h"
+#include "engine/core/staged_folder.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/sim/simulator.h"
 
@@ -70,59 +72,52 @@ double TargetTopM(const sim::Scenario& scenario, const std::string& label) {
   return top;
 }
 
-// The row's options: z_acc, the truth's vehicle and cut-off, and a search range that holds the
-// target's top (a whole number of 16-disparity vectors, at least 64).
-PipelineOptions RowOptions(const Row& row, const sim::Scenario& scenario) {
-  PipelineOptions o;
-  o.stereo.target_depth_accuracy_m = row.depth_accuracy_m;
-  o.landing.vehicle_radius_m = scenario.vehicle_radius_m;
-  o.landing.ground_cutoff_m = scenario.ground_cutoff_m;
-  const CameraModel camera = CameraModel::FromHorizontalFov(scenario.width, scenario.height, scenario.hfov_deg);
-  const double b_min = row.altitude_m * row.altitude_m * o.stereo.disparity_resolution_px / (camera.fx * row.depth_accuracy_m);
+// The row's options: the session's (its vehicle, its cut-off), z_acc, and a search range that
+// holds the target's top (a whole number of 16-disparity vectors, at least 64).
+PipelineOptions RowOptions(const Row& row, const sim::Scenario& scenario, const Session& session) {
+  PipelineOptions o = OptionsForSession(session);
+  o.mission.depth_accuracy_m = row.depth_accuracy_m;
+  const double b_min = o.stereo.MinimumBaselineM(row.altitude_m, session.camera.fx, row.depth_accuracy_m);
   const double range_to_top = row.altitude_m - (TargetTopM(scenario, row.target) - scenario.scene.ground_z);
-  const double top_disparity = camera.fx * b_min / std::max(range_to_top, 0.1);
+  const double top_disparity = session.camera.fx * b_min / std::max(range_to_top, 0.1);
   o.stereo.matcher.num_disparities = std::max(64, 16 * static_cast<int>(std::ceil(1.25 * top_disparity / 16)));
   return o;
 }
 
 // A session already in `folder` that loads is reused; anything else there is replaced.
-Status EnsureSession(const sim::Scenario& scenario, double altitude_m, const std::string& folder) {
+// A session that loads and is of this build's schema is reused (an older one lacks the vehicle
+// and the mission it would suggest); anything else there is replaced.
+Status EnsureSession(const sim::Scenario& scenario, double altitude_m, const std::string& folder,
+                     const CancelToken& cancel) {
   if (std::filesystem::exists(std::filesystem::path(folder) / "session.json")) {
     ValidationReport validation;
-    if (LoadSession(folder, &validation)) return Status::Ok();
+    const std::optional<Session> session = LoadSession(folder, &validation);
+    if (session && session->schema_version == kSessionSchemaVersion) return Status::Ok();
   }
   sim::SimulateOptions options;
   options.altitude_m = altitude_m;
   TerminalProgress progress;
-  return sim::SimulateSession(scenario, options, folder, true, &progress, CancelToken());
+  return sim::SimulateSession(scenario, options, folder, true, &progress, cancel);
 }
 
-Json RowJson(const Row& row, const PipelineOptions& options, const ReplayReport& report) {
-  const LandingEvaluation& e = report.evaluation;
-  Json causes = Json::object();
-  for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = Number(share);
-  return Json{{"scenario", row.scenario},
-              {"altitude_m", row.altitude_m},
-              {"depth_accuracy_m", row.depth_accuracy_m},
-              {"num_disparities", options.stereo.matcher.num_disparities},
-              {"baseline_m", Number(report.stereo.baseline_m_mean)},
-              {"reprojection_error_px", Number(report.stereo.reprojection_error_px_mean)},
-              {"frames_visible", e.frames_visible},
-              {"frames_successful", e.frames_successful},
-              {"success_rate", Number(e.success_rate)},
-              {"fp_rate", Number(e.fp_rate)},
-              {"fn_rate", Number(e.fn_rate)},
-              {"fn_causes", causes},
-              {"best_point_height_error_m", Number(e.best_point_height_error_m)},
-              {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)},
-              {"paper",
-               {{"baseline_m", row.paper_baseline_m},
-                {"reprojection_error_px", row.paper_reprojection_px},
-                {"frames_visible", row.paper_visible},
-                {"frames_successful", row.paper_successful},
-                {"success_rate", static_cast<double>(row.paper_successful) / row.paper_visible},
-                {"fp_rate", Number(row.paper_fp_percent / 100)},
-                {"fn_rate", Number(row.paper_fn_percent / 100)}}}};
+Json RowJson(const Row& row, const PipelineOptions& options, const RunReport& report) {
+  Json out{{"scenario", row.scenario},
+           {"altitude_m", row.altitude_m},
+           {"num_disparities", options.stereo.matcher.num_disparities},
+           {"baseline_m", Number(report.stereo.baseline_m_mean)},
+           {"reprojection_error_px", Number(report.stereo.reprojection_error_px_mean)}};
+  // The evaluation's figures as report.json has them; its depth_accuracy_m (the median z_acc the
+  // maps used) is the row's target, which every pair aimed for.
+  out.update(LandingEvaluationJson(report.evaluation));
+  out["depth_accuracy_m"] = row.depth_accuracy_m;
+  out["paper"] = {{"baseline_m", row.paper_baseline_m},
+                  {"reprojection_error_px", row.paper_reprojection_px},
+                  {"frames_visible", row.paper_visible},
+                  {"frames_successful", row.paper_successful},
+                  {"success_rate", static_cast<double>(row.paper_successful) / row.paper_visible},
+                  {"fp_rate", Number(row.paper_fp_percent / 100)},
+                  {"fn_rate", Number(row.paper_fn_percent / 100)}};
+  return out;
 }
 
 std::string Percent(const Json& v, int decimals) {
@@ -152,6 +147,38 @@ void PrintTable(const Json& rows) {
   }
 }
 
+// One row: simulates (or reuses) its flight and replays it into DIR/NAME, staged (all or nothing).
+Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel, Json* row_json) {
+  const std::string name = RowName(row);
+  std::string path;
+  sim::Scenario scenario;
+  Status s = sim::FindScenarioFile(row.scenario, ScenarioSearchDirs(), &path);
+  if (s.ok()) s = sim::LoadScenario(path, &scenario);
+  if (!s.ok()) return s;
+  const std::string session_dir = (std::filesystem::path(out) / "sessions" / name).string();
+  std::cout << name << ": simulating (or reusing) " << session_dir << "\n";
+  if (!(s = EnsureSession(scenario, row.altitude_m, session_dir, cancel)).ok()) return s;
+  ValidationReport validation;
+  const std::optional<Session> session = LoadSession(session_dir, &validation);
+  if (!session) return InvalidArgument(session_dir + ": the simulated session does not load");
+  const PipelineOptions options = RowOptions(row, scenario, *session);
+  auto folder = StagedFolder::Begin((std::filesystem::path(out) / name).string(), StagedFolder::kReplace, RunFolderReplaceable);
+  if (!folder.ok()) return folder.status();
+  std::cout << name << ": replaying with z_acc " << row.depth_accuracy_m << " m, "
+            << options.stereo.matcher.num_disparities << " disparities\n";
+  Pipeline pipeline(options);
+  struct Progress : PipelineObserver {
+    TerminalProgress bar;
+    void OnProgress(double fraction, std::string_view stage) override { bar.OnProgress(fraction, stage); }
+  } observer;
+  RunResult result;
+  if (!(s = pipeline.Replay(*session, &observer, cancel, &result)).ok()) return s;
+  if (!(s = WriteRunOutputs(result, (*folder)->staging())).ok()) return s;
+  if (!(s = (*folder)->Commit()).ok()) return s;
+  *row_json = RowJson(row, options, result.report);
+  return Status::Ok();
+}
+
 int RunTable2(const std::string& out) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(out) / "sessions", ec);
@@ -159,44 +186,22 @@ int RunTable2(const std::string& out) {
     std::cerr << "perch table2: " << out << ": cannot create: " << ec.message() << "\n";
     return kExitFailure;
   }
+  CancelToken cancel;
+  const InterruptCancels interrupt(cancel);
   Json rows = Json::array();
   for (const Row& row : kRows) {
-    const std::string name = RowName(row);
-    std::string path;
-    sim::Scenario scenario;
-    Status s = sim::FindScenarioFile(row.scenario, ScenarioSearchDirs(), &path);
-    if (s.ok()) s = sim::LoadScenario(path, &scenario);
-    const std::string session_dir = (std::filesystem::path(out) / "sessions" / name).string();
-    if (s.ok()) {
-      std::cout << name << ": simulating (or reusing) " << session_dir << "\n";
-      s = EnsureSession(scenario, row.altitude_m, session_dir);
-    }
-    ValidationReport validation;
-    std::optional<Session> session;
-    if (s.ok()) {
-      session = LoadSession(session_dir, &validation);
-      if (!session) s = InvalidArgument(session_dir + ": the simulated session does not load");
-    }
-    const PipelineOptions options = s.ok() ? RowOptions(row, scenario) : PipelineOptions{};
-    ReplayReport report;
-    if (s.ok()) {
-      std::cout << name << ": replaying with z_acc " << row.depth_accuracy_m << " m, "
-                << options.stereo.matcher.num_disparities << " disparities\n";
-      Pipeline pipeline(options);
-      TerminalProgress progress;
-      struct Progress : PipelineObserver {
-        TerminalProgress* bar;
-        void OnProgress(double fraction, std::string_view stage) override { bar->OnProgress(fraction, stage); }
-      } observer;
-      observer.bar = &progress;
-      s = pipeline.Replay(*session, &observer, CancelToken(), &report);
-      if (s.ok()) s = WriteReplayOutputs(report, options, pipeline, (std::filesystem::path(out) / name).string());
+    Json row_json;
+    const Status s = RunRow(row, out, cancel, &row_json);
+    if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
+      std::cerr << "\nperch table2: interrupted at " << RowName(row) << "; the rows before it are complete, "
+                << "table2.json is not written\n";
+      return kExitInterrupted;
     }
     if (!s.ok()) {
-      std::cerr << "perch table2: " << name << ": " << s.message() << "\n";
+      std::cerr << "perch table2: " << RowName(row) << ": " << s.message() << "\n";
       return kExitFailure;
     }
-    rows.push_back(RowJson(row, options, report));
+    rows.push_back(std::move(row_json));
   }
   const std::string table = (std::filesystem::path(out) / "table2.json").string();
   const Status s = WriteFileAtomically(table, Json{{"rows", rows}}.dump(2) + "\n");

@@ -27,11 +27,13 @@ if [[ $mode == test ]]; then
 fi
 
 # The main job on the bundled default session: the building overflight at 6.51 m (see
-# sessions/README.md), simulated once; bit-identical for its seed, so it is not stored.
+# sessions/README.md), simulated once; bit-identical for its seed, so it is not stored. A session
+# an older build simulated (without the vehicle block, so runs on it would not know the vehicle)
+# is made again.
 session="$build/sessions/building-6.51"
-if [[ ! -f "$session/session.json" ]]; then
+if ! grep -qs '"vehicle"' "$session/session.json"; then
   mkdir -p "$build/sessions"
-  "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session"
+  "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session" --force
 fi
 # The GUI replaying the session when there is a display; otherwise the headless replay.
 if [[ -n "${DISPLAY:-}" ]]; then

@@ -2,7 +2,9 @@
 
 #include <cmath>
 
-#include "engine/pipeline/pipeline.h"
+#include "engine/landing/landing_map.h"
+#include "engine/pipeline/pipeline_observer.h"
+#include "engine/stereo/stereo_frontend.h"
 
 namespace perch::ui {
 
@@ -36,6 +38,7 @@ std::shared_ptr<const FrameRecord> MakeFrameRecord(const FrameResult& frame, dou
   record->has_pair = pair && pair->valid && frame.landing;
   if (!record->has_pair) {
     if (pair) record->reject_reason = pair->reject_reason;
+    if (!frame.skipped.empty()) record->reject_reason = "skipped: " + frame.skipped;
     return record;
   }
   const LandingMap& map = *frame.landing;

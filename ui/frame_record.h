@@ -60,7 +60,7 @@ struct PixelReading {
 };
 PixelReading ReadPixel(const FrameRecord& record, int u, int v);
 
-// `ground_level_m`: the world height of the ground (StereoOptions::ground_level_m).
+// `ground_level_m`: the world height of the ground (MissionOptions::ground_level_m).
 std::shared_ptr<const FrameRecord> MakeFrameRecord(const FrameResult& frame, double ground_level_m);
 
 class FrameCache {

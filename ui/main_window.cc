@@ -380,7 +380,12 @@ bool MainWindow::OpenSession(const QString& folder, QString* problems) {
   site_.reset();
   last_result_.reset();
   undo_stack_->clear();
-  interest_m_ = session_->suggested_interest_point_m;
+  interest_m_ = session_->mission.interest_point_m;
+  // The session's vehicle and mission suggestions over the defaults (the precedence rule); a
+  // saved workspace's options replace them below.
+  parameters_panel_->SetDefaults(OptionsForSession(*session_));
+  parameters_panel_->SetOptions(OptionsForSession(*session_));
+  parameters_panel_->Apply();
   scene_view_->ClearCloud();
   scene_view_->ShowField(std::make_shared<FieldSnapshot>());
   scene_view_->ShowInterestPoint(interest_m_);
@@ -502,10 +507,10 @@ bool MainWindow::StartReplay(int first_frame) {
   // Only from a frame the earlier runs reached: the ones before it must have their results.
   first_frame = std::max(0, std::min({first_frame, processed_, static_cast<int>(session_->frames.size()) - 1}));
   RunRequest request;
-  request.first_frame = first_frame;
   request.session = *session_;
   request.options = parameters_panel_->applied();
-  request.interest_point_m = interest_m_;
+  request.options.mission.interest_point_m = interest_m_;
+  request.options.mission.first_frame = first_frame;
   request.generation = ++generation_;
   cancel_ = CancelToken();
   request.cancel = cancel_;
@@ -567,7 +572,7 @@ void MainWindow::OnProgress(int generation, double fraction, const QString& stag
   ScheduleViewUpdate();
 }
 
-void MainWindow::OnFinished(std::shared_ptr<const RunResult> result) {
+void MainWindow::OnFinished(std::shared_ptr<const RunOutcome> result) {
   if (result->generation != generation_) return;
   pending_result_ = std::move(result);
   ScheduleViewUpdate();  // announced once the views have caught up
@@ -616,7 +621,7 @@ void MainWindow::UpdateViewsOnce() {
   }
 }
 
-void MainWindow::FinishRun(std::shared_ptr<const RunResult> result) {
+void MainWindow::FinishRun(std::shared_ptr<const RunOutcome> result) {
   running_ = false;
   last_result_ = result;
   cancel_button_->hide();
@@ -629,7 +634,7 @@ void MainWindow::FinishRun(std::shared_ptr<const RunResult> result) {
     stage_label_->setText(tr("Replay failed: %1").arg(result->message));
     PERCH_LOG(kError, "gui") << result->message.toStdString();
   } else {
-    const ReplayReport& r = result->report;
+    const RunReport& r = result->report;
     const QString from = r.first_frame > 0 ? tr(" from frame %1 on (the earlier frames keep their results)").arg(r.first_frame + 1) : QString();
     stage_label_->setText(tr("Replayed%1: %2 stereo pairs of %3 frames, %4 candidate sites")
                               .arg(from).arg(r.stereo.pairs_used).arg(r.stereo.frames).arg(r.field.candidates.size()));
@@ -678,18 +683,14 @@ void MainWindow::PlaceInterestPoint(const Eigen::Vector3d& point_m) {
 
 void MainWindow::SetInterestPointNow(const std::optional<Eigen::Vector3d>& point_m) {
   interest_m_ = point_m;
+  parameters_panel_->SetInterestPoint(point_m);
   scene_view_->ShowInterestPoint(interest_m_);
   ChooseSiteAgain();
 }
 
-// The site for the current interest point on the latest field (ChooseSite, as the pipeline
-// does); without an interest point the pipeline's own choice (the most confident candidate).
+// The site for the current interest point on the latest field, by the engine's rule.
 void MainWindow::ChooseSiteAgain() {
-  if (field_ && interest_m_) {
-    site_ = ChooseSite(field_->candidates, *interest_m_, field_->cell_m);
-  } else {
-    site_ = field_ ? field_->site : std::nullopt;
-  }
+  site_ = field_ ? SelectSite(field_->candidates, interest_m_, field_->cell_m) : std::nullopt;
   scene_view_->ShowSite(site_);
   UpdateSitePanel();
 }
@@ -885,7 +886,7 @@ void MainWindow::ApplyWorkspace(const Workspace& w) {
   notes_->setPlainText(w.notes);
   if (!w.window_state.isEmpty() && persist_layout_) restoreState(w.window_state, kLayoutVersion);
   applying_workspace_ = false;
-  SetInterestPointNow(w.interest_point_m ? w.interest_point_m : session_->suggested_interest_point_m);
+  SetInterestPointNow(w.interest_point_m ? w.interest_point_m : session_->mission.interest_point_m);
   timeline_->SetCurrentFrame(w.current_frame);
 }
 

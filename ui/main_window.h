@@ -39,6 +39,7 @@ class QUndoStack;
 
 namespace perch {
 struct FieldSnapshot;
+struct SceneSnapshot;
 }
 
 namespace perch::ui {
@@ -49,8 +50,7 @@ class LogPanel;
 class ParametersPanel;
 class PipelineWorker;
 class Timeline;
-struct RunResult;
-struct SceneSnapshot;
+struct RunOutcome;
 struct Workspace;
 
 class MainWindow : public QMainWindow {
@@ -79,7 +79,7 @@ class MainWindow : public QMainWindow {
   // The site for the current interest point on the latest field; empty without one.
   const std::optional<LandingSite>& site() const { return site_; }
   const std::optional<Eigen::Vector3d>& interest_point() const { return interest_m_; }
-  const std::shared_ptr<const RunResult>& last_result() const { return last_result_; }
+  const std::shared_ptr<const RunOutcome>& last_result() const { return last_result_; }
   QPlainTextEdit* notes() const { return notes_; }
   // Unsaved changes to the workspace (interest point, options, notes).
   bool workspace_dirty() const { return dirty_; }
@@ -143,11 +143,11 @@ class MainWindow : public QMainWindow {
   void OnField(int generation, std::shared_ptr<const FieldSnapshot> field);
   void OnScene(int generation, std::shared_ptr<const SceneSnapshot> scene);
   void OnProgress(int generation, double fraction, const QString& stage, double eta_s);
-  void OnFinished(std::shared_ptr<const RunResult> result);
+  void OnFinished(std::shared_ptr<const RunOutcome> result);
   void ScheduleViewUpdate();
   void UpdateViewsOnce();
   void ClearPendingViewUpdates();
-  void FinishRun(std::shared_ptr<const RunResult> result);
+  void FinishRun(std::shared_ptr<const RunOutcome> result);
   // Applies an interest point without recording an edit (the undo stack's commands call it).
   void SetInterestPointNow(const std::optional<Eigen::Vector3d>& point_m);
   void ChooseSiteAgain();
@@ -194,7 +194,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const FieldSnapshot> field_;
   std::optional<Eigen::Vector3d> interest_m_;
   std::optional<LandingSite> site_;
-  std::shared_ptr<const RunResult> last_result_;
+  std::shared_ptr<const RunOutcome> last_result_;
   QDockWidget* notes_dock_ = nullptr;
   QPlainTextEdit* notes_ = nullptr;
   QTimer* autosave_timer_ = nullptr;
@@ -203,7 +203,7 @@ class MainWindow : public QMainWindow {
   int display_target_ = -1;  // the frame to show; -1: none
   std::shared_ptr<const FieldSnapshot> pending_field_;
   std::deque<std::shared_ptr<const SceneSnapshot>> pending_scenes_;
-  std::shared_ptr<const RunResult> pending_result_;
+  std::shared_ptr<const RunOutcome> pending_result_;
   struct PendingCamera {  // the shown frame's camera, for the 3D view's frustum
     Pose world_from_camera;
     double focal_px;

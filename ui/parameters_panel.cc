@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "engine/core/log.h"
 
@@ -30,8 +31,30 @@ QString Tooltip(const FieldSpec& spec) {
   return tip;
 }
 
+// Marks the line edits of point fields (EditedOptions checks their text).
+constexpr const char* kPointProperty = "perchPoint";
+
+// "x, y, z" -> the point, "" -> none; anything else -> nothing (not a value).
+std::optional<std::optional<Eigen::Vector3d>> ParsePoint(const QString& text) {
+  if (text.trimmed().isEmpty()) return std::optional<Eigen::Vector3d>();
+  const QStringList parts = text.split(',');
+  if (parts.size() != 3) return std::nullopt;
+  Eigen::Vector3d p;
+  for (int k = 0; k < 3; ++k) {
+    bool ok = false;
+    p[k] = parts[k].trimmed().toDouble(&ok);
+    if (!ok) return std::nullopt;
+  }
+  return std::optional<Eigen::Vector3d>(p);
+}
+
 // Clamps an option's range to what a spin box can hold.
 double SpinLimit(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
+
+// Fields the panel leaves to the window's other parts: the interest point is placed in the 3D
+// view or the site dock (an undoable edit that chooses the site again without a new run), and a
+// run starts at the frame the timeline shows.
+bool OwnedElsewhere(const std::string& key) { return key == "mission.interest_point_m" || key == "mission.first_frame"; }
 
 // Builds one editor per field inside a group box per section, and records it by full key.
 class EditorBuilder : public OptionsVisitor {
@@ -50,6 +73,7 @@ class EditorBuilder : public OptionsVisitor {
     Add(key, box, spec);
   }
   void Field(const char* key, int& value, const FieldSpec& spec) override {
+    if (OwnedElsewhere(prefix_ + key)) return;
     auto* box = new QSpinBox(parent_);
     box->setRange(static_cast<int>(SpinLimit(spec.min, std::numeric_limits<int>::min())),
                   static_cast<int>(SpinLimit(spec.max, std::numeric_limits<int>::max())));
@@ -72,6 +96,13 @@ class EditorBuilder : public OptionsVisitor {
       auto* edit = new QLineEdit(QString::fromStdString(value), parent_);
       Add(key, edit, spec);
     }
+  }
+  void Field(const char* key, std::optional<Eigen::Vector3d>&, const FieldSpec& spec) override {
+    if (OwnedElsewhere(prefix_ + key)) return;
+    auto* edit = new QLineEdit(parent_);
+    edit->setPlaceholderText(QObject::tr("x, y, z (empty: none)"));
+    edit->setProperty(kPointProperty, true);
+    Add(key, edit, spec);
   }
   void Section(const char* key, const char* help, const SectionFn& visit) override {
     auto* group = new QGroupBox(QString::fromUtf8(key), parent_);
@@ -129,6 +160,17 @@ class EditorSync : public OptionsVisitor {
     } else if (auto* edit = Editor<QLineEdit>(key)) {
       if (dir_ == Direction::kToOptions) value = edit->text().toStdString();
       else edit->setText(QString::fromStdString(value));
+    }
+  }
+  // "x, y, z" or empty; text that is not three numbers leaves the value (Check cannot see it):
+  // the panel's Apply refuses it first (PointText).
+  void Field(const char* key, std::optional<Eigen::Vector3d>& value, const FieldSpec&) override {
+    auto* edit = Editor<QLineEdit>(key);
+    if (!edit) return;
+    if (dir_ == Direction::kToEditors) {
+      edit->setText(value ? QString("%1, %2, %3").arg(value->x()).arg(value->y()).arg(value->z()) : QString());
+    } else if (std::optional<std::optional<Eigen::Vector3d>> parsed = ParsePoint(edit->text())) {
+      value = *parsed;
     }
   }
   void Section(const char* key, const char*, const SectionFn& visit) override {
@@ -195,17 +237,30 @@ void ParametersPanel::BuildEditors() {
 }
 
 void ParametersPanel::SetOptions(const PipelineOptions& options) {
+  shown_ = options;
   PipelineOptions copy = options;
   EditorSync sync(editors_, "", EditorSync::Direction::kToEditors);
   copy.VisitFields(sync);
 }
 
+void ParametersPanel::SetInterestPoint(const std::optional<Eigen::Vector3d>& point_m) {
+  shown_.mission.interest_point_m = point_m;
+  applied_.mission.interest_point_m = point_m;
+}
+
 PipelineOptions ParametersPanel::EditedOptions(bool* ok, std::string* error) const {
-  PipelineOptions options = applied_;
+  PipelineOptions options = shown_;
   EditorSync sync(editors_, "", EditorSync::Direction::kToOptions);
   options.VisitFields(sync);
   std::string why;
-  const bool valid = options.Check(&why);
+  bool valid = options.Check(&why);
+  for (const auto& [key, editor] : editors_) {
+    auto* edit = qobject_cast<QLineEdit*>(editor);
+    if (valid && edit && edit->property(kPointProperty).toBool() && !ParsePoint(edit->text())) {
+      valid = false;
+      why = key + ": expected three numbers x, y, z in metres, or nothing";
+    }
+  }
   if (ok) *ok = valid;
   if (error) *error = why;
   return options;
@@ -231,13 +286,17 @@ bool ParametersPanel::Apply() {
   return true;
 }
 
-void ParametersPanel::ResetToDefaults() { SetOptions(PipelineOptions{}); }
+void ParametersPanel::ResetToDefaults() {
+  PipelineOptions defaults = defaults_;
+  defaults.mission.interest_point_m = shown_.mission.interest_point_m;  // not the panel's to reset
+  SetOptions(defaults);
+}
 
 void ParametersPanel::LoadFromFile() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Load options"), QString(),
                                                     tr("Perch options (*.json)"));
   if (path.isEmpty()) return;
-  PipelineOptions loaded;
+  PipelineOptions loaded = defaults_;  // the precedence rule: the file's keys over the session's
   const Status s = ReadOptionsFile(path.toStdString(), &loaded);
   if (!s.ok()) {
     ShowError(QString::fromStdString(s.message()));

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include <QWidget>
@@ -22,8 +23,15 @@ class ParametersPanel : public QWidget {
  public:
   explicit ParametersPanel(QWidget* parent = nullptr);
 
-  // Shows `options` in the editors (does not apply them).
+  // Shows `options` in the editors (does not apply them); the fields without an editor (the
+  // interest point, the first frame) take these values at the next Apply.
   void SetOptions(const PipelineOptions& options);
+  // What Defaults puts back and a loaded file's missing keys keep: the session's options
+  // (OptionsForSession: the built-in defaults with the session's suggestions).
+  void SetDefaults(const PipelineOptions& defaults) { defaults_ = defaults; }
+  // The interest point of the applied options, as the window places it (no OptionsApplied: a
+  // new interest point chooses the site again, it runs nothing).
+  void SetInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
   // The editors' values; `ok` is false (and `error` says why) when they fail Check().
   PipelineOptions EditedOptions(bool* ok, std::string* error) const;
   const PipelineOptions& applied() const { return applied_; }
@@ -46,6 +54,8 @@ class ParametersPanel : public QWidget {
   QVBoxLayout* form_layout_ = nullptr;
   QLabel* error_label_ = nullptr;
   std::map<std::string, QWidget*> editors_;  // full key -> editor widget
+  PipelineOptions defaults_;
+  PipelineOptions shown_;    // what SetOptions showed: the values of the fields without an editor
   PipelineOptions applied_;
 };
 

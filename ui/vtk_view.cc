@@ -45,8 +45,7 @@
 #include <vtkSphereSource.h>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/pipeline/pipeline.h"
-#include "ui/pipeline_worker.h"
+#include "engine/pipeline/pipeline_observer.h"
 
 namespace perch::ui {
 namespace {

@@ -34,11 +34,10 @@ class QWindow;
 
 namespace perch {
 struct FieldSnapshot;
+struct SceneSnapshot;
 }
 
 namespace perch::ui {
-
-struct SceneSnapshot;
 
 // The 3D view's layers, each shown or hidden on its own (the layer list).
 enum class SceneLayer { kCloud, kVoxels, kField, kCandidates, kSite, kInterest, kCamera, kPath, kGrid };

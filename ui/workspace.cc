@@ -11,7 +11,10 @@
 
 namespace perch::ui {
 namespace {
-constexpr int kWorkspaceVersion = 1;
+// Version 2 keeps the interest point in the options (mission.interest_point_m); version 1 kept
+// it beside them and still loads.
+constexpr int kWorkspaceVersion = 2;
+constexpr int kOldestWorkspaceVersion = 1;
 
 QString SiblingPath(const QString& session_folder, const char* suffix) {
   const QString clean = QDir::cleanPath(QFileInfo(session_folder).absoluteFilePath());
@@ -28,10 +31,9 @@ QString AutosavePath(const QString& session_folder) {
 Status SaveWorkspace(const QString& path, const Workspace& w) {
   QJsonObject root;
   root["version"] = kWorkspaceVersion;
-  if (w.interest_point_m) {
-    root["interest_point_m"] = QJsonArray{w.interest_point_m->x(), w.interest_point_m->y(), w.interest_point_m->z()};
-  }
-  root["options"] = QJsonDocument::fromJson(QByteArray::fromStdString(OptionsToJson(w.options))).object();
+  PipelineOptions options = w.options;
+  options.mission.interest_point_m = w.interest_point_m;  // the workspace's, whatever the copy held
+  root["options"] = QJsonDocument::fromJson(QByteArray::fromStdString(OptionsToJson(options))).object();
   root["window_state"] = QString::fromLatin1(w.window_state.toBase64());
   root["current_frame"] = w.current_frame;
   root["notes"] = w.notes;
@@ -52,11 +54,13 @@ Status LoadWorkspace(const QString& path, Workspace* out) {
   }
   if (!document.isObject()) return InvalidArgument(file + ": expected a JSON object");
   const QJsonObject root = document.object();
-  if (root.value("version").toInt(-1) != kWorkspaceVersion) {
-    return InvalidArgument(file + ": version: expected " + std::to_string(kWorkspaceVersion));
+  const int version = root.value("version").toInt(-1);
+  if (version < kOldestWorkspaceVersion || version > kWorkspaceVersion) {
+    return InvalidArgument(file + ": version: expected " + std::to_string(kOldestWorkspaceVersion) + " to " +
+                           std::to_string(kWorkspaceVersion));
   }
   Workspace w;
-  if (root.contains("interest_point_m")) {
+  if (version == 1 && root.contains("interest_point_m")) {
     const QJsonArray p = root.value("interest_point_m").toArray();
     if (p.size() != 3 || !p[0].isDouble() || !p[1].isDouble() || !p[2].isDouble()) {
       return InvalidArgument(file + ": interest_point_m: expected three numbers (m)");
@@ -67,6 +71,7 @@ Status LoadWorkspace(const QString& path, Workspace* out) {
   const QByteArray options = QJsonDocument(root.value("options").toObject()).toJson(QJsonDocument::Compact);
   s = OptionsFromJson(options.toStdString(), &w.options, file + ": options");
   if (!s.ok()) return s;
+  if (version >= 2) w.interest_point_m = w.options.mission.interest_point_m;
   if (!root.value("window_state").isString() || !root.value("current_frame").isDouble() ||
       !root.value("notes").isString()) {
     return InvalidArgument(file + ": window_state, current_frame and notes: expected a string, a number, a string");

@@ -27,6 +27,7 @@
 namespace perch::ui {
 
 struct Workspace {
+  // The interest point; the file keeps it as the options' mission.interest_point_m.
   std::optional<Eigen::Vector3d> interest_point_m;
   PipelineOptions options;
   QByteArray window_state;  // QMainWindow::saveState

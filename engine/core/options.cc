@@ -42,6 +42,9 @@ class JsonWriter : public OptionsVisitor {
   void Field(const char* key, int& v, const FieldSpec&) override { (*out_)[key] = v; }
   void Field(const char* key, bool& v, const FieldSpec&) override { (*out_)[key] = v; }
   void Field(const char* key, std::string& v, const FieldSpec&) override { (*out_)[key] = v; }
+  void Field(const char* key, std::optional<Eigen::Vector3d>& v, const FieldSpec&) override {
+    (*out_)[key] = v ? ordered_json::array({v->x(), v->y(), v->z()}) : ordered_json(nullptr);
+  }
   void Section(const char* key, const char*, const SectionFn& visit) override {
     ordered_json child = ordered_json::object();
     JsonWriter writer(&child);
@@ -87,6 +90,19 @@ class JsonReader : public OptionsVisitor {
     if (const ordered_json* j = Find(key)) {
       if (!j->is_string()) return Problem(key, std::string("expected a string, got ") + JsonTypeName(*j));
       v = j->get<std::string>();
+    }
+  }
+  void Field(const char* key, std::optional<Eigen::Vector3d>& v, const FieldSpec&) override {
+    if (const ordered_json* j = Find(key)) {
+      if (j->is_null()) {
+        v.reset();
+        return;
+      }
+      if (!j->is_array() || j->size() != 3 || !(*j)[0].is_number() || !(*j)[1].is_number() || !(*j)[2].is_number()) {
+        const std::string got = j->is_array() ? "an array of " + std::to_string(j->size()) + " values" : JsonTypeName(*j);
+        return Problem(key, "expected three numbers [x, y, z] or null, got " + got);
+      }
+      v = Eigen::Vector3d((*j)[0].get<double>(), (*j)[1].get<double>(), (*j)[2].get<double>());
     }
   }
   void Section(const char* key, const char*, const SectionFn& visit) override {
@@ -146,6 +162,13 @@ class SpecChecker : public OptionsVisitor {
       list += (list.empty() ? "" : ", ") + c;
     }
     Fail(key, "must be one of " + list + ", got '" + v + "'");
+  }
+  void Field(const char* key, std::optional<Eigen::Vector3d>& v, const FieldSpec& spec) override {
+    if (!v) return;
+    for (int k = 0; k < 3 && ok(); ++k) {
+      if (!std::isfinite((*v)[k])) return Fail(key, "must be finite numbers, got " + FormatNumber((*v)[k]));
+      CheckRange(key, (*v)[k], spec);
+    }
   }
   void Section(const char* key, const char*, const SectionFn& visit) override {
     if (!ok()) return;

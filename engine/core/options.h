@@ -19,10 +19,13 @@
 
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/core/status.h"
 
@@ -53,6 +56,9 @@ class OptionsVisitor {
   virtual void Field(const char* key, int& value, const FieldSpec& spec) = 0;
   virtual void Field(const char* key, bool& value, const FieldSpec& spec) = 0;
   virtual void Field(const char* key, std::string& value, const FieldSpec& spec) = 0;
+  // A point that may be unset (the mission's interest point): JSON [x, y, z] or null; min and
+  // max bound each coordinate.
+  virtual void Field(const char* key, std::optional<Eigen::Vector3d>& value, const FieldSpec& spec) = 0;
   // A nested options struct: `visit` runs the struct's VisitFields on the visitor it is given.
   virtual void Section(const char* key, const char* help, const SectionFn& visit) = 0;
 };

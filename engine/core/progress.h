@@ -3,6 +3,7 @@
 // engine's thread; implementations must be quick and must not block.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <string_view>
 
@@ -32,6 +33,27 @@ class ProgressRange {
   double begin_;
   double end_;
   std::string stage_;
+};
+
+// The time a run has left at its pace so far: what the CLI's progress bar and the GUI's status
+// bar both show. Started when constructed (or restarted).
+class EtaClock {
+ public:
+  EtaClock() : start_(std::chrono::steady_clock::now()) {}
+  void Restart() { start_ = std::chrono::steady_clock::now(); }
+  double elapsed_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  // Seconds left at `fraction` of the work done; negative while too little is done to tell
+  // (the first 2 %: the start-up of a run is no measure of its pace).
+  double SecondsLeft(double fraction) const {
+    if (!(fraction > kMinFraction)) return -1;
+    return elapsed_s() * (1 - fraction) / fraction;
+  }
+
+ private:
+  static constexpr double kMinFraction = 0.02;
+  std::chrono::steady_clock::time_point start_;
 };
 
 }  // namespace perch

@@ -93,12 +93,18 @@ ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigm
 }
 
 ConfidenceField::~ConfidenceField() = default;
+ConfidenceField::ConfidenceField(const ConfidenceField&) = default;
+ConfidenceField& ConfidenceField::operator=(const ConfidenceField&) = default;
 ConfidenceField::ConfidenceField(ConfidenceField&&) noexcept = default;
 ConfidenceField& ConfidenceField::operator=(ConfidenceField&&) noexcept = default;
 
 ConfidenceField::Block& ConfidenceField::BlockAt(int bx, int by, int bz) {
-  std::unique_ptr<Block>& b = blocks_[BlockKey(bx, by, bz)];
-  if (!b) b = std::make_unique<Block>();
+  std::shared_ptr<Block>& b = blocks_[BlockKey(bx, by, bz)];
+  if (!b) {
+    b = std::make_shared<Block>();
+  } else if (b.use_count() > 1) {  // a copy of the field still reads it: write to a block of our own
+    b = std::make_shared<Block>(*b);
+  }
   return *b;
 }
 

@@ -16,6 +16,9 @@
 // (separable: two exponentials per axis) to the nodes of its 3-sigma sphere. So an update costs
 // what its observations cost, never what came before, and the memory is bounded by the extent
 // the data cover (blocks of nodes allocated where observations land), not by the frame count.
+// Copies share their blocks until one of them writes to a block (copy on write): a copy of the
+// field as it stands between two frames costs a pointer per block, and the update after it a
+// copy of the few blocks that frame touches.
 //
 //   ConfidenceField field(options.field, /*kernel_sigma_m=*/0.25);
 //   field.Add(observations);                 // per frame
@@ -89,6 +92,8 @@ class ConfidenceField {
  public:
   ConfidenceField(const FieldOptions& options, double kernel_sigma_m);
   ~ConfidenceField();
+  ConfidenceField(const ConfidenceField&);
+  ConfidenceField& operator=(const ConfidenceField&);
   ConfidenceField(ConfidenceField&&) noexcept;
   ConfidenceField& operator=(ConfidenceField&&) noexcept;
 
@@ -120,7 +125,9 @@ class ConfidenceField {
   double sigma_m_, cell_m_, z_cell_m_;
   int reach_xy_, reach_z_;  // nodes within 3 sigma of a point, per side
   double step_xy_ = 0, step_z_ = 0;  // the kernel one node spacing away, exp(-c^2 / (2 sigma^2))
-  std::unordered_map<uint64_t, std::unique_ptr<Block>> blocks_;
+  // Shared with the copies until written (BlockAt copies a shared block first), so a copy
+  // handed to another thread never sees a later update.
+  std::unordered_map<uint64_t, std::shared_ptr<Block>> blocks_;
   long long observations_ = 0;
   std::vector<double> wx_, wy_, wz_;  // one observation's kernel factors per axis (scratch)
   std::vector<double> row_rest2_, row_rest_;  // its rows' squared and plain half-extents in x

@@ -27,7 +27,7 @@ struct FieldEvaluator::Impl {
 FieldEvaluator::FieldEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 FieldEvaluator::~FieldEvaluator() = default;
 
-Status FieldEvaluator::Create(const Session& session, std::unique_ptr<FieldEvaluator>* out) {
+Status FieldEvaluator::Create(const Session& session, double vehicle_radius_m, std::unique_ptr<FieldEvaluator>* out) {
   out->reset();
   if (!session.ground_truth || session.ground_truth->scene.empty()) return Status::Ok();
   const GroundTruth& gt = *session.ground_truth;
@@ -36,7 +36,7 @@ Status FieldEvaluator::Create(const Session& session, std::unique_ptr<FieldEvalu
   if (!s.ok()) return s;
   auto impl = std::make_unique<Impl>();
   if (!(s = sim::LoadScenario(path, &impl->scenario)).ok()) return s;
-  impl->safe = std::make_unique<sim::SafeMap>(impl->scenario.scene, gt.vehicle_radius_m, gt.ground_cutoff_m,
+  impl->safe = std::make_unique<sim::SafeMap>(impl->scenario.scene, vehicle_radius_m, gt.ground_cutoff_m,
                                               gt.planarity_tolerance_m);
   impl->tolerance_m = gt.planarity_tolerance_m;
   out->reset(new FieldEvaluator(std::move(impl)));

@@ -29,11 +29,11 @@ struct FieldEvaluation {
   double safe_roof_area_m2 = 0;
 };
 
-// Loads the session's scene and builds its safe map once (a status names the scene file when it
-// cannot be read).
+// Loads the session's scene and builds its safe map once, for the run's vehicle (the truth's own
+// planarity tolerance and cut-off): a status names the scene file when it cannot be read.
 class FieldEvaluator {
  public:
-  static Status Create(const Session& session, std::unique_ptr<FieldEvaluator>* out);
+  static Status Create(const Session& session, double vehicle_radius_m, std::unique_ptr<FieldEvaluator>* out);
   ~FieldEvaluator();
   FieldEvaluation Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const;
 

@@ -44,6 +44,7 @@ struct SceneModel::Impl {
 
 SceneModel::SceneModel(const SceneModelOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 SceneModel::~SceneModel() = default;
+SceneModel::SceneModel(const SceneModel& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 SceneModel::SceneModel(SceneModel&&) noexcept = default;
 SceneModel& SceneModel::operator=(SceneModel&&) noexcept = default;
 

@@ -36,6 +36,9 @@ class SceneModel {
  public:
   explicit SceneModel(const SceneModelOptions& options);
   ~SceneModel();
+  // A deep copy (the octree and the height map): what a snapshot between frames costs, some
+  // milliseconds for a building flight's 90,000 voxels.
+  SceneModel(const SceneModel& other);
   SceneModel(SceneModel&&) noexcept;
   SceneModel& operator=(SceneModel&&) noexcept;
 

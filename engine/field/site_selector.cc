@@ -1,6 +1,7 @@
 #include "engine/field/site_selector.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace perch {
 
@@ -37,6 +38,14 @@ std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candi
   const Eigen::Vector3d half(cell_m / 2, cell_m / 2, 0);
   site.lower_m = best->position_m - half;
   site.upper_m = best->position_m + half;
+  return site;
+}
+
+std::optional<LandingSite> SelectSite(const std::vector<LandingCandidate>& candidates,
+                                      const std::optional<Eigen::Vector3d>& interest_point_m, double cell_m) {
+  if (candidates.empty()) return std::nullopt;
+  std::optional<LandingSite> site = ChooseSite(candidates, interest_point_m.value_or(candidates.front().position_m), cell_m);
+  if (site && !interest_point_m) site->distance_to_interest_m = std::nan("");
   return site;
 }
 

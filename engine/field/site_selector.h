@@ -5,7 +5,7 @@
 //
 //   std::vector<LandingCandidate> candidates =
 //       FindCandidates(field.TopSurface(options.field.site_min_support), options.field);
-//   std::optional<LandingSite> site = ChooseSite(candidates, interest_point, field.cell_m());
+//   std::optional<LandingSite> site = SelectSite(candidates, options.mission.interest_point_m, field.cell_m());
 #pragma once
 
 #include <optional>
@@ -37,5 +37,10 @@ struct LandingSite {
 std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, const FieldOptions& options);
 std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
                                       const Eigen::Vector3d& interest_point_m, double cell_m);
+// The site of a run (the pipeline's and the GUI's one rule): the candidate nearest the interest
+// point, and without one the most confident candidate (the list's first; its distance to the
+// interest point is then NaN).
+std::optional<LandingSite> SelectSite(const std::vector<LandingCandidate>& candidates,
+                                      const std::optional<Eigen::Vector3d>& interest_point_m, double cell_m);
 
 }  // namespace perch

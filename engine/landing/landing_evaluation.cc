@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/core/json_number.h"
 #include "engine/core/statistics.h"
 
 namespace perch {
@@ -128,6 +129,21 @@ std::vector<std::pair<const char*, double>> NamedFnCauses(const LandingEvaluatio
     if (r != static_cast<int>(LandingReason::kSafe)) out.emplace_back(ReasonName(static_cast<LandingReason>(r)), e.fn_causes[r]);
   }
   return out;
+}
+
+ReportJson LandingEvaluationJson(const LandingEvaluation& e) {
+  ReportJson causes = ReportJson::object();
+  for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = JsonNumber(share);
+  return ReportJson{{"frames_visible", e.frames_visible},
+                    {"frames_successful", e.frames_successful},
+                    {"success_rate", JsonNumber(e.success_rate)},
+                    {"fp_rate", JsonNumber(e.fp_rate)},
+                    {"fn_rate", JsonNumber(e.fn_rate)},
+                    {"best_point_height_error_m", JsonNumber(e.best_point_height_error_m)},
+                    {"best_point_height_error_p90_m", JsonNumber(e.best_point_height_error_p90_m)},
+                    {"depth_accuracy_m", JsonNumber(e.depth_accuracy_m)},
+                    {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)},
+                    {"fn_causes", causes}};
 }
 
 LandingEvaluation LandingEvaluator::Summarise() const {

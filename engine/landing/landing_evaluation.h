@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core.hpp>
 
 #include "engine/landing/landing_map.h"
@@ -48,6 +49,8 @@ struct LandingEvaluation {
 
 // fn_causes named as the reports write them (ReasonName), every reason but kSafe.
 std::vector<std::pair<const char*, double>> NamedFnCauses(const LandingEvaluation& e);
+// report.json's `evaluation` (and each row of table2.json): the figures above, fn_causes by name.
+nlohmann::ordered_json LandingEvaluationJson(const LandingEvaluation& e);
 
 class LandingEvaluator {
  public:

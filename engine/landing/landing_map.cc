@@ -13,8 +13,6 @@
 namespace perch {
 
 void LandingMapOptions::VisitFields(OptionsVisitor& v) {
-  v.Field("vehicle_radius_m", vehicle_radius_m, {"m", "Bounding radius of the vehicle: the landing kernel's size (Eq. 1)", 0.01, 100});
-  v.Field("ground_cutoff_m", ground_cutoff_m, {"m", "Points closer than this to the ground level are below the rooftop", 0, 1000});
   v.Field("kernel_margin_px", kernel_margin_px, {"px", "Added to Eq. 1's half-width: the matcher places a depth edge only to about a pixel", 0, 100});
   v.Field("min_valid_fraction", min_valid_fraction, {"", "Share of the kernel's pixels that must have a disparity (missing data is unsafe)", 0, 1});
   v.Field("depth_accuracy_m", depth_accuracy_m, {"m", "z_acc of Eq. 1 and the confidence's scale; 0: the pair's own target", 0, 100});
@@ -504,8 +502,9 @@ PERCH_VECTOR_CLONES float HighestRooftopDisparity(const cv::Mat& disparity, cons
 
 }  // namespace
 
-void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, LandingMap* out) {
+void LandingMapper::Compute(const StereoPair& pair, LandingMap* out) {
   LandingMap& map = *out;
+  const double ground_level_m = mission_.ground_level_m;
   const cv::Mat& disparity = pair.disparity;
   map.labels.create(disparity.size(), CV_8UC1);
   map.reasons.create(disparity.size(), CV_8UC1);
@@ -533,7 +532,7 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   const double z_acc = options_.depth_accuracy_m > 0 ? options_.depth_accuracy_m : pair.expected_depth_accuracy_m;
   map.depth_accuracy_m = z_acc;
   const double h = std::max(pair.world_from_reference.translation.z() - ground_level_m, 1e-3);
-  const double kernel_per_disparity = KernelHalfWidthPx(options_.vehicle_radius_m, z_acc, pair.K_rect(0, 0), h, 1.0);
+  const double kernel_per_disparity = KernelHalfWidthPx(vehicle_.radius_m, z_acc, pair.K_rect(0, 0), h, 1.0);
   // sigma0 at depth Z is the target accuracy there, factor z_acc (Z / h)^2 (the depth resolution
   // grows with Z^2), so 1 / (2 sigma0^2) = exponent_at_ground (d / d_ground)^4.
   const double sigma0_ground = options_.confidence_sigma_factor * z_acc;
@@ -544,10 +543,10 @@ void LandingMapper::Compute(const StereoPair& pair, double ground_level_m, Landi
   // The frame's largest kernel bounds the integral rows a row's windows read, and the rise
   // guard's square. In float, as LabelRow takes each pixel's (a product rounded up in float
   // can exceed the one in double by a pixel, and the ring would then miss a row).
-  const float highest_disparity = HighestRooftopDisparity(disparity, heights_, static_cast<float>(options_.ground_cutoff_m));
+  const float highest_disparity = HighestRooftopDisparity(disparity, heights_, static_cast<float>(mission_.ground_cutoff_m));
   const int largest_half_width =
       static_cast<int>(std::ceil(static_cast<float>(kernel_per_disparity) * highest_disparity)) + options_.kernel_margin_px;
-  stats_.Stream(heights_, valid_, options_.ground_cutoff_m, largest_half_width);
+  stats_.Stream(heights_, valid_, mission_.ground_cutoff_m, largest_half_width);
   const bool rise_guard = options_.max_rise_accuracies > 0;
   if (rise_guard) RiseExtremes(largest_half_width);
   const int width = disparity.cols;
@@ -592,7 +591,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
                                                   LandingMap* out, float* best_confidence) {
   LandingMap& map = *out;
   const int width = disparity.cols, height = disparity.rows;
-  const float cutoff = static_cast<float>(options_.ground_cutoff_m);
+  const float cutoff = static_cast<float>(mission_.ground_cutoff_m);
   const float kernel_per_disparity = static_cast<float>(k.kernel_per_disparity);
   const int margin = options_.kernel_margin_px;
   const float exponent_at_ground = k.exponent_at_ground;

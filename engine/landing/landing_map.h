@@ -5,11 +5,11 @@
 //
 // Per pixel (u, v) with disparity d, in the rectified reference camera:
 //   world point  X = world_from_reference * reference_from_rect * (f b / d) K_rect^-1 (u, v, 1)
-//   height       z = X.z - ground_level       (ground level: the options' world z of the ground,
+//   height       z = X.z - ground_level       (ground level: the mission's world z of the ground,
 //                                              the same the pair selection measures altitude from)
 //   kernel       n(d, h) = r z_acc f d / h^2  (Eq. 1, rounded up and widened by kernel_margin_px,
 //                                              the half-width of a square window of side
-//                                              2n + 1 px; r the vehicle radius, z_acc the
+//                                              2n + 1 px; r the vehicle's radius, z_acc the
 //                                              pair's target depth accuracy at ground level, h its
 //                                              altitude, f the rectified focal length)
 //   statistics   over the window: the share of valid pixels, the count below the cut-off and the
@@ -19,7 +19,7 @@
 //                grows as Z^2; a roof at half the altitude is measured four times finer than the
 //                ground). A level plane measured with that accuracy keeps c >= 0.6; an obstacle
 //                or an edge several times higher falls towards 0
-// Labels, in order: height < ground_cutoff_m: below rooftop. The window leaves the image
+// Labels, in order: height < the mission's ground cut-off: below rooftop. The window leaves the image
 // (image_border), or takes in a pixel of a hole that reaches the frame's edge (outside_view: the
 // rectified view's blank corners, the strip the other view does not see — nothing was observed
 // there, so none of it can be allowed for as the 98 % rule allows for missing data inside the
@@ -31,9 +31,9 @@
 // above its mean, or two adjacent points that far below it (an obstacle however thin, a drop;
 // its confidence is then 0): on rooftop but unsafe. Otherwise safe.
 //
-//   LandingMapper mapper(options.landing);
+//   LandingMapper mapper(options.landing, options.vehicle, options.mission);
 //   LandingMap map;
-//   mapper.Compute(pair, options.stereo.ground_level_m, &map);  // per frame, buffers reused
+//   mapper.Compute(pair, &map);  // per frame, buffers reused
 //   if (map.has_best) { ... map.best_px, map.best_world_m, map.best_confidence ... }
 #pragma once
 
@@ -46,16 +46,15 @@
 
 #include "engine/core/disjoint_sets.h"
 #include "engine/core/options.h"
+#include "engine/session/mission_options.h"
+#include "engine/session/vehicle_options.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch {
 
+// The vehicle's radius (Eq. 1's r) and the ground cut-off are the run's VehicleOptions and
+// MissionOptions: the mapper reads them there.
 struct LandingMapOptions {
-  // Bounding radius of the vehicle; the kernel must hold a disc of this radius (Eq. 1).
-  double vehicle_radius_m = 0.13;
-  // Points closer than this to the ground level are never a rooftop candidate (II-B; the paper's
-  // indoor value).
-  double ground_cutoff_m = 0.20;
   // The kernel's half-width is Eq. 1's n plus this many pixels: the matcher places a depth edge
   // only to within about a pixel, so a footprint measured exactly to the vehicle's radius can
   // end a pixel past an obstacle's true edge (on the building flights 1 px cuts the false
@@ -234,18 +233,23 @@ class KernelStatistics {
 // frame's megabytes of scratch cost more than the map itself on a virtual machine).
 class LandingMapper {
  public:
-  explicit LandingMapper(const LandingMapOptions& options) : options_(options) {}
-  // `ground_level_m`: world z of the ground. Writes into *map, reusing its buffers.
-  void Compute(const StereoPair& pair, double ground_level_m, LandingMap* map);
-  LandingMap Compute(const StereoPair& pair, double ground_level_m) {
+  // `vehicle`: its radius sizes the kernel; `mission`: the ground level heights are measured
+  // from and the cut-off below which nothing is a rooftop.
+  LandingMapper(const LandingMapOptions& options, const VehicleOptions& vehicle, const MissionOptions& mission)
+      : options_(options), vehicle_(vehicle), mission_(mission) {}
+  // Writes into *map, reusing its buffers.
+  void Compute(const StereoPair& pair, LandingMap* map);
+  LandingMap Compute(const StereoPair& pair) {
     LandingMap map;
-    Compute(pair, ground_level_m, &map);
+    Compute(pair, &map);
     return map;
   }
   const LandingMapOptions& options() const { return options_; }
 
  private:
   LandingMapOptions options_;
+  VehicleOptions vehicle_;
+  MissionOptions mission_;
   // What every row of one frame shares (see Compute).
   struct RowConstants {
     double kernel_per_disparity = 0;   // Eq. 1's half-width per pixel of disparity

@@ -1,4 +1,4 @@
 perch_engine_module(pipeline
-  SOURCES pipeline_options.cc pipeline.cc stereo_evaluation.cc
+  SOURCES pipeline_options.cc pipeline.cc run_report.cc run_result.cc stereo_evaluation.cc
   PUBLIC_DEPS perch::core perch::session perch::stereo perch::landing perch::field
   PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgproc)

@@ -5,35 +5,35 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <utility>
 
-#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
-#include "engine/core/file_util.h"
 #include "engine/core/log.h"
-#include "engine/core/statistics.h"
 #include "engine/field/field_builder.h"
-#include "engine/field/field_export.h"
 #include "engine/field/field_sampling.h"
+#include "engine/landing/landing_evaluation.h"
+#include "engine/landing/landing_map.h"
 #include "engine/pipeline/stereo_evaluation.h"
+#include "engine/session/ground_truth_images.h"
 #include "engine/session/image_io.h"
+#include "engine/stereo/display_cloud.h"
+#include "engine/stereo/stereo_frontend.h"
+#include "engine/stereo/stereo_report.h"
 
 namespace perch {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-// JSON has no NaN: a quantity that could not be measured is written as null.
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
 // OpenCV's worker pool is process-wide (the matcher's bands, the warps): sized for the run from
-// run.threads (0: every core) and restored afterwards.
+// run.threads (0: every core) and restored when the run ends.
 class ScopedThreadCount {
  public:
   explicit ScopedThreadCount(int threads) : previous_(cv::getNumThreads()) {
     cv::setNumThreads(threads > 0 ? threads : cv::getNumberOfCPUs());
   }
   ~ScopedThreadCount() { cv::setNumThreads(previous_); }
+  ScopedThreadCount(const ScopedThreadCount&) = delete;
+  ScopedThreadCount& operator=(const ScopedThreadCount&) = delete;
 
  private:
   int previous_;
@@ -43,289 +43,312 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The stages of one frame, as progress names them (a frame's share of the run is split evenly).
+enum Stage { kDecode, kStereo, kLanding, kField, kScene, kStageCount };
+const char* const kStageNames[kStageCount] = {"decode", "stereo", "landing", "field", "scene"};
+
 }  // namespace
 
-Pipeline::Pipeline(PipelineOptions options)
-    : options_(std::move(options)),
-      cloud_(std::make_unique<PointCloudAccumulator>(options_.stereo.cloud_voxel_m)),
-      scene_(std::make_unique<SceneModel>(options_.scene)) {}
+// Everything one run holds between Begin and Finish.
+struct Pipeline::Run {
+  Run(std::shared_ptr<const Session> s, const PipelineOptions& o, PipelineObserver* obs, const CancelToken& c)
+      : session(std::move(s)),
+        observer(obs),
+        cancel(c),
+        threads(o.run.threads),
+        front(session->camera, o.stereo, o.mission),
+        truth(*session),
+        stereo_evaluator(*session, &truth, o.stereo.matcher.num_disparities),
+        mapper(o.landing, o.vehicle, o.mission),
+        field_builder(o.field),
+        scene(std::make_shared<SceneModel>(o.scene)),
+        cloud(std::make_shared<PointCloudAccumulator>(o.stereo.cloud_voxel_m)) {
+    // The truth's own cut-off separates rooftop from ground when judging the maps.
+    if (session->ground_truth) landing_evaluator.emplace(*session, &truth, session->ground_truth->ground_cutoff_m);
+    if (observer && observer->wants_scene()) display.emplace();
+  }
 
+  std::shared_ptr<const Session> session;
+  PipelineObserver* observer;
+  CancelToken cancel;
+  ScopedThreadCount threads;
+  StereoFrontEnd front;
+  GroundTruthImages truth;
+  StereoEvaluator stereo_evaluator;
+  std::optional<LandingEvaluator> landing_evaluator;
+  LandingMapper mapper;
+  LandingMap map;  // one per run: its buffers are reused frame after frame
+  FieldBuilder field_builder;
+  std::shared_ptr<SceneModel> scene;
+  std::shared_ptr<PointCloudAccumulator> cloud;
+  std::optional<DisplayCloud> display;
+  StereoTally stereo;
+  RunReport report;
+  std::vector<FieldObservation> observations;  // one frame's, reused
+  int first = 0, last = -1, mapped = 0;
+  // The snapshots handed out since the last processed frame (made again after the next one).
+  int version = 0;
+  mutable std::shared_ptr<const ConfidenceField> field_copy;
+  mutable std::shared_ptr<const SceneModel> scene_copy;
+  mutable std::shared_ptr<const PointCloudAccumulator> cloud_copy;
+  mutable int field_copy_version = -1, scene_copy_version = -1, cloud_copy_version = -1;
+};
+
+Pipeline::Pipeline(PipelineOptions options) : options_(std::move(options)) {}
 Pipeline::~Pipeline() = default;
 
-std::optional<Eigen::Vector3d> Pipeline::InterestPointFor(const Session& session) const {
-  return interest_point_m_ ? interest_point_m_ : session.suggested_interest_point_m;
+int Pipeline::first_frame() const { return run_ ? run_->first : options_.mission.first_frame; }
+
+Status Pipeline::Begin(const Session& session, PipelineObserver* observer, const CancelToken& cancel) {
+  return Begin(std::make_shared<const Session>(session), observer, cancel);
 }
 
-std::optional<LandingSite> Pipeline::ChooseSiteFor(const std::vector<LandingCandidate>& candidates,
-                                                   const Session& session, double cell_m) const {
-  if (candidates.empty()) return std::nullopt;
-  const std::optional<Eigen::Vector3d> interest = InterestPointFor(session);
-  // Without an interest point the most confident candidate (the list's first) is the site.
-  std::optional<LandingSite> site = ChooseSite(candidates, interest.value_or(candidates.front().position_m), cell_m);
-  if (site && !interest) site->distance_to_interest_m = std::nan("");
-  return site;
-}
-
-Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
-                        ReplayReport* report) {
+Status Pipeline::Begin(std::shared_ptr<const Session> session, PipelineObserver* observer, const CancelToken& cancel) {
   std::string error;
   if (!options_.Check(&error)) return InvalidArgument(error);
-  const ScopedThreadCount threads(options_.run.threads);
-  report->session = session.folder;
-  report->session_name = session.name;
-  StereoFrontEnd front(session.camera, options_.stereo);
-  GroundTruthImages truth(session);
-  StereoEvaluator evaluator(session, &truth, options_.stereo.matcher.num_disparities);
-  LandingMapper mapper(options_.landing);
-  LandingMap map;  // one per run: its buffers are reused frame after frame
-  // The truth's own cut-off separates rooftop from ground when judging the maps.
-  std::optional<LandingEvaluator> landing_evaluator;
-  if (session.ground_truth) landing_evaluator.emplace(session, &truth, session.ground_truth->ground_cutoff_m);
-  LandingReport& landing = report->landing;
-  StereoReport& stereo = report->stereo;
-  // The field (its kernel fitted on the first frames that saw a site) and the scene model.
-  FieldReport& field_report = report->field;
-  field_.reset();
-  FieldBuilder field_builder(options_.field);
-  scene_ = std::make_unique<SceneModel>(options_.scene);
-  std::vector<FieldObservation> frame_observations;
-  auto publish_field = [&](int frame) {
-    const ConfidenceField* field = field_builder.field();
-    if (!observer || !field) return;
-    auto snapshot = std::make_shared<FieldSnapshot>();
-    snapshot->frame = frame;
-    snapshot->kernel_sigma_m = field->kernel_sigma_m();
-    snapshot->cell_m = field->cell_m();
-    snapshot->top = field->TopSurface(options_.field.site_min_support);
-    snapshot->surface_z_m.reserve(snapshot->top.size());
-    for (const TopCell& cell : snapshot->top) {
-      double z = cell.position_m.z();
-      scene_->HeightAt(cell.position_m.x(), cell.position_m.y(), &z);
-      snapshot->surface_z_m.push_back(static_cast<float>(z));
-    }
-    snapshot->candidates = FindCandidates(snapshot->top, options_.field);
-    snapshot->site = ChooseSiteFor(snapshot->candidates, session, field->cell_m());
-    observer->OnField(std::move(snapshot));
-  };
-  double baseline_sum = 0, reprojection_sum = 0;
-  std::vector<double> row_offsets_px;
-  const int n = static_cast<int>(session.frames.size());
-  const int first = std::min(first_frame_, n);
-  report->first_frame = first;
-  auto decode = [&](int i, cv::Mat* image) {
-    const auto read_start = std::chrono::steady_clock::now();
-    const Status s = DecodeImage((std::filesystem::path(session.folder) / session.frames[i].image).string(), true, image);
-    report->timings_ms["decode"].push_back(MillisecondsSince(read_start));
-    return s;
-  };
-  // Before the first frame: the frame list only (see SetFirstFrame).
+  const int frames = static_cast<int>(session->frames.size());
+  const int first = options_.mission.first_frame;
+  if (first > 0 && first >= frames) {
+    return InvalidArgument("mission.first_frame " + std::to_string(first) + ": the session " + session->folder +
+                           " has frames 0 to " + std::to_string(frames - 1));
+  }
+  run_ = std::make_unique<Run>(std::move(session), options_, observer, cancel);
+  Run& run = *run_;
+  run.first = first;
+  run.report.session = run.session->folder;
+  run.report.session_name = run.session->name;
+  run.report.first_frame = first;
+  // Before the first frame: the frame list only.
   for (int i = std::max(0, first - options_.stereo.frame_list_length); i < first; ++i) {
-    if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
+    if (cancel.cancelled()) {
+      run_.reset();
+      return Cancelled("replay cancelled at frame " + std::to_string(i));
+    }
+    const Frame& frame = run.session->frames[i];
     cv::Mat image;
-    if (Status s = decode(i, &image); !s.ok()) return s;
-    front.Remember(i, image, session.frames[i].world_from_camera);
-    if (observer) observer->OnProgress(0, "tracking up to frame " + std::to_string(first + 1));
-  }
-  for (int i = first; i < n; ++i) {
-    if (cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(i));
-    const Frame& frame = session.frames[i];
-    cv::Mat image;
-    if (Status s = decode(i, &image); !s.ok()) return s;
-    const StereoPair pair = front.Process(i, image, frame.world_from_camera);
-    ++stereo.frames;
-    report->timings_ms["stereo_front_end"].push_back(pair.timings.total_ms());
-    if (pair.valid) {
-      const auto map_start = std::chrono::steady_clock::now();
-      mapper.Compute(pair, options_.stereo.ground_level_m, &map);
-      report->timings_ms["landing_map"].push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - map_start).count());
-      ++landing.frames_mapped;
-      if (map.has_best) {
-        ++landing.frames_with_safe_site;
-        landing.has_best = true;
-        landing.best_frame = i;
-        landing.best_confidence = map.best_confidence;
-        landing.best_world_m = map.best_world_m;
-      }
-      if (landing_evaluator) landing_evaluator->Add(pair, map);
-      frame_observations.clear();
-      SampleLandingMap(map, i, options_.field.sample_stride_px, &frame_observations);
-      const auto field_start = std::chrono::steady_clock::now();
-      if (field_builder.AddFrame(frame_observations)) {  // timed once the field exists
-        report->timings_ms["field_update"].push_back(MillisecondsSince(field_start));
-      }
-      const auto scene_start = std::chrono::steady_clock::now();
-      scene_->Add(pair.points_world);
-      report->timings_ms["scene_update"].push_back(MillisecondsSince(scene_start));
-      if (landing.frames_mapped % kFieldSnapshotFrames == 0) publish_field(i);
-      ++stereo.pairs_used;
-      baseline_sum += pair.baseline_m;
-      reprojection_sum += pair.motion.reprojection_error_px;
-      if (std::isfinite(pair.row_offset_px_median)) row_offsets_px.push_back(pair.row_offset_px_median);
-      cloud_->Add(pair.points_world, pair.depth_sigma_m);
-      evaluator.Add(pair);
-      report->timings_ms["track"].push_back(pair.timings.track_ms);
-      report->timings_ms["motion"].push_back(pair.timings.motion_ms);
-      report->timings_ms["rectify"].push_back(pair.timings.rectify_ms);
-      report->timings_ms["match"].push_back(pair.timings.match_ms);
-      report->timings_ms["triangulate"].push_back(pair.timings.triangulate_ms);
-    } else {
-      ++stereo.rejected[pair.reject_stage];
-      PERCH_LOG(kDebug, "stereo") << "frame " << i << ": no pair: " << pair.reject_reason;
+    const Status s = DecodeImage((std::filesystem::path(run.session->folder) / frame.image).string(), true, &image);
+    if (!s.ok()) {
+      PERCH_LOG(kWarning, "pipeline") << "frame " << i << " skipped: " << s.message();
+      continue;
     }
-    if (observer) {
-      observer->OnFrame(FrameResult{i, frame.timestamp_s, &pair, pair.valid ? &map : nullptr});
-      observer->OnProgress((i + 1.0 - first) / (n - first), "stereo");
-    }
+    run.front.Remember(i, image, frame.world_from_camera);
+    if (observer) observer->OnProgress(0, "track");
   }
-  stereo.baseline_m_mean = stereo.pairs_used ? baseline_sum / stereo.pairs_used : std::nan("");
-  stereo.reprojection_error_px_mean = stereo.pairs_used ? reprojection_sum / stereo.pairs_used : std::nan("");
-  stereo.row_offset_px_median = Median(row_offsets_px);
-  evaluator.Summarise(&stereo);
-  if (landing_evaluator) report->evaluation = landing_evaluator->Summarise();
-  field_builder.Finish();  // a short run: fit on what there is
-  publish_field(n - 1);
-  field_report.kernel_fitted = field_builder.kernel_fitted();
-  field_report.fit = field_builder.fit();
-  field_ = field_builder.TakeField();
-  if (field_) {
-    field_report.has_field = true;
-    field_report.kernel_sigma_m = field_->kernel_sigma_m();
-    field_report.cell_m = field_->cell_m();
-    field_report.observations = field_->observations();
-    field_report.nodes = field_->node_count();
-    field_report.memory_bytes = field_->memory_bytes();
-    field_report.candidates = FindCandidates(field_->TopSurface(options_.field.site_min_support), options_.field);
-    field_report.interest_point_m = InterestPointFor(session);
-    field_report.site = ChooseSiteFor(field_report.candidates, session, field_->cell_m());
-    std::unique_ptr<FieldEvaluator> field_evaluator;
-    const Status truth_status = FieldEvaluator::Create(session, &field_evaluator);
-    if (!truth_status.ok()) {
-      PERCH_LOG(kWarning, "field") << "no evaluation of the candidates: " << truth_status.message();
-    } else if (field_evaluator) {
-      field_report.evaluation = field_evaluator->Evaluate(*field_, field_report.candidates);
-    }
-  }
-  field_report.scene_voxels = scene_->occupied_voxels();
-  report->cloud_points = cloud_->size();
   return Status::Ok();
 }
 
-std::string ReplayReportToJson(const ReplayReport& r) {
-  const StereoReport& s = r.stereo;
-  Json stereo{{"frames", s.frames},
-              {"pairs_used", s.pairs_used},
-              {"pairs_rejected", Json(s.rejected)},
-              {"valid_fraction", Number(s.has_ground_truth ? s.valid_fraction : std::nan(""))},
-              {"baseline_m_mean", Number(s.baseline_m_mean)},
-              {"reprojection_error_px_mean", Number(s.reprojection_error_px_mean)},
-              {"row_offset_px_median", Number(s.row_offset_px_median)}};
-  if (s.has_ground_truth) {
-    stereo["depth_error_median_m"] = Number(s.depth_error_median_m);
-    stereo["expected_depth_accuracy_m"] = Number(s.expected_depth_accuracy_m);
-    stereo["rotation_error_deg_median"] = Number(s.rotation_error_deg_median);
-    stereo["translation_direction_error_deg_median"] = Number(s.translation_direction_error_deg_median);
-    stereo["baseline_error_median_m"] = Number(s.baseline_error_median_m);
-    stereo["session_poses"] = {
-        {"rotation_error_deg_median", Number(s.session_rotation_error_deg_median)},
-        {"translation_direction_error_deg_median", Number(s.session_translation_direction_error_deg_median)},
-        {"baseline_error_median_m", Number(s.session_baseline_error_median_m)}};
-  }
-  const LandingReport& l = r.landing;
-  Json landing{{"frames_mapped", l.frames_mapped}, {"frames_with_safe_site", l.frames_with_safe_site}};
-  if (l.has_best) {
-    landing["best"] = {{"frame", l.best_frame},
-                       {"confidence", l.best_confidence},
-                       {"position_m", {l.best_world_m.x(), l.best_world_m.y(), l.best_world_m.z()}}};
-  }
-  Json timing = Json::object();
-  for (const auto& [stage, samples] : r.timings_ms) {
-    timing[stage] = {{"median", Number(Median(samples))}, {"samples", samples.size()}};
-  }
-  Json doc{{"session", r.session},   {"session_name", r.session_name}, {"first_frame", r.first_frame},
-           {"stereo", stereo},         {"landing", landing}};
-  if (r.evaluation.has_ground_truth) {
-    const LandingEvaluation& e = r.evaluation;
-    doc["evaluation"] = {{"frames_visible", e.frames_visible},
-                         {"frames_successful", e.frames_successful},
-                         {"success_rate", Number(e.success_rate)},
-                         {"fp_rate", Number(e.fp_rate)},
-                         {"fn_rate", Number(e.fn_rate)},
-                         {"best_point_height_error_m", Number(e.best_point_height_error_m)},
-                         {"best_point_height_error_p90_m", Number(e.best_point_height_error_p90_m)},
-                         {"depth_accuracy_m", Number(e.depth_accuracy_m)},
-                         {"safe_zone_disparity_coverage", Number(e.safe_zone_disparity_coverage)}};
-    Json causes = Json::object();
-    for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = Number(share);
-    doc["evaluation"]["fn_causes"] = causes;
-  }
-  const FieldReport& f = r.field;
-  auto vec = [](const Eigen::Vector3d& p) { return Json::array({p.x(), p.y(), p.z()}); };
-  if (f.has_field) {
-    Json candidates = Json::array();
-    for (const LandingCandidate& c : f.candidates) candidates.push_back({{"position_m", vec(c.position_m)}, {"confidence", c.confidence}});
-    Json field{{"kernel_sigma_m", f.kernel_sigma_m},
-               {"kernel_fitted", f.kernel_fitted},
-               {"cell_m", f.cell_m},
-               {"observations", f.observations},
-               {"nodes", f.nodes},
-               {"memory_bytes", f.memory_bytes},
-               {"interest_point_m", f.interest_point_m ? vec(*f.interest_point_m) : Json(nullptr)},
-               {"candidates", candidates}};
-    if (f.kernel_fitted) {
-      Json errors = Json::array();
-      for (double e : f.fit.errors) errors.push_back(Number(e));
-      field["fit"] = {{"sigma_candidates_m", f.fit.candidates_m}, {"leave_one_frame_out_mse", errors}};
-    }
-    if (f.evaluation.has_ground_truth) {
-      field["candidate_precision"] = Number(f.evaluation.candidate_precision);
-      field["safe_roof_coverage"] = Number(f.evaluation.safe_roof_coverage);
-      field["safe_roof_observed"] = Number(f.evaluation.safe_roof_observed);
-      field["safe_roof_coverage_of_observed"] = Number(f.evaluation.safe_roof_coverage_of_observed);
-      field["safe_roof_area_m2"] = Number(f.evaluation.safe_roof_area_m2);
-    }
-    doc["field"] = field;
-  }
-  if (f.site) {
-    Json site{{"position_m", vec(f.site->cell.position_m)},
-              {"confidence", f.site->cell.confidence},
-              {"support", f.site->cell.support},
-              {"distance_to_interest_m", Number(f.site->distance_to_interest_m)},
-              {"terminal_bounds_m", {{"lower", vec(f.site->lower_m)}, {"upper", vec(f.site->upper_m)}}}};
-    site["interest_point_m"] = f.interest_point_m ? vec(*f.interest_point_m) : Json(nullptr);
-    doc["site"] = site;
-  }
-  doc["scene"] = {{"occupied_voxels", f.scene_voxels}};
-  doc["cloud_points"] = r.cloud_points;
-  doc["timing_ms"] = timing;
-  return doc.dump(2) + "\n";
+void Pipeline::Progress(int index, int stage, bool frame_done) const {
+  const Run& run = *run_;
+  if (!run.observer) return;
+  const int frames = static_cast<int>(run.session->frames.size()) - run.first;
+  const double within = frame_done ? 1.0 : static_cast<double>(stage) / kStageCount;
+  const double done = frames > 0 ? (index - run.first + within) / frames : 0;
+  run.observer->OnProgress(std::clamp(done, 0.0, 1.0), kStageNames[stage]);
 }
 
-Status WriteReplayOutputs(const ReplayReport& report, const PipelineOptions& options, const Pipeline& pipeline,
-                          const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return IoError(dir + ": cannot create: " + ec.message());
-  const std::filesystem::path out(dir);
-  Status s = WriteOptionsFile((out / "options.json").string(), options);
-  if (!s.ok()) return s;
-  if (pipeline.cloud().size() > 0) {  // a session without a single stereo pair has no cloud
-    s = pipeline.cloud().WritePly((out / "cloud.ply").string());
-    if (!s.ok()) return s;
+Status Pipeline::ProcessFrame(int index) {
+  if (!run_) return FailedPrecondition("ProcessFrame: no run begun (Pipeline::Begin)");
+  Run& run = *run_;
+  if (index < run.first || index <= run.last || index >= static_cast<int>(run.session->frames.size())) {
+    return InvalidArgument("ProcessFrame: frame " + std::to_string(index) + " out of order (first " +
+                           std::to_string(run.first) + ", last processed " + std::to_string(run.last) + ")");
   }
-  if (const ConfidenceField* field = pipeline.field()) {
-    const std::vector<TopCell> top = field->TopSurface(0.0);  // every cell with data
-    if (!(s = WriteFileAtomically((out / "field.csv").string(), FieldCsv(top))).ok()) return s;
-    if (!(s = WriteFileAtomically((out / "field.vtk").string(), FieldVtkImage(top, field->cell_m()))).ok()) return s;
-    const FieldReport& f = report.field;
-    const cv::Mat view = RenderFieldTopView(top, f.candidates, f.site, f.interest_point_m, field->cell_m());
-    if (!(s = WritePng((out / "field.png").string(), view)).ok()) return s;
+  if (run.cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(index));
+  const Frame& frame = run.session->frames[index];
+  Progress(index, kDecode);
+  const auto start = std::chrono::steady_clock::now();
+  cv::Mat image;
+  const Status decoded = DecodeImage((std::filesystem::path(run.session->folder) / frame.image).string(), true, &image);
+  run.report.timings_ms["decode"].push_back(MillisecondsSince(start));
+  if (decoded.ok()) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
+  // A damaged image mid-flight costs that frame, not the run.
+  PERCH_LOG(kWarning, "pipeline") << "frame " << index << " skipped: " << decoded.message();
+  ++run.report.frames_skipped;
+  if (run.report.skipped.size() < RunReport::kMaxSkippedListed) run.report.skipped.push_back({index, decoded.message()});
+  run.last = index;
+  ++run.version;
+  if (run.observer) {
+    FrameResult result;
+    result.index = index;
+    result.timestamp_s = frame.timestamp_s;
+    result.skipped = decoded.message();
+    run.observer->OnFrame(result);
   }
-  if (pipeline.scene().occupied_voxels() > 0 && !(s = pipeline.scene().WriteOctoMap((out / "scene.bt").string())).ok()) {
-    return s;
+  Progress(index, kDecode, true);
+  return Status::Ok();
+}
+
+Status Pipeline::ProcessImage(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera) {
+  if (!run_) return FailedPrecondition("ProcessImage: no run begun (Pipeline::Begin)");
+  if (index <= run_->last) return InvalidArgument("ProcessImage: frame " + std::to_string(index) + " out of order");
+  if (run_->cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(index));
+  if (grey.empty() || grey.type() != CV_8UC1) return InvalidArgument("ProcessImage: expected an 8-bit grey image");
+  return Step(index, timestamp_s, grey, world_from_camera);
+}
+
+Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera) {
+  Run& run = *run_;
+  RunReport& report = run.report;
+  auto& timings = report.timings_ms;
+  Progress(index, kStereo);
+  const StereoPair pair = run.front.Process(index, grey, world_from_camera);
+  run.stereo.Add(pair);
+  timings["stereo_front_end"].push_back(pair.timings.total_ms());
+  if (pair.valid) {
+    Progress(index, kLanding);
+    auto start = std::chrono::steady_clock::now();
+    run.mapper.Compute(pair, &run.map);
+    timings["landing_map"].push_back(MillisecondsSince(start));
+    AddLandingMap(index, run.map, &report.landing);
+    if (run.landing_evaluator) run.landing_evaluator->Add(pair, run.map);
+    Progress(index, kField);
+    run.observations.clear();
+    SampleLandingMap(run.map, index, options_.field.sample_stride_px, &run.observations);
+    start = std::chrono::steady_clock::now();
+    if (run.field_builder.AddFrame(run.observations)) {  // timed once the field exists
+      timings["field_update"].push_back(MillisecondsSince(start));
+    }
+    Progress(index, kScene);
+    start = std::chrono::steady_clock::now();
+    run.scene->Add(pair.points_world);
+    timings["scene_update"].push_back(MillisecondsSince(start));
+    run.cloud->Add(pair.points_world, pair.depth_sigma_m);
+    if (run.display) run.display->Add(pair);
+    run.stereo_evaluator.Add(pair);
+    timings["track"].push_back(pair.timings.track_ms);
+    timings["motion"].push_back(pair.timings.motion_ms);
+    timings["rectify"].push_back(pair.timings.rectify_ms);
+    timings["match"].push_back(pair.timings.match_ms);
+    timings["triangulate"].push_back(pair.timings.triangulate_ms);
+  } else {
+    PERCH_LOG(kDebug, "stereo") << "frame " << index << ": no pair: " << pair.reject_reason;
   }
-  // The report last: its presence says the run's outputs are complete.
-  return WriteFileAtomically((out / "report.json").string(), ReplayReportToJson(report));
+  run.last = index;
+  ++run.version;
+  if (pair.valid && ++run.mapped % kSnapshotFrames == 0) {
+    PublishField(index);
+    PublishScene(index);
+  }
+  if (run.observer) {
+    FrameResult result;
+    result.index = index;
+    result.timestamp_s = timestamp_s;
+    result.stereo = &pair;
+    result.landing = pair.valid ? &run.map : nullptr;
+    run.observer->OnFrame(result);
+  }
+  Progress(index, pair.valid ? kScene : kStereo, true);
+  return Status::Ok();
+}
+
+void Pipeline::PublishField(int frame) {
+  Run& run = *run_;
+  const ConfidenceField* field = run.field_builder.field();
+  if (!run.observer || !field) return;
+  auto snapshot = std::make_shared<FieldSnapshot>();
+  snapshot->frame = frame;
+  snapshot->kernel_sigma_m = field->kernel_sigma_m();
+  snapshot->cell_m = field->cell_m();
+  snapshot->top = field->TopSurface(options_.field.site_min_support);
+  snapshot->surface_z_m.reserve(snapshot->top.size());
+  for (const TopCell& cell : snapshot->top) {
+    double z = cell.position_m.z();
+    run.scene->HeightAt(cell.position_m.x(), cell.position_m.y(), &z);
+    snapshot->surface_z_m.push_back(static_cast<float>(z));
+  }
+  snapshot->candidates = FindCandidates(snapshot->top, options_.field);
+  snapshot->site = SelectSite(snapshot->candidates, options_.mission.interest_point_m, field->cell_m());
+  run.observer->OnField(std::move(snapshot));
+}
+
+void Pipeline::PublishScene(int frame) {
+  Run& run = *run_;
+  if (!run.observer || !run.display) return;
+  auto snapshot = std::make_shared<SceneSnapshot>();
+  snapshot->frame = frame;
+  DisplayPoints added = run.display->TakeNew();
+  snapshot->first_point = added.first_point;
+  snapshot->points = std::move(added.points);
+  snapshot->intensity = std::move(added.intensity);
+  snapshot->voxels = run.scene->OccupiedCentres();
+  run.observer->OnScene(std::move(snapshot));
+}
+
+namespace {
+// A copy of `live` made after the processed frame `version`, kept until the next frame.
+template <typename T>
+std::shared_ptr<const T> CopyOnce(const T& live, int version, std::shared_ptr<const T>* copy, int* copy_version) {
+  if (*copy_version != version) {
+    *copy = std::make_shared<const T>(live);
+    *copy_version = version;
+  }
+  return *copy;
+}
+}  // namespace
+
+std::shared_ptr<const ConfidenceField> Pipeline::field() const {
+  if (!run_ || !run_->field_builder.field()) return nullptr;
+  return CopyOnce(*run_->field_builder.field(), run_->version, &run_->field_copy, &run_->field_copy_version);
+}
+
+std::shared_ptr<const SceneModel> Pipeline::scene() const {
+  if (!run_) return nullptr;
+  return CopyOnce(*run_->scene, run_->version, &run_->scene_copy, &run_->scene_copy_version);
+}
+
+std::shared_ptr<const PointCloudAccumulator> Pipeline::cloud() const {
+  if (!run_) return nullptr;
+  return CopyOnce(*run_->cloud, run_->version, &run_->cloud_copy, &run_->cloud_copy_version);
+}
+
+Status Pipeline::Finish(RunResult* result) {
+  if (!run_) return FailedPrecondition("Finish: no run begun (Pipeline::Begin)");
+  Run& run = *run_;
+  RunReport& report = run.report;
+  if (run.observer) run.observer->OnProgress(1.0, "finish");
+  run.field_builder.Finish();  // a short run: fit on what there is
+  const int last = std::max(run.last, run.first);
+  PublishField(last);
+  PublishScene(last);  // the final cloud, also when the run built no field
+  run.stereo.Summarise(&report.stereo);
+  run.stereo_evaluator.Summarise(&report.stereo);
+  if (run.landing_evaluator) report.evaluation = run.landing_evaluator->Summarise();
+  std::unique_ptr<ConfidenceField> field = run.field_builder.TakeField();
+  std::vector<LandingCandidate> candidates;
+  std::optional<LandingSite> site;
+  if (field) {
+    candidates = FindCandidates(field->TopSurface(options_.field.site_min_support), options_.field);
+    site = SelectSite(candidates, options_.mission.interest_point_m, field->cell_m());
+  }
+  report.field = SummariseField(field.get(), run.field_builder, std::move(candidates), std::move(site),
+                                options_.mission.interest_point_m);
+  std::unique_ptr<FieldEvaluator> truth;
+  const Status truth_status = FieldEvaluator::Create(*run.session, options_.vehicle.radius_m, &truth);
+  if (!truth_status.ok()) {
+    PERCH_LOG(kWarning, "field") << "no evaluation of the candidates: " << truth_status.message();
+  } else if (truth && field) {
+    report.field.evaluation = truth->Evaluate(*field, report.field.candidates);
+  }
+  report.field.scene_voxels = run.scene->occupied_voxels();
+  report.cloud_points = run.cloud->size();
+  result->report = std::move(report);
+  result->options = options_;
+  result->cloud = std::move(run.cloud);
+  result->field = std::move(field);
+  result->scene = std::move(run.scene);
+  result->truth = std::move(truth);
+  run_.reset();
+  return Status::Ok();
+}
+
+Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
+                        RunResult* result) {
+  Status s = Begin(session, observer, cancel);
+  const int frames = static_cast<int>(session.frames.size());
+  for (int i = first_frame(); s.ok() && i < frames; ++i) s = ProcessFrame(i);
+  if (s.ok()) return Finish(result);
+  run_.reset();
+  return s;
 }
 
 }  // namespace perch

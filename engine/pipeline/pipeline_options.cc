@@ -13,8 +13,10 @@ bool RunOptions::Check(std::string* error) const { return CheckFieldSpecs(*this,
 
 void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("run", "How the run itself behaves: threads and logging", VisitSection(run));
+  v.Section("vehicle", "The vehicle: its bounding radius and the limits of its motion (from the session when it carries one)", VisitSection(vehicle));
+  v.Section("mission", "The mission: interest point, ground level and cut-off, depth accuracy, first frame (the session may suggest them)", VisitSection(mission));
   v.Section("stereo", "Dense motion stereo (Sect. II-A): frame list, tracking, pair selection, motion, matching", VisitSection(stereo));
-  v.Section("landing", "Landing-site detection (Sect. II-B): ground cut-off, kernel, confidence, labels", VisitSection(landing));
+  v.Section("landing", "Landing-site detection (Sect. II-B): kernel, confidence, labels", VisitSection(landing));
   v.Section("field", "Landing-confidence field (Sect. II-C): sampling, kernel width and its fit, grid, candidate sites", VisitSection(field));
   v.Section("scene", "Scene model: OctoMap occupancy and height map of the reconstruction", VisitSection(scene));
 }
@@ -27,8 +29,19 @@ bool PipelineOptions::Check(std::string* error) const {
     if (error) *error = std::string(name) + "." + section_error;
     return false;
   };
-  return section("run", run) && section("stereo", stereo) && section("landing", landing) && section("field", field) &&
+  return section("run", run) && section("vehicle", vehicle) && section("mission", mission) && section("stereo", stereo) && section("landing", landing) && section("field", field) &&
          section("scene", scene);
+}
+
+void ApplySessionSuggestions(const Session& session, PipelineOptions* options) {
+  if (session.vehicle) options->vehicle = *session.vehicle;
+  session.mission.ApplyTo(&options->mission);
+}
+
+PipelineOptions OptionsForSession(const Session& session) {
+  PipelineOptions options;
+  ApplySessionSuggestions(session, &options);
+  return options;
 }
 
 }  // namespace perch

@@ -1,10 +1,15 @@
-// PipelineOptions: every option of a Perch run in one struct, composed of one section per stage.
-// It is what `perch config --dump-defaults` writes, what `--options FILE` reads, what the GUI's
-// parameter panel edits, and what a run writes beside its results so it can be repeated exactly.
-// Each stage adds its section here as it arrives (stereo, landing, field, planning, ...).
+// PipelineOptions: every option of a Perch run in one struct, composed of one section per stage
+// and the two every stage shares: the vehicle and the mission. It is what `perch config
+// --dump-defaults` writes, what `--options FILE` reads, what the GUI's parameter panel edits, and
+// what a run writes beside its results (options.json) so it can be repeated exactly.
 //
-//   PipelineOptions options;
-//   Status s = ReadOptionsFile("my_run.json", &options);   // partial files keep the defaults
+// Precedence, one rule for the CLI and the GUI: the built-in defaults, then what the session
+// says (its vehicle, its mission suggestions: OptionsForSession), then an options file (only the
+// keys it holds), then the command line's flags. A run's options.json holds every key, so
+// `--options R/options.json` repeats the run R whatever the session suggests.
+//
+//   PipelineOptions options = OptionsForSession(session);
+//   Status s = ReadOptionsFile("my_run.json", &options);   // partial files keep what was there
 //   if (!s.ok()) { std::cerr << s.message() << "\n"; }
 #pragma once
 
@@ -14,6 +19,9 @@
 #include "engine/field/confidence_field.h"
 #include "engine/field/scene_model.h"
 #include "engine/landing/landing_map.h"
+#include "engine/session/mission_options.h"
+#include "engine/session/session.h"
+#include "engine/session/vehicle_options.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch {
@@ -31,6 +39,8 @@ struct RunOptions {
 
 struct PipelineOptions {
   RunOptions run;
+  VehicleOptions vehicle;
+  MissionOptions mission;
   StereoOptions stereo;
   LandingMapOptions landing;
   FieldOptions field;
@@ -40,5 +50,11 @@ struct PipelineOptions {
   // Runs every section's Check; the message names the key with its section: "run.threads: ...".
   bool Check(std::string* error) const;
 };
+
+// The built-in defaults with what `session` says applied: its vehicle (when it carries one) and
+// its mission suggestions.
+PipelineOptions OptionsForSession(const Session& session);
+// The same applied to `options` (the second step of the precedence rule).
+void ApplySessionSuggestions(const Session& session, PipelineOptions* options);
 
 }  // namespace perch

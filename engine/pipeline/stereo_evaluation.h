@@ -8,7 +8,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/pipeline/pipeline.h"
+#include "engine/session/session.h"
+#include "engine/stereo/stereo_frontend.h"
+#include "engine/stereo/stereo_report.h"
 #include "engine/session/ground_truth_images.h"
 
 namespace perch {

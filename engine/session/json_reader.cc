@@ -162,4 +162,10 @@ Json PoseToJson(const Pose& pose) {
               {"quaternion_wxyz", Json::array({q.w(), q.x(), q.y(), q.z()})}};
 }
 
+void ReportOptionsProblem(JsonReader& r, const std::string& block, const std::string& problem) {
+  const auto colon = problem.find(": ");
+  if (colon == std::string::npos) return r.Error(block, problem);
+  r.Error(block + "." + problem.substr(0, colon), problem.substr(colon + 2));
+}
+
 }  // namespace perch::session_internal

@@ -4,11 +4,13 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/geometry.h"
+#include "engine/core/options.h"
 #include "engine/session/session.h"
 
 namespace perch::session_internal {
@@ -49,6 +51,29 @@ class JsonReader {
 };
 
 std::string Join(const std::string& path, const std::string& key);
+
+// An options problem ("key.path: what is wrong") reported as the field `block`.key.path.
+void ReportOptionsProblem(JsonReader& r, const std::string& block, const std::string& problem);
+
+// Fills `*options` (a struct with VisitFields and Check, engine/core/options.h) from the object
+// `block`: the keys it leaves out keep their values. False, with every problem reported under
+// `name` and `*options` unchanged, when anything is wrong (unknown keys included).
+template <typename T>
+bool ReadOptionsBlock(JsonReader& r, const Json& block, const std::string& name, T* options) {
+  if (!block.is_object()) {
+    r.Error(name, "expected an object");
+    return false;
+  }
+  std::vector<std::string> problems;
+  T candidate = *options;
+  internal::FromJson(block.dump(), VisitSection(candidate), &problems);
+  std::string error;
+  if (problems.empty() && !candidate.Check(&error)) problems.push_back(error);
+  for (const std::string& p : problems) ReportOptionsProblem(r, name, p);
+  if (!problems.empty()) return false;
+  *options = std::move(candidate);
+  return true;
+}
 std::string Index(const std::string& path, std::size_t i);
 Json PoseToJson(const Pose& pose);
 Json VectorToJson(const Eigen::Vector3d& v);

@@ -9,6 +9,7 @@
 #include "engine/core/file_util.h"
 #include "engine/session/image_io.h"
 #include "engine/session/json_reader.h"
+#include "engine/session/session_blocks.h"
 
 namespace perch {
 namespace {
@@ -184,10 +185,6 @@ void ReadOptionalTop(JsonReader& r, const Json& doc, Session* s) {
       }
       s->geodetic_origin = o;
     }
-  }
-  double p[3];
-  if (r.Vector(doc, "suggested_interest_point_m", "", 3, p, false)) {
-    s->suggested_interest_point_m = Eigen::Vector3d(p[0], p[1], p[2]);
   }
 }
 
@@ -395,13 +392,16 @@ std::optional<Session> LoadSession(const std::string& folder, ValidationReport* 
   s.folder = folder;
   long long version = 0;
   if (!r.Integer(doc, "schema_version", "", &version)) return std::nullopt;
-  if (version != kSessionSchemaVersion) {
-    r.Error("schema_version", "unknown schema_version " + std::to_string(version) +
-                                  " (this build reads " + std::to_string(kSessionSchemaVersion) + ")");
+  if (version < kOldestSessionSchemaVersion || version > kSessionSchemaVersion) {
+    r.Error("schema_version", "unknown schema_version " + std::to_string(version) + " (this build reads " +
+                                  std::to_string(kOldestSessionSchemaVersion) + " to " +
+                                  std::to_string(kSessionSchemaVersion) + ")");
     return std::nullopt;
   }
+  s.schema_version = static_cast<int>(version);
   ReadCamera(r, doc, &s);
   ReadOptionalTop(r, doc, &s);
+  session_internal::ReadVehicleAndMission(r, doc, version, &s);
   ReadFrames(r, doc, options, &s);
   if (r.errors() == 0) ReadGroundTruth(r, doc, options, report, &s);
   if (!report->ok()) return std::nullopt;
@@ -418,9 +418,7 @@ std::string SessionToJson(const Session& s) {
                               {"altitude_m", s.geodetic_origin->altitude_m},
                               {"altitude_reference", s.geodetic_origin->altitude_reference}};
   }
-  if (s.suggested_interest_point_m) {
-    doc["suggested_interest_point_m"] = VectorToJson(*s.suggested_interest_point_m);
-  }
+  session_internal::WriteVehicleAndMission(s, &doc);
   if (s.ground_truth) doc["ground_truth"] = "ground_truth/ground_truth.json";
   Json frames = Json::array();
   for (const Frame& f : s.frames) {

@@ -1,6 +1,7 @@
 // A flight session: what an analyst loads. The frames of one down-looking camera with their
 // timestamps and the onboard estimator's poses, the camera model, the camera-to-body extrinsics,
-// optionally the geodetic origin of the local frame, a suggested interest point and, for simulated
+// optionally the geodetic origin of the local frame, the vehicle that flew it, what it suggests
+// for the mission (the interest point, the ground level, the ground cut-off) and, for simulated
 // flights, ground truth. The on-disk format is documented in engine/session/FORMAT.md.
 //
 //   ValidationReport report;
@@ -20,10 +21,15 @@
 #include "engine/core/geometry.h"
 #include "engine/core/status.h"
 #include "engine/session/camera.h"
+#include "engine/session/mission_options.h"
+#include "engine/session/vehicle_options.h"
 
 namespace perch {
 
-inline constexpr int kSessionSchemaVersion = 1;
+// Version 2 added the `vehicle` and `mission` blocks (and moved schema 1's
+// suggested_interest_point_m into the mission); version 1 sessions still load.
+inline constexpr int kSessionSchemaVersion = 2;
+inline constexpr int kOldestSessionSchemaVersion = 1;
 inline constexpr const char* kSessionFileName = "session.json";
 
 struct GeodeticOrigin {
@@ -54,7 +60,7 @@ struct GroundTruthFrame {
 struct GroundTruth {
   std::vector<GroundTruthFrame> frames;  // one per session frame, same order
   std::string scene;                     // the scene description the frames were rendered from
-  double vehicle_radius_m = 0;           // the safe mask's parameters
+  double vehicle_radius_m = 0;           // the safe mask's parameters (what the truth was made for)
   double ground_cutoff_m = 0;
   double planarity_tolerance_m = 0;
   double ground_level_m = 0;             // world z of the ground plane
@@ -68,7 +74,11 @@ struct Session {
   bool intrinsics_calibrated = true;  // false when the focal length came from EXIF metadata
   Pose camera_from_body;
   std::optional<GeodeticOrigin> geodetic_origin;
-  std::optional<Eigen::Vector3d> suggested_interest_point_m;
+  // The vehicle that flew the session, when the session knows it (simulated sessions do;
+  // importers leave it out): a run's VehicleOptions start from it.
+  std::optional<VehicleOptions> vehicle;
+  // What the session suggests for a run's MissionOptions.
+  MissionSuggestions mission;
   std::vector<Frame> frames;
   std::optional<GroundTruth> ground_truth;
 

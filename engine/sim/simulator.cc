@@ -154,8 +154,14 @@ Status LoadScenario(const std::string& path, Scenario* out) {
     }
   }
   r.Vector(j, "suggested_interest_point_m", "", 3, sc.suggested_interest_point_m.data());
+  const Json* vehicle = r.Member(j, "vehicle", "", false);
+  if (vehicle) session_internal::ReadOptionsBlock(r, *vehicle, "vehicle", &sc.vehicle);
   if (const Json* mask = r.Member(j, "safe_mask", "", true)) {
-    r.Number(*mask, "vehicle_radius_m", "safe_mask", &sc.vehicle_radius_m);
+    if (mask->contains("vehicle_radius_m") && vehicle) {
+      r.Error("safe_mask.vehicle_radius_m", "the vehicle's radius is vehicle.radius_m: give it once");
+    } else if (mask->contains("vehicle_radius_m")) {  // a scenario file older than the vehicle block
+      r.Number(*mask, "vehicle_radius_m", "safe_mask", &sc.vehicle.radius_m);
+    }
     r.Number(*mask, "ground_cutoff_m", "safe_mask", &sc.ground_cutoff_m);
     r.Number(*mask, "planarity_tolerance_m", "safe_mask", &sc.planarity_tolerance_m);
   }
@@ -264,7 +270,7 @@ Status SimulateSession(const Scenario& scenario_in, const SimulateOptions& optio
   render.vignetting = options.vignetting;
   render.antialias = options.antialias;
   const Renderer renderer(sc.scene, camera, render);
-  const SafeMap safe_map(sc.scene, sc.vehicle_radius_m, sc.ground_cutoff_m, sc.planarity_tolerance_m);
+  const SafeMap safe_map(sc.scene, sc.vehicle.radius_m, sc.ground_cutoff_m, sc.planarity_tolerance_m);
 
   Session session;
   session.name = sc.name;
@@ -273,10 +279,15 @@ Status SimulateSession(const Scenario& scenario_in, const SimulateOptions& optio
                 sc.name.c_str(), options.seed, altitude, frame_count);
   session.source = source;
   session.camera = camera;
-  session.suggested_interest_point_m = sc.suggested_interest_point_m;
+  // The session knows its vehicle and suggests the scenario's mission: a run on it is judged
+  // for the vehicle the truth was made for, with the scenario's idea of a rooftop.
+  session.vehicle = sc.vehicle;
+  session.mission.interest_point_m = sc.suggested_interest_point_m;
+  session.mission.ground_level_m = sc.scene.ground_z;
+  session.mission.ground_cutoff_m = sc.ground_cutoff_m;
   GroundTruth truth;
   truth.scene = "ground_truth/scene.json";
-  truth.vehicle_radius_m = sc.vehicle_radius_m;
+  truth.vehicle_radius_m = sc.vehicle.radius_m;
   truth.ground_cutoff_m = sc.ground_cutoff_m;
   truth.planarity_tolerance_m = sc.planarity_tolerance_m;
   truth.ground_level_m = sc.scene.ground_z;

@@ -20,6 +20,7 @@
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/session/camera.h"
+#include "engine/session/vehicle_options.h"
 #include "engine/sim/renderer.h"
 #include "engine/sim/scene.h"
 
@@ -38,7 +39,10 @@ struct Scenario {
   std::vector<Eigen::Vector2d> waypoints_m;  // the flown polyline (x, y), constant speed
   double attitude_wobble_deg = 1.0;          // slow roll/pitch oscillation of a hovering MAV
   Eigen::Vector3d suggested_interest_point_m = Eigen::Vector3d::Zero();
-  double vehicle_radius_m = 0.13;
+  // The vehicle flown (the `vehicle` block; older scenario files gave only its radius, as
+  // safe_mask.vehicle_radius_m): the truth's safe zone is made for its radius, and the session
+  // records it.
+  VehicleOptions vehicle;
   double ground_cutoff_m = 0.20;
   double planarity_tolerance_m = 0.01;
   Scene scene;

@@ -27,8 +27,6 @@ std::string Format(const char* format, double a, double b) {
 
 void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Field("frame_list_length", frame_list_length, {"", "Frames kept in the frame list (the time window)", 2, 10000});
-  v.Field("target_depth_accuracy_m", target_depth_accuracy_m,
-          {"m", "Depth accuracy wanted at ground level (z_acc); 0: the finest the disparity range allows for the measured relief", 0, 100});
   v.Field("initial_relief_fraction", initial_relief_fraction,
           {"", "Nearest surface's height over the altitude assumed before the first pair (automatic z_acc)", 0, 0.9});
   v.Field("nearest_surface_range_fraction", nearest_surface_range_fraction,
@@ -36,7 +34,6 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Field("ground_disparity_fraction", ground_disparity_fraction,
           {"", "The matcher searches from this share of the ground plane's lowest disparity (surfaces up to 1/share as far as the ground are found); 0: from 0", 0, 1});
   v.Field("disparity_resolution_px", disparity_resolution_px, {"px", "Disparity step in z_acc = h^2 dd / (f b)", 0.01, 10});
-  v.Field("ground_level_m", ground_level_m, {"m", "World z of the ground, for the altitude in the pair selection", -10000, 10000});
   v.Field("min_shared_tracks", min_shared_tracks, {"", "Tracks the reference must share with the current frame", 8, 100000});
   v.Field("disparity_sigma_px", disparity_sigma_px, {"px", "Matching noise behind each point's depth sigma", 0.01, 10});
   v.Field("point_stride_px", point_stride_px, {"px", "Triangulate every n-th pixel in x and y", 1, 64});
@@ -57,14 +54,18 @@ bool StereoOptions::Check(std::string* error) const {
   return true;
 }
 
-double StereoOptions::DepthAccuracyAt(double altitude_m, double relief_fraction) const {
-  if (target_depth_accuracy_m > 0) return target_depth_accuracy_m;
+double StereoOptions::DepthAccuracyAt(double target_m, double altitude_m, double relief_fraction) const {
+  if (target_m > 0) return target_m;
   const double ground_disparity_px = nearest_surface_range_fraction * matcher.num_disparities * (1.0 - relief_fraction);
   return std::max(altitude_m, 0.1) * disparity_resolution_px / ground_disparity_px;
 }
 
-StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options)
-    : camera_(camera), options_(options), K_(camera.K()), tracker_(options.tracker),
+double StereoOptions::MinimumBaselineM(double altitude_m, double focal_px, double depth_accuracy_m) const {
+  return altitude_m * altitude_m * disparity_resolution_px / (focal_px * depth_accuracy_m);
+}
+
+StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission)
+    : camera_(camera), options_(options), mission_(mission), K_(camera.K()), tracker_(options.tracker),
       matcher_(options.matcher), motion_(options.motion), scale_(options.scale), relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
@@ -148,11 +149,9 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
 
 bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
   const Eigen::Vector3d& c = current.world_from_camera.translation;
-  pair->altitude_m = c.z() - options_.ground_level_m;
-  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(pair->altitude_m, relief_fraction_);
-  // b_min = h^2 dd / (f z_acc)
-  pair->required_baseline_m = pair->altitude_m * pair->altitude_m * options_.disparity_resolution_px /
-                              (K_(0, 0) * pair->expected_depth_accuracy_m);
+  pair->altitude_m = c.z() - mission_.ground_level_m;
+  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(mission_.depth_accuracy_m, pair->altitude_m, relief_fraction_);
+  pair->required_baseline_m = options_.MinimumBaselineM(pair->altitude_m, K_(0, 0), pair->expected_depth_accuracy_m);
   double longest = 0;
   for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
     const double baseline = (it->world_from_camera.translation - c).norm();
@@ -233,7 +232,7 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
 // scaled by ground_disparity_fraction for margin, is where the search starts. Searching from 0
 // would spend most of the matcher's time on depths the scene does not have.
 int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
-  const double h = pair.world_from_reference.translation.z() - options_.ground_level_m;
+  const double h = pair.world_from_reference.translation.z() - mission_.ground_level_m;
   if (options_.ground_disparity_fraction <= 0 || h <= 0) return 0;
   // World up in the rectified frame; a ray r meets the ground at depth Z = -h / (up . r).
   const Eigen::Vector3d up = pair.rect_from_reference *
@@ -283,7 +282,7 @@ void StereoFrontEnd::UpdateRelief(const StereoPair& pair) {
   std::vector<double> depths = pair.track_depths_m;
   const std::size_t k = 2;
   std::nth_element(depths.begin(), depths.begin() + k, depths.end());
-  const double altitude = pair.world_from_reference.translation.z() - options_.ground_level_m;
+  const double altitude = pair.world_from_reference.translation.z() - mission_.ground_level_m;
   if (altitude <= 0) return;
   reliefs_.emplace_back(pair.current, std::clamp(1.0 - depths[k] / altitude, 0.0, 0.8));
   while (reliefs_.front().first <= pair.current - options_.frame_list_length) reliefs_.pop_front();

@@ -7,7 +7,7 @@
 // length f and the disparity resolution dd; the reference is the most recent frame at least
 // b_min away (by the estimator's poses) that still shares min_shared_tracks tracks.
 //
-//   StereoFrontEnd front(session.camera, options.stereo);
+//   StereoFrontEnd front(session.camera, options.stereo, options.mission);
 //   for (int i = 0; i < n; ++i) {
 //     StereoPair pair = front.Process(i, image_i, session.frames[i].world_from_camera);
 //     if (pair.valid) { ... pair.points_world ... }
@@ -24,6 +24,7 @@
 #include "engine/core/geometry.h"
 #include "engine/core/options.h"
 #include "engine/session/camera.h"
+#include "engine/session/mission_options.h"
 #include "engine/stereo/block_matcher.h"
 #include "engine/stereo/motion_estimator.h"
 #include "engine/stereo/scale_filter.h"
@@ -33,18 +34,16 @@ namespace perch {
 
 struct StereoOptions {
   int frame_list_length = 120;            // frames kept: 4 s at 30 Hz
-  // Depth accuracy wanted at ground level (the paper's z_acc). 0: automatic — the finest the
-  // search range allows: the nearest surface (a roof) must stay within a share p of the range
-  // (nearest_surface_range_fraction), so the ground gets d = p n (1 - q) with q the relief (the nearest surface's height as a
-  // share of the altitude, from the sparse tracks of every pair, the largest within the frame
-  // list's window; initial_relief_fraction before the first),
-  // and z_acc = h dd / d.
-  double target_depth_accuracy_m = 0.0;
+  // The depth accuracy wanted at ground level is the mission's (MissionOptions::depth_accuracy_m).
+  // Automatic (0) — the finest the search range allows: the nearest surface (a roof) must stay
+  // within a share p of the range (nearest_surface_range_fraction), so the ground gets
+  // d = p n (1 - q) with q the relief (the nearest surface's height as a share of the altitude,
+  // from the sparse tracks of every pair, the largest within the frame list's window;
+  // initial_relief_fraction before the first), and z_acc = h dd / d.
   double initial_relief_fraction = 0.6;
   double nearest_surface_range_fraction = 0.8;
   double ground_disparity_fraction = 0.8;  // the search starts at 0.8x the ground's disparity
   double disparity_resolution_px = 1.0;   // dd in z_acc = h^2 dd / (f b)
-  double ground_level_m = 0.0;            // world z of the ground, for the altitude h
   int min_shared_tracks = 40;             // the paper: more than 40 feature matches
   double disparity_sigma_px = 0.25;       // matching noise behind each point's depth sigma
   int point_stride_px = 4;                // triangulate every n-th pixel in x and y
@@ -56,8 +55,12 @@ struct StereoOptions {
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
-  // z_acc for a camera at `altitude_m` above the ground, the scene's relief `relief_fraction`.
-  double DepthAccuracyAt(double altitude_m, double relief_fraction) const;
+  // z_acc for a camera at `altitude_m` above the ground, the scene's relief `relief_fraction`:
+  // `target_m` when it is set (> 0), else the automatic one.
+  double DepthAccuracyAt(double target_m, double altitude_m, double relief_fraction) const;
+  // b_min = h^2 dd / (f z_acc): the shortest baseline that gives z_acc at `altitude_m` with the
+  // focal length `focal_px` (Sect. II-A).
+  double MinimumBaselineM(double altitude_m, double focal_px, double depth_accuracy_m) const;
 };
 
 struct StereoTimings {
@@ -97,7 +100,8 @@ struct StereoPair {
 
 class StereoFrontEnd {
  public:
-  StereoFrontEnd(const CameraModel& camera, const StereoOptions& options);
+  // `mission`: the ground level (altitudes are measured from it) and the depth accuracy wanted.
+  StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission);
   // `image`: the raw 8-bit grey frame; `world_from_camera`: the estimator's pose.
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
   // Process without the dense part: undistorts and tracks the frame, selects its reference and
@@ -108,7 +112,7 @@ class StereoFrontEnd {
   void Remember(int index, const cv::Mat& image, const Pose& world_from_camera);
   // The ideal pinhole of the undistorted frames.
   const Eigen::Matrix3d& K() const { return K_; }
-  // The scene's relief as last measured (see StereoOptions::target_depth_accuracy_m).
+  // The scene's relief as last measured (see StereoOptions::initial_relief_fraction).
   double relief_fraction() const { return relief_fraction_; }
 
  private:
@@ -132,6 +136,7 @@ class StereoFrontEnd {
 
   CameraModel camera_;
   StereoOptions options_;
+  MissionOptions mission_;
   Eigen::Matrix3d K_;
   cv::Mat map_x_, map_y_;  // undistortion, empty without distortion
   FeatureTracker tracker_;

@@ -44,14 +44,15 @@ StereoPair BuildingPair() {
 void BM_LandingMap(benchmark::State& state) {
   cv::setNumThreads(1);
   static const StereoPair pair = BuildingPair();
-  LandingMapOptions options;
-  options.vehicle_radius_m = 0.35;  // the building scenario's vehicle
-  options.ground_cutoff_m = 1.0;
-  LandingMapper mapper(options);
+  VehicleOptions vehicle;
+  vehicle.radius_m = 0.35;  // the building scenario's vehicle
+  MissionOptions mission;
+  mission.ground_cutoff_m = 1.0;
+  LandingMapper mapper(LandingMapOptions{}, vehicle, mission);
   LandingMap map;  // reused, as the pipeline does
   int safe = 0;
   for (auto _ : state) {
-    mapper.Compute(pair, 0.0, &map);
+    mapper.Compute(pair, &map);
     safe = map.safe_pixels;
     benchmark::DoNotOptimize(map.labels.data);
   }

@@ -25,7 +25,7 @@ void RenderFrame(benchmark::State& state, const char* name, double altitude_m) {
   const Scenario sc = LoadOrDie(name);
   const CameraModel camera = CameraModel::FromHorizontalFov(sc.width, sc.height, sc.hfov_deg);
   const Renderer renderer(sc.scene, camera, RenderOptions{});
-  const SafeMap safe_map(sc.scene, sc.vehicle_radius_m, sc.ground_cutoff_m, sc.planarity_tolerance_m);
+  const SafeMap safe_map(sc.scene, sc.vehicle.radius_m, sc.ground_cutoff_m, sc.planarity_tolerance_m);
   const double duration = (sc.frames - 1) / sc.rate_hz;
   int i = 0;
   cv::Mat image, depth, safe;

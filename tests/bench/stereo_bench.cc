@@ -137,7 +137,7 @@ void BM_StereoFrontEnd(benchmark::State& state) {
       poses.push_back(pose);
     }
   }
-  StereoFrontEnd front(camera, StereoOptions{});
+  StereoFrontEnd front(camera, StereoOptions{}, MissionOptions{});
   std::size_t i = 0;
   int pairs = 0;
   std::vector<double> frame_ms, pair_ms;  // per frame, and per frame that made a pair
@@ -157,7 +157,7 @@ void BM_StereoFrontEnd(benchmark::State& state) {
       stage_ms["min_disparity"].push_back(pair.min_disparity_px);
     }
     pairs += pair.valid;
-    if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{});
+    if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{}, MissionOptions{});
   }
   auto median = [](std::vector<double> v) {
     if (v.empty()) return 0.0;

@@ -44,9 +44,10 @@ TEST_F(ReplayTest, StereoFrontEndMeetsItsFiguresOnAShortBoxFlight) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
   ASSERT_TRUE(session.has_value());
-  Pipeline pipeline(PipelineOptions{});
-  ReplayReport report;
-  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &report).ok());
+  Pipeline pipeline(OptionsForSession(*session));
+  RunResult result;
+  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &result).ok());
+  const RunReport& report = result.report;
   const StereoReport& s = report.stereo;
   EXPECT_EQ(s.frames, 90);
   EXPECT_GT(s.pairs_used, 40);
@@ -70,12 +71,11 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
   ASSERT_TRUE(session.has_value());
-  PipelineOptions options;
-  Pipeline pipeline(options);
-  ReplayReport report;
-  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &report).ok());
+  Pipeline pipeline(OptionsForSession(*session));
+  RunResult result;
+  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &result).ok());
   const std::string out = dir_->File("out");
-  ASSERT_TRUE(WriteReplayOutputs(report, options, pipeline, out).ok());
+  ASSERT_TRUE(WriteRunOutputs(result, out).ok());
   for (const char* f : {"report.json", "options.json", "cloud.ply", "field.csv", "field.vtk", "field.png", "scene.bt"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
@@ -105,11 +105,11 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
   ASSERT_TRUE(session.has_value());
-  PipelineOptions options;
-  options.stereo.target_depth_accuracy_m = 0.03;
+  PipelineOptions options = OptionsForSession(*session);
+  options.mission.depth_accuracy_m = 0.03;
   options.stereo.matcher.num_disparities = 112;
-  options.landing.vehicle_radius_m = 0.13;
-  options.landing.ground_cutoff_m = 0.20;
+  options.vehicle.radius_m = 0.13;
+  options.mission.ground_cutoff_m = 0.20;
   struct Maps : PipelineObserver {
     int stereo = 0, maps = 0;
     void OnFrame(const FrameResult& frame) override {
@@ -121,8 +121,9 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
     }
   } observer;
   Pipeline pipeline(options);
-  ReplayReport report;
-  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &report).ok());
+  RunResult result;
+  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &result).ok());
+  const RunReport& report = result.report;
   EXPECT_EQ(observer.maps, observer.stereo);
   EXPECT_EQ(report.landing.frames_mapped, report.stereo.pairs_used);
   const LandingEvaluation& e = report.evaluation;
@@ -153,7 +154,7 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   }
   const Eigen::Vector3d east(1.0, 0.0, 0.27), west(-1.0, 0.0, 0.27);
   EXPECT_GT(ChooseSite(f.candidates, east, f.cell_m)->cell.position_m.x(), ChooseSite(f.candidates, west, f.cell_m)->cell.position_m.x());
-  const auto doc = nlohmann::json::parse(ReplayReportToJson(report));
+  const auto doc = nlohmann::json::parse(RunReportToJson(report));
   for (const char* key : {"frames_visible", "frames_successful", "success_rate", "fp_rate", "fn_rate",
                           "best_point_height_error_m"}) {
     EXPECT_TRUE(doc["evaluation"].contains(key)) << key;
@@ -194,9 +195,9 @@ TEST_F(ReplayTest, CancelStopsTheRun) {
   ASSERT_TRUE(session.has_value());
   CancelToken cancel;
   cancel.Cancel();
-  Pipeline pipeline(PipelineOptions{});
-  ReplayReport report;
-  EXPECT_EQ(pipeline.Replay(*session, nullptr, cancel, &report).code(), StatusCode::kCancelled);
+  Pipeline pipeline(OptionsForSession(*session));
+  RunResult result;
+  EXPECT_EQ(pipeline.Replay(*session, nullptr, cancel, &result).code(), StatusCode::kCancelled);
 }
 
 TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
@@ -209,11 +210,11 @@ TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
     void OnFrame(const FrameResult&) override { seen.push_back(cv::getNumThreads()); }
   } observer;
   cv::setNumThreads(2);
-  PipelineOptions options;
+  PipelineOptions options = OptionsForSession(*session);
   options.run.threads = 1;
   Pipeline pipeline(options);
-  ReplayReport report;
-  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &report).ok());
+  RunResult result;
+  ASSERT_TRUE(pipeline.Replay(*session, &observer, CancelToken(), &result).ok());
   EXPECT_THAT(observer.seen, ::testing::Each(1));
   EXPECT_EQ(observer.seen.size(), 3u);
   EXPECT_EQ(cv::getNumThreads(), 2) << "restored after the run";
@@ -233,8 +234,9 @@ TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
     }
   };
   Pairs whole, part;
-  ReplayReport whole_report, part_report;
-  ASSERT_TRUE(Pipeline(PipelineOptions{}).Replay(*session, &whole, CancelToken(), &whole_report).ok());
+  RunResult whole_result, part_result;
+  ASSERT_TRUE(Pipeline(OptionsForSession(*session)).Replay(*session, &whole, CancelToken(), &whole_result).ok());
+  const RunReport& whole_report = whole_result.report;
   // The first frame of the part run: one that a whole run pairs, well into the flight.
   int first = -1;
   for (const auto& [frame, reference] : whole.reference) {
@@ -244,9 +246,11 @@ TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
     }
   }
   ASSERT_GE(first, 0);
-  Pipeline pipeline(PipelineOptions{});
-  pipeline.SetFirstFrame(first);
-  ASSERT_TRUE(pipeline.Replay(*session, &part, CancelToken(), &part_report).ok());
+  PipelineOptions options = OptionsForSession(*session);
+  options.mission.first_frame = first;
+  Pipeline pipeline(options);
+  ASSERT_TRUE(pipeline.Replay(*session, &part, CancelToken(), &part_result).ok());
+  const RunReport& part_report = part_result.report;
   EXPECT_EQ(part_report.first_frame, first);
   EXPECT_EQ(part_report.stereo.frames, 90 - first);
   ASSERT_FALSE(part.reference.empty());
@@ -259,7 +263,7 @@ TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
   EXPECT_LE(only_one, (90 - first) / 10) << both;
   EXPECT_GT(part_report.cloud_points, 0u);
   EXPECT_LT(part_report.cloud_points, whole_report.cloud_points);  // the frames before it add nothing
-  EXPECT_EQ(ReplayReportToJson(part_report).find("\"first_frame\": " + std::to_string(first)) != std::string::npos, true);
+  EXPECT_EQ(RunReportToJson(part_report).find("\"first_frame\": " + std::to_string(first)) != std::string::npos, true);
 }
 
 }  // namespace

@@ -46,7 +46,11 @@ constexpr qint64 kAfterGuardMs = 300;  // after it, while the cloud is filled in
 const std::string& BuildingSession() {
   static const std::string folder = [] {
     const fs::path target = fs::path(PERCH_TEST_CACHE_DIR) / "building-120";
-    if (fs::exists(target / "session.json")) return target.string();
+    // Reused when an earlier run of this build's schema made it (an older one lacks the vehicle).
+    ValidationReport cached;
+    const std::optional<Session> existing =
+        fs::exists(target / "session.json") ? LoadSession(target.string(), &cached) : std::nullopt;
+    if (existing && existing->schema_version == kSessionSchemaVersion) return target.string();
     std::string path;
     EXPECT_TRUE(sim::FindScenarioFile("building", {PERCH_SCENARIO_DIR}, &path).ok());
     sim::Scenario scenario;
@@ -125,7 +129,7 @@ TEST_F(ReplayWindowTest, ReplaysEveryFrameIntoEveryView) {
   EXPECT_GT(window_->scene_view()->field_cells(), 100);
   EXPECT_GT(window_->scene_view()->candidate_count(), 0);
   ASSERT_TRUE(window_->site().has_value());
-  const ReplayReport& report = window_->last_result()->report;
+  const RunReport& report = window_->last_result()->report;
   EXPECT_EQ(report.stereo.frames, frames);
   EXPECT_GT(report.stereo.pairs_used, frames / 2);
 }
@@ -288,8 +292,9 @@ TEST_F(ReplayWindowTest, TheGuiSiteIsTheReplaySite) {
   const std::optional<Session> session = LoadSession(BuildingSession(), &validation, LoadOptions());
   ASSERT_TRUE(session.has_value());
   Pipeline pipeline(window_->parameters_panel()->applied());
-  ReplayReport report;
-  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &report).ok());
+  RunResult result;
+  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &result).ok());
+  const RunReport& report = result.report;
   ASSERT_TRUE(report.field.site.has_value());
   ASSERT_TRUE(window_->site().has_value());
   EXPECT_EQ(window_->site()->cell.position_m, report.field.site->cell.position_m);
@@ -309,7 +314,7 @@ TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
   const std::shared_ptr<const FrameRecord> before = window_->frame_cache().Find(from - 10);
   const std::shared_ptr<const FrameRecord> after = window_->frame_cache().Find(from + 10);
   ASSERT_TRUE(before && after);
-  auto* radius = qobject_cast<QDoubleSpinBox*>(window_->parameters_panel()->EditorFor("landing.vehicle_radius_m"));
+  auto* radius = qobject_cast<QDoubleSpinBox*>(window_->parameters_panel()->EditorFor("vehicle.radius_m"));
   ASSERT_NE(radius, nullptr);
   radius->setValue(radius->value() * 1.25);
   QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
@@ -319,7 +324,7 @@ TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
   EXPECT_EQ(window_->frame_cache().Find(from - 10), before);
   ASSERT_TRUE(finished.wait(kReplayTimeoutMs));
   ASSERT_TRUE(finished.front().front().toBool());
-  const ReplayReport& gui = window_->last_result()->report;
+  const RunReport& gui = window_->last_result()->report;
   EXPECT_EQ(gui.first_frame, from);
   EXPECT_EQ(gui.stereo.frames, frames - from);
   EXPECT_EQ(window_->frame_cache().Find(from - 10), before);  // kept
@@ -333,10 +338,12 @@ TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(BuildingSession(), &validation, LoadOptions());
   ASSERT_TRUE(session.has_value());
-  Pipeline pipeline(window_->parameters_panel()->applied());
-  pipeline.SetFirstFrame(from);
-  ReplayReport direct;
-  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &direct).ok());
+  PipelineOptions options = window_->parameters_panel()->applied();
+  options.mission.first_frame = from;
+  Pipeline pipeline(options);
+  RunResult direct_result;
+  ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &direct_result).ok());
+  const RunReport& direct = direct_result.report;
   EXPECT_EQ(gui.stereo.pairs_used, direct.stereo.pairs_used);
   ASSERT_EQ(gui.field.site.has_value(), direct.field.site.has_value());
   if (direct.field.site) {
@@ -525,7 +532,7 @@ TEST_F(ReplayWindowTest, ADamagedWorkspaceIsLeftAloneAndTheSessionStillOpens) {
   }
   Open(folder);
   EXPECT_EQ(window_->session_folder().toStdString(), folder);
-  EXPECT_EQ(window_->interest_point(), window_->session()->suggested_interest_point_m);
+  EXPECT_EQ(window_->interest_point(), window_->session()->mission.interest_point_m);
   std::ifstream in(saved.toStdString());
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "{ damaged");  // nothing lost
 }

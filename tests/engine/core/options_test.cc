@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <cmath>
+
 #include "tests/support/temp_dir.h"
 
 namespace perch {
@@ -149,6 +151,48 @@ TEST(OptionsTest, FileRoundTripAndMissingFile) {
   Status s = ReadOptionsFile(dir.File("absent.json"), &b);
   EXPECT_EQ(s.code(), StatusCode::kNotFound);
   EXPECT_THAT(s.message(), HasSubstr("absent.json"));
+}
+
+// An optional point (the mission's interest point): [x, y, z] or null, each coordinate checked.
+struct PointOptions {
+  std::optional<Eigen::Vector3d> point_m;
+  void VisitFields(OptionsVisitor& v) { v.Field("point_m", point_m, {"m", "A point", -100, 100}); }
+  bool Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
+};
+
+TEST(OptionsTest, OptionalPointsRoundTripAsArraysOrNull) {
+  PointOptions a;
+  EXPECT_EQ(OptionsToJson(a), "{\n  \"point_m\": null\n}\n");
+  a.point_m = Eigen::Vector3d(0.1 + 0.2, -4, 3.5);
+  PointOptions b;
+  ASSERT_TRUE(OptionsFromJson(OptionsToJson(a), &b).ok());
+  EXPECT_EQ(*b.point_m, *a.point_m);  // exactly
+  ASSERT_TRUE(OptionsFromJson(R"({"point_m": null})", &b).ok());
+  EXPECT_FALSE(b.point_m.has_value());
+  ASSERT_TRUE(OptionsFromJson(R"({"point_m": [1, 2, 3]})", &b).ok());  // integers are numbers
+  EXPECT_EQ(*b.point_m, Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(OptionsTest, BadPointsAreErrorsNamingTheKey) {
+  struct Case { const char* json; const char* expected; };
+  for (const Case& c : {
+           Case{R"({"point_m": [1, 2]})", "point_m: expected three numbers [x, y, z] or null, got an array of 2 values"},
+           Case{R"({"point_m": [1, "a", 3]})", "point_m: expected three numbers"},
+           Case{R"({"point_m": 3})", "point_m: expected three numbers [x, y, z] or null, got an integer"},
+           Case{R"({"point_m": [1, 2, 300]})", "point_m: must be in [-100, 100], got 300"},
+       }) {
+    PointOptions o;
+    o.point_m = Eigen::Vector3d(7, 8, 9);
+    const Status s = OptionsFromJson(c.json, &o, "p.json");
+    ASSERT_FALSE(s.ok()) << c.json;
+    EXPECT_THAT(s.message(), HasSubstr(c.expected)) << c.json;
+    EXPECT_EQ(*o.point_m, Eigen::Vector3d(7, 8, 9)) << "untouched on failure";
+  }
+  PointOptions nan;
+  nan.point_m = Eigen::Vector3d(0, std::nan(""), 0);
+  std::string error;
+  EXPECT_FALSE(nan.Check(&error));
+  EXPECT_THAT(error, HasSubstr("point_m: must be finite numbers"));
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <vector>
 
 namespace perch {
@@ -33,6 +35,19 @@ TEST(ProgressRangeTest, NullObserverIsAllowed) {
   ProgressRange silent(nullptr, 0, 1, "x");
   silent.Report(0.5);  // must not crash
   SUCCEED();
+}
+
+// The ETA the CLI and the GUI both show: unknown at the start, the time so far scaled by what
+// is left, nothing left at the end.
+TEST(EtaClockTest, NoGuessAtTheStartAndNothingLeftAtTheEnd) {
+  EtaClock clock;
+  EXPECT_LT(clock.SecondsLeft(0.0), 0);
+  EXPECT_LT(clock.SecondsLeft(0.01), 0);
+  EXPECT_LT(clock.SecondsLeft(std::nan("")), 0);
+  EXPECT_EQ(clock.SecondsLeft(1.0), 0.0);
+  const double half = clock.SecondsLeft(0.5);
+  EXPECT_GE(half, 0.0);
+  EXPECT_LE(half, clock.elapsed_s() + 1e-9);  // half done: as long again as so far
 }
 
 }  // namespace

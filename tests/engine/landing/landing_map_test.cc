@@ -19,8 +19,8 @@ TEST(LandingMapTest, DefaultsAreValidAndRoundTrip) {
   std::string error;
   EXPECT_TRUE(LandingMapOptions{}.Check(&error)) << error;
   LandingMapOptions a;
-  a.vehicle_radius_m = 0.35;
-  a.ground_cutoff_m = 1.0;
+  a.kernel_margin_px = 2;
+  a.min_safe_confidence = 0.6;
   LandingMapOptions b;
   ASSERT_TRUE(OptionsFromJson(OptionsToJson(a), &b).ok());
   EXPECT_EQ(OptionsToJson(a), OptionsToJson(b));
@@ -134,8 +134,8 @@ class ConstructedRoof : public ::testing::Test {
   static constexpr double kRadius = 0.3;
 
   void SetUp() override {
-    options_.vehicle_radius_m = kRadius;
-    options_.ground_cutoff_m = 0.2;
+    vehicle_.radius_m = kRadius;
+    mission_.ground_cutoff_m = 0.2;
     options_.depth_accuracy_m = kZacc;
     pair_.valid = true;
     pair_.baseline_m = kAltitude * kAltitude / (kF * kZacc);
@@ -182,11 +182,13 @@ class ConstructedRoof : public ::testing::Test {
   }
 
   LandingMapOptions options_;
+  VehicleOptions vehicle_;
+  MissionOptions mission_;  // the ground at z = 0
   StereoPair pair_;
 };
 
 TEST_F(ConstructedRoof, EachLabelClassWhereTheGeometrySaysSo) {
-  const LandingMap map = LandingMapper(options_).Compute(pair_, 0.0);
+  const LandingMap map = LandingMapper(options_, vehicle_, mission_).Compute(pair_);
   EXPECT_EQ(LabelAt(map, 2.5, 0.0, 0.0), LandingLabel::kBelowRooftop);          // the ground
   EXPECT_EQ(LabelAt(map, 0.0, 0.0), LandingLabel::kSafe);                        // open roof
   EXPECT_EQ(LabelAt(map, 1.1, 0.0), LandingLabel::kInsufficientSpace);            // 10 cm from the edge
@@ -205,13 +207,13 @@ TEST_F(ConstructedRoof, EachLabelClassWhereTheGeometrySaysSo) {
   // Without the rise guard the obstacle shows in the height spread instead.
   LandingMapOptions spread_only = options_;
   spread_only.max_rise_accuracies = 0;
-  EXPECT_EQ(ReasonAt(LandingMapper(spread_only).Compute(pair_, 0.0), -0.5, 0.25), LandingReason::kNotPlanar);
+  EXPECT_EQ(ReasonAt(LandingMapper(spread_only, vehicle_, mission_).Compute(pair_), -0.5, 0.25), LandingReason::kNotPlanar);
   // A roof point 10 px from the image's left edge (the view cropped by 100 columns): its
   // footprint leaves the image.
   StereoPair cropped = pair_;
   cropped.disparity = pair_.disparity.colRange(100, 400).clone();
   cropped.K_rect(0, 2) = kCx - 100;
-  const LandingMap cropped_map = LandingMapper(options_).Compute(cropped, 0.0);
+  const LandingMap cropped_map = LandingMapper(options_, vehicle_, mission_).Compute(cropped);
   const cv::Point near_edge = Pixel(-0.9, 0.0) - cv::Point(100, 0);
   ASSERT_EQ(near_edge.x, 10);
   EXPECT_EQ(static_cast<LandingReason>(cropped_map.reasons.at<uint8_t>(near_edge)), LandingReason::kImageBorder);
@@ -233,7 +235,7 @@ TEST_F(ConstructedRoof, EachLabelClassWhereTheGeometrySaysSo) {
 // No safe pixel's kernel reaches past the roof edge: the safe area is the roof shrunk by the
 // vehicle's radius (to within the pixel rounding of the kernel).
 TEST_F(ConstructedRoof, SafeAreaKeepsTheVehicleRadiusFromTheEdge) {
-  const LandingMap map = LandingMapper(options_).Compute(pair_, 0.0);
+  const LandingMap map = LandingMapper(options_, vehicle_, mission_).Compute(pair_);
   int safe = 0;
   for (int v = 0; v < map.labels.rows; ++v) {
     for (int u = 0; u < map.labels.cols; ++u) {
@@ -265,13 +267,13 @@ TEST_F(ConstructedRoof, AFootprintReachingUnobservedPixelsLeavesTheView) {
   StereoPair inside = pair_;
   inside.disparity = pair_.disparity.clone();
   inside.disparity(cv::Rect(last_column, centre.y - n, 1, 2 * n + 1)).setTo(0);
-  const LandingMap inside_map = LandingMapper(options_).Compute(inside, 0.0);
+  const LandingMap inside_map = LandingMapper(options_, vehicle_, mission_).Compute(inside);
   EXPECT_EQ(static_cast<LandingReason>(inside_map.reasons.at<uint8_t>(centre)), LandingReason::kSafe);
   // Reaching the frame's edge: the same column missing from the top row to the bottom one.
   StereoPair outside = pair_;
   outside.disparity = pair_.disparity.clone();
   outside.disparity.col(last_column).setTo(0);
-  const LandingMap outside_map = LandingMapper(options_).Compute(outside, 0.0);
+  const LandingMap outside_map = LandingMapper(options_, vehicle_, mission_).Compute(outside);
   EXPECT_EQ(static_cast<LandingReason>(outside_map.reasons.at<uint8_t>(centre)), LandingReason::kOutsideView);
   EXPECT_STREQ(ReasonName(LandingReason::kOutsideView), "outside_view");
   EXPECT_EQ(static_cast<LandingLabel>(outside_map.labels.at<uint8_t>(centre)), LandingLabel::kInsufficientSpace);
@@ -289,9 +291,9 @@ TEST_F(ConstructedRoof, RiseGuardCatchesAnObstacleAtTheFootprintsEdge) {
   const int edge_v = Pixel(-0.5, 0.4, kRoof + 0.5).y;
   const double y = (kCy - (edge_v + 30 - 3)) * (kAltitude - kRoof) / kF;
   options_.max_rise_accuracies = 0;
-  EXPECT_EQ(LabelAt(LandingMapper(options_).Compute(pair_, 0.0), -0.5, y), LandingLabel::kSafe);
+  EXPECT_EQ(LabelAt(LandingMapper(options_, vehicle_, mission_).Compute(pair_), -0.5, y), LandingLabel::kSafe);
   options_.max_rise_accuracies = 3;
-  const LandingMap guarded = LandingMapper(options_).Compute(pair_, 0.0);
+  const LandingMap guarded = LandingMapper(options_, vehicle_, mission_).Compute(pair_);
   EXPECT_EQ(LabelAt(guarded, -0.5, y), LandingLabel::kUnsafe);
   EXPECT_LT(guarded.confidence.at<float>(Pixel(-0.5, y)), 1e-6);
   EXPECT_EQ(LabelAt(guarded, 0.0, 0.0), LandingLabel::kSafe);  // the open roof stays safe
@@ -305,17 +307,17 @@ TEST_F(ConstructedRoof, ADropNeedsTwoAdjacentLowPoints) {
   StereoPair lone = pair_;
   lone.disparity = pair_.disparity.clone();
   lone.disparity.at<float>(probe) = low;
-  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_).Compute(lone, 0.0).reasons.at<uint8_t>(centre)),
+  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_, vehicle_, mission_).Compute(lone).reasons.at<uint8_t>(centre)),
             LandingReason::kSafe);
   LandingMapOptions single = options_;
   single.drop_needs_pair = false;
-  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(single).Compute(lone, 0.0).reasons.at<uint8_t>(centre)),
+  EXPECT_EQ(static_cast<LandingReason>(LandingMapper(single, vehicle_, mission_).Compute(lone).reasons.at<uint8_t>(centre)),
             LandingReason::kObstacle);
   for (const cv::Size pair_size : {cv::Size(2, 1), cv::Size(1, 2)}) {
     StereoPair two = pair_;
     two.disparity = pair_.disparity.clone();
     two.disparity(cv::Rect(probe, pair_size)).setTo(low);
-    EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_).Compute(two, 0.0).reasons.at<uint8_t>(centre)),
+    EXPECT_EQ(static_cast<LandingReason>(LandingMapper(options_, vehicle_, mission_).Compute(two).reasons.at<uint8_t>(centre)),
               LandingReason::kObstacle)
         << pair_size;
   }
@@ -324,7 +326,7 @@ TEST_F(ConstructedRoof, ADropNeedsTwoAdjacentLowPoints) {
 TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
   options_.max_rise_accuracies = 0;  // the spread's confidence alone
   cv::RNG random(4);
-  LandingMapper mapper(options_);
+  LandingMapper mapper(options_, vehicle_, mission_);
   double previous = 2;
   for (double noise_px : {0.0, 0.5, 1.5}) {  // disparity noise -> height noise on the roof
     StereoPair noisy = pair_;
@@ -335,7 +337,7 @@ TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
         if (d > 0) d += static_cast<float>(random.gaussian(noise_px));
       }
     }
-    const LandingMap map = mapper.Compute(noisy, 0.0);
+    const LandingMap map = mapper.Compute(noisy);
     const float c = map.confidence.at<float>(Pixel(0.0, 0.0));
     EXPECT_LT(c, previous) << noise_px;
     previous = c;

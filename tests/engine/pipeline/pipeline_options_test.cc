@@ -43,5 +43,53 @@ TEST(PipelineOptionsTest, DefaultsDumpListsEverySection) {
   EXPECT_THAT(json, HasSubstr("\"threads\": 0"));
 }
 
+TEST(PipelineOptionsTest, VehicleAndMissionDefaultsAreValidAndRoundTrip) {
+  std::string error;
+  EXPECT_TRUE(VehicleOptions{}.Check(&error)) << error;
+  EXPECT_TRUE(MissionOptions{}.Check(&error)) << error;
+  PipelineOptions a;
+  a.vehicle.radius_m = 0.35;
+  a.vehicle.max_yaw_rate_dps = 45;
+  a.mission.interest_point_m = Eigen::Vector3d(3, 2, 3.5);
+  a.mission.ground_cutoff_m = 1.0;
+  a.mission.first_frame = 30;
+  PipelineOptions b;
+  ASSERT_TRUE(OptionsFromJson(OptionsToJson(a), &b).ok());
+  EXPECT_EQ(OptionsToJson(b), OptionsToJson(a));
+  EXPECT_EQ(*b.mission.interest_point_m, Eigen::Vector3d(3, 2, 3.5));
+  const std::string json = OptionsToJson(PipelineOptions{});
+  EXPECT_THAT(json, HasSubstr("\"vehicle\": {"));
+  EXPECT_THAT(json, HasSubstr("\"mission\": {"));
+  EXPECT_THAT(json, HasSubstr("\"interest_point_m\": null"));
+  PipelineOptions bad;
+  bad.mission.ground_cutoff_m = -1;
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_THAT(error, HasSubstr("mission.ground_cutoff_m: must be in [0, 1000]"));
+}
+
+// The one precedence rule: built-in defaults < the session's suggestions < an options file (the
+// keys it holds) < the command line (tested with perch replay).
+TEST(PipelineOptionsTest, TheSessionOverridesTheDefaultsAndAFileOverridesTheSession) {
+  Session session;
+  VehicleOptions vehicle;
+  vehicle.radius_m = 0.35;
+  session.vehicle = vehicle;
+  session.mission.interest_point_m = Eigen::Vector3d(3, 2, 3.5);
+  session.mission.ground_cutoff_m = 1.0;
+  PipelineOptions options = OptionsForSession(session);
+  EXPECT_EQ(options.vehicle.radius_m, 0.35);
+  EXPECT_EQ(options.mission.ground_cutoff_m, 1.0);
+  EXPECT_EQ(*options.mission.interest_point_m, Eigen::Vector3d(3, 2, 3.5));
+  EXPECT_EQ(options.mission.ground_level_m, MissionOptions{}.ground_level_m);  // not suggested: the default
+  EXPECT_EQ(options.stereo.frame_list_length, StereoOptions{}.frame_list_length);
+  // A partial file: its keys win, the others keep the session's.
+  ASSERT_TRUE(OptionsFromJson(R"({"mission": {"ground_cutoff_m": 0.5, "interest_point_m": null}})", &options).ok());
+  EXPECT_EQ(options.mission.ground_cutoff_m, 0.5);
+  EXPECT_FALSE(options.mission.interest_point_m.has_value());
+  EXPECT_EQ(options.vehicle.radius_m, 0.35);
+  // A session without a vehicle leaves the default one.
+  EXPECT_EQ(OptionsForSession(Session{}).vehicle.radius_m, VehicleOptions{}.radius_m);
+}
+
 }  // namespace
 }  // namespace perch

@@ -34,7 +34,7 @@ Session WriteValidSession(const std::string& folder) {
   s.name = "test";
   s.camera = CameraModel::Pinhole(kWidth, kHeight, 50, 50, 31.5, 23.5);
   s.camera.distortion = {-0.1, 0.01, 0, 0, 0};
-  s.suggested_interest_point_m = Eigen::Vector3d(1, 2, 3);
+  s.mission.interest_point_m = Eigen::Vector3d(1, 2, 3);
   s.geodetic_origin = GeodeticOrigin{50.8, -0.1, 45.0};
   fs::create_directories(fs::path(folder) / "images");
   for (int i = 0; i < 3; ++i) {
@@ -90,7 +90,7 @@ TEST_F(SessionTest, ValidSessionLoadsAndRoundTrips) {
   EXPECT_EQ(s->frames.size(), 3u);
   EXPECT_EQ(s->camera.distortion[0], -0.1);
   EXPECT_EQ(s->frames[2].world_from_camera.translation.x(), 1.0);
-  EXPECT_EQ(*s->suggested_interest_point_m, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(*s->mission.interest_point_m, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(s->geodetic_origin->latitude_deg, 50.8);
   // Writing what was read gives the same bytes.
   const std::string before = testing::ReadAll(SessionFile());
@@ -119,7 +119,7 @@ TEST_F(SessionTest, EmptyGarbageAndTruncatedJson) {
 
 TEST_F(SessionTest, UnknownOrMissingSchemaVersion) {
   EditJson([](Json& j) { j["schema_version"] = 99; });
-  EXPECT_THAT(Rejection(), HasSubstr("schema_version: unknown schema_version 99 (this build reads 1)"));
+  EXPECT_THAT(Rejection(), HasSubstr("schema_version: unknown schema_version 99 (this build reads 1 to 2)"));
   EditJson([](Json& j) { j.erase("schema_version"); });
   EXPECT_THAT(Rejection(), HasSubstr("schema_version: missing"));
 }

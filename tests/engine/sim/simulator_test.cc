@@ -43,7 +43,7 @@ TEST(SimulatorTest, EveryScenarioSimulatesIntoAValidSessionWithGroundTruth) {
     EXPECT_EQ(session->frames.size(), 3u);
     ASSERT_TRUE(session->ground_truth.has_value()) << name;
     EXPECT_EQ(session->ground_truth->frames.size(), 3u);
-    EXPECT_TRUE(session->suggested_interest_point_m.has_value());
+    EXPECT_TRUE(session->mission.interest_point_m.has_value());
     EXPECT_NEAR(session->camera.fx, 315.5, 0.05) << "the paper's camera";
     EXPECT_TRUE(fs::is_regular_file(out + "/" + session->ground_truth->scene)) << "scene stored";
   }
@@ -72,7 +72,7 @@ TEST(SimulatorTest, SafeMaskAgreesWithTheBoxGeometry) {
   const Scenario box = Load("box");
   const CameraModel camera = CameraModel::FromHorizontalFov(box.width, box.height, box.hfov_deg);
   const Renderer renderer(box.scene, camera, RenderOptions{});
-  const SafeMap safe_map(box.scene, box.vehicle_radius_m, box.ground_cutoff_m, box.planarity_tolerance_m);
+  const SafeMap safe_map(box.scene, box.vehicle.radius_m, box.ground_cutoff_m, box.planarity_tolerance_m);
   int safe_pixels = 0, checked_inside = 0;
   const double duration = (box.frames - 1) / box.rate_hz;
   for (double t : {0.4 * duration, 0.5 * duration, 0.6 * duration}) {  // the box below the camera
@@ -188,6 +188,49 @@ TEST(SimulatorTest, BadOptionsAndScenariosAreRefused) {
   EXPECT_THAT(s.message(), HasSubstr("camera.width: missing"));
   std::string path;
   EXPECT_THAT(FindScenarioFile("nope", {PERCH_SCENARIO_DIR}, &path).message(), HasSubstr("known: box"));
+}
+
+// A simulated session knows its vehicle and suggests its scenario's mission, so that a run with
+// the session's options is judged for the vehicle and the rooftop the truth was made for.
+TEST(SimulatorTest, SessionsRecordTheScenariosVehicleAndSuggestItsCutoff) {
+  testing::TempDir dir;
+  const Scenario building = Load("building");
+  EXPECT_EQ(building.vehicle.radius_m, 0.35);
+  ASSERT_TRUE(SimulateSession(building, Short(2), dir.File("b"), false, nullptr, CancelToken()).ok());
+  ValidationReport report;
+  const std::optional<Session> session = LoadSession(dir.File("b"), &report);
+  ASSERT_TRUE(session.has_value());
+  ASSERT_TRUE(session->vehicle.has_value());
+  EXPECT_EQ(session->vehicle->radius_m, building.vehicle.radius_m);
+  EXPECT_EQ(session->ground_truth->vehicle_radius_m, building.vehicle.radius_m);  // the truth's, the same
+  EXPECT_EQ(*session->mission.ground_cutoff_m, building.ground_cutoff_m);
+  EXPECT_EQ(*session->mission.ground_level_m, building.scene.ground_z);
+  EXPECT_EQ(*session->mission.interest_point_m, building.suggested_interest_point_m);
+  EXPECT_FALSE(session->mission.depth_accuracy_m.has_value());
+}
+
+// Scenario files older than the vehicle block gave the radius as safe_mask.vehicle_radius_m (the
+// scenario stored with an older simulated session is one): still read; both at once is refused.
+TEST(SimulatorTest, TheVehicleRadiusOfAnOlderScenarioFileIsRead) {
+  testing::TempDir dir;
+  std::string path;
+  ASSERT_TRUE(FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok());
+  std::string text = testing::ReadAll(path);
+  const std::string block = "\"vehicle\": {\"radius_m\": 0.13},";
+  const auto at = text.find(block);
+  ASSERT_NE(at, std::string::npos);
+  std::string old = text;
+  old.erase(at, block.size());
+  old.replace(old.find("\"safe_mask\": {"), 14, "\"safe_mask\": {\"vehicle_radius_m\": 0.2, ");
+  Scenario scenario;
+  Status s = LoadScenario(dir.Write("old.json", old), &scenario);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(scenario.vehicle.radius_m, 0.2);
+  std::string both = text;
+  both.replace(both.find("\"safe_mask\": {"), 14, "\"safe_mask\": {\"vehicle_radius_m\": 0.2, ");
+  s = LoadScenario(dir.Write("both.json", both), &scenario);
+  EXPECT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("safe_mask.vehicle_radius_m: the vehicle's radius is vehicle.radius_m: give it once"));
 }
 
 }  // namespace

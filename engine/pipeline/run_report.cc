@@ -1,0 +1,31 @@
+#include "engine/pipeline/run_report.h"
+
+#include "engine/core/json_number.h"
+#include "engine/core/statistics.h"
+
+namespace perch {
+
+std::string RunReportToJson(const RunReport& r) {
+  ReportJson doc{{"session", r.session}, {"session_name", r.session_name}, {"first_frame", r.first_frame},
+                 {"frames_skipped", r.frames_skipped}};
+  if (!r.skipped.empty()) {
+    ReportJson skipped = ReportJson::array();
+    for (const SkippedFrame& s : r.skipped) skipped.push_back({{"frame", s.frame}, {"reason", s.reason}});
+    doc["skipped_frames"] = skipped;
+  }
+  doc["stereo"] = StereoReportJson(r.stereo);
+  doc["landing"] = LandingReportJson(r.landing);
+  if (r.evaluation.has_ground_truth) doc["evaluation"] = LandingEvaluationJson(r.evaluation);
+  if (r.field.has_field) doc["field"] = FieldReportJson(r.field);
+  if (r.field.site) doc["site"] = SiteJson(r.field);
+  doc["scene"] = SceneJson(r.field);
+  doc["cloud_points"] = r.cloud_points;
+  ReportJson timing = ReportJson::object();
+  for (const auto& [stage, samples] : r.timings_ms) {
+    timing[stage] = {{"median", JsonNumber(Median(samples))}, {"samples", samples.size()}};
+  }
+  doc["timing_ms"] = timing;
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace perch

@@ -1,0 +1,47 @@
+#include "engine/pipeline/run_result.h"
+
+#include <filesystem>
+
+#include "engine/core/file_util.h"
+#include "engine/field/field_export.h"
+#include "engine/session/image_io.h"
+
+namespace perch {
+
+Status WriteRunOutputs(const RunResult& result, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return IoError(dir + ": cannot create: " + ec.message());
+  const std::filesystem::path out(dir);
+  Status s = WriteOptionsFile((out / "options.json").string(), result.options);
+  if (!s.ok()) return s;
+  if (result.cloud && result.cloud->size() > 0) {  // a session without a single stereo pair has no cloud
+    if (!(s = result.cloud->WritePly((out / "cloud.ply").string())).ok()) return s;
+  }
+  if (const ConfidenceField* field = result.field.get()) {
+    const std::vector<TopCell> top = field->TopSurface(0.0);  // every cell with data
+    if (!(s = WriteFileAtomically((out / "field.csv").string(), FieldCsv(top))).ok()) return s;
+    if (!(s = WriteFileAtomically((out / "field.vtk").string(), FieldVtkImage(top, field->cell_m()))).ok()) return s;
+    const FieldReport& f = result.report.field;
+    const cv::Mat view = RenderFieldTopView(top, f.candidates, f.site, f.interest_point_m, field->cell_m());
+    if (!(s = WritePng((out / "field.png").string(), view)).ok()) return s;
+  }
+  if (result.scene && result.scene->occupied_voxels() > 0 &&
+      !(s = result.scene->WriteOctoMap((out / "scene.bt").string())).ok()) {
+    return s;
+  }
+  // The report last: its presence says the run's outputs are complete.
+  return WriteFileAtomically((out / "report.json").string(), RunReportToJson(result.report));
+}
+
+std::string RunFolderReplaceable(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_empty(folder, ec) || fs::exists(fs::path(folder) / "report.json", ec) ||
+      fs::exists(fs::path(folder) / "options.json", ec)) {
+    return "";
+  }
+  return "exists and holds no run (no report.json or options.json): choose another folder, or empty it";
+}
+
+}  // namespace perch

@@ -1,0 +1,51 @@
+#include "engine/stereo/stereo_report.h"
+
+#include "engine/core/json_number.h"
+#include "engine/core/statistics.h"
+
+namespace perch {
+
+void StereoTally::Add(const StereoPair& pair) {
+  ++frames_;
+  if (!pair.valid) {
+    ++rejected_[pair.reject_stage];
+    return;
+  }
+  ++pairs_;
+  baseline_sum_ += pair.baseline_m;
+  reprojection_sum_ += pair.motion.reprojection_error_px;
+  if (std::isfinite(pair.row_offset_px_median)) row_offsets_px_.push_back(pair.row_offset_px_median);
+}
+
+void StereoTally::Summarise(StereoReport* report) const {
+  report->frames = frames_;
+  report->pairs_used = pairs_;
+  report->rejected = rejected_;
+  report->baseline_m_mean = pairs_ ? baseline_sum_ / pairs_ : std::nan("");
+  report->reprojection_error_px_mean = pairs_ ? reprojection_sum_ / pairs_ : std::nan("");
+  report->row_offset_px_median = Median(row_offsets_px_);
+}
+
+ReportJson StereoReportJson(const StereoReport& s) {
+  ReportJson stereo{{"frames", s.frames},
+                    {"pairs_used", s.pairs_used},
+                    {"pairs_rejected", ReportJson(s.rejected)},
+                    {"valid_fraction", JsonNumber(s.has_ground_truth ? s.valid_fraction : std::nan(""))},
+                    {"baseline_m_mean", JsonNumber(s.baseline_m_mean)},
+                    {"reprojection_error_px_mean", JsonNumber(s.reprojection_error_px_mean)},
+                    {"row_offset_px_median", JsonNumber(s.row_offset_px_median)}};
+  if (s.has_ground_truth) {
+    stereo["depth_error_median_m"] = JsonNumber(s.depth_error_median_m);
+    stereo["expected_depth_accuracy_m"] = JsonNumber(s.expected_depth_accuracy_m);
+    stereo["rotation_error_deg_median"] = JsonNumber(s.rotation_error_deg_median);
+    stereo["translation_direction_error_deg_median"] = JsonNumber(s.translation_direction_error_deg_median);
+    stereo["baseline_error_median_m"] = JsonNumber(s.baseline_error_median_m);
+    stereo["session_poses"] = {
+        {"rotation_error_deg_median", JsonNumber(s.session_rotation_error_deg_median)},
+        {"translation_direction_error_deg_median", JsonNumber(s.session_translation_direction_error_deg_median)},
+        {"baseline_error_median_m", JsonNumber(s.session_baseline_error_median_m)}};
+  }
+  return stereo;
+}
+
+}  // namespace perch

@@ -1,0 +1,57 @@
+// The stereo front end's part of a run's report (report.json `stereo`): counts and means over the
+// run's pairs, and — with ground truth, filled in by the pipeline's StereoEvaluator — the
+// measured errors (Sect. II-A's claims).
+//
+//   StereoTally tally;
+//   for (each processed frame) tally.Add(pair);
+//   StereoReport report;  tally.Summarise(&report);
+//   ReportJson json = StereoReportJson(report);
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "engine/stereo/stereo_frontend.h"
+
+namespace perch {
+
+// Medians and counts of a run; NaN where there is nothing to measure (no ground truth, no pair).
+struct StereoReport {
+  int frames = 0;
+  int pairs_used = 0;
+  std::map<std::string, int> rejected;  // by stage: baseline, tracks, motion
+  double valid_fraction = 0;            // textured pixels both views see that got a disparity
+  double baseline_m_mean = 0;
+  double reprojection_error_px_mean = 0;
+  double row_offset_px_median = 0;  // the pairs' median vertical offset of inlier tracks after rectification
+  bool has_ground_truth = false;
+  double depth_error_median_m = 0;
+  double expected_depth_accuracy_m = 0;  // median z_acc the pair selection aimed for
+  double rotation_error_deg_median = 0;  // image-based relative motion against the truth
+  double translation_direction_error_deg_median = 0;
+  double session_rotation_error_deg_median = 0;  // the session's own (estimator) poses
+  double session_translation_direction_error_deg_median = 0;
+  double baseline_error_median_m = 0;          // the (filtered) scale against the true baseline
+  double session_baseline_error_median_m = 0;  // the estimator's baseline against the truth
+};
+
+// The counts and means of StereoReport, frame by frame.
+class StereoTally {
+ public:
+  void Add(const StereoPair& pair);
+  // Fills the counts and means (the truth's figures are the evaluator's).
+  void Summarise(StereoReport* report) const;
+
+ private:
+  int frames_ = 0, pairs_ = 0;
+  std::map<std::string, int> rejected_;
+  double baseline_sum_ = 0, reprojection_sum_ = 0;
+  std::vector<double> row_offsets_px_;
+};
+
+nlohmann::ordered_json StereoReportJson(const StereoReport& report);
+
+}  // namespace perch

@@ -1,0 +1,79 @@
+// What a run hands out between frames: a copy of the confidence field or the scene model stays
+// as it was when copied while the live one goes on (the field's copy shares its node blocks until
+// one of them is written); and the site rule of the pipeline and the GUI.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "engine/field/confidence_field.h"
+#include "engine/field/scene_model.h"
+#include "engine/field/site_selector.h"
+
+namespace perch {
+namespace {
+
+std::vector<FieldObservation> Patch(double x0, double confidence, int frame) {
+  std::vector<FieldObservation> out;
+  for (double x = x0; x < x0 + 1; x += 0.05) {
+    for (double y = 0; y < 1; y += 0.05) out.push_back({Eigen::Vector3d(x, y, 2.0), confidence, frame});
+  }
+  return out;
+}
+
+TEST(FieldSnapshotTest, ACopyKeepsTheFieldAsItWasWhileTheLiveOneGoesOn) {
+  ConfidenceField live(FieldOptions{}, 0.2);
+  live.Add(Patch(0, 1.0, 0));
+  const ConfidenceField copy = live;  // what Pipeline::field() hands out
+  const Eigen::Vector3i node = live.NodeOf(Eigen::Vector3d(0.5, 0.5, 2.0));
+  const FieldSample before = copy.At(node.x(), node.y(), node.z());
+  live.Add(Patch(0, 0.0, 1));   // the same blocks: written, so the live field copies them first
+  live.Add(Patch(30, 0.5, 2));  // a new block far away
+  const FieldSample after = live.At(node.x(), node.y(), node.z());
+  EXPECT_LT(after.mean, before.mean - 0.2);
+  EXPECT_GT(after.support, before.support);
+  const FieldSample kept = copy.At(node.x(), node.y(), node.z());
+  EXPECT_EQ(kept.mean, before.mean);
+  EXPECT_EQ(kept.support, before.support);
+  EXPECT_EQ(copy.observations(), static_cast<long long>(Patch(0, 1.0, 0).size()));
+  const Eigen::Vector3i far = live.NodeOf(Eigen::Vector3d(30.5, 0.5, 2.0));
+  EXPECT_GT(live.At(far.x(), far.y(), far.z()).support, 0);
+  EXPECT_EQ(copy.At(far.x(), far.y(), far.z()).support, 0);
+}
+
+TEST(SceneSnapshotTest, ACopyOfTheSceneModelIsIndependent) {
+  SceneModel live(SceneModelOptions{});
+  std::vector<Eigen::Vector3f> roof;
+  for (float x = -1; x <= 1; x += 0.05f)
+    for (float y = -1; y <= 1; y += 0.05f) roof.emplace_back(x, y, 2.0f);
+  live.Add(roof);
+  live.Add(roof);
+  const SceneModel copy(live);
+  std::vector<Eigen::Vector3f> tower;
+  for (float z = 2; z <= 5; z += 0.05f) tower.emplace_back(0.0f, 0.0f, z);
+  live.Add(tower);
+  live.Add(tower);
+  double z_live = 0, z_copy = 0;
+  ASSERT_TRUE(live.HeightAt(0, 0, &z_live));
+  ASSERT_TRUE(copy.HeightAt(0, 0, &z_copy));
+  EXPECT_GT(z_live, 4.5);
+  EXPECT_LT(z_copy, 2.5);
+  EXPECT_LT(copy.occupied_voxels(), live.occupied_voxels());
+}
+
+TEST(SiteSelectorTest, SelectSiteIsTheNearestOrWithoutAnInterestPointTheMostConfident) {
+  const std::vector<LandingCandidate> candidates = {{Eigen::Vector3d(1, 0, 0), 0.9, 50, 10, 0},
+                                                    {Eigen::Vector3d(-1, 0, 0), 0.6, 50, -10, 0}};
+  const std::optional<LandingSite> near_west = SelectSite(candidates, Eigen::Vector3d(-2, 0, 0), 0.1);
+  ASSERT_TRUE(near_west.has_value());
+  EXPECT_EQ(near_west->cell.confidence, 0.6);
+  EXPECT_NEAR(near_west->distance_to_interest_m, 1.0, 1e-12);
+  const std::optional<LandingSite> best = SelectSite(candidates, std::nullopt, 0.1);
+  ASSERT_TRUE(best.has_value());
+  EXPECT_EQ(best->cell.confidence, 0.9);
+  EXPECT_TRUE(std::isnan(best->distance_to_interest_m));
+  EXPECT_FALSE(SelectSite({}, std::nullopt, 0.1).has_value());
+}
+
+}  // namespace
+}  // namespace perch
