@@ -5,20 +5,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <algorithm>
-#include <filesystem>
 
 namespace perch::cli {
-
-std::vector<std::string> ScenarioSearchDirs() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("PERCH_SCENARIO_DIR"); env && *env) dirs.emplace_back(env);
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "share/perch/scenarios").string());
-  return dirs;
-}
 
 TerminalProgress::TerminalProgress() : tty_(::isatty(STDERR_FILENO)) {}
 

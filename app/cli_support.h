@@ -1,4 +1,4 @@
-// Pieces the CLI's subcommands share: where the data files are, a terminal progress bar, Ctrl-C.
+// Pieces the CLI's subcommands share: a terminal progress bar, Ctrl-C.
 #pragma once
 
 #include <string>
@@ -8,10 +8,6 @@
 #include "engine/core/progress.h"
 
 namespace perch::cli {
-
-// Folders holding the scenario files: $PERCH_SCENARIO_DIR, then share/perch/scenarios beside
-// the executable (build tree and installed layout alike).
-std::vector<std::string> ScenarioSearchDirs();
 
 // "[######......]  45% simulate  ETA 12 s" on stderr, redrawn in place on a terminal; on a pipe or
 // a log file a line every 10 %.

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli_support.h"
 #include "app/commands.h"
 #include "engine/session/importers.h"
 #include "engine/session/session.h"
@@ -22,17 +23,26 @@ struct ImportArgs {
 
 int RunImport(const ImportArgs& args) {
   ImportSummary summary;
+  TerminalProgress progress;
+  ImportControl control{&progress, CancelToken()};
+  const InterruptCancels interrupt(control.cancel);
   Status s;
   if (args.format == "euroc") {
     EurocImportOptions options;
     options.camera = args.camera;
     options.poses_csv = args.poses;
     options.overwrite = args.force;
+    options.control = control;
     s = ImportEuroc(args.source, args.out, options, &summary);
   } else {
     ImageImportOptions options;
     options.overwrite = args.force;
+    options.control = control;
     s = ImportGeotaggedImages(args.source, args.out, options, &summary);
+  }
+  if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
+    std::cerr << "\nperch import: interrupted; " << args.out << " not written\n";
+    return kExitInterrupted;
   }
   if (!s.ok()) {
     std::cerr << "perch import: " << s.message() << "\n";

@@ -21,7 +21,7 @@ struct SimulateArgs {
 
 int RunSimulate(const SimulateArgs& args) {
   std::string path;
-  Status s = sim::FindScenarioFile(args.scenario, ScenarioSearchDirs(), &path);
+  Status s = sim::FindScenarioFile(args.scenario, sim::DefaultScenarioDirs(), &path);
   if (!s.ok()) {
     std::cerr << "perch simulate: " << s.message() << "\n";
     return kExitFailure;
@@ -33,7 +33,13 @@ int RunSimulate(const SimulateArgs& args) {
     return kExitFailure;
   }
   TerminalProgress progress;
-  s = sim::SimulateSession(scenario, args.options, args.out, args.force, &progress, CancelToken());
+  CancelToken cancel;
+  const InterruptCancels interrupt(cancel);
+  s = sim::SimulateSession(scenario, args.options, args.out, args.force, &progress, cancel);
+  if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
+    std::cerr << "\nperch simulate: interrupted; " << args.out << " not written\n";
+    return kExitInterrupted;
+  }
   if (!s.ok()) {
     std::cerr << "perch simulate: " << s.message() << "\n";
     return kExitFailure;

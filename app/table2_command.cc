@@ -152,7 +152,7 @@ Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel,
   const std::string name = RowName(row);
   std::string path;
   sim::Scenario scenario;
-  Status s = sim::FindScenarioFile(row.scenario, ScenarioSearchDirs(), &path);
+  Status s = sim::FindScenarioFile(row.scenario, sim::DefaultScenarioDirs(), &path);
   if (s.ok()) s = sim::LoadScenario(path, &scenario);
   if (!s.ok()) return s;
   const std::string session_dir = (std::filesystem::path(out) / "sessions" / name).string();

@@ -166,7 +166,9 @@ Status ImportEuroc(const std::string& source, const std::string& out,
   session.source = "perch import euroc " + source;
   session.camera = camera;
   session.camera_from_body = body_from_camera.Inverse();
+  std::size_t done = 0;
   for (const auto& [t_ns, file] : list) {
+    if (!(s = ImportStep(options.control, done++, list.size())).ok()) return s;
     Pose world_from_body;
     if (!PoseAt(poses, t_ns, &world_from_body)) {
       ++summary->skipped;
@@ -192,6 +194,12 @@ Status ImportEuroc(const std::string& source, const std::string& out,
   }
   summary->frames = static_cast<int>(session.frames.size());
   return (*writer)->Commit(session);
+}
+
+Status ImportStep(const ImportControl& control, std::size_t i, std::size_t n) {
+  if (control.cancel.cancelled()) return Cancelled("import cancelled at frame " + std::to_string(i));
+  if (control.progress && n > 0) control.progress->OnProgress(static_cast<double>(i + 1) / n, "import");
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -192,7 +192,9 @@ Status ImportGeotaggedImages(const std::string& source, const std::string& out,
   session.geodetic_origin = GeodeticOrigin{first.latitude_deg, first.longitude_deg, takeoff_altitude, "msl"};
   const GeographicLib::LocalCartesian enu(first.latitude_deg, first.longitude_deg, 0.0);
   double previous_time = -1e300;
-  for (const Photo& p : photos) {
+  for (std::size_t i = 0; i < photos.size(); ++i) {
+    if (const Status step = ImportStep(options.control, i, photos.size()); !step.ok()) return step;
+    const Photo& p = photos[i];
     Frame frame;
     frame.id = p.path.stem().string();
     frame.timestamp_s = p.time_s - first.time_s;

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/cancel.h"
+#include "engine/core/progress.h"
 #include "engine/core/status.h"
 
 namespace perch {
@@ -30,10 +32,18 @@ struct ImportSummary {
   std::vector<std::string> warnings;
 };
 
+// How an import runs (the CLI's progress bar, the GUI's status bar and Cancel): a cancelled
+// import returns kCancelled and leaves nothing behind (the session is written staged).
+struct ImportControl {
+  ProgressObserver* progress = nullptr;  // "import", fraction of the frames copied
+  CancelToken cancel;
+};
+
 struct EurocImportOptions {
   std::string camera = "cam0";
   std::string poses_csv;  // relative to the source folder; empty: the first standard one found
   bool overwrite = false;
+  ImportControl control;
 };
 
 Status ImportEuroc(const std::string& source, const std::string& out,
@@ -41,9 +51,13 @@ Status ImportEuroc(const std::string& source, const std::string& out,
 
 struct ImageImportOptions {
   bool overwrite = false;
+  ImportControl control;
 };
 
 Status ImportGeotaggedImages(const std::string& source, const std::string& out,
                              const ImageImportOptions& options, ImportSummary* summary);
+
+// For the importers' frame loops: Cancelled once the token is set, else reports frame i of n.
+Status ImportStep(const ImportControl& control, std::size_t i, std::size_t n);
 
 }  // namespace perch

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -212,6 +213,15 @@ std::vector<std::string> ListScenarios(const std::vector<std::string>& dirs) {
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;
+}
+
+std::vector<std::string> DefaultScenarioDirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("PERCH_SCENARIO_DIR"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "share/perch/scenarios").string());
+  return dirs;
 }
 
 Pose TrueCameraPose(const Scenario& sc, double altitude_m, double t_s) {

@@ -55,6 +55,9 @@ Status FindScenarioFile(const std::string& name_or_path, const std::vector<std::
                         std::string* path);
 // Names of the scenarios in the search folders (for --help and messages).
 std::vector<std::string> ListScenarios(const std::vector<std::string>& search_dirs);
+// Where the programs look for scenario files: $PERCH_SCENARIO_DIR, then share/perch/scenarios
+// beside the running executable (build tree and installed layout alike).
+std::vector<std::string> DefaultScenarioDirs();
 
 struct SimulateOptions {
   int seed = 1;
