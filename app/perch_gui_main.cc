@@ -78,8 +78,9 @@ int main(int argc, char** argv) {
   parser.addOption(theme_option);
   QCommandLineOption replay_option("replay", "Replay SESSION at once (with --screenshot: shoot when it has finished).");
   parser.addOption(replay_option);
-  QCommandLineOption frame_option("frame", "Show frame N (1 = the first) once SESSION is open, or once the replay has finished.",
-                                  "N");
+  QCommandLineOption frame_option(
+      "frame", "Show frame N (0 = the first, as perch replay --first-frame counts) once SESSION is open, or once the replay has finished.",
+      "N");
   parser.addOption(frame_option);
   parser.process(app);  // --help, --version and unknown options exit here (code 0 / 1)
 
@@ -110,17 +111,17 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  int frame = -1;  // 0-based; -1: wherever the window goes by itself
+  int frame = -1;  // -1: wherever the window goes by itself
   if (parser.isSet(frame_option)) {
     bool number = false;
     const int n = parser.value(frame_option).toInt(&number);
     const int frames = window.session() ? static_cast<int>(window.session()->frames.size()) : 0;
-    if (!number || n < 1 || n > frames) {
+    if (!number || n < 0 || n >= frames) {
       std::fprintf(stderr, "perch-gui: --frame %s: %s\n", qPrintable(parser.value(frame_option)),
-                   frames ? qPrintable(QString("the session has frames 1 to %1").arg(frames)) : "needs a SESSION");
+                   frames ? qPrintable(QString("the session has frames 0 to %1").arg(frames - 1)) : "needs a SESSION");
       return 2;
     }
-    frame = n - 1;
+    frame = n;
   }
   window.show();
   if (frame >= 0 && !parser.isSet(replay_option)) window.timeline()->SetCurrentFrame(frame);

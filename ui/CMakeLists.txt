@@ -4,7 +4,17 @@ set(CMAKE_AUTORCC ON)
 
 add_library(perch_ui STATIC
   main_window.cc main_window.h
-  vtk_view.cc vtk_view.h
+  replay_controller.cc replay_controller.h
+  workspace_controller.cc workspace_controller.h
+  session_dialogs.cc session_dialogs.h
+  image_dock.cc image_dock.h
+  layers_dock.cc layers_dock.h
+  site_dock.cc site_dock.h
+  vtk_view.cc vtk_view.h scene_layer.h
+  layers/registry.cc layers/vtk_support.cc layers/vtk_support.h
+  layers/cloud_layer.cc layers/voxel_layer.cc layers/field_layer.cc layers/candidates_layer.cc
+  layers/site_layer.cc layers/interest_layer.cc layers/camera_layer.cc layers/path_layer.cc
+  layers/grid_layer.cc
   frame_record.cc frame_record.h
   pipeline_worker.cc pipeline_worker.h
   process_tuning.cc process_tuning.h
@@ -17,7 +27,7 @@ add_library(perch_ui STATIC
   perch.qrc)
 target_include_directories(perch_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(perch_ui
-  PUBLIC perch::pipeline perch::session Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC perch::pipeline perch::session perch::sim Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE Qt6::OpenGL ${VTK_LIBRARIES})
 perch_set_warnings(perch_ui)
 # VTK's module system needs to see every target that includes VTK headers.

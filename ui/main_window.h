@@ -1,64 +1,61 @@
-// Perch's main window: the 3D scene in the centre; docks for the camera image with its landing
-// map, the layers, the landing site, the notes, the parameters and the log; the timeline below;
-// a status bar with the engine's progress, ETA and Cancel. Replays run on a PipelineWorker in its own
-// thread; the window only observes them, caches every processed frame (scrubbing back is
-// instant) and keeps the interest point as an undoable edit. Layout and geometry are kept
-// between runs.
+// Perch's main window: the 3D scene in the centre with the timeline below; docks for the camera
+// image with its landing map, the layers, the landing site, the notes, the parameters and the
+// log; a status bar with the engine's progress, ETA and Cancel. The window is the shell: the
+// ReplayController runs the engine on its worker and fills the views, the WorkspaceController
+// keeps the analyst's work (the interest point as undoable edits, autosave, recovery), and the
+// docks are widgets of their own. Layout and geometry are kept between runs.
 //
 //   perch::ui::MainWindow window;
 //   window.show();
 //   window.OpenSession("flights/building", &problems) && window.StartReplay();
 #pragma once
 
-#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
 
 #include <QMainWindow>
 #include <QPixmap>
-#include <QThread>
 
 #include <Eigen/Core>
 
-#include "engine/core/cancel.h"
 #include "engine/field/site_selector.h"
 #include "engine/session/session.h"
 #include "ui/frame_record.h"
+#include "ui/workspace_controller.h"
 
-class QLabel;
-class QListWidget;
-class QProgressBar;
 class QDockWidget;
-class QDoubleSpinBox;
+class QLabel;
 class QMenu;
 class QPlainTextEdit;
-class QTimer;
+class QProgressBar;
 class QToolButton;
 class QUndoStack;
 
 namespace perch {
 struct FieldSnapshot;
-struct SceneSnapshot;
 }
 
 namespace perch::ui {
 
-class VtkView;
+class ImageDock;
 class ImageView;
 class LogPanel;
 class ParametersPanel;
-class PipelineWorker;
+class ReplayController;
+class SiteDock;
 class Timeline;
+class VtkView;
 struct RunOutcome;
-struct Workspace;
+struct SessionJob;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
   // `persist_layout`: restore the dock layout and geometry from QSettings now and save them on
-  // close. Off for --screenshot, so documentation pictures do not depend on a user's layout.
+  // close, and ask about recovery and unsaved work. Off for --screenshot, so documentation
+  // pictures do not depend on a user's layout.
   explicit MainWindow(bool persist_layout = true, QWidget* parent = nullptr);
   ~MainWindow() override;
 
@@ -66,39 +63,46 @@ class MainWindow : public QMainWindow {
   // The whole window as it is on screen, the 3D view included (it is a native window, which
   // QWidget::grab leaves out).
   QPixmap Snapshot();
-  ImageView* image_view() const { return image_view_; }
+  ImageView* image_view() const;
   LogPanel* log_panel() const { return log_panel_; }
   ParametersPanel* parameters_panel() const { return parameters_panel_; }
   Timeline* timeline() const { return timeline_; }
-  QUndoStack* undo_stack() const { return undo_stack_; }
+  QUndoStack* undo_stack() const;
   // The folder of the open session; empty when none is open.
   const QString& session_folder() const { return session_folder_; }
   const Session* session() const { return session_ ? &*session_ : nullptr; }
-  FrameCache& frame_cache() { return cache_; }
-  bool replay_running() const { return running_; }
+  FrameCache& frame_cache();
+  bool replay_running() const;
   // The site for the current interest point on the latest field; empty without one.
   const std::optional<LandingSite>& site() const { return site_; }
-  const std::optional<Eigen::Vector3d>& interest_point() const { return interest_m_; }
-  const std::shared_ptr<const RunOutcome>& last_result() const { return last_result_; }
+  const std::optional<Eigen::Vector3d>& interest_point() const;
+  // The last run's outcome: its report, its cloud, field and scene (what File > Save Run writes).
+  const std::shared_ptr<const RunOutcome>& last_result() const;
   QPlainTextEdit* notes() const { return notes_; }
   // Unsaved changes to the workspace (interest point, options, notes).
-  bool workspace_dirty() const { return dirty_; }
+  bool workspace_dirty() const;
   // How the window asks (tests answer without a dialog): whether to recover an autosave made at
   // `when`; and, closing with unsaved changes, whether to save (Save / Discard / Cancel).
-  enum class CloseAnswer { kSave, kDiscard, kCancel };
-  void set_recovery_prompt(std::function<bool(const QString& when)> prompt) { recovery_prompt_ = std::move(prompt); }
-  void set_close_prompt(std::function<CloseAnswer()> prompt) { close_prompt_ = std::move(prompt); }
+  using CloseAnswer = WorkspaceController::CloseAnswer;
+  void set_recovery_prompt(std::function<bool(const QString& when)> prompt);
+  void set_close_prompt(std::function<CloseAnswer()> prompt);
 
   // Validates and opens a session folder: the first frame in the image dock, the flown path in
   // the scene. On failure the previous session stays open and `problems` lists the validator's
   // messages (one per line).
   bool OpenSession(const QString& folder, QString* problems);
+  // Writes the last run's outputs into `dir` as `perch replay --out DIR` does (staged: all or
+  // nothing); false, with `error` saying why, when there is no finished run or it cannot.
+  bool SaveRun(const QString& dir, QString* error);
+  // Makes a session on the worker (what File > New Simulated Session and Import ask for), and
+  // opens it when it is written; SessionJobFinished follows.
+  void StartSessionJob(const SessionJob& job);
 
  public slots:
   // Replays the open session with the applied options (a running replay is cancelled first),
   // from `first_frame` on: the frames before it keep what the earlier runs found, and the
-  // reconstruction and the field start again there (Pipeline::SetFirstFrame). False without a
-  // session.
+  // reconstruction and the field start again there (MissionOptions::first_frame). False without
+  // a session.
   bool StartReplay(int first_frame = 0);
   void CancelReplay();
   // Shows a frame in every view (the timeline's current frame).
@@ -116,6 +120,7 @@ class MainWindow : public QMainWindow {
 
  signals:
   void ReplayFinished(bool ok);  // once the views show the run's end
+  void SessionJobFinished(bool ok, const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -124,6 +129,7 @@ class MainWindow : public QMainWindow {
 
  private:
   void BuildDocks();
+  QDockWidget* AddDock(QWidget* content, const QString& title, const char* name, Qt::DockWidgetArea area);
   void BuildMenus();
   void BuildStatusBar();
   void SaveLayout() const;
@@ -132,89 +138,32 @@ class MainWindow : public QMainWindow {
   void ShowShortcuts();
   void OpenSessionDialog();
   void OpenSessionReporting(const QString& folder);
-  void NewSimulatedSession();
-  void ImportSession();
-  void RunCliThenOpen(const QStringList& args, const QString& folder, const QString& stage);
+  void SaveRunDialog();
   void UpdateRecentMenu();
-  void BuildLayersDock();
-  void BuildSiteDock();
-  void StartWorkerThread();
-  void OnFrameProcessed(int generation, std::shared_ptr<const FrameRecord> record);
-  void OnField(int generation, std::shared_ptr<const FieldSnapshot> field);
-  void OnScene(int generation, std::shared_ptr<const SceneSnapshot> scene);
-  void OnProgress(int generation, double fraction, const QString& stage, double eta_s);
-  void OnFinished(std::shared_ptr<const RunOutcome> result);
-  void ScheduleViewUpdate();
-  void UpdateViewsOnce();
-  void ClearPendingViewUpdates();
-  void FinishRun(std::shared_ptr<const RunOutcome> result);
-  // Applies an interest point without recording an edit (the undo stack's commands call it).
-  void SetInterestPointNow(const std::optional<Eigen::Vector3d>& point_m);
+  void ConnectControllers();
+  void OnJobFinished(bool ok, bool cancelled, const QString& message, const QString& folder);
+  // The site for the current interest point on the latest field (SelectSite, as the engine).
   void ChooseSiteAgain();
-  void UpdateSitePanel();
-  Workspace CurrentWorkspace() const;
-  void ApplyWorkspace(const Workspace& workspace);
-  void RestoreWorkspaceFor(const QString& folder);
-  void MarkDirty();
-
-  friend class InterestPointCommand;
 
   bool persist_layout_;
   QByteArray default_state_;  // the layout before any restore, for View > Reset Layout
   VtkView* scene_view_ = nullptr;
-  ImageView* image_view_ = nullptr;
+  ImageDock* image_dock_ = nullptr;
+  SiteDock* site_dock_ = nullptr;
   LogPanel* log_panel_ = nullptr;
   ParametersPanel* parameters_panel_ = nullptr;
-  QDockWidget* image_dock_ = nullptr;
-  QDockWidget* parameters_dock_ = nullptr;
-  QDockWidget* log_dock_ = nullptr;
+  QPlainTextEdit* notes_ = nullptr;
+  std::vector<QDockWidget*> docks_;  // in the View menu's order
   QLabel* stage_label_ = nullptr;
   QProgressBar* progress_ = nullptr;
-  QDockWidget* layers_dock_ = nullptr;
-  QDockWidget* site_dock_ = nullptr;
-  QLabel* legend_ = nullptr;
-  QLabel* inspector_ = nullptr;
-  QLabel* site_label_ = nullptr;
-  QDoubleSpinBox* interest_box_[3] = {nullptr, nullptr, nullptr};
   QToolButton* cancel_button_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   Timeline* timeline_ = nullptr;
-  QUndoStack* undo_stack_ = nullptr;
+  ReplayController* replay_ = nullptr;
+  WorkspaceController* workspace_ = nullptr;
   QString session_folder_;
   std::optional<Session> session_;
-  // The worker and its thread: runs are queued to it; results come back as queued signals.
-  QThread worker_thread_;
-  PipelineWorker* worker_ = nullptr;
-  int generation_ = 0;
-  CancelToken cancel_;
-  bool running_ = false;
-  FrameCache cache_;
-  int processed_ = 0;  // frames 0 .. processed_ - 1 reported by the current run (or before it)
-  int current_options_from_ = 0;  // the frames before it were processed with earlier options
-  std::shared_ptr<const FieldSnapshot> field_;
-  std::optional<Eigen::Vector3d> interest_m_;
   std::optional<LandingSite> site_;
-  std::shared_ptr<const RunOutcome> last_result_;
-  QDockWidget* notes_dock_ = nullptr;
-  QPlainTextEdit* notes_ = nullptr;
-  QTimer* autosave_timer_ = nullptr;
-  QTimer* display_timer_ = nullptr;
-  // Results waiting for the display timer (see UpdateViewsOnce).
-  int display_target_ = -1;  // the frame to show; -1: none
-  std::shared_ptr<const FieldSnapshot> pending_field_;
-  std::deque<std::shared_ptr<const SceneSnapshot>> pending_scenes_;
-  std::shared_ptr<const RunOutcome> pending_result_;
-  struct PendingCamera {  // the shown frame's camera, for the 3D view's frustum
-    Pose world_from_camera;
-    double focal_px;
-    int width, height;
-  };
-  std::optional<PendingCamera> pending_camera_;
-  std::optional<std::pair<double, QString>> pending_progress_;  // fraction, stage
-  bool dirty_ = false;
-  bool applying_workspace_ = false;  // options applied from a workspace: no re-run, no edit
-  std::function<bool(const QString&)> recovery_prompt_;
-  std::function<CloseAnswer()> close_prompt_;
 };
 
 }  // namespace perch::ui

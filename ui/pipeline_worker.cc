@@ -10,9 +10,15 @@
 #include <string>
 
 #include "engine/core/log.h"
+#include "engine/session/importers.h"
 
 namespace perch::ui {
 namespace {
+
+std::function<void(int)>& FrameFault() {
+  static std::function<void(int)> fault;
+  return fault;
+}
 
 // The observer of one run: copies each frame into a FrameRecord and forwards the field and the
 // scene as they are published.
@@ -21,6 +27,7 @@ class WorkerObserver : public PipelineObserver {
   WorkerObserver(PipelineWorker* worker, const RunRequest& request) : worker_(worker), request_(request) {}
 
   void OnFrame(const FrameResult& frame) override {
+    if (FrameFault()) FrameFault()(frame.index);
     emit worker_->FrameProcessed(request_.generation, MakeFrameRecord(frame, request_.options.mission.ground_level_m));
   }
   void OnField(std::shared_ptr<const FieldSnapshot> field) override {
@@ -59,6 +66,8 @@ void LowerThisThreadsPriority() {
 
 PipelineWorker::PipelineWorker(QObject* parent) : QObject(parent) { RegisterWorkerTypes(); }
 
+void PipelineWorker::SetFrameFaultForTesting(std::function<void(int)> fault) { FrameFault() = std::move(fault); }
+
 void PipelineWorker::Run(const RunRequest& request) {
   LowerThisThreadsPriority();
   auto outcome = std::make_shared<RunOutcome>();
@@ -77,9 +86,64 @@ void PipelineWorker::Run(const RunRequest& request) {
   emit Finished(outcome);
 }
 
+namespace {
+
+// Forwards a job's progress under its generation.
+class JobProgress : public ProgressObserver {
+ public:
+  JobProgress(PipelineWorker* worker, int generation) : worker_(worker), generation_(generation) {}
+  void OnProgress(double fraction, std::string_view stage) override {
+    emit worker_->Progress(generation_, fraction, QString::fromUtf8(stage.data(), static_cast<int>(stage.size())),
+                           clock_.SecondsLeft(fraction));
+  }
+
+ private:
+  PipelineWorker* worker_;
+  int generation_;
+  EtaClock clock_;
+};
+
+Status MakeSession(const SessionJob& job, ProgressObserver* progress) {
+  if (job.kind == SessionJob::Kind::kSimulate) {
+    std::string path;
+    sim::Scenario scenario;
+    Status s = sim::FindScenarioFile(job.scenario, sim::DefaultScenarioDirs(), &path);
+    if (s.ok()) s = sim::LoadScenario(path, &scenario);
+    if (s.ok()) s = sim::SimulateSession(scenario, job.simulate, job.out, false, progress, job.cancel);
+    return s;
+  }
+  ImportSummary summary;
+  const ImportControl control{progress, job.cancel};
+  if (job.kind == SessionJob::Kind::kImportEuroc) {
+    EurocImportOptions options;
+    options.control = control;
+    return ImportEuroc(job.source, job.out, options, &summary);
+  }
+  ImageImportOptions options;
+  options.control = control;
+  const Status s = ImportGeotaggedImages(job.source, job.out, options, &summary);
+  for (const std::string& w : summary.warnings) PERCH_LOG(kWarning, "import") << job.out << ": " << w;
+  return s;
+}
+
+}  // namespace
+
+void PipelineWorker::RunJob(const SessionJob& job) {
+  JobProgress progress(this, job.generation);
+  Status s;
+  try {
+    s = MakeSession(job, &progress);
+  } catch (const std::exception& e) {
+    s = Internal(std::string("stopped on an unexpected error: ") + e.what());
+  }
+  emit JobFinished(job.generation, s.ok(), s.code() == StatusCode::kCancelled, QString::fromStdString(s.message()),
+                   QString::fromStdString(job.out));
+}
+
 void RegisterWorkerTypes() {
   static const bool registered = [] {
     qRegisterMetaType<RunRequest>();
+    qRegisterMetaType<SessionJob>();
     qRegisterMetaType<std::shared_ptr<const FrameRecord>>();
     qRegisterMetaType<std::shared_ptr<const FieldSnapshot>>();
     qRegisterMetaType<std::shared_ptr<const SceneSnapshot>>();

@@ -1,6 +1,6 @@
-// PipelineWorker: runs the engine's Pipeline over a session on its own QThread and re-emits what
-// the observer sees as queued signals (design.md: the GUI only observes the engine, and never
-// waits on it). Each run copies its options in at the start; its cancel token may be set from any thread.
+// PipelineWorker: runs the engine on its own QThread — the Pipeline over a session, and the jobs
+// that make a session (simulate, import) — and re-emits what it reports as queued signals
+// (design.md: the GUI only observes the engine, and never waits on it). Each run copies its options in at the start; its cancel token may be set from any thread.
 // Everything a signal carries is immutable and shared, so the GUI thread reads it while the
 // worker goes on.
 //
@@ -11,6 +11,7 @@
 //   request.cancel.Cancel();  // from any thread
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "engine/core/cancel.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/session.h"
+#include "engine/sim/simulator.h"
 #include "ui/frame_record.h"
 
 namespace perch::ui {
@@ -34,6 +36,18 @@ struct RunRequest {
   PipelineOptions options;
   int generation = 0;  // echoed in every signal, so results of an abandoned run can be told apart
   CancelToken cancel;  // the caller keeps a copy: Cancel() on it stops the run at its next frame
+};
+
+// A session to make on the worker: File > New Simulated Session, File > Import.
+struct SessionJob {
+  enum class Kind { kSimulate, kImportEuroc, kImportImages };
+  Kind kind = Kind::kSimulate;
+  std::string scenario;  // kSimulate: a scenario name or file (sim::DefaultScenarioDirs)
+  sim::SimulateOptions simulate;
+  std::string source;  // the imports: the EuRoC mav0 folder, or the folder of photos
+  std::string out;     // the session folder to write (refused when it exists)
+  int generation = 0;
+  CancelToken cancel;
 };
 
 // A run as the window learns of it at its end: the engine's result (kept after the run: the
@@ -49,12 +63,18 @@ class PipelineWorker : public QObject {
 
  public:
   explicit PipelineWorker(QObject* parent = nullptr);
+  // For tests of what the window does when a run fails unexpectedly: called (on the worker's
+  // thread) with each processed frame's index; whatever it throws ends the run as an engine bug
+  // would. Empty: nothing (the default).
+  static void SetFrameFaultForTesting(std::function<void(int frame)> fault);
 
  public slots:
   // On the worker's thread. Emits per frame FrameProcessed and Progress, SceneUpdated every
   // Pipeline::kSnapshotFrames mapped frames, FieldUpdated as often once the field exists (its
   // kernel fitted), and Finished once.
   void Run(const perch::ui::RunRequest& request);
+  // Makes the job's session (progress as for a run, under the job's generation), then JobFinished.
+  void RunJob(const perch::ui::SessionJob& job);
 
  signals:
   void FrameProcessed(int generation, std::shared_ptr<const perch::ui::FrameRecord> record);
@@ -63,6 +83,8 @@ class PipelineWorker : public QObject {
   // `fraction` in [0, 1], `eta_s` the seconds left at the run's pace so far (negative: unknown).
   void Progress(int generation, double fraction, const QString& stage, double eta_s);
   void Finished(std::shared_ptr<const perch::ui::RunOutcome> outcome);
+  // `folder`: the session written (ok); `message`: why not (cancelled: "cancelled").
+  void JobFinished(int generation, bool ok, bool cancelled, const QString& message, const QString& folder);
 };
 
 // Registers the signal types for queued connections (once, before the first run).
@@ -71,6 +93,7 @@ void RegisterWorkerTypes();
 }  // namespace perch::ui
 
 Q_DECLARE_METATYPE(perch::ui::RunRequest)
+Q_DECLARE_METATYPE(perch::ui::SessionJob)
 Q_DECLARE_METATYPE(std::shared_ptr<const perch::ui::FrameRecord>)
 Q_DECLARE_METATYPE(std::shared_ptr<const perch::FieldSnapshot>)
 Q_DECLARE_METATYPE(std::shared_ptr<const perch::SceneSnapshot>)

@@ -218,8 +218,11 @@ void Timeline::UpdateControls() {
   const double t = has ? times_s_[current_] : 0;
   scrubber_->setValue(static_cast<int>(std::lround(t * kScrubberStepsPerS)));
   time_box_->setValue(t);
-  position_->setText(has ? tr("frame %1 / %2 · %3 processed").arg(current_ + 1).arg(frame_count()).arg(processed_)
-                         : tr("no session"));
+  // Frames numbered from 0, as the session's images and the reports number them.
+  const QString position = tr("frame %1 of 0–%2").arg(current_).arg(frame_count() - 1);
+  position_->setText(!has                          ? tr("no session")
+                     : processed_ < frame_count() ? position + tr(" · %1 processed").arg(processed_)
+                                                  : position);
 }
 
 void Timeline::UpdateIcons() {

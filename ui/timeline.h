@@ -1,6 +1,6 @@
 // The timeline: play, pause, one frame back and forward, playback speed (0.25x to 8x of the
 // flight's own time), a scrubber by time and a jump to a time. It owns the current frame, which
-// drives every view; playback never runs ahead of the frames the worker has processed (it waits
+// drives every view (frames numbered from 0, as everywhere in Perch); playback never runs ahead of the frames the worker has processed (it waits
 // at the frontier and goes on as results arrive).
 //
 //   timeline->SetFrameTimes(times_s);

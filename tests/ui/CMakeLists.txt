@@ -55,3 +55,12 @@ perch_gui_test(replay_window_test SOURCES replay_window_test.cc gui_test_main.cc
 target_compile_definitions(replay_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
   PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")
+
+perch_gui_test(run_and_jobs_test SOURCES run_and_jobs_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim Qt6::Test nlohmann_json::nlohmann_json)
+target_compile_definitions(run_and_jobs_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions"
+  PERCH_CLI_PATH="$<TARGET_FILE:perch>"
+  PERCH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(run_and_jobs_test perch)

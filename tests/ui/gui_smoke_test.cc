@@ -95,11 +95,12 @@ TEST(GuiSmokeTest, ReplayScreenshotShowsTheReconstruction) {
   const std::string png = dir.File("replayed.png");
   std::string output;
   // --frame: the image dock shows that frame at the end (a frame that does not exist: refused).
-  for (const char* bad : {"0", "61", "x"}) {
+  // Frames are numbered from 0, as perch replay --first-frame and the reports number them.
+  for (const char* bad : {"-1", "60", "x"}) {
     EXPECT_EQ(RunGui(session + " --replay --frame " + bad + " --screenshot " + png, &output), 2) << bad;
     EXPECT_NE(output.find(std::string("--frame ") + bad + ": "), std::string::npos) << output;
   }
-  EXPECT_NE(output.find("the session has frames 1 to 60"), std::string::npos) << output;
+  EXPECT_NE(output.find("the session has frames 0 to 59"), std::string::npos) << output;
   EXPECT_FALSE(std::filesystem::exists(png));
   ASSERT_EQ(RunGui(session + " --replay --frame 30 --screenshot " + png, &output), 0) << output;
   QImage image(QString::fromStdString(png));

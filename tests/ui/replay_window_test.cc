@@ -23,6 +23,7 @@
 #include "engine/session/session.h"
 #include "engine/sim/simulator.h"
 #include "tests/support/temp_dir.h"
+#include "tests/ui/gui_sessions.h"
 #include "ui/image_view.h"
 #include "ui/main_window.h"
 #include "ui/parameters_panel.h"
@@ -40,33 +41,6 @@ namespace fs = std::filesystem;
 constexpr int kReplayTimeoutMs = 240000;  // a 120-frame building flight takes some 15 s here
 constexpr qint64 kStallBoundMs = 100;  // issue 7: the longest stall of the GUI thread during a replay
 constexpr qint64 kAfterGuardMs = 300;  // after it, while the cloud is filled in (see TheGuiThread…)
-
-// A short building flight (120 frames: the field has candidates by its end), simulated once into
-// the build tree and shared by the tests of this program (CTest runs GUI tests one at a time).
-const std::string& BuildingSession() {
-  static const std::string folder = [] {
-    const fs::path target = fs::path(PERCH_TEST_CACHE_DIR) / "building-120";
-    // Reused when an earlier run of this build's schema made it (an older one lacks the vehicle).
-    ValidationReport cached;
-    const std::optional<Session> existing =
-        fs::exists(target / "session.json") ? LoadSession(target.string(), &cached) : std::nullopt;
-    if (existing && existing->schema_version == kSessionSchemaVersion) return target.string();
-    std::string path;
-    EXPECT_TRUE(sim::FindScenarioFile("building", {PERCH_SCENARIO_DIR}, &path).ok());
-    sim::Scenario scenario;
-    EXPECT_TRUE(sim::LoadScenario(path, &scenario).ok());
-    sim::SimulateOptions options;
-    options.frames = 120;
-    const fs::path staging = target.string() + ".staging";
-    fs::remove_all(staging);
-    fs::create_directories(target.parent_path());
-    EXPECT_TRUE(sim::SimulateSession(scenario, options, staging.string(), true, nullptr, CancelToken()).ok());
-    fs::remove_all(target);
-    fs::rename(staging, target);  // whole or not at all
-    return target.string();
-  }();
-  return folder;
-}
 
 // A session folder of its own (a symlink to the shared one), so the workspace files written
 // beside it stay in the test's temporary folder.
@@ -207,7 +181,9 @@ TEST_F(ReplayWindowTest, PlaybackWaitsAtTheProcessedFrontier) {
 }
 
 TEST_F(ReplayWindowTest, AClickPlacesTheInterestPointAndTheSiteFollows) {
-  Open(BuildingSession());
+  // It edits the workspace: a session folder of its own, so its autosave stays in the test's folder.
+  testing::TempDir dir;
+  Open(PrivateSession(dir));
   ReplayToTheEnd();
   VtkView* view = window_->scene_view();
   view->TopView();
@@ -236,7 +212,9 @@ TEST_F(ReplayWindowTest, AClickPlacesTheInterestPointAndTheSiteFollows) {
 }
 
 TEST_F(ReplayWindowTest, InterestPointEditsUndoAndRedo) {
-  Open(BuildingSession());
+  // It edits the workspace: a session folder of its own, so its autosave stays in the test's folder.
+  testing::TempDir dir;
+  Open(PrivateSession(dir));
   ReplayToTheEnd();
   const std::optional<Eigen::Vector3d> suggested = window_->interest_point();
   ASSERT_TRUE(suggested.has_value());
@@ -306,7 +284,9 @@ TEST_F(ReplayWindowTest, TheGuiSiteIsTheReplaySite) {
 // on: the frames before it keep their results, the later ones are processed again, and the
 // site is what the engine finds over the same frames (`perch replay --first-frame`).
 TEST_F(ReplayWindowTest, ApplyingOptionsReRunsFromTheCurrentFrame) {
-  Open(BuildingSession());
+  // It edits the workspace: a session folder of its own, so its autosave stays in the test's folder.
+  testing::TempDir dir;
+  Open(PrivateSession(dir));
   ReplayToTheEnd();
   const int frames = static_cast<int>(window_->session()->frames.size());
   const int from = 70;
