@@ -22,6 +22,7 @@ struct FieldEvaluator::Impl {
   sim::Scenario scenario;
   std::unique_ptr<sim::SafeMap> safe;
   double tolerance_m = 0;
+  bool differs_from_stored_masks = false;
 };
 
 FieldEvaluator::FieldEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -39,9 +40,14 @@ Status FieldEvaluator::Create(const Session& session, double vehicle_radius_m, s
   impl->safe = std::make_unique<sim::SafeMap>(impl->scenario.scene, vehicle_radius_m, gt.ground_cutoff_m,
                                               gt.planarity_tolerance_m);
   impl->tolerance_m = gt.planarity_tolerance_m;
+  impl->differs_from_stored_masks = std::abs(vehicle_radius_m - gt.vehicle_radius_m) > 1e-9;
   out->reset(new FieldEvaluator(std::move(impl)));
   return Status::Ok();
 }
+
+bool FieldEvaluator::IsSafe(const Eigen::Vector3d& point_m) const { return impl_->safe->IsSafe(point_m); }
+
+bool FieldEvaluator::differs_from_stored_masks() const { return impl_->differs_from_stored_masks; }
 
 FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const {
   FieldEvaluation e;

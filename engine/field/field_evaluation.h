@@ -36,6 +36,10 @@ class FieldEvaluator {
   static Status Create(const Session& session, double vehicle_radius_m, std::unique_ptr<FieldEvaluator>* out);
   ~FieldEvaluator();
   FieldEvaluation Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const;
+  // Whether a surface point is truly safe for the evaluator's vehicle.
+  bool IsSafe(const Eigen::Vector3d& point_m) const;
+  // The vehicle radius the truth's stored masks were made for differs from this evaluator's.
+  bool differs_from_stored_masks() const;
 
  private:
   struct Impl;

@@ -63,6 +63,15 @@ struct Pipeline::Run {
         field_builder(o.field),
         scene(std::make_shared<SceneModel>(o.scene)),
         cloud(std::make_shared<PointCloudAccumulator>(o.stereo.cloud_voxel_m)) {
+    // The truth judges the run's vehicle: made for another radius, its stored masks are made
+    // again from the scene for this one.
+    const Status truth_status = FieldEvaluator::Create(*session, o.vehicle.radius_m, &field_truth);
+    if (!truth_status.ok()) {
+      PERCH_LOG(kWarning, "pipeline") << "no evaluation against the scene: " << truth_status.message();
+    } else if (field_truth && field_truth->differs_from_stored_masks()) {
+      const FieldEvaluator* judge = field_truth.get();
+      truth.SetSafeTest([judge](const Eigen::Vector3d& p) { return judge->IsSafe(p); });
+    }
     // The truth's own cut-off separates rooftop from ground when judging the maps.
     if (session->ground_truth) landing_evaluator.emplace(*session, &truth, session->ground_truth->ground_cutoff_m);
     if (observer && observer->wants_scene()) display.emplace();
@@ -74,6 +83,7 @@ struct Pipeline::Run {
   ScopedThreadCount threads;
   StereoFrontEnd front;
   GroundTruthImages truth;
+  std::unique_ptr<FieldEvaluator> field_truth;  // the scene's safe map for the run's vehicle; null without
   StereoEvaluator stereo_evaluator;
   std::optional<LandingEvaluator> landing_evaluator;
   LandingMapper mapper;
@@ -322,13 +332,7 @@ Status Pipeline::Finish(RunResult* result) {
   }
   report.field = SummariseField(field.get(), run.field_builder, std::move(candidates), std::move(site),
                                 options_.mission.interest_point_m);
-  std::unique_ptr<FieldEvaluator> truth;
-  const Status truth_status = FieldEvaluator::Create(*run.session, options_.vehicle.radius_m, &truth);
-  if (!truth_status.ok()) {
-    PERCH_LOG(kWarning, "field") << "no evaluation of the candidates: " << truth_status.message();
-  } else if (truth && field) {
-    report.field.evaluation = truth->Evaluate(*field, report.field.candidates);
-  }
+  if (run.field_truth && field) report.field.evaluation = run.field_truth->Evaluate(*field, report.field.candidates);
   report.field.scene_voxels = run.scene->occupied_voxels();
   report.cloud_points = run.cloud->size();
   result->report = std::move(report);
@@ -336,7 +340,7 @@ Status Pipeline::Finish(RunResult* result) {
   result->cloud = std::move(run.cloud);
   result->field = std::move(field);
   result->scene = std::move(run.scene);
-  result->truth = std::move(truth);
+  result->truth = std::move(run.field_truth);
   run_.reset();
   return Status::Ok();
 }

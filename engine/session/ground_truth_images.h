@@ -2,13 +2,20 @@
 // landing-safe mask PNG), read on first use and kept for the most recent frames, so that the
 // evaluators that judge one stereo pair read each file once between them.
 //
+// The stored masks are made for the vehicle the truth was made for. A run for another vehicle
+// sets a safe test (the scene's safe map for its radius): the masks are then made from the true
+// depth and pose, a pixel safe where its true world point is (what the renderer tests too).
+//
 //   GroundTruthImages truth(session);
 //   cv::Mat depth = truth.Depth(pair.reference);  // empty (and logged) when unreadable
 #pragma once
 
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <string>
+
+#include <Eigen/Core>
 
 #include <opencv2/core.hpp>
 
@@ -25,6 +32,13 @@ class GroundTruthImages {
   cv::Mat Depth(int frame) { return Get(frame).depth; }
   // CV_8UC1, non-zero where the pixel sees a safe landing point.
   cv::Mat SafeMask(int frame) { return Get(frame).safe; }
+  // Whether a true world point (m) is safe: the masks are made with it instead of read (before
+  // the first frame is asked for).
+  using SafeTest = std::function<bool(const Eigen::Vector3d& world_m)>;
+  void SetSafeTest(SafeTest test) {
+    safe_test_ = std::move(test);
+    entries_.clear();
+  }
 
  private:
   struct Entry {
@@ -33,8 +47,12 @@ class GroundTruthImages {
   };
   const Entry& Get(int frame);
 
+  // The mask of frame `frame` from its depth: each pixel's true world point through safe_test_.
+  cv::Mat MaskFromDepth(int frame, const cv::Mat& depth) const;
+
   const Session& session_;
   std::size_t capacity_;
+  SafeTest safe_test_;
   std::deque<Entry> entries_;
 };
 

@@ -14,8 +14,10 @@
 
 #include "engine/core/log.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/session/ground_truth_images.h"
 #include "engine/session/image_io.h"
 #include "engine/sim/simulator.h"
+#include "tests/replay/box_flights.h"
 #include "tests/support/temp_dir.h"
 
 namespace perch {
@@ -26,16 +28,7 @@ class FrameLoopTest : public ::testing::Test {
   static void SetUpTestSuite() {
     SetLogLevel(LogLevel::kError);
     dir_ = new testing::TempDir;
-    std::string path;
-    ASSERT_TRUE(sim::FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok());
-    sim::Scenario box;
-    ASSERT_TRUE(sim::LoadScenario(path, &box).ok());
-    sim::SimulateOptions options;
-    options.frames = 90;  // the middle of the pass: 3 s around the box
-    options.seed = 3;
-    options.position_noise_m = 0;  // exact poses: 3 s are too short for the scale to settle, and the
-    options.rotation_noise_deg = 0;  // field is to hold candidates by the end
-    ASSERT_TRUE(sim::SimulateSession(box, options, dir_->File("box"), false, nullptr, CancelToken()).ok());
+    testing::SimulateBoxFlight(dir_->File("box"), /*exact_poses=*/true);  // the field holds candidates by its end
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -210,6 +203,40 @@ TEST_F(FrameLoopTest, TheTruthJudgesTheRunsVehicle) {
   const double small_area = small->Evaluate(empty, {}).safe_roof_area_m2;
   const double large_area = large->Evaluate(empty, {}).safe_roof_area_m2;
   EXPECT_LT(large_area, 0.8 * small_area) << small_area << " / " << large_area;
+}
+
+// The truth's stored masks are made for its own vehicle; a run for another makes them again from
+// the true depth and pose: for the truth's own radius that gives the stored masks back (but for
+// pixels on a cell's edge), for a larger vehicle less safe area.
+TEST_F(FrameLoopTest, SafeMasksAreMadeAgainForAnotherVehicle) {
+  const Session session = LoadBox();
+  std::unique_ptr<FieldEvaluator> same, larger;
+  ASSERT_TRUE(FieldEvaluator::Create(session, session.ground_truth->vehicle_radius_m, &same).ok());
+  ASSERT_TRUE(FieldEvaluator::Create(session, 2 * session.ground_truth->vehicle_radius_m, &larger).ok());
+  EXPECT_FALSE(same->differs_from_stored_masks());
+  EXPECT_TRUE(larger->differs_from_stored_masks());
+  GroundTruthImages stored(session), remade(session), for_larger(session);
+  remade.SetSafeTest([&](const Eigen::Vector3d& p) { return same->IsSafe(p); });
+  for_larger.SetSafeTest([&](const Eigen::Vector3d& p) { return larger->IsSafe(p); });
+  const int frame = 45;  // over the box
+  const cv::Mat a = stored.SafeMask(frame), b = remade.SafeMask(frame), c = for_larger.SafeMask(frame);
+  ASSERT_FALSE(a.empty() || b.empty() || c.empty());
+  const int safe = cv::countNonZero(a);
+  ASSERT_GT(safe, 1000) << "the box top in view";
+  cv::Mat differ;
+  cv::compare(a, b, differ, cv::CMP_NE);
+  EXPECT_LE(cv::countNonZero(differ), safe / 200) << "made again: the stored mask";
+  EXPECT_LT(cv::countNonZero(c), 0.8 * safe);
+  // A run for the larger vehicle is judged on the larger vehicle's truth.
+  PipelineOptions options = BoxOptions(session);
+  options.vehicle.radius_m = 2 * session.ground_truth->vehicle_radius_m;
+  RunResult result;
+  ASSERT_TRUE(Pipeline(options).Replay(session, nullptr, CancelToken(), &result).ok());
+  ASSERT_TRUE(result.report.evaluation.has_ground_truth);
+  EXPECT_LE(result.report.evaluation.fp_rate, 0.0005);
+  RunResult own;
+  ASSERT_TRUE(Pipeline(BoxOptions(session)).Replay(session, nullptr, CancelToken(), &own).ok());
+  EXPECT_LT(result.report.field.evaluation.safe_roof_area_m2, 0.8 * own.report.field.evaluation.safe_roof_area_m2);
 }
 
 }  // namespace

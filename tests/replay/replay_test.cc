@@ -11,6 +11,7 @@
 #include "engine/core/log.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/sim/simulator.h"
+#include "tests/replay/box_flights.h"
 #include "tests/support/temp_dir.h"
 
 namespace perch {
@@ -21,19 +22,10 @@ class ReplayTest : public ::testing::Test {
   static void SetUpTestSuite() {
     SetLogLevel(LogLevel::kWarning);
     dir_ = new testing::TempDir;
-    std::string path;
-    ASSERT_TRUE(sim::FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok());
-    sim::Scenario box;
-    ASSERT_TRUE(sim::LoadScenario(path, &box).ok());
-    sim::SimulateOptions options;
-    options.frames = 90;  // the middle of the pass: 3 s around the box
-    options.seed = 3;
-    ASSERT_TRUE(sim::SimulateSession(box, options, dir_->File("box"), false, nullptr, CancelToken()).ok());
+    testing::SimulateBoxFlight(dir_->File("box"), /*exact_poses=*/false);
     // The same flight with exact estimator poses: the landing maps judged apart from the scale,
     // which 3 s of flight are too short to settle (the stereo test above holds it).
-    options.position_noise_m = 0;
-    options.rotation_noise_deg = 0;
-    ASSERT_TRUE(sim::SimulateSession(box, options, dir_->File("box-exact"), false, nullptr, CancelToken()).ok());
+    testing::SimulateBoxFlight(dir_->File("box-exact"), /*exact_poses=*/true);
   }
   static void TearDownTestSuite() { delete dir_; }
   static testing::TempDir* dir_;
