@@ -35,7 +35,7 @@ int DumpDefaults(const std::string& path) {
 
 int Check(const std::string& path) {
   PipelineOptions options;
-  const Status s = ReadOptionsFile(path, &options);
+  const Status s = ReadPipelineOptionsFile(path, &options);
   if (!s.ok()) {
     std::cerr << s.message() << "\n";  // every line already starts with the file name
     return kExitFailure;

@@ -78,7 +78,7 @@ class MapWriter {
 bool ResolveOptions(const ReplayArgs& args, const Session& session, PipelineOptions* options) {
   *options = OptionsForSession(session);
   if (!args.options_file.empty()) {
-    const Status s = ReadOptionsFile(args.options_file, options);
+    const Status s = ReadPipelineOptionsFile(args.options_file, options);
     if (!s.ok()) {
       std::cerr << s.message() << "\n";
       return false;

@@ -297,7 +297,7 @@ void ParametersPanel::LoadFromFile() {
                                                     tr("Perch options (*.json)"));
   if (path.isEmpty()) return;
   PipelineOptions loaded = defaults_;  // the precedence rule: the file's keys over the session's
-  const Status s = ReadOptionsFile(path.toStdString(), &loaded);
+  const Status s = ReadPipelineOptionsFile(path.toStdString(), &loaded);
   if (!s.ok()) {
     ShowError(QString::fromStdString(s.message()));
     return;

@@ -33,6 +33,28 @@ bool PipelineOptions::Check(std::string* error) const {
          section("scene", scene);
 }
 
+namespace {
+// Keys an older build's options.json held that live elsewhere now (the vehicle and the mission
+// have sections of their own).
+constexpr std::pair<const char*, const char*> kMovedKeys[] = {
+    {"landing.vehicle_radius_m", "vehicle.radius_m"},
+    {"landing.ground_cutoff_m", "mission.ground_cutoff_m"},
+    {"stereo.ground_level_m", "mission.ground_level_m"},
+    {"stereo.target_depth_accuracy_m", "mission.depth_accuracy_m"},
+};
+}  // namespace
+
+Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options) {
+  const Status s = ReadOptionsFile(path, options);
+  if (s.ok()) return s;
+  std::string message = s.message();
+  for (const auto& [old_key, new_key] : kMovedKeys) {
+    if (message.find(std::string(old_key) + ": unknown key") == std::string::npos) continue;
+    message += "\n" + path + ": " + old_key + " is " + new_key + " since options of this build (rename it)";
+  }
+  return Status(s.code(), message);
+}
+
 void ApplySessionSuggestions(const Session& session, PipelineOptions* options) {
   if (session.vehicle) options->vehicle = *session.vehicle;
   session.mission.ApplyTo(&options->mission);

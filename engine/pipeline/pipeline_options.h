@@ -51,6 +51,10 @@ struct PipelineOptions {
   bool Check(std::string* error) const;
 };
 
+// ReadOptionsFile for PipelineOptions, whose failure names the new home of a key an older build
+// kept elsewhere (landing.vehicle_radius_m is vehicle.radius_m now, and so on).
+Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options);
+
 // The built-in defaults with what `session` says applied: its vehicle (when it carries one) and
 // its mission suggestions.
 PipelineOptions OptionsForSession(const Session& session);

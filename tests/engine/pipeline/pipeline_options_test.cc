@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include "tests/support/temp_dir.h"
+
 namespace perch {
 namespace {
 
@@ -89,6 +91,20 @@ TEST(PipelineOptionsTest, TheSessionOverridesTheDefaultsAndAFileOverridesTheSess
   EXPECT_EQ(options.vehicle.radius_m, 0.35);
   // A session without a vehicle leaves the default one.
   EXPECT_EQ(OptionsForSession(Session{}).vehicle.radius_m, VehicleOptions{}.radius_m);
+}
+
+// An older build's options file: the keys that moved are refused (unknown keys are errors) with
+// where they live now.
+TEST(PipelineOptionsTest, AnOlderFilesMovedKeysAreNamedWithTheirNewHome) {
+  testing::TempDir dir;
+  const std::string file = dir.Write("old.json", R"({"landing": {"vehicle_radius_m": 0.35}, "stereo": {"ground_level_m": 0}})");
+  PipelineOptions options;
+  const Status s = ReadPipelineOptionsFile(file, &options);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("landing.vehicle_radius_m: unknown key"));
+  EXPECT_THAT(s.message(), HasSubstr(file + ": landing.vehicle_radius_m is vehicle.radius_m"));
+  EXPECT_THAT(s.message(), HasSubstr("stereo.ground_level_m is mission.ground_level_m"));
+  EXPECT_EQ(options.vehicle.radius_m, VehicleOptions{}.radius_m);  // untouched
 }
 
 }  // namespace
