@@ -64,6 +64,7 @@ struct VtkView::Impl {
   bool dragged = false;
   bool camera_moved = false;  // by the analyst (a drag or the wheel) since the last fit
   int frames_rendered = 0;
+  VehicleOptions vehicle;  // the one the layers were last shown
 };
 
 // The native window VTK draws in. Its mouse and wheel events go to the VtkView's handlers (the
@@ -224,7 +225,10 @@ void VtkView::ShowCamera(const Pose& world_from_camera, double focal_px, int wid
   RequestRender();
 }
 
+const VehicleOptions& VtkView::vehicle() const { return impl_->vehicle; }
+
 void VtkView::ShowVehicle(const VehicleOptions& vehicle) {
+  impl_->vehicle = vehicle;
   for (const auto& layer : impl_->layers) layer->OnVehicle(vehicle);
   RequestRender();
 }

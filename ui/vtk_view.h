@@ -84,8 +84,9 @@ class VtkView : public QWidget {
   void ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
   // The current frame's camera as a frustum (`focal_px`, `width` x `height` of its image).
   void ShowCamera(const Pose& world_from_camera, double focal_px, int width, int height);
-  // The run's vehicle (the site is drawn as its footprint).
+  // The run's vehicle (the site is drawn as its footprint), and the one shown.
   void ShowVehicle(const VehicleOptions& vehicle);
+  const VehicleOptions& vehicle() const;
   // While a replay runs the cloud is drawn coarse (as while anything changes); when it has
   // ended it is filled in once the view is still.
   void SetReplayRunning(bool running);

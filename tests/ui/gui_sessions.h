@@ -11,6 +11,7 @@
 #include "engine/core/cancel.h"
 #include "engine/session/session.h"
 #include "engine/sim/simulator.h"
+#include "tests/support/temp_dir.h"
 
 namespace perch::ui {
 
@@ -45,6 +46,15 @@ inline const std::string& BuildingSession() {
     return target.string();
   }();
   return folder;
+}
+
+// A session folder of its own (a symlink to the shared one), so the workspace files written
+// beside it stay in the test's temporary folder.
+inline std::string PrivateSession(const testing::TempDir& dir) {
+  namespace fs = std::filesystem;
+  const std::string link = dir.File("building");
+  fs::create_directory_symlink(fs::absolute(BuildingSession()), link);
+  return link;
 }
 
 }  // namespace perch::ui

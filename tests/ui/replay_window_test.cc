@@ -42,13 +42,6 @@ constexpr int kReplayTimeoutMs = 240000;  // a 120-frame building flight takes s
 constexpr qint64 kStallBoundMs = 100;  // issue 7: the longest stall of the GUI thread during a replay
 constexpr qint64 kAfterGuardMs = 300;  // after it, while the cloud is filled in (see TheGuiThread…)
 
-// A session folder of its own (a symlink to the shared one), so the workspace files written
-// beside it stay in the test's temporary folder.
-std::string PrivateSession(const testing::TempDir& dir) {
-  const std::string link = dir.File("building");
-  fs::create_directory_symlink(fs::absolute(BuildingSession()), link);
-  return link;
-}
 
 // Pixels whose red, green and blue differ: the landing map's colours over the grey image.
 int CountColouredPixels(const QImage& image) {

@@ -24,6 +24,7 @@
 #include "tests/support/temp_dir.h"
 #include "tests/ui/gui_sessions.h"
 #include "ui/main_window.h"
+#include "ui/parameters_panel.h"
 #include "ui/pipeline_worker.h"
 #include "ui/vtk_view.h"
 
@@ -187,6 +188,24 @@ TEST_F(RunAndJobsTest, TheLayersDockListsTheViewsLayersWithTheirControls) {
   // Each layer's controls, named by layer and key.
   EXPECT_NE(window_->findChild<QDoubleSpinBox*>("cloud.point_size_px"), nullptr);
   EXPECT_NE(window_->findChild<QDoubleSpinBox*>("field.floor"), nullptr);
+}
+
+// The vehicle's radius has one home, the run's options: the session's vehicle on opening, the
+// applied options' after a run; the 3D view draws the site as that footprint.
+TEST_F(RunAndJobsTest, TheSiteMarkerIsTheRunsVehicle) {
+  testing::TempDir dir;  // it edits the options: a session folder of its own
+  Open(PrivateSession(dir));
+  ASSERT_TRUE(window_->session()->vehicle.has_value());
+  EXPECT_EQ(window_->scene_view()->vehicle().radius_m, window_->session()->vehicle->radius_m);
+  EXPECT_EQ(window_->parameters_panel()->applied().vehicle.radius_m, window_->session()->vehicle->radius_m);
+  auto* radius = qobject_cast<QDoubleSpinBox*>(window_->parameters_panel()->EditorFor("vehicle.radius_m"));
+  ASSERT_NE(radius, nullptr);
+  radius->setValue(0.5);
+  QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
+  ASSERT_TRUE(window_->parameters_panel()->Apply());  // re-runs with the new vehicle
+  ASSERT_TRUE(finished.wait(kRunTimeoutMs));
+  EXPECT_EQ(window_->scene_view()->vehicle().radius_m, 0.5);
+  EXPECT_EQ(window_->last_result()->options.vehicle.radius_m, 0.5);
 }
 
 }  // namespace
