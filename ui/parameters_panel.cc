@@ -163,7 +163,7 @@ class EditorSync : public OptionsVisitor {
     }
   }
   // "x, y, z" or empty; text that is not three numbers leaves the value (Check cannot see it):
-  // the panel's Apply refuses it first (PointText).
+  // EditedOptions refuses it.
   void Field(const char* key, std::optional<Eigen::Vector3d>& value, const FieldSpec&) override {
     auto* edit = Editor<QLineEdit>(key);
     if (!edit) return;
@@ -302,6 +302,8 @@ void ParametersPanel::LoadFromFile() {
     ShowError(QString::fromStdString(s.message()));
     return;
   }
+  // The interest point is the analyst's (placed in the scene or the site dock), not the file's.
+  loaded.mission.interest_point_m = shown_.mission.interest_point_m;
   SetOptions(loaded);
   Apply();
 }
