@@ -59,14 +59,20 @@ void ReplayController::SetSession(const Session* session, const QString& folder)
   current_options_from_ = 0;
   field_.reset();
   last_result_.reset();
-  running_ = false;
+  if (running_) {  // the abandoned run's end is never announced: the views stop waiting for it
+    running_ = false;
+    view_->SetReplayRunning(false);
+    emit BusyChanged(false);
+    emit ProgressChanged(-1, {});
+  }
   view_->ClearCloud();
   view_->ShowField(std::make_shared<FieldSnapshot>());
 }
 
 bool ReplayController::Start(PipelineOptions options, int first_frame) {
   if (!session_) return false;
-  Cancel();
+  Cancel();  // a run, or a job making a session (abandoned: its end is dropped with its generation)
+  job_running_ = false;
   // Only from a frame the earlier runs reached: the ones before it must have their results.
   first_frame = std::max(0, std::min({first_frame, processed_, static_cast<int>(session_->frames.size()) - 1}));
   options.mission.first_frame = first_frame;

@@ -48,8 +48,9 @@ class ReplayController : public QObject {
 
   // A new session in the views; whatever an earlier session's run still sends is dropped.
   void SetSession(const Session* session, const QString& folder);
-  // Replays the session with `options` from `first_frame` on (a running replay is cancelled
-  // first): the frames before it keep what earlier runs found (clamped to the frames processed).
+  // Replays the session with `options` from `first_frame` on (a running replay or session job is
+  // cancelled first): the frames before it keep what earlier runs found (clamped to the frames
+  // processed).
   bool Start(PipelineOptions options, int first_frame);
   // Cancels the run or the job under way (it stops at its next frame).
   void Cancel();
