@@ -18,7 +18,6 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "engine/core/cancel.h"
-#include "engine/core/staged_folder.h"
 #include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/session/image_io.h"
@@ -119,7 +118,7 @@ int RunReplay(const ReplayArgs& args) {
   }
   PipelineOptions options;
   if (!ResolveOptions(args, *session, &options)) return kExitFailure;
-  auto out = StagedFolder::Begin(args.out, StagedFolder::kReplace, RunFolderReplaceable);
+  auto out = BeginRunFolder(args.out);
   if (!out.ok()) {
     std::cerr << "perch replay: " << out.status().message() << "\n";
     return kExitFailure;
@@ -152,8 +151,7 @@ int RunReplay(const ReplayArgs& args) {
     return kExitInterrupted;
   }
   if (s.ok() && maps) s = maps->status();
-  if (s.ok()) s = WriteRunOutputs(result, (*out)->staging());
-  if (s.ok()) s = (*out)->Commit();
+  if (s.ok()) s = CommitRunFolder(result, out->get());
   if (!s.ok()) {
     std::cerr << "perch replay: " << s.message() << "\n";
     return kExitFailure;

@@ -27,7 +27,6 @@
 #include "app/commands.h"
 #include "engine/core/cancel.h"
 #include "engine/core/file_util.h"
-#include "engine/core/staged_folder.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/sim/simulator.h"
 
@@ -162,7 +161,7 @@ Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel,
   const std::optional<Session> session = LoadSession(session_dir, &validation);
   if (!session) return InvalidArgument(session_dir + ": the simulated session does not load");
   const PipelineOptions options = RowOptions(row, scenario, *session);
-  auto folder = StagedFolder::Begin((std::filesystem::path(out) / name).string(), StagedFolder::kReplace, RunFolderReplaceable);
+  auto folder = BeginRunFolder((std::filesystem::path(out) / name).string());
   if (!folder.ok()) return folder.status();
   std::cout << name << ": replaying with z_acc " << row.depth_accuracy_m << " m, "
             << options.stereo.matcher.num_disparities << " disparities\n";
@@ -173,8 +172,7 @@ Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel,
   } observer;
   RunResult result;
   if (!(s = pipeline.Replay(*session, &observer, cancel, &result)).ok()) return s;
-  if (!(s = WriteRunOutputs(result, (*folder)->staging())).ok()) return s;
-  if (!(s = (*folder)->Commit()).ok()) return s;
+  if (!(s = CommitRunFolder(result, folder->get())).ok()) return s;
   *row_json = RowJson(row, options, result.report);
   return Status::Ok();
 }

@@ -28,7 +28,6 @@
 #include <QVBoxLayout>
 
 #include "engine/core/log.h"
-#include "engine/core/staged_folder.h"
 #include "engine/core/version.h"
 #include "engine/pipeline/pipeline_observer.h"
 #include "engine/pipeline/run_result.h"
@@ -89,6 +88,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::ConnectControllers() {
   connect(parameters_panel_, &ParametersPanel::OptionsApplied, this, [this](const PipelineOptions& options) {
     if (auto level = ParseLogLevel(options.run.log_level)) SetLogLevel(*level);
+    scene_view_->ShowVehicle(options.vehicle);  // the site is drawn as the applied vehicle's footprint
     if (workspace_->applying()) return;
     workspace_->MarkDirty();
     // New perception or field options: run again from the frame the analyst is on (the
@@ -255,7 +255,6 @@ bool MainWindow::OpenSession(const QString& folder, QString* problems) {
   setWindowTitle(QString("Perch — %1").arg(QFileInfo(folder).fileName()));
   replay_->SetSession(&*session_, folder);
   site_.reset();
-  scene_view_->ShowVehicle(OptionsForSession(*session_).vehicle);
   std::vector<std::array<double, 3>> centres;
   std::vector<double> times;
   for (const Frame& f : session_->frames) {
@@ -328,9 +327,8 @@ bool MainWindow::SaveRun(const QString& dir, QString* error) {
     if (error) *error = tr("No finished run to save: replay the session first.");
     return false;
   }
-  auto folder = StagedFolder::Begin(dir.toStdString(), StagedFolder::kReplace, RunFolderReplaceable);
-  Status s = folder.ok() ? WriteRunOutputs(*run, (*folder)->staging()) : folder.status();
-  if (s.ok()) s = (*folder)->Commit();
+  auto folder = BeginRunFolder(dir.toStdString());
+  const Status s = folder.ok() ? CommitRunFolder(*run, folder->get()) : folder.status();
   if (!s.ok()) {
     if (error) *error = QString::fromStdString(s.message());
     return false;

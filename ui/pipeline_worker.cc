@@ -20,11 +20,28 @@ std::function<void(int)>& FrameFault() {
   return fault;
 }
 
+// Forwards the progress of a run or a job as the worker's Progress signal, under its generation,
+// with the time left at its pace so far.
+class ProgressForwarder : public ProgressObserver {
+ public:
+  ProgressForwarder(PipelineWorker* worker, int generation) : worker_(worker), generation_(generation) {}
+  void OnProgress(double fraction, std::string_view stage) override {
+    emit worker_->Progress(generation_, fraction, QString::fromUtf8(stage.data(), static_cast<int>(stage.size())),
+                           clock_.SecondsLeft(fraction));
+  }
+
+ private:
+  PipelineWorker* worker_;
+  int generation_;
+  EtaClock clock_;
+};
+
 // The observer of one run: copies each frame into a FrameRecord and forwards the field and the
 // scene as they are published.
 class WorkerObserver : public PipelineObserver {
  public:
-  WorkerObserver(PipelineWorker* worker, const RunRequest& request) : worker_(worker), request_(request) {}
+  WorkerObserver(PipelineWorker* worker, const RunRequest& request)
+      : worker_(worker), request_(request), progress_(worker, request.generation) {}
 
   void OnFrame(const FrameResult& frame) override {
     if (FrameFault()) FrameFault()(frame.index);
@@ -39,15 +56,12 @@ class WorkerObserver : public PipelineObserver {
   void OnScene(std::shared_ptr<const SceneSnapshot> scene) override {
     emit worker_->SceneUpdated(request_.generation, scene);
   }
-  void OnProgress(double fraction, std::string_view stage) override {
-    emit worker_->Progress(request_.generation, fraction, QString::fromUtf8(stage.data(), static_cast<int>(stage.size())),
-                           clock_.SecondsLeft(fraction));
-  }
+  void OnProgress(double fraction, std::string_view stage) override { progress_.OnProgress(fraction, stage); }
 
  private:
   PipelineWorker* worker_;
   const RunRequest& request_;
-  EtaClock clock_;
+  ProgressForwarder progress_;
 };
 
 // The run yields to the GUI thread and the renderer's threads when both cores are busy (nice
@@ -88,21 +102,6 @@ void PipelineWorker::Run(const RunRequest& request) {
 
 namespace {
 
-// Forwards a job's progress under its generation.
-class JobProgress : public ProgressObserver {
- public:
-  JobProgress(PipelineWorker* worker, int generation) : worker_(worker), generation_(generation) {}
-  void OnProgress(double fraction, std::string_view stage) override {
-    emit worker_->Progress(generation_, fraction, QString::fromUtf8(stage.data(), static_cast<int>(stage.size())),
-                           clock_.SecondsLeft(fraction));
-  }
-
- private:
-  PipelineWorker* worker_;
-  int generation_;
-  EtaClock clock_;
-};
-
 Status MakeSession(const SessionJob& job, ProgressObserver* progress) {
   if (job.kind == SessionJob::Kind::kSimulate) {
     std::string path;
@@ -129,7 +128,7 @@ Status MakeSession(const SessionJob& job, ProgressObserver* progress) {
 }  // namespace
 
 void PipelineWorker::RunJob(const SessionJob& job) {
-  JobProgress progress(this, job.generation);
+  ProgressForwarder progress(this, job.generation);
   Status s;
   try {
     s = MakeSession(job, &progress);

@@ -89,7 +89,6 @@ bool ReplayController::Start(PipelineOptions options, int first_frame) {
   ClearPending();
   timeline_->SetProcessedFrames(first_frame);
   view_->SetReplayRunning(true);
-  view_->ShowVehicle(request.options.vehicle);
   emit BusyChanged(true);
   emit ProgressChanged(0, tr("starting"));
   QMetaObject::invokeMethod(worker_, [worker = worker_, request] { worker->Run(request); }, Qt::QueuedConnection);

@@ -58,9 +58,7 @@ class ReplayController : public QObject {
   void StartJob(SessionJob job);
 
   bool running() const { return running_; }
-  bool job_running() const { return job_running_; }
   FrameCache& cache() { return cache_; }
-  int processed() const { return processed_; }  // frames 0 .. processed - 1 reported
   const std::shared_ptr<const FieldSnapshot>& field() const { return field_; }
   const std::shared_ptr<const RunOutcome>& last_result() const { return last_result_; }
 

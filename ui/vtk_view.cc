@@ -178,9 +178,13 @@ void VtkView::SetLayerControl(const std::string& id, const std::string& key, dou
 
 void VtkView::SetFollowVehicle(bool follow) { SetLayerControl("camera", "follow", follow ? 1 : 0); }
 
-int VtkView::cloud_points() const { return Find("cloud") ? Find("cloud")->count() : 0; }
-int VtkView::field_cells() const { return Find("field") ? Find("field")->count() : 0; }
-int VtkView::candidate_count() const { return Find("candidates") ? Find("candidates")->count() : 0; }
+int VtkView::Count(const std::string& id) const {
+  const SceneLayer* layer = Find(id);
+  return layer ? layer->count() : 0;
+}
+int VtkView::cloud_points() const { return Count("cloud"); }
+int VtkView::field_cells() const { return Count("field"); }
+int VtkView::candidate_count() const { return Count("candidates"); }
 
 void VtkView::ShowFlightPath(const std::vector<std::array<double, 3>>& centres) {
   for (const auto& layer : impl_->layers) layer->OnFlightPath(centres);
@@ -204,7 +208,8 @@ void VtkView::ClearCloud() {
 void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
   if (!field) return;
   for (const auto& layer : impl_->layers) layer->OnField(field);
-  ShowSite(field->site);
+  ApplyVisibility();
+  RequestRender();
 }
 
 void VtkView::ShowSite(const std::optional<LandingSite>& site) {

@@ -78,7 +78,9 @@ class VtkView : public QWidget {
   // starts a new one) and the OctoMap's voxels.
   void ShowScene(std::shared_ptr<const SceneSnapshot> scene);
   void ClearCloud();
-  // The field's top surface with its scale bar, its ranked candidates and its site.
+  // The field's top surface with its scale bar and its ranked candidates. The site is the
+  // window's to show (ShowSite): it follows the interest point the analyst places now, which the
+  // snapshot's own site may not.
   void ShowField(std::shared_ptr<const FieldSnapshot> field);
   void ShowSite(const std::optional<LandingSite>& site);
   void ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
@@ -142,6 +144,7 @@ class VtkView : public QWidget {
   void RefineStep();
   void RemoveWarmUpProps();
   SceneLayer* Find(const std::string& id) const;
+  int Count(const std::string& id) const;  // what the layer draws; 0 without it
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Surface* surface_ = nullptr;  // owned by its window container, a child of this widget

@@ -81,16 +81,18 @@ void WorkspaceController::Leave() {
 void WorkspaceController::Open(const QString& folder, const Session& session) {
   applying_ = true;  // resetting the window is no edit
   folder_ = folder;
-  session_ = session;
+  open_ = true;
+  suggested_interest_m_ = session.mission.interest_point_m;
   undo_stack_->clear();
   // The session's vehicle and mission suggestions over the defaults (the precedence rule); a
   // saved workspace's options replace them.
-  panel_->SetDefaults(OptionsForSession(session));
-  panel_->SetOptions(OptionsForSession(session));
+  const PipelineOptions session_options = OptionsForSession(session);
+  panel_->SetDefaults(session_options);
+  panel_->SetOptions(session_options);
   panel_->Apply();
   notes_->clear();
   applying_ = false;
-  SetInterestPointNow(session.mission.interest_point_m);
+  SetInterestPointNow(suggested_interest_m_);
   dirty_ = false;
   Restore();
 }
@@ -122,7 +124,7 @@ void WorkspaceController::Apply(const Workspace& w) {
   notes_->setPlainText(w.notes);
   if (!w.window_state.isEmpty() && interactive_) window_->restoreState(w.window_state, layout_version_);
   applying_ = false;
-  SetInterestPointNow(w.interest_point_m ? w.interest_point_m : session_->mission.interest_point_m);
+  SetInterestPointNow(w.interest_point_m ? w.interest_point_m : suggested_interest_m_);
   timeline_->SetCurrentFrame(w.current_frame);
 }
 
@@ -155,13 +157,13 @@ void WorkspaceController::Restore() {
 }
 
 void WorkspaceController::MarkDirty() {
-  if (!session_ || applying_) return;
+  if (!open_ || applying_) return;
   dirty_ = true;
   autosave_timer_->start();  // restarts: one write after a burst of edits
 }
 
 void WorkspaceController::Autosave() {
-  if (!dirty_ || !session_) return;
+  if (!dirty_ || !open_) return;
   const Status s = SaveWorkspace(AutosavePath(folder_), Current());
   if (!s.ok()) {
     PERCH_LOG(kWarning, "gui") << "autosave: " << s.message();
@@ -169,7 +171,7 @@ void WorkspaceController::Autosave() {
 }
 
 bool WorkspaceController::Save() {
-  if (!session_) return false;
+  if (!open_) return false;
   const Status s = SaveWorkspace(WorkspacePath(folder_), Current());
   if (!s.ok()) {
     QMessageBox::warning(window_, tr("Workspace not saved"), QString::fromStdString(s.message()));
@@ -183,7 +185,7 @@ bool WorkspaceController::Save() {
 }
 
 bool WorkspaceController::MayClose() {
-  if (!dirty_ || !session_ || !interactive_) return true;
+  if (!dirty_ || !open_ || !interactive_) return true;
   switch (close_prompt_()) {
     case CloseAnswer::kCancel:
       return false;

@@ -85,7 +85,8 @@ class WorkspaceController : public QObject {
   QUndoStack* undo_stack_ = nullptr;
   QTimer* autosave_timer_ = nullptr;
   QString folder_;
-  std::optional<Session> session_;  // its suggestions (the interest point a workspace lacks)
+  bool open_ = false;  // a session is open
+  std::optional<Eigen::Vector3d> suggested_interest_m_;  // the session's (what a workspace without one keeps)
   std::optional<Eigen::Vector3d> interest_m_;
   bool dirty_ = false;
   bool applying_ = false;

@@ -36,11 +36,10 @@ class ProgressRange {
 };
 
 // The time a run has left at its pace so far: what the CLI's progress bar and the GUI's status
-// bar both show. Started when constructed (or restarted).
+// bar both show. Started when constructed.
 class EtaClock {
  public:
   EtaClock() : start_(std::chrono::steady_clock::now()) {}
-  void Restart() { start_ = std::chrono::steady_clock::now(); }
   double elapsed_s() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }

@@ -32,7 +32,6 @@ class StagedFolder {
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
 
-  const std::string& target() const { return target_; }
   const std::string& staging() const { return staging_; }
   // Absolute path of `relative` inside the staging folder; creates its parent folders.
   std::string Path(const std::string& relative) const;

@@ -43,6 +43,11 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Session frame `index`'s image, grey.
+Status DecodeFrame(const Session& session, int index, cv::Mat* grey) {
+  return DecodeImage((std::filesystem::path(session.folder) / session.frames[index].image).string(), true, grey);
+}
+
 // The stages of one frame, as progress names them (a frame's share of the run is split evenly).
 enum Stage { kDecode, kStereo, kLanding, kField, kScene, kStageCount };
 const char* const kStageNames[kStageCount] = {"decode", "stereo", "landing", "field", "scene"};
@@ -134,14 +139,13 @@ Status Pipeline::Begin(std::shared_ptr<const Session> session, PipelineObserver*
       run_.reset();
       return Cancelled("replay cancelled at frame " + std::to_string(i));
     }
-    const Frame& frame = run.session->frames[i];
     cv::Mat image;
-    const Status s = DecodeImage((std::filesystem::path(run.session->folder) / frame.image).string(), true, &image);
+    const Status s = DecodeFrame(*run.session, i, &image);
     if (!s.ok()) {
       PERCH_LOG(kWarning, "pipeline") << "frame " << i << " skipped: " << s.message();
       continue;
     }
-    run.front.Remember(i, image, frame.world_from_camera);
+    run.front.Remember(i, image, run.session->frames[i].world_from_camera);
     if (observer) observer->OnProgress(0, "track");
   }
   return Status::Ok();
@@ -168,7 +172,7 @@ Status Pipeline::ProcessFrame(int index) {
   Progress(index, kDecode);
   const auto start = std::chrono::steady_clock::now();
   cv::Mat image;
-  const Status decoded = DecodeImage((std::filesystem::path(run.session->folder) / frame.image).string(), true, &image);
+  const Status decoded = DecodeFrame(*run.session, index, &image);
   run.report.timings_ms["decode"].push_back(MillisecondsSince(start));
   if (decoded.ok()) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
   // A damaged image mid-flight costs that frame, not the run.

@@ -55,14 +55,10 @@ Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options
   return Status(s.code(), message);
 }
 
-void ApplySessionSuggestions(const Session& session, PipelineOptions* options) {
-  if (session.vehicle) options->vehicle = *session.vehicle;
-  session.mission.ApplyTo(&options->mission);
-}
-
 PipelineOptions OptionsForSession(const Session& session) {
   PipelineOptions options;
-  ApplySessionSuggestions(session, &options);
+  if (session.vehicle) options.vehicle = *session.vehicle;
+  session.mission.ApplyTo(&options.mission);
   return options;
 }
 

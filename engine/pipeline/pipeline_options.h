@@ -58,7 +58,5 @@ Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options
 // The built-in defaults with what `session` says applied: its vehicle (when it carries one) and
 // its mission suggestions.
 PipelineOptions OptionsForSession(const Session& session);
-// The same applied to `options` (the second step of the precedence rule).
-void ApplySessionSuggestions(const Session& session, PipelineOptions* options);
 
 }  // namespace perch

@@ -34,14 +34,21 @@ Status WriteRunOutputs(const RunResult& result, const std::string& dir) {
   return WriteFileAtomically((out / "report.json").string(), RunReportToJson(result.report));
 }
 
-std::string RunFolderReplaceable(const std::string& folder) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_empty(folder, ec) || fs::exists(fs::path(folder) / "report.json", ec) ||
-      fs::exists(fs::path(folder) / "options.json", ec)) {
-    return "";
-  }
-  return "exists and holds no run (no report.json or options.json): choose another folder, or empty it";
+StatusOr<std::unique_ptr<StagedFolder>> BeginRunFolder(const std::string& dir) {
+  return StagedFolder::Begin(dir, StagedFolder::kReplace, [](const std::string& folder) -> std::string {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_empty(folder, ec) || fs::exists(fs::path(folder) / "report.json", ec) ||
+        fs::exists(fs::path(folder) / "options.json", ec)) {
+      return "";
+    }
+    return "exists and holds no run (no report.json or options.json): choose another folder, or empty it";
+  });
+}
+
+Status CommitRunFolder(const RunResult& result, StagedFolder* folder) {
+  const Status s = WriteRunOutputs(result, folder->staging());
+  return s.ok() ? folder->Commit() : s;
 }
 
 }  // namespace perch

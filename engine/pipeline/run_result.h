@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/core/staged_folder.h"
 #include "engine/core/status.h"
 #include "engine/field/confidence_field.h"
 #include "engine/field/field_evaluation.h"
@@ -34,12 +35,15 @@ struct RunResult {
 
 // DIR/options.json, DIR/cloud.ply, with a field DIR/field.csv, DIR/field.vtk, DIR/field.png (a
 // top view) and DIR/scene.bt (the OctoMap), and DIR/report.json last (its presence says the
-// outputs are complete). Files go straight into DIR (created if missing); stage DIR
-// (StagedFolder) for all-or-nothing.
+// outputs are complete). Files go straight into DIR (created if missing).
 Status WriteRunOutputs(const RunResult& result, const std::string& dir);
 
-// Whether `folder` may be replaced by a run's outputs: "" when it is empty or holds a run
-// (report.json or options.json), else why not.
-std::string RunFolderReplaceable(const std::string& folder);
+// A run's output folder, written as a whole: it replaces an earlier run's folder (one holding a
+// report.json or an options.json, or an empty one) and refuses a folder that holds something
+// else. Begun before the run (a folder it cannot write is refused at once; `perch replay
+// --write-maps` writes the maps into it as the run goes), committed with the outputs after it.
+StatusOr<std::unique_ptr<StagedFolder>> BeginRunFolder(const std::string& dir);
+// WriteRunOutputs into the staged folder, then the rename into place.
+Status CommitRunFolder(const RunResult& result, StagedFolder* folder);
 
 }  // namespace perch

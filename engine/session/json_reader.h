@@ -51,6 +51,9 @@ class JsonReader {
 };
 
 std::string Join(const std::string& path, const std::string& key);
+std::string Index(const std::string& path, std::size_t i);
+Json PoseToJson(const Pose& pose);
+Json VectorToJson(const Eigen::Vector3d& v);
 
 // An options problem ("key.path: what is wrong") reported as the field `block`.key.path.
 void ReportOptionsProblem(JsonReader& r, const std::string& block, const std::string& problem);
@@ -74,8 +77,5 @@ bool ReadOptionsBlock(JsonReader& r, const Json& block, const std::string& name,
   *options = std::move(candidate);
   return true;
 }
-std::string Index(const std::string& path, std::size_t i);
-Json PoseToJson(const Pose& pose);
-Json VectorToJson(const Eigen::Vector3d& v);
 
 }  // namespace perch::session_internal

@@ -37,7 +37,6 @@ class DisplayCloud {
   void Add(const StereoPair& pair);
   // The points added since the previous call.
   DisplayPoints TakeNew();
-  std::size_t size() const { return points_.size(); }
 
  private:
   uint64_t Key(const Eigen::Vector3f& p) const;

@@ -206,8 +206,9 @@ TEST_F(FrameLoopTest, TheTruthJudgesTheRunsVehicle) {
 }
 
 // The truth's stored masks are made for its own vehicle; a run for another makes them again from
-// the true depth and pose: for the truth's own radius that gives the stored masks back (but for
-// pixels on a cell's edge), for a larger vehicle less safe area.
+// the true depth and pose: for the truth's own radius that gives the stored masks back (identical
+// on this flight; the bound leaves room for a float's rounding on a cell's edge), for a larger
+// vehicle less safe area.
 TEST_F(FrameLoopTest, SafeMasksAreMadeAgainForAnotherVehicle) {
   const Session session = LoadBox();
   std::unique_ptr<FieldEvaluator> same, larger;
