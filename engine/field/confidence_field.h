@@ -35,6 +35,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/options.h"
+#include "engine/core/status.h"
 
 namespace perch {
 
@@ -116,6 +117,12 @@ class ConfidenceField {
   std::size_t node_count() const;
   std::size_t memory_bytes() const;
   long long observations() const { return observations_; }
+
+  // The field as bytes (its kernel, spacing and every node with weight; WriteFieldFile) and
+  // back. Deserialise names `source` and what is wrong: not a field file, another format
+  // version, a truncated or inconsistent file.
+  std::string Serialise() const;
+  static StatusOr<ConfidenceField> Deserialise(const std::string& bytes, const std::string& source);
 
  private:
   struct Block;

@@ -1,6 +1,9 @@
 #include "engine/field/scene_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -98,10 +101,59 @@ std::vector<Eigen::Vector3f> SceneModel::OccupiedCentres() const {
   return out;
 }
 
+HeightGrid SceneModel::MakeHeightGrid(double floor_z) const {
+  const octomap::OcTree& tree = impl_->tree;
+  if (impl_->top.empty()) return HeightGrid(floor_z);
+  uint16_t x0 = UINT16_MAX, y0 = UINT16_MAX, x1 = 0, y1 = 0;
+  for (const auto& [column, z] : impl_->top) {
+    const uint16_t kx = static_cast<uint16_t>(column >> 16), ky = static_cast<uint16_t>(column & 0xffff);
+    x0 = std::min(x0, kx), x1 = std::max(x1, kx), y0 = std::min(y0, ky), y1 = std::max(y1, ky);
+  }
+  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  const double res = tree.getResolution();
+  std::vector<float> heights(static_cast<std::size_t>(nx) * ny, std::numeric_limits<float>::quiet_NaN());
+  for (const auto& [column, z] : impl_->top) {
+    const int ix = static_cast<int>(column >> 16) - x0, iy = static_cast<int>(column & 0xffff) - y0;
+    heights[static_cast<std::size_t>(iy) * nx + ix] = static_cast<float>(tree.keyToCoord(z) + res / 2);
+  }
+  const Eigen::Vector2d origin(tree.keyToCoord(x0) - res / 2, tree.keyToCoord(y0) - res / 2);
+  return HeightGrid(origin, res, nx, ny, std::move(heights), floor_z);
+}
+
 Status SceneModel::WriteOctoMap(const std::string& path) const {
   std::ostringstream bytes;
   if (!impl_->tree.writeBinaryConst(bytes)) return IoError(path + ": OctoMap could not serialise the tree");
   return WriteFileAtomically(path, bytes.str());
+}
+
+StatusOr<SceneModel> SceneModel::ReadOctoMap(const std::string& path, const SceneModelOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound(path + ": cannot open the scene model");
+  SceneModel model(options);
+  octomap::OcTree& tree = model.impl_->tree;
+  if (!tree.readBinary(in)) return InvalidArgument(path + ": not an OctoMap binary tree (.bt)");
+  if (std::abs(tree.getResolution() - options.resolution_m) > 1e-9) {
+    return InvalidArgument(path + ": resolution " + std::to_string(tree.getResolution()) +
+                           " m, but scene.resolution_m is " + std::to_string(options.resolution_m));
+  }
+  // A pruned leaf stands for every voxel under it: each of its columns gets its top.
+  const double res = tree.getResolution();
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const int cells = static_cast<int>(std::lround(it.getSize() / res));
+    const double low = -0.5 * (cells - 1) * res;
+    octomap::OcTreeKey top;
+    if (!tree.coordToKeyChecked(it.getX(), it.getY(), it.getZ() - low, top)) continue;
+    for (int i = 0; i < cells; ++i) {
+      for (int j = 0; j < cells; ++j) {
+        octomap::OcTreeKey key;
+        if (!tree.coordToKeyChecked(it.getX() + low + i * res, it.getY() + low + j * res, 0.0, key)) continue;
+        auto [entry, inserted] = model.impl_->top.try_emplace(ColumnKey(key), top[2]);
+        if (!inserted && top[2] > entry->second) entry->second = top[2];
+      }
+    }
+  }
+  return model;
 }
 
 }  // namespace perch

@@ -19,6 +19,7 @@
 
 #include "engine/core/options.h"
 #include "engine/core/status.h"
+#include "engine/field/height_grid.h"
 
 namespace perch {
 
@@ -54,8 +55,15 @@ class SceneModel {
   // The occupied voxels' centres (the 3D view's layer).
   std::vector<Eigen::Vector3f> OccupiedCentres() const;
   double resolution_m() const;
+  // The height map as a dense grid over the columns seen (HeightGrid), unknown cells at
+  // `floor_z`: what a planner casts its predicted rays on and checks clearance against.
+  HeightGrid MakeHeightGrid(double floor_z) const;
   // OctoMap's binary format (.bt: occupied / free bits), written atomically.
   Status WriteOctoMap(const std::string& path) const;
+  // A scene model from a .bt file WriteOctoMap wrote: the occupied voxels and their height map
+  // come back (the hit counts do not: more points make no more voxels occupied, as in the run
+  // they came from only after min_hits). Errors name the file.
+  static StatusOr<SceneModel> ReadOctoMap(const std::string& path, const SceneModelOptions& options);
 
  private:
   struct Impl;

@@ -1,0 +1,75 @@
+// A 2.5-D height map of the scene as a dense grid: the scene model's top surface frozen for a
+// planner (SceneModel::MakeHeightGrid). Where the scene model saw nothing the height is the
+// floor (the mission's ground level): the planner's sensor model then predicts the ground there,
+// and its collision check assumes open ground.
+//
+// Casting a ray onto it walks the grid's cells along the ray (2-D DDA), skipping whole blocks of
+// cells whose highest point the ray passes above — the cost of a ray follows the blocks it crosses,
+// not the cells, which is what lets a sensor model cast a camera's grid of rays per predicted pose.
+//
+//   HeightGrid grid = scene.MakeHeightGrid(/*floor_z=*/0.0);
+//   HeightGrid::Hit hit;
+//   if (grid.Cast(camera_centre, ray_world, 100.0, &hit)) use(hit.point);
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace perch {
+
+class HeightGrid {
+ public:
+  // Cells of `cell_m` from `origin` (the corner of cell (0, 0)), row-major heights (world z of
+  // the top surface; NaN: unknown, read as floor_z).
+  HeightGrid(const Eigen::Vector2d& origin, double cell_m, int nx, int ny, std::vector<float> heights, double floor_z);
+  // No cells: the floor everywhere.
+  explicit HeightGrid(double floor_z = 0.0) : HeightGrid(Eigen::Vector2d::Zero(), 1.0, 0, 0, {}, floor_z) {}
+
+  double cell_m() const { return cell_m_; }
+  double floor_z() const { return floor_z_; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  const Eigen::Vector2d& origin() const { return origin_; }
+  double max_z() const { return max_z_; }
+  // The surface at (x, y): the cell's height, or the floor outside the grid and where unknown.
+  double HeightAt(double x, double y) const;
+  // The highest surface within `radius_m` of (x, y) (cells whose centre is within radius + half a
+  // cell): what a vehicle of that radius must clear there.
+  double MaxHeightWithin(double x, double y, double radius_m) const;
+
+  struct Hit {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    double range = 0;  // along the ray, in units of its direction's length
+    // The surface's normal axis there: 2 the cell's top, 0 or 1 a wall (between two heights) across
+    // x or y. A hit moves on that plane as the ray moves.
+    int normal_axis = 2;
+  };
+  // The first point where the ray origin + t direction (t > 0, t <= max_range) meets the
+  // surface; false when it leaves the range above the surface (upward rays, rays that end short).
+  bool Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range, Hit* hit) const;
+
+  // Bytes held (the heights and the block maxima).
+  std::size_t memory_bytes() const { return (heights_.size() + block_max_.size()) * sizeof(float); }
+
+ private:
+  float CellHeight(int ix, int iy) const;  // floor outside and where unknown
+  // Walks the cells of side `size` that the ray crosses for t in [t_begin, t_end], calling
+  // visit(ix, iy, t_in, t_out, axis) until it returns true; `axis` is the one whose boundary the
+  // ray crossed into the cell (`first_axis` for the first).
+  template <typename Visit>
+  bool Walk(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double size, double t_begin,
+            double t_end, int first_axis, Visit visit) const;
+
+  static constexpr int kBlock = 16;
+  Eigen::Vector2d origin_;
+  double cell_m_;
+  int nx_, ny_;
+  std::vector<float> heights_;
+  double floor_z_;
+  int bx_ = 0, by_ = 0;  // blocks per row, per column
+  std::vector<float> block_max_;  // per block, its highest cell (or the floor)
+  double max_z_;
+};
+
+}  // namespace perch
