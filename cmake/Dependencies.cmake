@@ -26,6 +26,16 @@ find_package(exiv2 REQUIRED)     # EXIF and XMP of geotagged drone photos
 # GeographicLib ships no CMake config in Debian 12, only a pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET geographiclib)
+# NLopt (the planner's optimiser): Debian 12 ships two CMake configs under one package name
+# (nlopt for the C library, nlopt_cxx for the build with StoGO) and find_package may pick either,
+# so the C library is found by its pkg-config file and the C++ header, nlopt.hpp (a thin inline
+# wrapper over the C API, from libnlopt-cxx-dev), by its path.
+pkg_check_modules(NLopt REQUIRED IMPORTED_TARGET nlopt>=2.7)
+find_path(PERCH_NLOPT_HPP_DIR nlopt.hpp REQUIRED)
+add_library(perch_nlopt INTERFACE)
+target_include_directories(perch_nlopt SYSTEM INTERFACE ${PERCH_NLOPT_HPP_DIR})
+target_link_libraries(perch_nlopt INTERFACE PkgConfig::NLopt)
+add_library(perch::nlopt ALIAS perch_nlopt)
 
 if(PERCH_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)

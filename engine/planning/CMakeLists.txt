@@ -1,0 +1,4 @@
+perch_engine_module(planning
+  SOURCES trajectory.cc planning_options.cc sensor_model.cc objectives.cc feasibility.cc planner.cc
+  PUBLIC_DEPS perch::core perch::session perch::field Eigen3::Eigen
+  PRIVATE_DEPS perch::nlopt)

@@ -1,0 +1,365 @@
+#include "engine/planning/planner.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <nlopt.hpp>
+
+namespace perch {
+namespace {
+
+// Points along a plan where the clearance penalty is taken.
+constexpr int kClearanceSamples = 40;
+// The penalty per m^2 of missing clearance, spread over those samples: a 10 cm dip costs about
+// as much as a whole information term gains.
+constexpr double kClearanceWeight = 1000.0;
+// Over this horizontal distance to the goal the clearance fades out (the touchdown is on the
+// surface), m.
+constexpr double kClearanceFadeM = 1.0;
+// Re-optimisations a failed check may take, and how each stretches the duration.
+constexpr int kMaxRepairs = 4;
+constexpr double kStretch = 1.3;
+
+nlopt::algorithm AlgorithmOf(const std::string& name) {
+  if (name == "mma") return nlopt::LD_MMA;
+  if (name == "slsqp") return nlopt::LD_SLSQP;
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  return nlopt::LD_LBFGS;
+}
+
+// 1, tau, tau^2, ..., tau^p.
+Eigen::VectorXd Powers(int order, double tau) {
+  Eigen::VectorXd phi(order + 1);
+  phi[0] = 1;
+  for (int i = 1; i <= order; ++i) phi[i] = phi[i - 1] * tau;
+  return phi;
+}
+
+// One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_4..a_p):
+// a_0 = s_0 and a_1 = T s_0' fix the start, a_2 and a_3 follow from s(1) = s_f and s'(1) = 0.
+struct AxisMap {
+  Eigen::MatrixXd m;
+  Eigen::VectorXd b;
+};
+
+AxisMap MakeAxisMap(int order, double s0, double v0_scaled) {
+  const int free = order - 2;
+  AxisMap map{Eigen::MatrixXd::Zero(order + 1, free), Eigen::VectorXd::Zero(order + 1)};
+  map.b[0] = s0;
+  map.b[1] = v0_scaled;
+  map.b[2] = -3 * s0 - 2 * v0_scaled;
+  map.b[3] = 2 * s0 + v0_scaled;
+  map.m(2, 0) = 3;
+  map.m(3, 0) = -2;
+  for (int i = 4; i <= order; ++i) {
+    map.m(2, i - 3) = i - 3;
+    map.m(3, i - 3) = 2 - i;
+    map.m(i, i - 3) = 1;
+  }
+  return map;
+}
+
+// One optimisation: a request at a fixed duration and penalty weight.
+class Problem {
+ public:
+  Problem(const PlanningOptions& options, const VehicleOptions& vehicle, const SensorModel& sensor,
+          const PlanRequest& request, const ObjectiveTerms& terms, double duration_s, double penalty_weight)
+      : options_(options),
+        vehicle_(vehicle),
+        sensor_(sensor),
+        request_(request),
+        terms_(terms),
+        order_(options.order),
+        duration_(duration_s),
+        penalty_weight_(penalty_weight) {
+    for (int a = 0; a < kFlatAxes; ++a) {
+      axes_[a] = MakeAxisMap(order_, request.start.value[a], request.start.rate[a] * duration_);
+    }
+    // J1 in normalised time: the jerk integral scales as T^-5, the yaw-rate integral as T^-1.
+    jerk_form_ = DerivativeGramian(order_, 3, 1.0) / std::pow(duration_, 5);
+    rate_form_ = DerivativeGramian(order_, 1, 1.0) / duration_;
+    for (int k = 1; k <= options.steps; ++k) step_powers_.push_back(Powers(order_, static_cast<double>(k) / options.steps));
+    for (int j = 1; j <= kClearanceSamples; ++j) {
+      clearance_powers_.push_back(Powers(order_, static_cast<double>(j) / kClearanceSamples));
+    }
+    goal_centre_ = 0.5 * (request.goal_lower + request.goal_upper);
+    if (request.interest) {
+      const double height = request.start.value.z() - request.interest->point_m.z();
+      explore_subsample_ = sensor.ExplorationSubsample(request.interest->sigma_m, height);
+    }
+  }
+
+  int size() const { return kFlatAxes * (order_ - 2); }
+  int free_per_axis() const { return order_ - 2; }
+
+  std::array<Eigen::VectorXd, kFlatAxes> Coefficients(const double* z) const {
+    std::array<Eigen::VectorXd, kFlatAxes> a;
+    for (int axis = 0; axis < kFlatAxes; ++axis) {
+      const Eigen::Map<const Eigen::VectorXd> za(z + axis * free_per_axis(), free_per_axis());
+      a[axis] = axes_[axis].m * za + axes_[axis].b;
+    }
+    return a;
+  }
+
+  PolynomialTrajectory Trajectory(const double* z) const {
+    std::array<Eigen::VectorXd, kFlatAxes> c = Coefficients(z);
+    for (Eigen::VectorXd& axis : c) {
+      double scale = 1;
+      for (int i = 0; i <= order_; ++i, scale /= duration_) axis[i] *= scale;
+    }
+    return PolynomialTrajectory(request_.t0, duration_, c);
+  }
+
+  // The weighted objective with its gradient (when `grad` is not null), and its terms.
+  double Evaluate(const double* z, double* grad, PlanTerms* terms) const {
+    const std::array<Eigen::VectorXd, kFlatAxes> a = Coefficients(z);
+    std::array<Eigen::VectorXd, kFlatAxes> d_a;
+    PlanTerms t;
+    for (int axis = 0; axis < kFlatAxes; ++axis) {
+      const Eigen::MatrixXd& form = axis == kAxisYaw ? rate_form_ : jerk_form_;
+      const Eigen::VectorXd fa = form * a[axis];
+      t.j1 += a[axis].dot(fa);
+      d_a[axis] = 2 * options_.alpha1 * fa;
+    }
+    double cost = options_.alpha1 * t.j1;
+
+    std::vector<FlatVector> states(step_powers_.size());
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      for (int axis = 0; axis < kFlatAxes; ++axis) states[k][axis] = step_powers_[k].dot(a[axis]);
+    }
+    std::vector<FlatVector> g;
+    std::vector<FlatVector>* gp = grad ? &g : nullptr;
+    // Adds weight * d(term)/d(state_k) to the coefficient gradient.
+    const auto pull_back = [&](double weight) {
+      if (!grad) return;
+      for (std::size_t k = 0; k < g.size(); ++k) {
+        for (int axis = 0; axis < kFlatAxes; ++axis) d_a[axis] += weight * g[k][axis] * step_powers_[k];
+      }
+    };
+    if (terms_.j2 && request_.site) {
+      t.j2 = InformationObjective(sensor_, *request_.heights, *request_.site, states, 1, gp);
+      cost -= options_.alpha2 * t.j2;
+      pull_back(-options_.alpha2);
+    }
+    if (terms_.j3 && request_.interest) {
+      t.j3 = InformationObjective(sensor_, *request_.heights, *request_.interest, states, explore_subsample_, gp);
+      cost -= options_.alpha3 * t.j3;
+      pull_back(-options_.alpha3);
+    }
+    if (terms_.j4) {
+      const Eigen::Vector3d site = request_.site ? request_.site->point_m : goal_centre_;
+      t.j4 = FootprintDistance(sensor_, *request_.heights, site, states, gp);
+      cost += options_.alpha4 * t.j4;
+      pull_back(options_.alpha4);
+    }
+    if (terms_.j5 && request_.interest) {
+      t.j5 = FootprintDistance(sensor_, *request_.heights, request_.interest->point_m, states, gp);
+      cost += options_.alpha5 * t.j5;
+      pull_back(options_.alpha5);
+    }
+    cost += ClearancePenalty(a, grad ? &d_a[kAxisZ] : nullptr);
+    t.cost = cost;
+    if (terms) *terms = t;
+    if (grad) {
+      for (int axis = 0; axis < kFlatAxes; ++axis) {
+        Eigen::Map<Eigen::VectorXd>(grad + axis * free_per_axis(), free_per_axis()) = axes_[axis].m.transpose() * d_a[axis];
+      }
+    }
+    return cost;
+  }
+
+  // The start: the least-J1 polynomial to the box's centre (J1 alone is quadratic: one solve per
+  // axis with the end value held), psi_f free.
+  std::vector<double> MinimumJerkStart() const {
+    std::vector<double> z(size(), 0.0);
+    for (int axis = 0; axis < kFlatAxes; ++axis) {
+      const Eigen::MatrixXd& form = axis == kAxisYaw ? rate_form_ : jerk_form_;
+      const AxisMap& map = axes_[axis];
+      const bool end_free = axis == kAxisYaw;
+      const int first = end_free ? 0 : 1;
+      const int n = free_per_axis() - first;
+      Eigen::VectorXd fixed = map.b;
+      if (!end_free) fixed += map.m.col(0) * goal_centre_[axis];
+      const Eigen::MatrixXd m = map.m.rightCols(n);
+      const Eigen::MatrixXd h = m.transpose() * form * m + 1e-12 * Eigen::MatrixXd::Identity(n, n);
+      const Eigen::VectorXd w = h.ldlt().solve(-m.transpose() * form * fixed);
+      double* za = z.data() + axis * free_per_axis();
+      if (!end_free) za[0] = goal_centre_[axis];
+      for (int i = 0; i < n; ++i) za[first + i] = w[i];
+    }
+    return z;
+  }
+
+  // The parameters whose polynomial is nearest (least squares over the interval) the previous
+  // plan: the warm start of a re-plan.
+  std::vector<double> FitTo(const PolynomialTrajectory& previous) const {
+    std::vector<double> z(size(), 0.0);
+    const int samples = 2 * order_ + 2;
+    for (int axis = 0; axis < kFlatAxes; ++axis) {
+      const AxisMap& map = axes_[axis];
+      Eigen::MatrixXd rows(samples, free_per_axis());
+      Eigen::VectorXd target(samples);
+      for (int j = 0; j < samples; ++j) {
+        const double tau = static_cast<double>(j + 1) / samples;
+        const Eigen::VectorXd phi = Powers(order_, tau);
+        rows.row(j) = phi.transpose() * map.m;
+        target[j] = previous.Evaluate(request_.t0 + tau * duration_, 0)[axis] - phi.dot(map.b);
+      }
+      const Eigen::VectorXd w = (rows.transpose() * rows + 1e-12 * Eigen::MatrixXd::Identity(free_per_axis(), free_per_axis()))
+                                    .ldlt()
+                                    .solve(rows.transpose() * target);
+      for (int i = 0; i < free_per_axis(); ++i) z[axis * free_per_axis() + i] = w[i];
+    }
+    return z;
+  }
+
+  // Box bounds: the end values within the goal (psi_f within two turns), the others wide.
+  void Bounds(std::vector<double>* lower, std::vector<double>* upper) const {
+    const double span = 1 + (goal_centre_ - request_.start.value.head<3>()).norm();
+    lower->assign(size(), -1e3 * span);
+    upper->assign(size(), 1e3 * span);
+    for (int axis = 0; axis < 3; ++axis) {
+      (*lower)[axis * free_per_axis()] = request_.goal_lower[axis];
+      (*upper)[axis * free_per_axis()] = request_.goal_upper[axis];
+    }
+    (*lower)[kAxisYaw * free_per_axis()] = request_.start.value[kAxisYaw] - 4 * M_PI;
+    (*upper)[kAxisYaw * free_per_axis()] = request_.start.value[kAxisYaw] + 4 * M_PI;
+  }
+
+ private:
+  double ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, Eigen::VectorXd* d_z) const {
+    double penalty = 0;
+    const double weight = penalty_weight_ / kClearanceSamples;
+    for (const Eigen::VectorXd& phi : clearance_powers_) {
+      const double x = phi.dot(a[kAxisX]), y = phi.dot(a[kAxisY]), z = phi.dot(a[kAxisZ]);
+      const double to_goal = std::hypot(x - goal_centre_.x(), y - goal_centre_.y());
+      const double clearance = options_.clearance_m * std::clamp(to_goal / kClearanceFadeM, 0.0, 1.0);
+      const double needed = request_.heights->MaxHeightWithin(x, y, vehicle_.radius_m) + options_.touchdown_offset_m + clearance;
+      const double deficit = needed - z;
+      if (deficit <= 0) continue;
+      penalty += weight * deficit * deficit;
+      if (d_z) *d_z -= 2 * weight * deficit * phi;
+    }
+    return penalty;
+  }
+
+  const PlanningOptions& options_;
+  const VehicleOptions& vehicle_;
+  const SensorModel& sensor_;
+  const PlanRequest& request_;
+  ObjectiveTerms terms_;
+  int order_;
+  double duration_, penalty_weight_;
+  std::array<AxisMap, kFlatAxes> axes_;
+  Eigen::MatrixXd jerk_form_, rate_form_;
+  std::vector<Eigen::VectorXd> step_powers_, clearance_powers_;
+  Eigen::Vector3d goal_centre_;
+  int explore_subsample_ = 1;
+};
+
+// NLopt's callback: counts evaluations and keeps the best point seen (an algorithm that stops on
+// a time or evaluation limit, or on round-off, still leaves the best one).
+struct Search {
+  const Problem* problem = nullptr;
+  int evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_z;
+};
+
+double NloptObjective(const std::vector<double>& z, std::vector<double>& grad, void* data) {
+  Search& s = *static_cast<Search*>(data);
+  ++s.evaluations;
+  const double f = s.problem->Evaluate(z.data(), grad.empty() ? nullptr : grad.data(), nullptr);
+  if (f < s.best) s.best = f, s.best_z = z;
+  return f;
+}
+
+}  // namespace
+
+Planner::Planner(const PlanningOptions& options, const VehicleOptions& vehicle, const SensorModel& sensor)
+    : options_(options), vehicle_(vehicle), sensor_(sensor) {}
+
+double Planner::DefaultDuration(const FlatState& start, const Eigen::Vector3d& goal) const {
+  if (options_.duration_s > 0) return options_.duration_s;
+  // A smooth rest-to-rest polynomial peaks at about twice its mean speed.
+  const double horizontal = (goal.head<2>() - start.value.head<2>()).norm();
+  const double vertical = std::abs(goal.z() - start.value.z());
+  return std::max({options_.min_duration_s, 2 * horizontal / vehicle_.max_horizontal_speed_mps,
+                   2 * vertical / vehicle_.max_vertical_speed_mps});
+}
+
+Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
+  const auto started = std::chrono::steady_clock::now();
+  Plan plan;
+  plan.objective = options_.objective;
+  plan.algorithm = options_.algorithm;
+  plan.to_site = request.to_site;
+  ParseObjective(options_.objective, &plan.used);
+  if (!request.to_site) plan.used = ObjectiveTerms{false, true, false, false};  // J1 and J3 alone
+  if (!request.heights) {
+    plan.refusal = "no height map to plan over";
+    return plan;
+  }
+  const Eigen::Vector3d goal = 0.5 * (request.goal_lower + request.goal_upper);
+  double duration = request.duration_s > 0 ? request.duration_s : DefaultDuration(request.start, goal);
+  double penalty = kClearanceWeight;
+  for (int attempt = 0; attempt <= kMaxRepairs; ++attempt) {
+    const Problem problem(options_, vehicle_, sensor_, request, plan.used, duration, penalty);
+    // The start: the previous plan carried over (a warm start) when it is at least as good on
+    // this problem as the least-jerk polynomial, which it need not be — the K steps fall at other
+    // times on the shorter interval, and the site may have moved.
+    std::vector<double> z = problem.MinimumJerkStart();
+    if (previous && !previous->trajectory.empty() && previous->trajectory.order() == options_.order) {
+      std::vector<double> warm = problem.FitTo(previous->trajectory);
+      std::vector<double> lower, upper;
+      problem.Bounds(&lower, &upper);
+      for (std::size_t i = 0; i < warm.size(); ++i) warm[i] = std::clamp(warm[i], lower[i], upper[i]);
+      if (problem.Evaluate(warm.data(), nullptr, nullptr) <= problem.Evaluate(z.data(), nullptr, nullptr)) {
+        z = warm;
+        plan.warm_started = true;
+      }
+    }
+    Search search;
+    search.problem = &problem;
+    search.best_z = z;
+    search.best = problem.Evaluate(z.data(), nullptr, nullptr);
+    nlopt::opt opt(AlgorithmOf(options_.algorithm), static_cast<unsigned>(problem.size()));
+    std::vector<double> lower, upper;
+    problem.Bounds(&lower, &upper);
+    for (std::size_t i = 0; i < z.size(); ++i) z[i] = std::clamp(z[i], lower[i], upper[i]);
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
+    opt.set_min_objective(NloptObjective, &search);
+    opt.set_maxeval(options_.max_evaluations);
+    if (options_.max_time_ms > 0) opt.set_maxtime(options_.max_time_ms / 1000.0);
+    opt.set_ftol_rel(1e-8);
+    double value = 0;
+    try {
+      opt.optimize(z, value);
+    } catch (const std::exception&) {
+      // Round-off and other early stops: the best point seen stands (Search).
+    }
+    plan.evaluations += search.evaluations;
+    plan.trajectory = problem.Trajectory(search.best_z.data());
+    problem.Evaluate(search.best_z.data(), nullptr, &plan.terms);
+    plan.feasibility = CheckFeasibility(plan.trajectory, vehicle_, *request.heights, options_.touchdown_offset_m);
+    if (plan.feasibility.ok()) break;
+    if (attempt == kMaxRepairs) break;
+    ++plan.repairs;
+    if (!plan.feasibility.limits_ok) duration *= kStretch;
+    if (!plan.feasibility.collision_free) penalty *= 10;
+  }
+  plan.accepted = plan.feasibility.ok();
+  if (!plan.accepted) {
+    plan.refusal = "not feasible after " + std::to_string(plan.repairs) + " repairs: " + plan.feasibility.Reason();
+  }
+  plan.optimise_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return plan;
+}
+
+}  // namespace perch

@@ -1,0 +1,94 @@
+// One landing plan (Eq. 6): the polynomial x, y, z, psi from the vehicle's state to a terminal box
+// that minimises
+//
+//   alpha1 J1 - alpha2 J2 - alpha3 J3 + alpha4 J4 + alpha5 J5     (the objective's terms only)
+//
+// subject to s(t0) = s0, s'(t0) = s0', s'(tf) = 0 and s_f- <= s(tf) <= s_f+ for s in x, y, z
+// (psi_f is free). The equality constraints are eliminated: each axis is parameterised by its end
+// value and its coefficients of order 4..p (in normalised time tau = (t - t0) / T), from which
+// the coefficients of order 0..3 follow; the terminal box is then a box bound on the end values,
+// which NLopt's bound-constrained algorithms take as it is. Gradients are analytic (J1's exact
+// quadratic form; J2..J5 through the sensor model's hits).
+//
+// A clearance penalty keeps the path above the scene (the height map within the vehicle's radius,
+// plus a clearance that fades out over the last metre to the goal). The result is checked
+// (CheckFeasibility): a plan that breaks the vehicle's limits is repaired by stretching its
+// duration, one that collides by a heavier penalty; what cannot be repaired is refused, with the
+// reason.
+//
+//   Planner planner(options.planning, options.vehicle, sensor);
+//   PlanRequest request = ...;           // start, box, targets, height map
+//   Plan plan = planner.MakePlan(request, previous_plan_or_null);
+//   if (!plan.accepted) log(plan.refusal);
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/field/height_grid.h"
+#include "engine/planning/feasibility.h"
+#include "engine/planning/objectives.h"
+#include "engine/planning/planning_options.h"
+#include "engine/planning/sensor_model.h"
+#include "engine/planning/trajectory.h"
+#include "engine/session/vehicle_options.h"
+
+namespace perch {
+
+struct PlanRequest {
+  FlatState start;  // at t0
+  double t0 = 0;
+  double duration_s = 0;  // 0: PlanningOptions::duration_s, or from the distance and limits
+  // The terminal box (x, y, z).
+  Eigen::Vector3d goal_lower = Eigen::Vector3d::Zero(), goal_upper = Eigen::Vector3d::Zero();
+  // False: there is no site yet and the plan heads for the interest point at a safe altitude on
+  // J1 and J3 alone (whatever the objective).
+  bool to_site = true;
+  std::optional<InformationTarget> site;      // J2, and J4's point
+  std::optional<InformationTarget> interest;  // J3, and J5's point
+  const HeightGrid* heights = nullptr;        // required
+};
+
+// The objective's terms of one plan, as minimised (J1) and maximised (J2, J3) or minimised (J4, J5).
+struct PlanTerms {
+  double j1 = 0, j2 = 0, j3 = 0, j4 = 0, j5 = 0;
+  double cost = 0;  // the weighted objective with the penalty, as NLopt minimised it
+};
+
+struct Plan {
+  PolynomialTrajectory trajectory;
+  std::string objective;  // the options' objective
+  ObjectiveTerms used;    // the terms actually minimised (J1 and J3 only before there is a site)
+  bool to_site = true;
+  PlanTerms terms;
+  std::string algorithm;
+  int evaluations = 0;
+  double optimise_ms = 0;  // the optimisation's wall time, repairs included
+  bool warm_started = false;
+  int repairs = 0;        // re-optimisations after a failed check
+  FeasibilityReport feasibility;
+  bool accepted = false;
+  std::string refusal;  // why not, when not accepted
+};
+
+class Planner {
+ public:
+  Planner(const PlanningOptions& options, const VehicleOptions& vehicle, const SensorModel& sensor);
+
+  // `previous` (may be null): the plan flown until now, the warm start.
+  Plan MakePlan(const PlanRequest& request, const Plan* previous) const;
+  // The duration a plan from `start` to the box's centre gets when the request leaves it open.
+  double DefaultDuration(const FlatState& start, const Eigen::Vector3d& goal) const;
+
+  const PlanningOptions& options() const { return options_; }
+  const SensorModel& sensor() const { return sensor_; }
+
+ private:
+  PlanningOptions options_;
+  VehicleOptions vehicle_;
+  SensorModel sensor_;
+};
+
+}  // namespace perch

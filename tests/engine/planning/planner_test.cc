@@ -1,0 +1,160 @@
+#include "engine/planning/planner.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "planning_scene.h"
+
+namespace perch {
+namespace {
+
+using testing::ExactHeights;
+using testing::LoadRooftop;
+using testing::NadirCameraFromBody;
+
+class PlannerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario_ = LoadRooftop();
+    ASSERT_TRUE(sim::MakeCamera(scenario_, sim::SimulateOptions{}, &camera_).ok());
+    heights_ = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+    vehicle_ = scenario_.vehicle;
+  }
+
+  // From over the roof's west part at 14 m, drifting east, to a site in the roof's middle: the
+  // site and the street with the interest point are in view on the way.
+  PlanRequest SiteRequest() const {
+    PlanRequest r;
+    r.start.value = FlatVector(-5, 9, 14, 0.3);
+    r.start.rate = FlatVector(0.8, -0.4, 0.0, 0.05);
+    r.t0 = 4.0;
+    const Eigen::Vector3d site(2.0, 6.0, 8.0);
+    r.goal_lower = site + Eigen::Vector3d(-0.125, -0.125, planning_.touchdown_offset_m);
+    r.goal_upper = site + Eigen::Vector3d(0.125, 0.125, planning_.touchdown_offset_m + 0.02);
+    r.site = InformationTarget{site, 0.25, 20.0};
+    r.interest = InformationTarget{scenario_.suggested_interest_point_m, planning_.sigma_explore_m, 5.0};
+    r.heights = &heights_;
+    return r;
+  }
+
+  Plan MakePlan(const PlanningOptions& planning, const PlanRequest& request, const Plan* previous = nullptr) const {
+    const SensorModel sensor(camera_, NadirCameraFromBody(), 8, planning.min_stereo_altitude_m);
+    return Planner(planning, vehicle_, sensor).MakePlan(request, previous);
+  }
+
+  sim::Scenario scenario_;
+  CameraModel camera_;
+  HeightGrid heights_;
+  VehicleOptions vehicle_;
+  PlanningOptions planning_;
+};
+
+void ExpectMeetsItsConstraints(const Plan& plan, const PlanRequest& r) {
+  const PolynomialTrajectory& t = plan.trajectory;
+  ASSERT_FALSE(t.empty());
+  EXPECT_DOUBLE_EQ(t.t0(), r.t0);
+  EXPECT_LT((t.Evaluate(r.t0, 0) - r.start.value).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((t.Evaluate(r.t0, 1) - r.start.rate).cwiseAbs().maxCoeff(), 1e-6);
+  // The final velocity from the polynomial itself (Evaluate holds zero beyond tf).
+  const double before_end = t.tf() - 1e-9;
+  EXPECT_LT(t.Evaluate(before_end, 1).cwiseAbs().maxCoeff(), 1e-6);
+  const FlatVector end = t.Evaluate(t.tf(), 0);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(end[a], r.goal_lower[a] - 1e-9) << "axis " << a;
+    EXPECT_LE(end[a], r.goal_upper[a] + 1e-9) << "axis " << a;
+  }
+}
+
+TEST_F(PlannerTest, EveryObjectiveMeetsTheConstraintsAndTheLimits) {
+  const PlanRequest request = SiteRequest();
+  for (const std::string& name : ObjectiveNames()) {
+    PlanningOptions planning = planning_;
+    planning.objective = name;
+    planning.max_time_ms = 0;  // the test is about the result, not the budget
+    const Plan plan = MakePlan(planning, request);
+    ASSERT_TRUE(plan.accepted) << name << ": " << plan.refusal;
+    ExpectMeetsItsConstraints(plan, request);
+    // The limits along the sampled path, checked here from the samples themselves.
+    for (const TrajectorySample& s : plan.trajectory.Sample(0.01)) {
+      EXPECT_LE(s.velocity.head<2>().norm(), vehicle_.max_horizontal_speed_mps * (1 + 1e-6)) << name;
+      EXPECT_LE(std::abs(s.velocity.z()), vehicle_.max_vertical_speed_mps * (1 + 1e-6)) << name;
+      EXPECT_LE(s.acceleration.head<3>().norm(), vehicle_.max_acceleration_mps2 * (1 + 1e-6)) << name;
+      EXPECT_LE(s.jerk.head<3>().norm(), vehicle_.max_jerk_mps3 * (1 + 1e-6)) << name;
+      EXPECT_LE(std::abs(s.velocity[kAxisYaw]) * 180 / M_PI, vehicle_.max_yaw_rate_dps * (1 + 1e-6)) << name;
+    }
+    EXPECT_GE(plan.feasibility.min_clearance_m, -0.05) << name;
+  }
+}
+
+TEST_F(PlannerTest, InformationTermsGainOverSmoothnessAlone) {
+  const PlanRequest request = SiteRequest();
+  PlanningOptions smooth = planning_, informed = planning_;
+  smooth.objective = "J1";
+  informed.objective = "J1-2-3";
+  smooth.max_time_ms = informed.max_time_ms = 0;
+  const Plan a = MakePlan(smooth, request), b = MakePlan(informed, request);
+  ASSERT_TRUE(a.accepted && b.accepted);
+  EXPECT_EQ(a.terms.j2, 0.0);  // not part of J1's objective
+  EXPECT_LT(a.terms.j1, b.terms.j1);
+  EXPECT_GT(b.terms.j2 + b.terms.j3, 0.0);
+  EXPECT_LT(b.terms.cost, informed.alpha1 * a.terms.j1);  // the informed optimum beats the smooth plan on its own cost
+}
+
+TEST_F(PlannerTest, ReplanWarmStartsFromThePreviousPlan) {
+  PlanningOptions planning = planning_;
+  planning.max_time_ms = 0;
+  PlanRequest request = SiteRequest();
+  const Plan first = MakePlan(planning, request);
+  ASSERT_TRUE(first.accepted);
+  EXPECT_FALSE(first.warm_started);
+  // The same problem again: the previous optimum is the start, and nothing is lost.
+  const Plan again = MakePlan(planning, request, &first);
+  EXPECT_TRUE(again.warm_started);
+  EXPECT_LE(again.terms.cost, first.terms.cost + 1e-9);
+  // One second later, from where the first plan is then.
+  PlanRequest next = request;
+  next.t0 = request.t0 + 1.0;
+  next.start.value = first.trajectory.Evaluate(next.t0, 0);
+  next.start.rate = first.trajectory.Evaluate(next.t0, 1);
+  next.duration_s = first.trajectory.tf() - next.t0;
+  const Plan second = MakePlan(planning, next, &first);
+  ASSERT_TRUE(second.accepted) << second.refusal;
+  ExpectMeetsItsConstraints(second, next);
+}
+
+TEST_F(PlannerTest, BeforeTheFieldItPlansOnSmoothnessAndExplorationAlone) {
+  PlanRequest request = SiteRequest();
+  request.to_site = false;
+  request.site.reset();
+  const Eigen::Vector3d above = scenario_.suggested_interest_point_m + Eigen::Vector3d(0, 0, planning_.safe_altitude_m);
+  request.goal_lower = above - Eigen::Vector3d(0.5, 0.5, 0);
+  request.goal_upper = above + Eigen::Vector3d(0.5, 0.5, 0.02);
+  const Plan plan = MakePlan(planning_, request);
+  ASSERT_TRUE(plan.accepted) << plan.refusal;
+  EXPECT_FALSE(plan.to_site);
+  EXPECT_FALSE(plan.used.j2);
+  EXPECT_TRUE(plan.used.j3);
+  ExpectMeetsItsConstraints(plan, request);
+}
+
+TEST_F(PlannerTest, RefusesWhatItCannotRepairWithTheReason) {
+  // A goal inside the water tank: no path ends there clear of the scene.
+  PlanRequest inside = SiteRequest();
+  inside.goal_lower = Eigen::Vector3d(8.0, 7.7, 8.05);
+  inside.goal_upper = Eigen::Vector3d(8.2, 7.9, 8.07);
+  inside.site.reset();
+  Plan plan = MakePlan(planning_, inside);
+  EXPECT_FALSE(plan.accepted);
+  EXPECT_NE(plan.refusal.find("collision"), std::string::npos) << plan.refusal;
+  EXPECT_GT(plan.repairs, 0);
+  // Too short for the vehicle's limits even stretched.
+  PlanRequest hurried = SiteRequest();
+  hurried.duration_s = 0.5;
+  plan = MakePlan(planning_, hurried);
+  EXPECT_FALSE(plan.accepted);
+  EXPECT_NE(plan.refusal.find("speed"), std::string::npos) << plan.refusal;
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,164 @@
+#include "engine/planning/sensor_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/planning/objectives.h"
+#include "engine/sim/renderer.h"
+#include "planning_scene.h"
+
+namespace perch {
+namespace {
+
+using testing::ExactHeights;
+using testing::LoadRooftop;
+using testing::NadirCameraFromBody;
+
+class SensorModelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario_ = LoadRooftop();
+    ASSERT_TRUE(sim::MakeCamera(scenario_, sim::SimulateOptions{}, &camera_).ok());
+  }
+  sim::Scenario scenario_;
+  CameraModel camera_;
+};
+
+TEST_F(SensorModelTest, HeightGridCastsOntoBoxesAndTheFloor) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  HeightGrid::Hit hit;
+  // Straight down onto the roof, onto the water tank, onto the street outside the grid.
+  ASSERT_TRUE(grid.Cast({0, 6, 20}, {0, 0, -1}, 100, &hit));
+  EXPECT_NEAR(hit.point.z(), 8.0, 1e-9);
+  ASSERT_TRUE(grid.Cast({8, 7.5, 20}, {0, 0, -2}, 100, &hit));
+  EXPECT_NEAR(hit.point.z(), 9.8, 1e-6);
+  EXPECT_NEAR(hit.range, 5.1, 1e-6);  // heights are floats  // in units of the direction's length
+  ASSERT_TRUE(grid.Cast({0, -8, 20}, {0, 0, -1}, 100, &hit));
+  EXPECT_NEAR(hit.point.z(), 0.0, 1e-9);
+  // A slanted ray from the street side meets the roof's south wall (y = 0), not the street.
+  ASSERT_TRUE(grid.Cast({0, -6, 6}, Eigen::Vector3d(0, 1, -0.1).normalized(), 100, &hit));
+  EXPECT_EQ(hit.normal_axis, 1);
+  EXPECT_NEAR(hit.point.y(), 0.0, 0.11);
+  // Upward and short rays meet nothing.
+  EXPECT_FALSE(grid.Cast({0, 6, 20}, {0, 0, 1}, 100, &hit));
+  EXPECT_FALSE(grid.Cast({0, 6, 20}, {0, 0, -1}, 5, &hit));
+}
+
+TEST_F(SensorModelTest, FootprintMatchesTheRenderersDepth) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
+  sim::RenderOptions render;
+  render.noise_sigma_dn = 0;
+  const sim::Renderer renderer(scenario_.scene, camera_, render);
+  for (const FlatVector& state : {FlatVector(0, 6, 16, 0.3), FlatVector(2, -2, 12, -1.0), FlatVector(-6, 9, 11.5, 2.0)}) {
+    const std::vector<Eigen::Vector3d> predicted = sensor.Predict(state, grid);
+    ASSERT_EQ(static_cast<int>(predicted.size()), sensor.rays());  // every ray meets the ground at least
+    const Pose pose = sensor.CameraPose(state);
+    cv::Mat image, depth;
+    renderer.Render(pose, 1, &image, &depth);
+    std::vector<double> errors;
+    std::size_t i = 0;
+    for (int v = 4; v < camera_.height; v += 8) {
+      for (int u = 4; u < camera_.width; u += 8, ++i) {
+        const Eigen::Vector3d ray = camera_.Unproject(Eigen::Vector2d(u, v));
+        const double z = depth.at<float>(v, u);
+        ASSERT_GT(z, 0);
+        const Eigen::Vector3d truth = pose * Eigen::Vector3d(ray * (z / ray.z()));
+        errors.push_back((predicted[i] - truth).norm());
+      }
+    }
+    std::sort(errors.begin(), errors.end());
+    const double median = errors[errors.size() / 2], p95 = errors[errors.size() * 95 / 100];
+    EXPECT_LT(median, 0.02) << "state " << state.transpose();
+    EXPECT_LT(p95, 0.2) << "state " << state.transpose();  // a cell's rounding at the walls
+  }
+}
+
+TEST_F(SensorModelTest, PredictsNothingBelowItsAltitude) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.5);
+  // 1.0 m and 1.6 m above the roof (at 8 m); over the street the same camera is high enough.
+  EXPECT_TRUE(sensor.Predict(FlatVector(0, 6, 9.0, 0), grid).empty());
+  EXPECT_EQ(sensor.KernelSum(FlatVector(0, 6, 9.0, 0), grid, {0, 6, 8}, 0.25, 1, nullptr), 0.0);
+  EXPECT_FALSE(sensor.Predict(FlatVector(0, 6, 9.6, 0), grid).empty());
+  EXPECT_GT(sensor.KernelSum(FlatVector(0, 6, 9.6, 0), grid, {0, 6, 8}, 0.25, 1, nullptr), 0.0);
+  EXPECT_FALSE(sensor.Predict(FlatVector(0, -8, 9.0, 0), grid).empty());
+}
+
+// Central differences of `f` in each of the four state coordinates at each state.
+template <typename F>
+std::vector<FlatVector> NumericGradient(F f, std::vector<FlatVector> states, double h) {
+  std::vector<FlatVector> out(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    for (int a = 0; a < kFlatAxes; ++a) {
+      const double keep = states[k][a];
+      states[k][a] = keep + h;
+      const double plus = f(states);
+      states[k][a] = keep - h;
+      const double minus = f(states);
+      states[k][a] = keep;
+      out[k][a] = (plus - minus) / (2 * h);
+    }
+  }
+  return out;
+}
+
+void ExpectGradientsMatch(const std::vector<FlatVector>& analytic, const std::vector<FlatVector>& numeric) {
+  ASSERT_EQ(analytic.size(), numeric.size());
+  double scale = 0;
+  for (const FlatVector& g : numeric) scale = std::max(scale, g.cwiseAbs().maxCoeff());
+  ASSERT_GT(scale, 0);  // the objective does depend on the poses
+  for (std::size_t k = 0; k < analytic.size(); ++k) {
+    EXPECT_LT((analytic[k] - numeric[k]).cwiseAbs().maxCoeff(), 1e-4 * scale)
+        << "step " << k << ": analytic " << analytic[k].transpose() << ", numeric " << numeric[k].transpose();
+  }
+}
+
+TEST_F(SensorModelTest, InformationGradientsMatchFiniteDifferences) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
+  // Descending towards a site on the roof, passing by the interest point across the street.
+  const std::vector<FlatVector> states = {FlatVector(3.1, -4.2, 15.5, 0.2), FlatVector(2.7, -1.3, 14.0, 0.4),
+                                          FlatVector(2.3, 2.1, 12.3, 0.5), FlatVector(2.1, 4.6, 10.9, 0.6),
+                                          FlatVector(2.02, 5.7, 9.6, 0.6)};
+  const InformationTarget site{{2.0, 6.0, 8.0}, 0.25, 30.0};
+  const InformationTarget interest{scenario_.suggested_interest_point_m, 3.0, 50.0};
+  const int subsample = sensor.ExplorationSubsample(interest.sigma_m, 15.0);
+  EXPECT_GT(subsample, 1);
+  for (const auto& [target, step] : {std::pair{site, 1}, std::pair{interest, subsample}}) {
+    std::vector<FlatVector> analytic;
+    const double value = InformationObjective(sensor, grid, target, states, step, &analytic);
+    EXPECT_GT(value, 0);
+    EXPECT_LT(value, static_cast<double>(states.size()));  // each W is a share
+    const auto j = [&](const std::vector<FlatVector>& s) {
+      return InformationObjective(sensor, grid, target, s, step, nullptr);
+    };
+    ExpectGradientsMatch(analytic, NumericGradient(j, states, 1e-6));
+  }
+  // The footprint distances J4 / J5.
+  std::vector<FlatVector> analytic;
+  FootprintDistance(sensor, grid, site.point_m, states, &analytic);
+  const auto j4 = [&](const std::vector<FlatVector>& s) { return FootprintDistance(sensor, grid, site.point_m, s, nullptr); };
+  ExpectGradientsMatch(analytic, NumericGradient(j4, states, 1e-6));
+}
+
+TEST_F(SensorModelTest, InformationHasDiminishingReturns) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
+  const InformationTarget site{{2.0, 6.0, 8.0}, 0.25, 10.0};
+  const FlatVector above(2.0, 6.0, 11.0, 0.0);
+  const double once = InformationObjective(sensor, grid, site, {above}, 1, nullptr);
+  const double twice = InformationObjective(sensor, grid, site, {above, above}, 1, nullptr);
+  EXPECT_GT(once, 0.5);  // one close look outweighs the field's 10
+  EXPECT_GT(twice, once);
+  EXPECT_LT(twice - once, once);  // the second look adds less
+  // More prior weight: less to gain.
+  const InformationTarget known{site.point_m, site.sigma_m, 1000.0};
+  EXPECT_LT(InformationObjective(sensor, grid, known, {above}, 1, nullptr), once);
+}
+
+}  // namespace
+}  // namespace perch
