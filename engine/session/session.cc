@@ -459,4 +459,29 @@ Status WriteSessionJson(const Session& session, const std::string& folder) {
   return WriteFileAtomically((fs::path(folder) / kSessionFileName).string(), SessionToJson(session));
 }
 
+std::string SensorRigToJson(const Session& session) {
+  const Json j{{"name", session.name}, {"camera", CameraToJson(session)},
+               {"camera_from_body", PoseToJson(session.camera_from_body)}};
+  return j.dump(2) + "\n";
+}
+
+Status SensorRigFromJson(const std::string& json_text, const std::string& source, Session* session) {
+  Json doc;
+  try {
+    doc = Json::parse(json_text);
+  } catch (const Json::exception& e) {
+    return InvalidArgument(source + ": not valid JSON: " + e.what());
+  }
+  ValidationReport report;
+  JsonReader r(source, &report);
+  if (!doc.is_object()) return InvalidArgument(source + ": expected an object");
+  Session candidate = *session;
+  r.String(doc, "name", "", &candidate.name, false);
+  ReadCamera(r, doc, &candidate);
+  r.ReadPose(doc, "camera_from_body", "", &candidate.camera_from_body, true);
+  if (!report.ok()) return report.ToStatus();
+  *session = std::move(candidate);
+  return Status::Ok();
+}
+
 }  // namespace perch

@@ -122,6 +122,12 @@ std::optional<Session> LoadSession(const std::string& folder, ValidationReport* 
 Status WriteSessionJson(const Session& session, const std::string& folder);
 
 std::string SessionToJson(const Session& session);
+
+// The session's sensor alone — its name, camera and camera_from_body, as session.json writes
+// them: what a run folder keeps so a plan can be made again without the session (perch plan).
+std::string SensorRigToJson(const Session& session);
+// Reads them into `session` (its other fields untouched); errors name `source` and the field.
+Status SensorRigFromJson(const std::string& json_text, const std::string& source, Session* session);
 std::string GroundTruthToJson(const GroundTruth& truth);
 
 // Validation limits (issue 3): absurd sizes are refused before anything large is allocated.

@@ -11,6 +11,7 @@
 #include "engine/session/image_io.h"
 #include "engine/session/json_reader.h"
 #include "engine/session/session_writer.h"
+#include "engine/sim/flight_recorder.h"
 #include "engine/sim/random.h"
 
 namespace perch::sim {
@@ -35,18 +36,6 @@ bool ParseNumberList(const std::string& text, std::vector<double>* out) {
     }
   }
   return !out->empty();
-}
-
-Eigen::Quaterniond RotationVector(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle < 1e-15) return Eigen::Quaterniond::Identity();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
-}
-
-std::string FrameName(int i) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%06d", i);
-  return name;
 }
 
 }  // namespace
@@ -105,6 +94,19 @@ Status MakeCamera(const Scenario& scenario, const SimulateOptions& options, Came
   return Status::Ok();
 }
 
+void ClosedLoopSetup::VisitFields(OptionsVisitor& v) {
+  v.Field("start_position_m", start_position_m, {"m", "The body's position as the landing begins (world x, y, z)", -1e5, 1e5});
+  v.Field("start_velocity_mps", start_velocity_mps, {"m/s", "The body's velocity as the landing begins", -100, 100});
+  v.Field("start_yaw_deg", start_yaw_deg, {"deg", "The body's heading as the landing begins, from +x counter-clockwise", -360, 360});
+  v.Field("landing_duration_s", landing_duration_s, {"s", "The time a landing is planned to take from the start", 1, 3600});
+  v.Field("vision_rate_hz", vision_rate_hz, {"Hz", "Perception updates per second", 0.1, 120});
+  v.Field("time_limit_s", time_limit_s, {"s", "A flight not landed by then ends unlanded", 1, 36000});
+  v.Field("tracking_error_m", tracking_error_m, {"m", "Standard deviation of the vehicle's deviation from its plan, per axis", 0, 10});
+  v.Field("tracking_correlation_s", tracking_correlation_s, {"s", "Correlation time of that deviation", 0.01, 100});
+}
+
+bool ClosedLoopSetup::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
+
 Status LoadScenario(const std::string& path, Scenario* out) {
   std::string text;
   Status s = ReadFileToString(path, &text, std::size_t{16} << 20);
@@ -157,6 +159,11 @@ Status LoadScenario(const std::string& path, Scenario* out) {
   r.Vector(j, "suggested_interest_point_m", "", 3, sc.suggested_interest_point_m.data());
   const Json* vehicle = r.Member(j, "vehicle", "", false);
   if (vehicle) session_internal::ReadOptionsBlock(r, *vehicle, "vehicle", &sc.vehicle);
+  if (const Json* loop = r.Member(j, "closed_loop", "", false)) {
+    sc.closed_loop.emplace();
+    session_internal::ReadOptionsBlock(r, *loop, "closed_loop", &*sc.closed_loop);
+    if (!sc.closed_loop->start_position_m) r.Error("closed_loop.start_position_m", "the start is required");
+  }
   if (const Json* mask = r.Member(j, "safe_mask", "", true)) {
     if (mask->contains("vehicle_radius_m") && vehicle) {
       r.Error("safe_mask.vehicle_radius_m", "the vehicle's radius is vehicle.radius_m: give it once");
@@ -224,6 +231,10 @@ std::vector<std::string> DefaultScenarioDirs() {
   return dirs;
 }
 
+Pose NadirMounting() {
+  return {Eigen::Quaterniond(Eigen::Matrix3d(Eigen::Vector3d(1, -1, -1).asDiagonal())), Eigen::Vector3d::Zero()};
+}
+
 Pose TrueCameraPose(const Scenario& sc, double altitude_m, double t_s) {
   // The scenario's frame count and rate fix the speed (the whole polyline in that time); a
   // longer session flies back and forth along it at the same speed, a shorter one stops early.
@@ -245,10 +256,9 @@ Pose TrueCameraPose(const Scenario& sc, double altitude_m, double t_s) {
 
   // Nadir camera: image x along the direction of flight, image y to its right, optical axis down.
   const double wobble = sc.attitude_wobble_deg * kDegToRad;
-  const Eigen::Matrix3d nadir = Eigen::Vector3d(1, -1, -1).asDiagonal();
   const Eigen::Quaterniond rotation =
       Eigen::AngleAxisd(heading + 0.5 * wobble * std::sin(2 * M_PI * t_s / 5.7), Eigen::Vector3d::UnitZ()) *
-      Eigen::Quaterniond(nadir) *
+      NadirMounting().rotation *  // a half turn about x: its own inverse, body_from_camera
       Eigen::AngleAxisd(wobble * std::sin(2 * M_PI * t_s / 3.1), Eigen::Vector3d::UnitX()) *
       Eigen::AngleAxisd(wobble * std::sin(2 * M_PI * t_s / 4.3 + 1.0), Eigen::Vector3d::UnitY());
   return {rotation.normalized(), Eigen::Vector3d(xy.x(), xy.y(), sc.scene.ground_z + altitude_m)};
@@ -270,83 +280,32 @@ Status SimulateSession(const Scenario& scenario_in, const SimulateOptions& optio
   Status s = MakeCamera(sc, options, &camera);
   if (!s.ok()) return s;
 
-  auto writer_or = SessionFolderWriter::Begin(out_folder, overwrite);
-  if (!writer_or.ok()) return writer_or.status();
-  SessionFolderWriter& writer = **writer_or;
-
   RenderOptions render;
   render.exposure_dn = sc.exposure_dn;
   render.noise_sigma_dn = options.sensor_noise_dn;
   render.vignetting = options.vignetting;
   render.antialias = options.antialias;
-  const Renderer renderer(sc.scene, camera, render);
-  const SafeMap safe_map(sc.scene, sc.vehicle.radius_m, sc.ground_cutoff_m, sc.planarity_tolerance_m);
-
-  Session session;
-  session.name = sc.name;
   char source[160];
   std::snprintf(source, sizeof source, "perch simulate %s --seed %d --altitude %.3f --frames %d",
                 sc.name.c_str(), options.seed, altitude, frame_count);
-  session.source = source;
-  session.camera = camera;
-  // The session knows its vehicle and suggests the scenario's mission: a run on it is judged
-  // for the vehicle the truth was made for, with the scenario's idea of a rooftop.
-  session.vehicle = sc.vehicle;
-  session.mission.interest_point_m = sc.suggested_interest_point_m;
-  session.mission.ground_level_m = sc.scene.ground_z;
-  session.mission.ground_cutoff_m = sc.ground_cutoff_m;
-  GroundTruth truth;
-  truth.scene = "ground_truth/scene.json";
-  truth.vehicle_radius_m = sc.vehicle.radius_m;
-  truth.ground_cutoff_m = sc.ground_cutoff_m;
-  truth.planarity_tolerance_m = sc.planarity_tolerance_m;
-  truth.ground_level_m = sc.scene.ground_z;
-  s = WriteFileDirect(writer.Path(truth.scene), sc.text);
-  if (!s.ok()) return s;
-
-  // Gauss-Markov pose errors: e <- phi e + sqrt(1 - phi^2) sigma w keeps the standard deviation.
-  Random pose_noise(static_cast<uint64_t>(options.seed) * 2 + 1);
+  auto recorder_or = FlightRecorder::Begin(sc, camera, render, out_folder, overwrite, source);
+  if (!recorder_or.ok()) return recorder_or.status();
+  FlightRecorder& recorder = **recorder_or;
   const double dt = 1.0 / sc.rate_hz;
-  const double phi = std::exp(-dt / options.noise_correlation_s);
-  const double drive = std::sqrt(1 - phi * phi);
-  const double sigma_r = options.rotation_noise_deg * kDegToRad;
-  Eigen::Vector3d e_p, e_r;
-  for (int a = 0; a < 3; ++a) e_p[a] = options.position_noise_m * pose_noise.Gaussian();
-  for (int a = 0; a < 3; ++a) e_r[a] = sigma_r * pose_noise.Gaussian();
-  std::array<double, 36> covariance{};
-  for (int a = 0; a < 3; ++a) {
-    covariance[a * 7] = options.position_noise_m * options.position_noise_m;
-    covariance[(a + 3) * 7] = sigma_r * sigma_r;
-  }
-
-  cv::Mat image, depth, safe;  // reused: the renderer writes into the same buffers every frame
+  PoseError pose_error(static_cast<uint64_t>(options.seed) * 2 + 1, options.position_noise_m, options.rotation_noise_deg,
+                  options.noise_correlation_s, dt);
   for (int i = 0; i < frame_count; ++i) {
     if (cancel.cancelled()) return Cancelled("simulation cancelled at frame " + std::to_string(i));
     const double t = i * dt;
     const Pose truth_pose = TrueCameraPose(sc, altitude, t);
-    renderer.Render(truth_pose, static_cast<uint64_t>(options.seed) * 1000003ULL + i, &image, &depth,
-                    &safe_map, &safe);
-    const std::string name = FrameName(i);
-    Frame frame;
-    frame.id = name;
-    frame.timestamp_s = t;
-    frame.image = "images/" + name + ".png";
-    frame.world_from_camera = {(truth_pose.rotation * RotationVector(e_r)).normalized(),
-                               truth_pose.translation + e_p};
-    frame.covariance = covariance;
-    GroundTruthFrame gt{truth_pose, "ground_truth/depth/" + name + ".pfm",
-                        "ground_truth/safe/" + name + ".png"};
-    if (!(s = WritePng(writer.Path(frame.image), image)).ok()) return s;
-    if (!(s = WritePfm(writer.Path(gt.depth), depth)).ok()) return s;
-    if (!(s = WritePng(writer.Path(gt.safe_mask), safe)).ok()) return s;
-    session.frames.push_back(frame);
-    truth.frames.push_back(gt);
-    for (int a = 0; a < 3; ++a) e_p[a] = phi * e_p[a] + drive * options.position_noise_m * pose_noise.Gaussian();
-    for (int a = 0; a < 3; ++a) e_r[a] = phi * e_r[a] + drive * sigma_r * pose_noise.Gaussian();
+    s = recorder.Add(t, truth_pose, pose_error.Apply(truth_pose), pose_error.covariance(),
+                     static_cast<uint64_t>(options.seed) * 1000003ULL + i);
+    if (!s.ok()) return s;
+    pose_error.Advance();
     if (progress) progress->OnProgress((i + 1.0) / frame_count, "simulate");
   }
-  session.ground_truth = std::move(truth);
-  s = writer.Commit(session);
+  s = recorder.Commit();
+  const SafeMap& safe_map = recorder.safe_map();
   if (s.ok()) {
     PERCH_LOG(kInfo, "sim") << "wrote " << frame_count << " frames of '" << sc.name << "' at "
                             << altitude << " m to " << out_folder << " (safe area "

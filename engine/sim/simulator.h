@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,30 @@
 #include "engine/sim/scene.h"
 
 namespace perch::sim {
+
+// How a closed-loop landing on the scenario begins and runs (the `closed_loop` block; perch fly and
+// perch table1): the same initial state, landing duration, vision rate and time limit for every
+// objective and seed, as the paper held them (Sect. IV).
+struct ClosedLoopSetup {
+  // The body's position (world, m: z is its height above the world's origin, not the ground),
+  // velocity (m/s) and heading (deg from +x, counter-clockwise) as the landing begins.
+  std::optional<Eigen::Vector3d> start_position_m;
+  std::optional<Eigen::Vector3d> start_velocity_mps;
+  double start_yaw_deg = 0;
+  // The time a landing is planned to take from the start, s (re-plans keep its end).
+  double landing_duration_s = 40;
+  // Perception updates per second (the camera frames perception sees).
+  double vision_rate_hz = 10;
+  // A flight not landed by then ends unlanded, s.
+  double time_limit_s = 120;
+  // How far the vehicle strays from its plan: a first-order Gauss-Markov error per axis with this
+  // standard deviation (m) and correlation time (s).
+  double tracking_error_m = 0.05;
+  double tracking_correlation_s = 1.0;
+
+  void VisitFields(OptionsVisitor& v);
+  bool Check(std::string* error) const;
+};
 
 struct Scenario {
   std::string name;
@@ -45,6 +70,7 @@ struct Scenario {
   VehicleOptions vehicle;
   double ground_cutoff_m = 0.20;
   double planarity_tolerance_m = 0.01;
+  std::optional<ClosedLoopSetup> closed_loop;  // the `closed_loop` block, when the scenario has one
   Scene scene;
   Scene saturated_patches;  // extra shapes (over-exposed materials) added with the option
 };
@@ -86,6 +112,10 @@ Status MakeCamera(const Scenario& scenario, const SimulateOptions& options, Came
 Status SimulateSession(const Scenario& scenario, const SimulateOptions& options,
                        const std::string& out_folder, bool overwrite, ProgressObserver* progress,
                        const CancelToken& cancel);
+
+// The simulated vehicles' camera mounting, camera_from_body: the body's axes are x forward, y left,
+// z up; the camera looks straight down with image x forward and image y to the right.
+Pose NadirMounting();
 
 // The true camera pose at time t of the scenario's flight (altitude from `options`).
 Pose TrueCameraPose(const Scenario& scenario, double altitude_m, double t_s);

@@ -35,10 +35,7 @@ inline HeightGrid ExactHeights(const sim::Scene& scene, double x0, double x1, do
   return HeightGrid(Eigen::Vector2d(x0, y0), cell, nx, ny, std::move(heights), scene.ground_z);
 }
 
-// A nadir camera mounted on a body with x forward, y left, z up: image x forward, image y to
-// the right, optical axis down.
-inline Pose NadirCameraFromBody() {
-  return {Eigen::Quaterniond(Eigen::Matrix3d(Eigen::Vector3d(1, -1, -1).asDiagonal())), Eigen::Vector3d::Zero()};
-}
+// The simulated vehicles' down-looking camera (body x forward, y left, z up).
+inline Pose NadirCameraFromBody() { return sim::NadirMounting(); }
 
 }  // namespace perch::testing
