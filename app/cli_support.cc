@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 
 namespace perch::cli {
 
@@ -72,5 +75,51 @@ InterruptCancels::~InterruptCancels() {
 }
 
 bool InterruptCancels::interrupted() const { return g_interrupted != 0; }
+
+bool ParsePoint(const std::string& text, Eigen::Vector3d* point) {
+  std::vector<double> v;
+  if (!ParseNumbers(text, 3, &v)) return false;
+  *point = Eigen::Vector3d(v[0], v[1], v[2]);
+  return true;
+}
+
+bool ParseNumbers(const std::string& text, std::size_t count, std::vector<double>* numbers) {
+  numbers->clear();
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v)) return false;
+    numbers->push_back(v);
+    at = comma + 1;
+  }
+  return numbers->size() == count;
+}
+
+bool ApplyWeights(const std::string& command, const std::string& text, PlanningOptions* planning) {
+  std::vector<double> w;
+  if (!ParseNumbers(text, 3, &w) || w[0] < 0 || w[1] < 0 || w[2] < 0) {
+    std::cerr << command << ": --weights " << text << ": expected three non-negative numbers a1,a2,a3\n";
+    return false;
+  }
+  planning->alpha1 = w[0];
+  planning->alpha2 = w[1];
+  planning->alpha3 = w[2];
+  return true;
+}
+
+bool ApplyObjective(const std::string& command, const std::string& name, PlanningOptions* planning) {
+  ObjectiveTerms terms;
+  if (!ParseObjective(name, &terms)) {
+    std::cerr << command << ": --objective " << name << ": expected one of";
+    for (const std::string& n : ObjectiveNames()) std::cerr << " " << n;
+    std::cerr << "\n";
+    return false;
+  }
+  planning->objective = name;
+  return true;
+}
 
 }  // namespace perch::cli

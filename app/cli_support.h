@@ -6,6 +6,9 @@
 
 #include "engine/core/cancel.h"
 #include "engine/core/progress.h"
+#include "engine/planning/planning_options.h"
+
+#include <Eigen/Core>
 
 namespace perch::cli {
 
@@ -27,6 +30,15 @@ class TerminalProgress : public ProgressObserver {
 // While it lives, Ctrl-C (SIGINT) and SIGTERM cancel `token` instead of killing the process: the
 // engine stops at its next frame, the command cleans up (a staged output folder is removed) and
 // exits with kExitInterrupted. A second Ctrl-C kills at once. One at a time.
+// "X,Y,Z" (metres, world frame) -> the point; false when it is not three finite numbers.
+bool ParsePoint(const std::string& text, Eigen::Vector3d* point);
+// "a,b,c" -> the numbers; false unless there are exactly `count` finite ones.
+bool ParseNumbers(const std::string& text, std::size_t count, std::vector<double>* numbers);
+// --weights a1,a2,a3 onto the planning options; false (with the message on stderr) when malformed.
+bool ApplyWeights(const std::string& command, const std::string& text, PlanningOptions* planning);
+// --objective NAME onto the planning options; false (with the known names on stderr) when unknown.
+bool ApplyObjective(const std::string& command, const std::string& name, PlanningOptions* planning);
+
 class InterruptCancels {
  public:
   explicit InterruptCancels(CancelToken token);

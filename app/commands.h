@@ -30,5 +30,8 @@ Command AddImportCommand(CLI::App& app);
 Command AddStereoCommand(CLI::App& app);
 Command AddReplayCommand(CLI::App& app);
 Command AddTable2Command(CLI::App& app);
+Command AddPlanCommand(CLI::App& app);
+Command AddFlyCommand(CLI::App& app);
+Command AddTable1Command(CLI::App& app);
 
 }  // namespace perch::cli

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {AddConfigCommand(app), AddValidateCommand(app),
                                          AddSimulateCommand(app), AddImportCommand(app),
                                          AddStereoCommand(app), AddReplayCommand(app),
-                                         AddTable2Command(app)};
+                                         AddTable2Command(app), AddPlanCommand(app), AddFlyCommand(app),
+                                         AddTable1Command(app)};
 
   try {
     app.parse(argc, argv);

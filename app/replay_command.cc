@@ -36,15 +36,6 @@ struct ReplayArgs {
   CLI::Option* first_frame_option = nullptr;  // given on the command line?
 };
 
-// "X,Y,Z" (metres, the session's world frame) -> the point; false when it is not three numbers.
-bool ParsePoint(const std::string& text, Eigen::Vector3d* p) {
-  double x, y, z;
-  char tail;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) return false;
-  *p = Eigen::Vector3d(x, y, z);
-  return p->allFinite();
-}
-
 // Writes each frame's maps as it is processed; the first failure stops the writing (the replay
 // itself goes on) and is reported at the end.
 class MapWriter {

@@ -1,4 +1,5 @@
 perch_engine_module(pipeline
   SOURCES pipeline_options.cc pipeline.cc run_report.cc run_result.cc stereo_evaluation.cc
-  PUBLIC_DEPS perch::core perch::session perch::stereo perch::landing perch::field
+    emulated_perception.cc closed_loop.cc flight_report.cc run_planning.cc
+  PUBLIC_DEPS perch::core perch::session perch::stereo perch::landing perch::field perch::planning perch::sim
   PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgproc)

@@ -66,6 +66,7 @@ struct Pipeline::Run {
         stereo_evaluator(*session, &truth, o.stereo.matcher.num_disparities),
         mapper(o.landing, o.vehicle, o.mission),
         field_builder(o.field),
+        explore(FieldOptions{}, o.planning.sigma_explore_m),
         scene(std::make_shared<SceneModel>(o.scene)),
         cloud(std::make_shared<PointCloudAccumulator>(o.stereo.cloud_voxel_m)) {
     // The truth judges the run's vehicle: made for another radius, its stored masks are made
@@ -94,6 +95,8 @@ struct Pipeline::Run {
   LandingMapper mapper;
   LandingMap map;  // one per run: its buffers are reused frame after frame
   FieldBuilder field_builder;
+  // J3's accumulator (Eq. 5): the same observations at sigma_explore, from the first frame on.
+  ConfidenceField explore;
   std::shared_ptr<SceneModel> scene;
   std::shared_ptr<PointCloudAccumulator> cloud;
   std::optional<DisplayCloud> display;
@@ -103,10 +106,12 @@ struct Pipeline::Run {
   int first = 0, last = -1, mapped = 0;
   // The snapshots handed out since the last processed frame (made again after the next one).
   int version = 0;
-  mutable std::shared_ptr<const ConfidenceField> field_copy;
+  mutable std::shared_ptr<const ConfidenceField> field_copy, explore_copy;
   mutable std::shared_ptr<const SceneModel> scene_copy;
+  mutable std::shared_ptr<const HeightGrid> heights_copy;
+  mutable int heights_copy_version = -1;
   mutable std::shared_ptr<const PointCloudAccumulator> cloud_copy;
-  mutable int field_copy_version = -1, scene_copy_version = -1, cloud_copy_version = -1;
+  mutable int field_copy_version = -1, explore_copy_version = -1, scene_copy_version = -1, cloud_copy_version = -1;
 };
 
 Pipeline::Pipeline(PipelineOptions options) : options_(std::move(options)) {}
@@ -218,14 +223,7 @@ Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const 
     Progress(index, kField);
     run.observations.clear();
     SampleLandingMap(run.map, index, options_.field.sample_stride_px, &run.observations);
-    start = std::chrono::steady_clock::now();
-    if (run.field_builder.AddFrame(run.observations)) {  // timed once the field exists
-      timings["field_update"].push_back(MillisecondsSince(start));
-    }
-    Progress(index, kScene);
-    start = std::chrono::steady_clock::now();
-    run.scene->Add(pair.points_world);
-    timings["scene_update"].push_back(MillisecondsSince(start));
+    Absorb(index, pair.points_world);
     run.cloud->Add(pair.points_world, pair.depth_sigma_m);
     if (run.display) run.display->Add(pair);
     run.stereo_evaluator.Add(pair);
@@ -252,6 +250,48 @@ Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const 
     run.observer->OnFrame(result);
   }
   Progress(index, pair.valid ? kScene : kStereo, true);
+  return Status::Ok();
+}
+
+void Pipeline::Absorb(int index, const std::vector<Eigen::Vector3f>& points_world) {
+  Run& run = *run_;
+  auto& timings = run.report.timings_ms;
+  auto start = std::chrono::steady_clock::now();
+  if (run.field_builder.AddFrame(run.observations)) {  // timed once the field exists
+    timings["field_update"].push_back(MillisecondsSince(start));
+  }
+  start = std::chrono::steady_clock::now();
+  run.explore.Add(run.observations);
+  timings["explore_update"].push_back(MillisecondsSince(start));
+  Progress(index, kScene);
+  start = std::chrono::steady_clock::now();
+  run.scene->Add(points_world);
+  timings["scene_update"].push_back(MillisecondsSince(start));
+}
+
+Status Pipeline::ProcessMeasurements(int index, double timestamp_s, const std::vector<FieldObservation>& observations,
+                                     const std::vector<Eigen::Vector3f>& points_world) {
+  if (!run_) return FailedPrecondition("ProcessMeasurements: no run begun (Pipeline::Begin)");
+  Run& run = *run_;
+  if (index <= run.last) return InvalidArgument("ProcessMeasurements: frame " + std::to_string(index) + " out of order");
+  if (run.cancel.cancelled()) return Cancelled("run cancelled at frame " + std::to_string(index));
+  Progress(index, kField);
+  run.observations = observations;
+  for (FieldObservation& o : run.observations) o.frame = index;
+  Absorb(index, points_world);
+  run.last = index;
+  ++run.version;
+  if (++run.mapped % kSnapshotFrames == 0) {
+    PublishField(index);
+    PublishScene(index);
+  }
+  if (run.observer) {
+    FrameResult result;
+    result.index = index;
+    result.timestamp_s = timestamp_s;
+    run.observer->OnFrame(result);
+  }
+  Progress(index, kScene, true);
   return Status::Ok();
 }
 
@@ -305,9 +345,23 @@ std::shared_ptr<const ConfidenceField> Pipeline::field() const {
   return CopyOnce(*run_->field_builder.field(), run_->version, &run_->field_copy, &run_->field_copy_version);
 }
 
+std::shared_ptr<const ConfidenceField> Pipeline::explore_field() const {
+  if (!run_) return nullptr;
+  return CopyOnce(run_->explore, run_->version, &run_->explore_copy, &run_->explore_copy_version);
+}
+
 std::shared_ptr<const SceneModel> Pipeline::scene() const {
   if (!run_) return nullptr;
   return CopyOnce(*run_->scene, run_->version, &run_->scene_copy, &run_->scene_copy_version);
+}
+
+std::shared_ptr<const HeightGrid> Pipeline::height_grid() const {
+  if (!run_) return nullptr;
+  if (run_->heights_copy_version != run_->version) {
+    run_->heights_copy = std::make_shared<const HeightGrid>(run_->scene->MakeHeightGrid(options_.mission.ground_level_m));
+    run_->heights_copy_version = run_->version;
+  }
+  return run_->heights_copy;
 }
 
 std::shared_ptr<const PointCloudAccumulator> Pipeline::cloud() const {
@@ -339,14 +393,44 @@ Status Pipeline::Finish(RunResult* result) {
   if (run.field_truth && field) report.field.evaluation = run.field_truth->Evaluate(*field, report.field.candidates);
   report.field.scene_voxels = run.scene->occupied_voxels();
   report.cloud_points = run.cloud->size();
+  if (field && !run.session->frames.empty()) PlanLanding(*field, result);
   result->report = std::move(report);
   result->options = options_;
   result->cloud = std::move(run.cloud);
   result->field = std::move(field);
+  result->explore = std::make_shared<const ConfidenceField>(std::move(run.explore));
   result->scene = std::move(run.scene);
   result->truth = std::move(run.field_truth);
   run_.reset();
   return Status::Ok();
+}
+
+void Pipeline::PlanLanding(const ConfidenceField& field, RunResult* result) {
+  Run& run = *run_;
+  const auto start = std::chrono::steady_clock::now();
+  result->plan_start = PlanStartFromSession(*run.session);
+  const HeightGrid heights = run.scene->MakeHeightGrid(options_.mission.ground_level_m);
+  StatusOr<RunPlan> plan = PlanOnRun(field, &run.explore, heights, *result->plan_start, options_);
+  if (!plan.ok()) {
+    PERCH_LOG(kInfo, "planning") << "no landing plan: " << plan.status().message();
+    return;
+  }
+  PlanSummary& summary = run.report.plan;
+  const Plan& p = plan->plan;
+  summary.made = true;
+  summary.objective = p.objective;
+  summary.accepted = p.accepted;
+  summary.to_site = p.to_site;
+  summary.refusal = p.refusal;
+  summary.duration_s = p.trajectory.duration_s();
+  summary.j1 = p.terms.j1;
+  summary.j2 = p.terms.j2;
+  summary.j3 = p.terms.j3;
+  if (!p.accepted) {
+    PERCH_LOG(kWarning, "planning") << "landing plan refused: " << p.refusal;
+  }
+  result->plan = std::move(*plan);
+  run.report.timings_ms["plan"].push_back(MillisecondsSince(start));
 }
 
 Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,

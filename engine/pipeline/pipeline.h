@@ -14,6 +14,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -52,6 +53,11 @@ class Pipeline {
   // Processes a frame given in memory (a camera in the loop): `grey` 8-bit, the estimator's
   // pose, and its time. `index` numbers it in the run, increasing.
   Status ProcessImage(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera);
+  // A frame measured without the camera pipeline (the closed loop's emulated perception): its
+  // field observations (their frame is set to `index`) and world points go into the field, the
+  // exploration accumulator and the scene model as a mapped frame's would.
+  Status ProcessMeasurements(int index, double timestamp_s, const std::vector<FieldObservation>& observations,
+                             const std::vector<Eigen::Vector3f>& points_world);
   // Fits the field if the run was too short to (FieldBuilder::Finish), chooses the site,
   // evaluates against the truth and hands everything over; the pipeline is then idle again.
   Status Finish(RunResult* result);
@@ -65,14 +71,24 @@ class Pipeline {
   // node blocks (copy on write); the scene model and the cloud are copied whole, so ask for
   // them when needed, not every frame.
   std::shared_ptr<const ConfidenceField> field() const;
+  // The exploration accumulator (J3's K_T at sigma_explore); it exists from Begin on.
+  std::shared_ptr<const ConfidenceField> explore_field() const;
   std::shared_ptr<const SceneModel> scene() const;
+  // The scene model's height map (unknown cells at the mission's ground level), made from the live
+  // model without copying it: what a planner in the loop casts on.
+  std::shared_ptr<const HeightGrid> height_grid() const;
   std::shared_ptr<const PointCloudAccumulator> cloud() const;
   const PipelineOptions& options() const { return options_; }
 
  private:
   struct Run;
   Status Step(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera);
+  // A mapped frame's observations (run_->observations) and points into the field, the
+  // exploration accumulator and the scene model.
+  void Absorb(int index, const std::vector<Eigen::Vector3f>& points_world);
   void PublishField(int frame);
+  // Finish's landing plan from the session's last pose to the site (RunResult::plan).
+  void PlanLanding(const ConfidenceField& field, RunResult* result);
   void PublishScene(int frame);
   // Progress at `stage` of frame `index` (or, `frame_done`, with the frame done).
   void Progress(int index, int stage, bool frame_done = false) const;

@@ -19,6 +19,7 @@ void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("landing", "Landing-site detection (Sect. II-B): kernel, confidence, labels", VisitSection(landing));
   v.Section("field", "Landing-confidence field (Sect. II-C): sampling, kernel width and its fit, grid, candidate sites", VisitSection(field));
   v.Section("scene", "Scene model: OctoMap occupancy and height map of the reconstruction", VisitSection(scene));
+  v.Section("planning", "Landing trajectory (Sect. III): objective and weights, exploration kernel, polynomial, optimiser, re-planning", VisitSection(planning));
 }
 
 bool PipelineOptions::Check(std::string* error) const {
@@ -30,7 +31,7 @@ bool PipelineOptions::Check(std::string* error) const {
     return false;
   };
   return section("run", run) && section("vehicle", vehicle) && section("mission", mission) && section("stereo", stereo) && section("landing", landing) && section("field", field) &&
-         section("scene", scene);
+         section("scene", scene) && section("planning", planning);
 }
 
 namespace {

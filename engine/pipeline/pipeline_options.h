@@ -19,6 +19,7 @@
 #include "engine/field/confidence_field.h"
 #include "engine/field/scene_model.h"
 #include "engine/landing/landing_map.h"
+#include "engine/planning/planning_options.h"
 #include "engine/session/mission_options.h"
 #include "engine/session/session.h"
 #include "engine/session/vehicle_options.h"
@@ -45,6 +46,7 @@ struct PipelineOptions {
   LandingMapOptions landing;
   FieldOptions field;
   SceneModelOptions scene;
+  PlanningOptions planning;
 
   void VisitFields(OptionsVisitor& v);
   // Runs every section's Check; the message names the key with its section: "run.threads: ...".

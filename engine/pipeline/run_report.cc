@@ -20,6 +20,13 @@ std::string RunReportToJson(const RunReport& r) {
   if (r.field.site) doc["site"] = SiteJson(r.field);
   doc["scene"] = SceneJson(r.field);
   doc["cloud_points"] = r.cloud_points;
+  if (r.plan.made) {
+    const PlanSummary& p = r.plan;
+    doc["plan"] = {{"file", "trajectory.json"}, {"objective", p.objective}, {"accepted", p.accepted},
+                   {"to_site", p.to_site}, {"duration_s", p.duration_s}, {"J1", p.j1}, {"J2", p.j2},
+                   {"J3", p.j3}};  // its time is timing_ms.plan
+    if (!p.accepted) doc["plan"]["refusal"] = p.refusal;
+  }
   ReportJson timing = ReportJson::object();
   for (const auto& [stage, samples] : r.timings_ms) {
     timing[stage] = {{"median", JsonNumber(Median(samples))}, {"samples", samples.size()}};

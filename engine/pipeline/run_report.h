@@ -21,6 +21,16 @@ struct SkippedFrame {
   std::string reason;  // the decoder's message
 };
 
+// The landing plan the run made at its end (RunResult::plan; trajectory.json holds it whole).
+struct PlanSummary {
+  bool made = false;
+  std::string objective;
+  bool accepted = false;
+  bool to_site = false;  // false: no site, towards the interest point
+  std::string refusal;
+  double duration_s = 0, j1 = 0, j2 = 0, j3 = 0;
+};
+
 struct RunReport {
   std::string session;
   std::string session_name;
@@ -33,6 +43,7 @@ struct RunReport {
   FieldReport field;
   std::map<std::string, std::vector<double>> timings_ms;  // per stage, one sample per frame
   std::size_t cloud_points = 0;
+  PlanSummary plan;
 
   static constexpr std::size_t kMaxSkippedListed = 100;
 };

@@ -1,5 +1,9 @@
 #include "engine/pipeline/run_result.h"
 
+#include <nlohmann/json.hpp>
+
+#include "engine/planning/plan_json.h"
+
 #include <filesystem>
 
 #include "engine/core/file_util.h"
@@ -25,6 +29,18 @@ Status WriteRunOutputs(const RunResult& result, const std::string& dir) {
     const FieldReport& f = result.report.field;
     const cv::Mat view = RenderFieldTopView(top, f.candidates, f.site, f.interest_point_m, field->cell_m());
     if (!(s = WritePng((out / "field.png").string(), view)).ok()) return s;
+  }
+  if (result.field && !(s = WriteFileAtomically((out / "field.bin").string(), result.field->Serialise())).ok()) return s;
+  if (result.explore && !(s = WriteFileAtomically((out / "explore.bin").string(), result.explore->Serialise())).ok()) {
+    return s;
+  }
+  if (result.plan_start &&
+      !(s = WriteFileAtomically((out / "plan_start.json").string(), PlanStartToJson(*result.plan_start))).ok()) {
+    return s;
+  }
+  if (result.plan) {
+    const std::string text = PlanJson(result.plan->plan, result.options.planning, result.options.vehicle).dump(2) + "\n";
+    if (!(s = WriteFileAtomically((out / "trajectory.json").string(), text)).ok()) return s;
   }
   if (result.scene && result.scene->occupied_voxels() > 0 &&
       !(s = result.scene->WriteOctoMap((out / "scene.bt").string())).ok()) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "engine/core/staged_folder.h"
@@ -17,6 +18,7 @@
 #include "engine/field/field_evaluation.h"
 #include "engine/field/scene_model.h"
 #include "engine/pipeline/pipeline_options.h"
+#include "engine/pipeline/run_planning.h"
 #include "engine/pipeline/run_report.h"
 #include "engine/stereo/point_cloud.h"
 
@@ -27,15 +29,22 @@ struct RunResult {
   PipelineOptions options;  // what the run used: written as options.json
   std::shared_ptr<const PointCloudAccumulator> cloud;
   std::shared_ptr<const ConfidenceField> field;  // null when no field was built
+  std::shared_ptr<const ConfidenceField> explore;  // J3's accumulator at planning.sigma_explore_m
   std::shared_ptr<const SceneModel> scene;
   // The session's ground truth as the field's evaluator, for the run's vehicle (null without
   // truth): it judges what is chosen after the run (a site for another interest point, a plan).
   std::shared_ptr<const FieldEvaluator> truth;
+  // The landing plan from the session's last pose to the site (made by Finish when there is a
+  // field; RunReport::plan summarises it) and where it started.
+  std::optional<PlanStart> plan_start;
+  std::optional<RunPlan> plan;
 };
 
 // DIR/options.json, DIR/cloud.ply, with a field DIR/field.csv, DIR/field.vtk, DIR/field.png (a
-// top view) and DIR/scene.bt (the OctoMap), and DIR/report.json last (its presence says the
-// outputs are complete). Files go straight into DIR (created if missing).
+// top view), DIR/field.bin and DIR/explore.bin (the field and the exploration accumulator, for
+// perch plan), DIR/scene.bt (the OctoMap), DIR/plan_start.json and with a plan
+// DIR/trajectory.json, and DIR/report.json last (its presence says the outputs are complete).
+// Files go straight into DIR (created if missing).
 Status WriteRunOutputs(const RunResult& result, const std::string& dir);
 
 // A run's output folder, written as a whole: it replaces an earlier run's folder (one holding a

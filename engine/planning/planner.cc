@@ -88,10 +88,8 @@ class Problem {
       clearance_powers_.push_back(Powers(order_, static_cast<double>(j) / kClearanceSamples));
     }
     goal_centre_ = 0.5 * (request.goal_lower + request.goal_upper);
-    if (request.interest) {
-      const double height = request.start.value.z() - request.interest->point_m.z();
-      explore_subsample_ = sensor.ExplorationSubsample(request.interest->sigma_m, height);
-    }
+    if (request.site) site_subsample_ = SubsampleFor(*request.site);
+    if (request.interest) explore_subsample_ = SubsampleFor(*request.interest);
   }
 
   int size() const { return kFlatAxes * (order_ - 2); }
@@ -142,7 +140,7 @@ class Problem {
       }
     };
     if (terms_.j2 && request_.site) {
-      t.j2 = InformationObjective(sensor_, *request_.heights, *request_.site, states, 1, gp);
+      t.j2 = InformationObjective(sensor_, *request_.heights, *request_.site, states, site_subsample_, gp);
       cost -= options_.alpha2 * t.j2;
       pull_back(-options_.alpha2);
     }
@@ -232,6 +230,13 @@ class Problem {
   }
 
  private:
+  // The ray grid's subsample for a target: resolving its kernel from the lower of the plan's two
+  // ends (the rays are densest there), but no lower than a camera still measures.
+  int SubsampleFor(const InformationTarget& target) const {
+    const double start = request_.start.value.z() - target.point_m.z(), end = goal_centre_.z() - target.point_m.z();
+    return sensor_.KernelSubsample(target.sigma_m, std::max(options_.min_stereo_altitude_m, std::min(start, end)));
+  }
+
   double ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, Eigen::VectorXd* d_z) const {
     double penalty = 0;
     const double weight = penalty_weight_ / kClearanceSamples;
@@ -259,7 +264,7 @@ class Problem {
   Eigen::MatrixXd jerk_form_, rate_form_;
   std::vector<Eigen::VectorXd> step_powers_, clearance_powers_;
   Eigen::Vector3d goal_centre_;
-  int explore_subsample_ = 1;
+  int site_subsample_ = 1, explore_subsample_ = 1;
 };
 
 // NLopt's callback: counts evaluations and keeps the best point seen (an algorithm that stops on
@@ -336,7 +341,11 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
     opt.set_upper_bounds(upper);
     opt.set_min_objective(NloptObjective, &search);
     opt.set_maxeval(options_.max_evaluations);
-    if (options_.max_time_ms > 0) opt.set_maxtime(options_.max_time_ms / 1000.0);
+    // The time cap is the whole plan's, repairs included.
+    if (options_.max_time_ms > 0) {
+      const double spent_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+      opt.set_maxtime(std::max(0.1 * options_.max_time_ms, options_.max_time_ms - spent_ms) / 1000.0);
+    }
     opt.set_ftol_rel(1e-8);
     double value = 0;
     try {

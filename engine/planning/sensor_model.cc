@@ -119,7 +119,7 @@ bool SensorModel::AxisFootprint(const FlatVector& state, const HeightGrid& heigh
   return true;
 }
 
-int SensorModel::ExplorationSubsample(double sigma, double altitude_m) const {
+int SensorModel::KernelSubsample(double sigma, double altitude_m) const {
   const double spacing_m = stride_ * std::max(altitude_m, 0.1) / focal_px_;
   return std::clamp(static_cast<int>(std::floor(0.5 * sigma / spacing_m)), 1, std::max(1, std::min(rows_, columns_) / 4));
 }

@@ -44,17 +44,18 @@ class SensorModel {
   // field's) and, if `gradient` is given, its derivative with respect to x, y, z, psi (each hit
   // moving on the plane of the cell it lands on). Only the rays whose direction passes within
   // 3 sigma of r_t are cast. `subsample` > 1 casts every subsample-th ray of the grid in both
-  // directions and weights each by subsample^2 (the wide exploration kernel varies slowly
-  // across the grid: see ExplorationSubsample).
+  // directions and weights each by subsample^2: where the kernel is wide against the rays'
+  // spacing on the ground it varies slowly across them (KernelSubsample), and the sum over a
+  // sparser grid is the same to within a few per cent (perch_bench's PlanningSubsample).
   double KernelSum(const FlatVector& state, const HeightGrid& heights, const Eigen::Vector3d& r_t, double sigma,
                    int subsample, FlatVector* gradient) const;
   // Where the optical axis meets the scene, and (optional) that point's derivative with respect
   // to x, y, z, psi (columns). False when it meets nothing in range.
   bool AxisFootprint(const FlatVector& state, const HeightGrid& heights, Eigen::Vector3d* point,
                      Eigen::Matrix<double, 3, 4>* jacobian) const;
-  // The coarsest subsample whose rays land at most sigma / 2 apart from `altitude_m` (the widest
-  // grid that still resolves the kernel).
-  int ExplorationSubsample(double sigma, double altitude_m) const;
+  // The coarsest subsample whose rays land at most sigma / 2 apart seen from `altitude_m` above
+  // the surface (the sparsest grid that still resolves the kernel).
+  int KernelSubsample(double sigma, double altitude_m) const;
 
   int rays() const { return static_cast<int>(rays_.size()); }
   int stride_px() const { return stride_; }

@@ -1,0 +1,150 @@
+#include "engine/pipeline/run_planning.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/core/file_util.h"
+#include "engine/core/json_number.h"
+#include "engine/planning/sensor_model.h"
+
+namespace perch {
+namespace {
+
+// The terminal box's height above the site's surface plus the touchdown offset, m (as the closed
+// loop's).
+constexpr double kTouchdownBoxM = 0.02;
+constexpr double kInterestBoxM = 0.5;
+constexpr std::size_t kMaxRunFileBytes = std::size_t{1} << 31;
+
+FlatVector BodyAt(const Frame& frame, const Pose& camera_from_body) {
+  const Pose world_from_body = frame.world_from_camera * camera_from_body;
+  const Eigen::Vector3d forward = world_from_body.rotation * Eigen::Vector3d::UnitX();
+  FlatVector v;
+  v << world_from_body.translation, std::atan2(forward.y(), forward.x());
+  return v;
+}
+
+}  // namespace
+
+PlanStart PlanStartFromSession(const Session& session) {
+  PlanStart start;
+  start.rig.name = session.name;
+  start.rig.camera = session.camera;
+  start.rig.camera_from_body = session.camera_from_body;
+  start.rig.intrinsics_calibrated = session.intrinsics_calibrated;
+  const std::size_t n = session.frames.size();
+  if (n == 0) return start;
+  start.state.value = BodyAt(session.frames[n - 1], session.camera_from_body);
+  start.t0 = session.frames[n - 1].timestamp_s;
+  if (n >= 2) {
+    const FlatVector before = BodyAt(session.frames[n - 2], session.camera_from_body);
+    const double dt = session.frames[n - 1].timestamp_s - session.frames[n - 2].timestamp_s;
+    if (dt > 0) {
+      start.state.rate = (start.state.value - before) / dt;
+      start.state.rate[kAxisYaw] = std::remainder(start.state.value[kAxisYaw] - before[kAxisYaw], 2 * M_PI) / dt;
+    }
+  }
+  return start;
+}
+
+std::string PlanStartToJson(const PlanStart& start) {
+  ReportJson j;
+  j["t0_s"] = start.t0;
+  const FlatVector& v = start.state.value;
+  const FlatVector& r = start.state.rate;
+  j["position_m"] = {v.x(), v.y(), v.z()};
+  j["yaw_rad"] = v[kAxisYaw];
+  j["velocity_mps"] = {r.x(), r.y(), r.z()};
+  j["yaw_rate_radps"] = r[kAxisYaw];
+  j["rig"] = ReportJson::parse(SensorRigToJson(start.rig));
+  return j.dump(2) + "\n";
+}
+
+Status PlanStartFromJson(const std::string& text, const std::string& source, PlanStart* start) {
+  ReportJson j;
+  try {
+    j = ReportJson::parse(text);
+  } catch (const ReportJson::exception& e) {
+    return InvalidArgument(source + ": not valid JSON: " + e.what());
+  }
+  PlanStart out;
+  try {
+    out.t0 = j.at("t0_s").get<double>();
+    const auto p = j.at("position_m").get<std::vector<double>>();
+    const auto v = j.at("velocity_mps").get<std::vector<double>>();
+    if (p.size() != 3 || v.size() != 3) return InvalidArgument(source + ": position_m and velocity_mps take 3 numbers");
+    out.state.value << p[0], p[1], p[2], j.at("yaw_rad").get<double>();
+    out.state.rate << v[0], v[1], v[2], j.at("yaw_rate_radps").get<double>();
+  } catch (const ReportJson::exception& e) {
+    return InvalidArgument(source + ": " + e.what());
+  }
+  if (!out.state.value.allFinite() || !out.state.rate.allFinite()) return InvalidArgument(source + ": a start value is not finite");
+  if (!j.contains("rig")) return InvalidArgument(source + ": rig: missing");
+  const Status s = SensorRigFromJson(j["rig"].dump(), source + ": rig", &out.rig);
+  if (!s.ok()) return s;
+  *start = std::move(out);
+  return Status::Ok();
+}
+
+StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
+                            const PlanStart& start, const PipelineOptions& options) {
+  const std::optional<Eigen::Vector3d>& interest = options.mission.interest_point_m;
+  RunPlan out;
+  out.site = SelectSite(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), interest,
+                        field.cell_m());
+  if (!out.site && !interest) return FailedPrecondition("no landing site and no interest point to plan towards");
+  PlanRequest request;
+  request.start = start.state;
+  request.t0 = start.t0;
+  request.heights = &heights;
+  if (interest && explore) {
+    request.interest = InformationTarget{*interest, explore->kernel_sigma_m(), explore->AtPoint(*interest).support};
+  }
+  if (out.site) {
+    const Eigen::Vector3d lift(0, 0, options.planning.touchdown_offset_m);
+    request.goal_lower = out.site->lower_m + lift;
+    request.goal_upper = out.site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
+    request.site = InformationTarget{out.site->cell.position_m, field.kernel_sigma_m(), out.site->cell.support};
+  } else {
+    request.to_site = false;
+    const double safe_z = std::max(start.state.value.z(), heights.MaxHeightWithin(interest->x(), interest->y(), 2.0) +
+                                                               options.planning.safe_altitude_m);
+    const Eigen::Vector3d above(interest->x(), interest->y(), safe_z);
+    request.goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
+    request.goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
+  }
+  const SensorModel sensor(start.rig.camera, start.rig.camera_from_body, options.field.sample_stride_px,
+                           options.planning.min_stereo_altitude_m);
+  out.plan = Planner(options.planning, options.vehicle, sensor).MakePlan(request, nullptr);
+  return out;
+}
+
+StatusOr<RunForPlanning> ReadRunForPlanning(const std::string& run_folder) {
+  const std::filesystem::path dir(run_folder);
+  RunForPlanning run;
+  const std::string options_path = (dir / "options.json").string();
+  Status s = ReadPipelineOptionsFile(options_path, &run.options);
+  if (!s.ok()) return s;
+  const auto read_field = [&](const char* name, std::shared_ptr<const ConfidenceField>* out) -> Status {
+    const std::string path = (dir / name).string();
+    std::string bytes;
+    Status read = ReadFileToString(path, &bytes, kMaxRunFileBytes);
+    if (!read.ok()) return read;
+    StatusOr<ConfidenceField> field = ConfidenceField::Deserialise(bytes, path);
+    if (!field.ok()) return field.status();
+    *out = std::make_shared<const ConfidenceField>(std::move(*field));
+    return Status::Ok();
+  };
+  if (!(s = read_field("field.bin", &run.field)).ok()) return s;
+  if (!(s = read_field("explore.bin", &run.explore)).ok()) return s;
+  StatusOr<SceneModel> scene = SceneModel::ReadOctoMap((dir / "scene.bt").string(), run.options.scene);
+  if (!scene.ok()) return scene.status();
+  run.scene = std::make_shared<const SceneModel>(std::move(*scene));
+  const std::string start_path = (dir / "plan_start.json").string();
+  std::string text;
+  if (!(s = ReadFileToString(start_path, &text, kMaxRunFileBytes)).ok()) return s;
+  if (!(s = PlanStartFromJson(text, start_path, &run.start)).ok()) return s;
+  return run;
+}
+
+}  // namespace perch

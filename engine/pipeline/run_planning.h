@@ -1,0 +1,61 @@
+// Planning on a finished run, for the ground station: the landing trajectory from the session's
+// last pose to the run's site (Eq. 6 with the run's field, exploration accumulator and scene
+// model), made at the end of every replay (Pipeline::Finish) and again, with another objective,
+// weights or interest point, from a run folder alone (perch plan) — the run folder keeps what
+// that needs: field.bin, explore.bin, scene.bt, options.json and plan_start.json (the start
+// state and the camera).
+//
+//   PlanStart start = PlanStartFromSession(session);
+//   StatusOr<Plan> plan = PlanOnRun(result.field.get(), result.explore.get(), heights, start, options);
+//   StatusOr<RunForPlanning> run = ReadRunForPlanning("out/run");   // perch plan
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/field/confidence_field.h"
+#include "engine/field/height_grid.h"
+#include "engine/field/scene_model.h"
+#include "engine/field/site_selector.h"
+#include "engine/pipeline/pipeline_options.h"
+#include "engine/planning/planner.h"
+#include "engine/session/session.h"
+
+namespace perch {
+
+// Where a plan on a finished run starts, and the camera it predicts with.
+struct PlanStart {
+  FlatState state;  // the body at the session's last frame: position, yaw, and their rates
+  double t0 = 0;    // that frame's time, s
+  Session rig;      // name, camera and camera_from_body only (SensorRigToJson)
+};
+
+// The body's state at the session's last frame (velocity from the last two frames); the body is
+// the estimator's camera pose through camera_from_body.
+PlanStart PlanStartFromSession(const Session& session);
+std::string PlanStartToJson(const PlanStart& start);
+Status PlanStartFromJson(const std::string& text, const std::string& source, PlanStart* start);
+
+// The site the run's field gives for `options` (SelectSite), and the plan to it: to the site's
+// cell box when there is one, else (no site: the field has no candidate) towards the interest
+// point at a safe height on J1 and J3 as in the closed loop before its first site. Fails only
+// without a field or without anything to plan towards.
+struct RunPlan {
+  std::optional<LandingSite> site;
+  Plan plan;
+};
+StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
+                            const PlanStart& start, const PipelineOptions& options);
+
+// What perch plan reads back from a run folder.
+struct RunForPlanning {
+  PipelineOptions options;
+  std::shared_ptr<const ConfidenceField> field, explore;
+  std::shared_ptr<const SceneModel> scene;
+  PlanStart start;
+};
+StatusOr<RunForPlanning> ReadRunForPlanning(const std::string& run_folder);
+
+}  // namespace perch
