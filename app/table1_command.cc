@@ -179,6 +179,8 @@ int RunTable1(const Table1Args& args) {
   // The table: means and standard deviations over the seeds that landed.
   nlohmann::ordered_json table, objectives;
   std::vector<double> replan_ms;
+  double worst_residual = 0;
+  int accepted_plans = 0, refused_plans = 0, accepted_breaking_limits = 0;
   std::ostringstream flights_csv, fig5_csv;
   flights_csv << "objective,seed,landed,landed_safely,site_to_target_m,path_length_m,total_jerk,duration_s,plans,end\n";
   fig5_csv << "seed,iteration,t_s,to_site,j2,j3,share_j2,share_j3\n";
@@ -192,6 +194,15 @@ int RunTable1(const Table1Args& args) {
       if (f.objective != objective) continue;
       const FlightOutcome& o = f.outcome;
       replan_ms.insert(replan_ms.end(), o.replan_ms.begin(), o.replan_ms.end());
+      for (const PlanIteration& it : o.iterations) {
+        if (!it.plan.accepted) {
+          ++refused_plans;
+          continue;
+        }
+        ++accepted_plans;
+        worst_residual = std::max(worst_residual, ConstraintResidual(it));
+        accepted_breaking_limits += !it.plan.feasibility.ok();
+      }
       char row[300];
       std::snprintf(row, sizeof row, "%s,%d,%d,%d,%.3f,%.3f,%.4f,%.2f,%zu,%s\n", objective.c_str(), f.seed, o.landed,
                     o.landed_safely, o.site_to_target_m, o.path_length_m, o.total_jerk, o.duration_s,
@@ -230,6 +241,10 @@ int RunTable1(const Table1Args& args) {
   table["seeds"] = {{"first", args.first_seed}, {"count", args.seeds}};
   table["objectives"] = objectives;
   table["replan_ms"] = {{"median", Median(replan_ms)}, {"p90", Percentile(replan_ms, 0.9)}, {"count", replan_ms.size()}};
+  table["constraints"] = {{"accepted_plans", accepted_plans},
+                          {"refused_plans", refused_plans},
+                          {"max_equality_residual", worst_residual},
+                          {"accepted_plans_breaking_limits", accepted_breaking_limits}};
   table["options"] = nlohmann::ordered_json::parse(OptionsToJson(base));
 
   std::error_code ec;
@@ -264,8 +279,10 @@ int RunTable1(const Table1Args& args) {
     std::snprintf(cell, sizeof cell, "%d / %d of %d", landed_counts[n], safe_counts[n], args.seeds);
     std::printf("%22s", cell);
   }
-  std::printf("\nre-plan: median %.1f ms, p90 %.1f ms over %zu plans\nwrote %s/table1.json, flights.csv, fig5.csv, fig5.png\n",
-              Median(replan_ms), Percentile(replan_ms, 0.9), replan_ms.size(), args.out.c_str());
+  std::printf("\nre-plan: median %.1f ms, p90 %.1f ms over %zu plans (%d accepted, %d refused); equality constraints met to %.1e, "
+              "%d accepted plans breaking a limit\nwrote %s/table1.json, flights.csv, fig5.csv, fig5.png\n",
+              Median(replan_ms), Percentile(replan_ms, 0.9), replan_ms.size(), accepted_plans, refused_plans,
+              worst_residual, accepted_breaking_limits, args.out.c_str());
   return kExitOk;
 }
 

@@ -36,6 +36,13 @@ double HeightGrid::HeightAt(double x, double y) const {
                     static_cast<int>(std::floor((y - origin_.y()) / cell_m_)));
 }
 
+bool HeightGrid::Known(double x, double y) const {
+  const int ix = static_cast<int>(std::floor((x - origin_.x()) / cell_m_));
+  const int iy = static_cast<int>(std::floor((y - origin_.y()) / cell_m_));
+  if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return false;
+  return !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix]);
+}
+
 double HeightGrid::MaxHeightWithin(double x, double y, double radius_m) const {
   const double reach = radius_m + 0.5 * cell_m_;
   const int x0 = static_cast<int>(std::floor((x - reach - origin_.x()) / cell_m_));

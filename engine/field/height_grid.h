@@ -34,6 +34,8 @@ class HeightGrid {
   double max_z() const { return max_z_; }
   // The surface at (x, y): the cell's height, or the floor outside the grid and where unknown.
   double HeightAt(double x, double y) const;
+  // Whether the scene model saw the cell holding (x, y).
+  bool Known(double x, double y) const;
   // The highest surface within `radius_m` of (x, y) (cells whose centre is within radius + half a
   // cell): what a vehicle of that radius must clear there.
   double MaxHeightWithin(double x, double y, double radius_m) const;

@@ -49,4 +49,17 @@ std::optional<LandingSite> SelectSite(const std::vector<LandingCandidate>& candi
   return site;
 }
 
+std::vector<LandingCandidate> ConfirmedBySurface(std::vector<LandingCandidate> candidates, const HeightGrid& surface,
+                                                 double radius_m, double tolerance_m) {
+  std::vector<LandingCandidate> kept;
+  for (LandingCandidate& c : candidates) {
+    const Eigen::Vector3d& p = c.position_m;
+    if (!surface.Known(p.x(), p.y())) continue;
+    if (std::abs(surface.HeightAt(p.x(), p.y()) - p.z()) > tolerance_m) continue;
+    if (surface.MaxHeightWithin(p.x(), p.y(), radius_m) - p.z() > tolerance_m) continue;
+    kept.push_back(std::move(c));
+  }
+  return kept;
+}
+
 }  // namespace perch

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "engine/field/confidence_field.h"
+#include "engine/field/height_grid.h"
 
 namespace perch {
 
@@ -37,6 +38,13 @@ struct LandingSite {
 std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, const FieldOptions& options);
 std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
                                       const Eigen::Vector3d& interest_point_m, double cell_m);
+// The candidates the scene model confirms, for a planner that is to land there: its height map
+// knows the cell, has the candidate's surface there (within `tolerance_m`), and nothing higher
+// than that within the vehicle's radius. A wide kernel carries the field's weight past a roof's
+// edge, over ground its camera never saw at that height, and onto the side of an obstacle: the
+// field alone would call that a site.
+std::vector<LandingCandidate> ConfirmedBySurface(std::vector<LandingCandidate> candidates, const HeightGrid& surface,
+                                                 double radius_m, double tolerance_m);
 // The site of a run (the pipeline's and the GUI's one rule): the candidate nearest the interest
 // point, and without one the most confident candidate (the list's first; its distance to the
 // interest point is then NaN).

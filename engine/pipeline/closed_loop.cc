@@ -7,6 +7,7 @@
 #include "engine/core/log.h"
 #include "engine/pipeline/emulated_perception.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/run_planning.h"
 #include "engine/sim/flight_recorder.h"
 #include "engine/sim/random.h"
 #include "engine/sim/renderer.h"
@@ -139,6 +140,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
   bool have_plan = false;
   double planned_end = setup.landing_duration_s;
   double last_plan_t = -1e9, last_support = 0;
+  std::optional<double> search_z;  // the height of the goal before there is a site
   std::optional<LandingSite> last_site;
   std::vector<FieldObservation> observations;
   std::vector<Eigen::Vector3f> points;
@@ -184,9 +186,10 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
     std::optional<LandingSite> site;
     double support = 0;
     const std::shared_ptr<const ConfidenceField> field = pipeline.field();
+    std::shared_ptr<const HeightGrid> heights;
     if (field) {
-      site = SelectSite(FindCandidates(field->TopSurface(options.field.site_min_support), options.field), interest,
-                        field->cell_m());
+      heights = pipeline.height_grid();
+      site = PlanningSite(*field, *heights, options);
       if (site) support = site->cell.support;
     }
     std::string trigger;
@@ -204,7 +207,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       trigger = "support grew";
     }
     if (!trigger.empty()) {
-      const std::shared_ptr<const HeightGrid> heights = pipeline.height_grid();
+      if (!heights) heights = pipeline.height_grid();
       const std::shared_ptr<const ConfidenceField> explore = pipeline.explore_field();
       PlanRequest request;
       request.start = now;
@@ -219,11 +222,16 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
         request.goal_upper = site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
         request.site = InformationTarget{site->cell.position_m, field->kernel_sigma_m(), support};
       } else {
-        // No site yet: towards the interest point, at a safe height above what is around it.
+        // No site yet: towards the interest point, at a safe height above what is around it, or
+        // at the height the landing began at if that is higher — fixed once, so that plans which
+        // dip on the way (J3 counts measurements, and a lower camera makes more of them near the
+        // target) do not ratchet the goal down re-plan after re-plan.
         request.to_site = false;
-        const double safe_z = std::max(now.value.z(), heights->MaxHeightWithin(interest.x(), interest.y(), 2.0) +
-                                                           options.planning.safe_altitude_m);
-        const Eigen::Vector3d above(interest.x(), interest.y(), safe_z);
+        if (!search_z) {
+          search_z = std::max(start.value.z(), heights->MaxHeightWithin(interest.x(), interest.y(), 2.0) +
+                                                   options.planning.safe_altitude_m);
+        }
+        const Eigen::Vector3d above(interest.x(), interest.y(), *search_z);
         request.goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
         request.goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
       }
@@ -234,6 +242,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       iteration.site = site;
       iteration.site_support = support;
       iteration.interest_support = request.interest->prior_support;
+      iteration.start = now;
       iteration.plan = planner.MakePlan(request, have_plan ? &current : nullptr);
       out->replan_ms.push_back(iteration.plan.optimise_ms);
       if (iteration.plan.accepted) {
@@ -253,7 +262,8 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       out->iterations.push_back(std::move(iteration));
     }
     tracking.Advance();
-    if (progress) progress->OnProgress(std::clamp(t / std::max(planned_end, 1.0), 0.0, 1.0), "fly");
+    // Against the planned landing time; a flight that runs past it stays short of done.
+    if (progress) progress->OnProgress(std::clamp(t / std::max(planned_end, 1.0), 0.0, 0.99), "fly");
   }
   out->duration_s = t;
   if (!out->flown_until.empty()) out->flown_until.back() = std::min(out->flown_until.back(), t);

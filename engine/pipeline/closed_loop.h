@@ -44,6 +44,7 @@ struct PlanIteration {
   std::optional<LandingSite> site;
   double site_support = 0;      // K_T at the site (the field's)
   double interest_support = 0;  // K_T at the interest point (the exploration accumulator's)
+  FlatState start;              // the vehicle's state the plan starts from
   Plan plan;
 };
 

@@ -45,10 +45,11 @@ EmulatedPerception::EmulatedPerception(const sim::Scene& scene, const sim::SafeM
   }
 }
 
-double EmulatedPerception::SafeConfidence(const Eigen::Vector3d& p) const {
+double EmulatedPerception::PatchValue(const Eigen::Vector3d& p, uint64_t salt) const {
   const auto cell = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / noise_.patch_m)) + (1 << 30)); };
-  sim::Random patch(seed_ * 0x9E3779B97F4A7C15ULL ^ (cell(p.x()) * 0x100000001B3ULL + cell(p.y())));
-  return noise_.safe_confidence_min + (1 - noise_.safe_confidence_min) * patch.Uniform();
+  sim::Random patch((seed_ * 0x9E3779B97F4A7C15ULL + salt * 0xBF58476D1CE4E5B9ULL) ^
+                    (cell(p.x()) * 0x100000001B3ULL + cell(p.y())));
+  return patch.Uniform();
 }
 
 void EmulatedPerception::Measure(const Pose& world_from_camera, int frame, std::vector<FieldObservation>* observations,
@@ -64,8 +65,11 @@ void EmulatedPerception::Measure(const Pose& world_from_camera, int frame, std::
     if (!surface_.Cast(c, d, 500.0, &hit)) continue;
     const double range = hit.range;
     const bool safe = safe_.IsSafe(hit.point);
-    const bool flipped = random_.Uniform() < std::min(noise_.max_flip, noise_.flip_at_10m * range / 10.0);
-    const double confidence = (safe != flipped) ? SafeConfidence(hit.point) : 0.0;
+    // The patch's label in this frame, and its confidence (the same in every frame).
+    const bool flipped = PatchValue(hit.point, static_cast<uint64_t>(frame) + 1) <
+                         std::min(noise_.max_flip, noise_.flip_at_10m * range / 10.0);
+    const double confidence =
+        (safe != flipped) ? noise_.safe_confidence_min + (1 - noise_.safe_confidence_min) * PatchValue(hit.point, 0) : 0.0;
     const Eigen::Vector3d measured = hit.point + d * (noise_.depth_sigma_per_m2 * range * range * random_.Gaussian());
     observations->push_back({measured, confidence, frame});
     points->push_back(measured.cast<float>());

@@ -33,15 +33,15 @@ struct EmulationNoise {
   // Depth error (along the ray) per square metre of range: 0.0005 is 3 cm at 8 m, what a
   // metre of baseline and a quarter-pixel disparity error give with the paper's camera.
   double depth_sigma_per_m2 = 0.0005;
-  // Share of labels flipped at 10 m range (it grows in proportion, up to max_flip). Flips are
-  // independent from point to point, so much more of them would only teach the field's kernel
-  // fit to average them away with its widest kernel.
-  double flip_at_10m = 0.01;
-  double max_flip = 0.1;
+  // Share of labels flipped at 10 m range (it grows in proportion, up to max_flip). A flip takes a
+  // whole patch of one frame, as a real landing map errs in blobs: flips independent from point
+  // to point would only teach the field's kernel fit to average them away with its widest kernel.
+  double flip_at_10m = 0.02;
+  double max_flip = 0.15;
   // A safe point's confidence: uniform in [safe_confidence_min, 1], one value per patch of
   // patch_m x patch_m of the surface.
   double safe_confidence_min = 0.6;
-  double patch_m = 2.0;
+  double patch_m = 1.0;
 };
 
 class EmulatedPerception {
@@ -60,8 +60,8 @@ class EmulatedPerception {
   HeightGrid surface_;
   std::vector<Eigen::Vector3d> rays_;  // camera frame, unit
   double min_altitude_m_;
-  // The confidence of a safe point at `p` (its patch's).
-  double SafeConfidence(const Eigen::Vector3d& p) const;
+  // A value in (0, 1) of the patch holding `p`, the same for the same `salt`.
+  double PatchValue(const Eigen::Vector3d& p, uint64_t salt) const;
 
   sim::Random random_;
   uint64_t seed_;

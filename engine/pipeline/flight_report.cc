@@ -1,5 +1,6 @@
 #include "engine/pipeline/flight_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -17,6 +18,16 @@ InformationShares SharesOf(const Plan& plan, const PlanningOptions& planning) {
   const double sum = exploit + explore;
   if (!(sum > 0)) return {};
   return {exploit / sum, explore / sum};
+}
+
+double ConstraintResidual(const PlanIteration& it) {
+  const PolynomialTrajectory& t = it.plan.trajectory;
+  if (t.empty()) return 0;
+  // The final velocity from the polynomial itself (Evaluate holds zero beyond tf).
+  const double before_end = t.tf() - 1e-9 * std::max(1.0, t.duration_s());
+  return std::max({(t.Evaluate(t.t0(), 0) - it.start.value).cwiseAbs().maxCoeff(),
+                   (t.Evaluate(t.t0(), 1) - it.start.rate).cwiseAbs().maxCoeff(),
+                   t.Evaluate(before_end, 1).cwiseAbs().maxCoeff()});
 }
 
 namespace {
@@ -59,6 +70,9 @@ ReportJson IterationJson(const PlanIteration& it, const PipelineOptions& options
   if (!it.plan.accepted) j["refusal"] = it.plan.refusal;
   j["evaluations"] = it.plan.evaluations;
   j["optimise_ms"] = it.plan.optimise_ms;
+  j["constraint_residual"] = ConstraintResidual(it);
+  j["limits_ok"] = it.plan.feasibility.ok();
+  j["segment"] = SegmentJson(it.plan.trajectory, it.plan.trajectory.tf());
   return j;
 }
 

@@ -22,6 +22,10 @@ struct InformationShares {
 };
 InformationShares SharesOf(const Plan& plan, const PlanningOptions& planning);
 
+// How far a plan is from its equality constraints (Eq. 6): the largest |s(t0) - s0|,
+// |s'(t0) - s0'| and |s'(tf)| over the four flat outputs.
+double ConstraintResidual(const PlanIteration& iteration);
+
 std::string FlightReportJson(const FlightOutcome& outcome, const PipelineOptions& options, const FlyOptions& fly,
                              const std::string& scenario);
 std::string FlownTrajectoryJson(const FlightOutcome& outcome, const PipelineOptions& options);

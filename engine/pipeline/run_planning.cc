@@ -86,12 +86,19 @@ Status PlanStartFromJson(const std::string& text, const std::string& source, Pla
   return Status::Ok();
 }
 
+std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
+                                        const PipelineOptions& options) {
+  std::vector<LandingCandidate> candidates =
+      ConfirmedBySurface(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), heights,
+                         options.vehicle.radius_m, 2 * options.scene.resolution_m);
+  return SelectSite(candidates, options.mission.interest_point_m, field.cell_m());
+}
+
 StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
                             const PlanStart& start, const PipelineOptions& options) {
   const std::optional<Eigen::Vector3d>& interest = options.mission.interest_point_m;
   RunPlan out;
-  out.site = SelectSite(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), interest,
-                        field.cell_m());
+  out.site = PlanningSite(field, heights, options);
   if (!out.site && !interest) return FailedPrecondition("no landing site and no interest point to plan towards");
   PlanRequest request;
   request.start = start.state;

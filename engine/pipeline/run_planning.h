@@ -38,7 +38,12 @@ PlanStart PlanStartFromSession(const Session& session);
 std::string PlanStartToJson(const PlanStart& start);
 Status PlanStartFromJson(const std::string& text, const std::string& source, PlanStart* start);
 
-// The site the run's field gives for `options` (SelectSite), and the plan to it: to the site's
+// The site a plan lands on (the closed loop's and PlanOnRun's): of the field's candidates those the
+// scene model confirms (ConfirmedBySurface, to twice its resolution), the one SelectSite picks.
+std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
+                                        const PipelineOptions& options);
+
+// The site PlanningSite gives for `options`, and the plan to it: to the site's
 // cell box when there is one, else (no site: the field has no candidate) towards the interest
 // point at a safe height on J1 and J3 as in the closed loop before its first site. Fails only
 // without a field or without anything to plan towards.

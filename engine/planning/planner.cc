@@ -356,7 +356,9 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
     plan.evaluations += search.evaluations;
     plan.trajectory = problem.Trajectory(search.best_z.data());
     problem.Evaluate(search.best_z.data(), nullptr, &plan.terms);
-    plan.feasibility = CheckFeasibility(plan.trajectory, vehicle_, *request.heights, options_.touchdown_offset_m);
+    // Touching the map within two of its cells is its own precision, not a collision.
+    plan.feasibility = CheckFeasibility(plan.trajectory, vehicle_, *request.heights, options_.touchdown_offset_m, 0.02,
+                                        2 * request.heights->cell_m());
     if (plan.feasibility.ok()) break;
     if (attempt == kMaxRepairs) break;
     ++plan.repairs;

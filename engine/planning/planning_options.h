@@ -30,12 +30,13 @@ bool ParseObjective(const std::string& name, ObjectiveTerms* terms);
 struct PlanningOptions {
   std::string objective = "J1-2-3";
   // Weights of J1 (jerk, m^2/s^5 + rad^2/s), J2 and J3 (dimensionless sums of W over the K
-  // steps), J4 and J5 (mean footprint distance, m). Only the objective's terms are used.
+  // steps), J4 and J5 (mean footprint distance, m: a metre of it weighs as much as one step's
+  // whole share of information). Only the objective's terms are used.
   double alpha1 = 1.0;
   double alpha2 = 1.0;
   double alpha3 = 1.0;
-  double alpha4 = 0.1;
-  double alpha5 = 0.1;
+  double alpha4 = 1.0;
+  double alpha5 = 1.0;
   // sigma_explore of Eq. 5: the kernel of the exploration objective, m (>> the field's sigma_k).
   double sigma_explore_m = 3.0;
   // The polynomials' order p (Eq. above Eq. 3) and the K points of Eq. 4.
@@ -60,10 +61,12 @@ struct PlanningOptions {
   double safe_altitude_m = 4.0;
   // Clearance kept above the scene along the path (beyond the vehicle's radius), m.
   double clearance_m = 0.3;
-  // The optimiser (NLopt): algorithm and the work one re-plan may take.
+  // The optimiser (NLopt): its algorithm, and the work one re-plan may take — its evaluations (the
+  // budget: a plan is then the same whatever the machine's load) and, as a safety net, its time
+  // (repairs included; a plan the clock ends may differ from run to run).
   std::string algorithm = "lbfgs";
   int max_evaluations = 80;
-  double max_time_ms = 25.0;
+  double max_time_ms = 100.0;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;

@@ -8,6 +8,8 @@ namespace {
 
 // How far beyond the camera a ray may meet the scene, m: far past any scene a landing sees.
 constexpr double kMaxRangeM = 500.0;
+// The subsampled rays land at most this many kernel widths apart (KernelSubsample).
+constexpr double kKernelResolution = 0.5;
 
 // d(hit)/d(x, y, z, psi) for a hit that moves on the plane of the surface it met (its normal
 // n: the cell's top, or a wall), the body at `body` and the ray's world direction `d`. A change
@@ -121,7 +123,7 @@ bool SensorModel::AxisFootprint(const FlatVector& state, const HeightGrid& heigh
 
 int SensorModel::KernelSubsample(double sigma, double altitude_m) const {
   const double spacing_m = stride_ * std::max(altitude_m, 0.1) / focal_px_;
-  return std::clamp(static_cast<int>(std::floor(0.5 * sigma / spacing_m)), 1, std::max(1, std::min(rows_, columns_) / 4));
+  return std::clamp(static_cast<int>(std::floor(kKernelResolution * sigma / spacing_m)), 1, std::max(1, std::min(rows_, columns_) / 4));
 }
 
 }  // namespace perch

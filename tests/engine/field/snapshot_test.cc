@@ -75,5 +75,24 @@ TEST(SiteSelectorTest, SelectSiteIsTheNearestOrWithoutAnInterestPointTheMostConf
   EXPECT_FALSE(SelectSite({}, std::nullopt, 0.1).has_value());
 }
 
+TEST(SiteSelectorTest, APlannerLandsOnlyWhereTheSceneModelHasTheSurface) {
+  // A 4 x 4 m roof at 3 m (cells of 0.1 m from (0, 0)) with a 1 m box on it at (3, 3); unknown
+  // beyond x = 4.
+  std::vector<float> heights(40 * 40, 3.0f);
+  for (int iy = 28; iy < 34; ++iy) {
+    for (int ix = 28; ix < 34; ++ix) heights[iy * 40 + ix] = 4.0f;
+  }
+  const HeightGrid roof(Eigen::Vector2d(0, 0), 0.1, 40, 40, heights, 0.0);
+  const auto candidate = [](double x, double y, double z) { return LandingCandidate{Eigen::Vector3d(x, y, z), 0.8, 50, 0, 0}; };
+  const std::vector<LandingCandidate> kept = ConfirmedBySurface(
+      {candidate(1.0, 1.0, 3.02),     // on the roof: kept
+       candidate(4.5, 1.0, 3.0),      // past the roof's edge, where the scene model saw nothing
+       candidate(1.0, 1.0, 2.5),      // the field's surface half a metre off the scene's
+       candidate(2.7, 3.0, 3.0)},     // beside the box, within the vehicle's radius of it
+      roof, 0.35, 0.2);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].position_m, Eigen::Vector3d(1.0, 1.0, 3.02));
+}
+
 }  // namespace
 }  // namespace perch

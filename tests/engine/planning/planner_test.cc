@@ -18,7 +18,7 @@ class PlannerTest : public ::testing::Test {
   void SetUp() override {
     scenario_ = LoadRooftop();
     ASSERT_TRUE(sim::MakeCamera(scenario_, sim::SimulateOptions{}, &camera_).ok());
-    heights_ = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+    heights_ = ExactHeights(scenario_.scene, 0.1);
     vehicle_ = scenario_.vehicle;
   }
 

@@ -28,7 +28,7 @@ class SensorModelTest : public ::testing::Test {
 };
 
 TEST_F(SensorModelTest, HeightGridCastsOntoBoxesAndTheFloor) {
-  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   HeightGrid::Hit hit;
   // Straight down onto the roof, onto the water tank, onto the street outside the grid.
   ASSERT_TRUE(grid.Cast({0, 6, 20}, {0, 0, -1}, 100, &hit));
@@ -48,7 +48,7 @@ TEST_F(SensorModelTest, HeightGridCastsOntoBoxesAndTheFloor) {
 }
 
 TEST_F(SensorModelTest, FootprintMatchesTheRenderersDepth) {
-  const HeightGrid grid = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
   sim::RenderOptions render;
   render.noise_sigma_dn = 0;
@@ -78,7 +78,7 @@ TEST_F(SensorModelTest, FootprintMatchesTheRenderersDepth) {
 }
 
 TEST_F(SensorModelTest, PredictsNothingBelowItsAltitude) {
-  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.5);
   // 1.0 m and 1.6 m above the roof (at 8 m); over the street the same camera is high enough.
   EXPECT_TRUE(sensor.Predict(FlatVector(0, 6, 9.0, 0), grid).empty());
@@ -118,7 +118,7 @@ void ExpectGradientsMatch(const std::vector<FlatVector>& analytic, const std::ve
 }
 
 TEST_F(SensorModelTest, InformationGradientsMatchFiniteDifferences) {
-  const HeightGrid grid = ExactHeights(scenario_.scene, -45, 45, -40, 45, 0.1);
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
   // Descending towards a site on the roof, passing by the interest point across the street.
   const std::vector<FlatVector> states = {FlatVector(3.1, -4.2, 15.5, 0.2), FlatVector(2.7, -1.3, 14.0, 0.4),
@@ -126,7 +126,7 @@ TEST_F(SensorModelTest, InformationGradientsMatchFiniteDifferences) {
                                           FlatVector(2.02, 5.7, 9.6, 0.6)};
   const InformationTarget site{{2.0, 6.0, 8.0}, 0.25, 30.0};
   const InformationTarget interest{scenario_.suggested_interest_point_m, 3.0, 50.0};
-  const int subsample = sensor.ExplorationSubsample(interest.sigma_m, 15.0);
+  const int subsample = sensor.KernelSubsample(interest.sigma_m, 15.0);
   EXPECT_GT(subsample, 1);
   for (const auto& [target, step] : {std::pair{site, 1}, std::pair{interest, subsample}}) {
     std::vector<FlatVector> analytic;
@@ -146,7 +146,7 @@ TEST_F(SensorModelTest, InformationGradientsMatchFiniteDifferences) {
 }
 
 TEST_F(SensorModelTest, InformationHasDiminishingReturns) {
-  const HeightGrid grid = ExactHeights(scenario_.scene, -12, 12, -2, 16, 0.1);
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
   const InformationTarget site{{2.0, 6.0, 8.0}, 0.25, 10.0};
   const FlatVector above(2.0, 6.0, 11.0, 0.0);
