@@ -17,10 +17,6 @@ namespace {
 
 // A touchdown within this of the true surface under the vehicle is on it, m.
 constexpr double kOnSurfaceM = 0.3;
-// Before there is a site the plan heads for this box around the interest point (half side, m).
-constexpr double kInterestBoxM = 0.5;
-// The height of the terminal box at a site above its surface plus the touchdown offset, m.
-constexpr double kTouchdownBoxM = 0.02;
 // The estimator's pose error in vision flights: the simulator's defaults (SimulateOptions).
 constexpr double kEstimatorPositionM = 0.02, kEstimatorRotationDeg = 0.5, kEstimatorCorrelationS = 1.0;
 
@@ -140,7 +136,6 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
   bool have_plan = false;
   double planned_end = setup.landing_duration_s;
   double last_plan_t = -1e9, last_support = 0;
-  std::optional<double> search_z;  // the height of the goal before there is a site
   std::optional<LandingSite> last_site;
   std::vector<FieldObservation> observations;
   std::vector<Eigen::Vector3f> points;
@@ -213,28 +208,12 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       request.start = now;
       request.t0 = t;
       request.heights = heights.get();
-      request.duration_s = std::max(planned_end - t, options.planning.min_duration_s);
       request.interest = InformationTarget{interest, explore->kernel_sigma_m(), explore->AtPoint(interest).support};
-      if (site) {
-        request.to_site = true;
-        const Eigen::Vector3d lift(0, 0, options.planning.touchdown_offset_m);
-        request.goal_lower = site->lower_m + lift;
-        request.goal_upper = site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
-        request.site = InformationTarget{site->cell.position_m, field->kernel_sigma_m(), support};
-      } else {
-        // No site yet: towards the interest point, at a safe height above what is around it, or
-        // at the height the landing began at if that is higher — fixed once, so that plans which
-        // dip on the way (J3 counts measurements, and a lower camera makes more of them near the
-        // target) do not ratchet the goal down re-plan after re-plan.
-        request.to_site = false;
-        if (!search_z) {
-          search_z = std::max(start.value.z(), heights->MaxHeightWithin(interest.x(), interest.y(), 2.0) +
-                                                   options.planning.safe_altitude_m);
-        }
-        const Eigen::Vector3d above(interest.x(), interest.y(), *search_z);
-        request.goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
-        request.goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
-      }
+      AimRequest(site, field.get(), interest, *heights, options.planning, &request);
+      // Plans may dip on the way to a search goal — J3 counts measurements, and a lower camera
+      // makes more of them near the target — and the next search goal is then lower.
+      // The landing's planned end, but never less time than the vehicle's limits need to get there.
+      request.duration_s = std::max(planned_end - t, planner.DefaultDuration(now, 0.5 * (request.goal_lower + request.goal_upper)));
       PlanIteration iteration;
       iteration.iteration = static_cast<int>(out->iterations.size());
       iteration.t_s = t;

@@ -94,6 +94,25 @@ std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const Heig
   return SelectSite(candidates, options.mission.interest_point_m, field.cell_m());
 }
 
+void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
+                const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request) {
+  if (site && field) {
+    request->to_site = true;
+    const Eigen::Vector3d lift(0, 0, planning.touchdown_offset_m);
+    request->goal_lower = site->lower_m + lift;
+    request->goal_upper = site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
+    request->site = InformationTarget{site->cell.position_m, field->kernel_sigma_m(), site->cell.support};
+    return;
+  }
+  request->to_site = false;
+  request->site.reset();
+  const double search_z = std::max(request->start.value.z(),
+                                   heights.MaxHeightWithin(interest.x(), interest.y(), 2.0) + planning.safe_altitude_m);
+  const Eigen::Vector3d above(interest.x(), interest.y(), search_z);
+  request->goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
+  request->goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
+}
+
 StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
                             const PlanStart& start, const PipelineOptions& options) {
   const std::optional<Eigen::Vector3d>& interest = options.mission.interest_point_m;
@@ -107,19 +126,8 @@ StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField*
   if (interest && explore) {
     request.interest = InformationTarget{*interest, explore->kernel_sigma_m(), explore->AtPoint(*interest).support};
   }
-  if (out.site) {
-    const Eigen::Vector3d lift(0, 0, options.planning.touchdown_offset_m);
-    request.goal_lower = out.site->lower_m + lift;
-    request.goal_upper = out.site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
-    request.site = InformationTarget{out.site->cell.position_m, field.kernel_sigma_m(), out.site->cell.support};
-  } else {
-    request.to_site = false;
-    const double safe_z = std::max(start.state.value.z(), heights.MaxHeightWithin(interest->x(), interest->y(), 2.0) +
-                                                               options.planning.safe_altitude_m);
-    const Eigen::Vector3d above(interest->x(), interest->y(), safe_z);
-    request.goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
-    request.goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
-  }
+  if (out.site || interest) AimRequest(out.site, &field, interest ? *interest : Eigen::Vector3d::Zero(), heights,
+                                      options.planning, &request);
   const SensorModel sensor(start.rig.camera, start.rig.camera_from_body, options.field.sample_stride_px,
                            options.planning.min_stereo_altitude_m);
   out.plan = Planner(options.planning, options.vehicle, sensor).MakePlan(request, nullptr);

@@ -43,6 +43,14 @@ Status PlanStartFromJson(const std::string& text, const std::string& source, Pla
 std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
                                         const PipelineOptions& options);
 
+// Aims a plan (the closed loop's and PlanOnRun's one rule): with a site, at its cell's box — x and y
+// the cell, z its surface plus planning.touchdown_offset_m (and 2 cm) — with J2's target there (the
+// field's kernel and K_T); without one, at the interest point at a safe height: safe_altitude_m
+// above the highest surface within 2 m of it, or the vehicle's height if that is higher.
+// `request->start` must be set.
+void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
+                const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request);
+
 // The site PlanningSite gives for `options`, and the plan to it: to the site's
 // cell box when there is one, else (no site: the field has no candidate) towards the interest
 // point at a safe height on J1 and J3 as in the closed loop before its first site. Fails only
