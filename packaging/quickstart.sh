@@ -39,4 +39,5 @@ fi
 if [[ -n "${DISPLAY:-}" ]]; then
   exec "$build/bin/perch-gui" "$session" --replay
 fi
+mkdir -p "$build/replay"  # perch replay refuses an --out whose parent folder is missing
 "$build/bin/perch" replay "$session" --out "$build/replay/building-6.51"

@@ -1,5 +1,6 @@
 #include "engine/planning/feasibility.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -52,17 +53,22 @@ FeasibilityReport CheckFeasibility(const PolynomialTrajectory& trajectory, const
   r.max_acceleration_mps2 = acceleration.value;
   r.max_jerk_mps3 = jerk.value;
   r.max_yaw_rate_dps = yaw_rate.value;
-  const auto check = [&](const char* what, const Peak& peak, double limit, const char* unit) {
+  // A vehicle already beyond a limit when the plan starts (a session flown faster than the
+  // vehicle's limits) cannot be planned within it at once: the plan may then not exceed where it
+  // starts.
+  const TrajectorySample start = trajectory.SampleAt(trajectory.t0());
+  const auto check = [&](const char* what, const Peak& peak, double limit, const char* unit, double at_start) {
+    limit = std::max(limit, at_start);
     if (peak.value > limit * (1 + kLimitSlack)) {
       r.violations.push_back(Violation(what, peak.value, limit, unit, peak.t));
       r.limits_ok = false;
     }
   };
-  check("horizontal speed", horizontal, vehicle.max_horizontal_speed_mps, "m/s");
-  check("vertical speed", vertical, vehicle.max_vertical_speed_mps, "m/s");
-  check("acceleration", acceleration, vehicle.max_acceleration_mps2, "m/s^2");
-  check("jerk", jerk, vehicle.max_jerk_mps3, "m/s^3");
-  check("yaw rate", yaw_rate, vehicle.max_yaw_rate_dps, "deg/s");
+  check("horizontal speed", horizontal, vehicle.max_horizontal_speed_mps, "m/s", start.velocity.head<2>().norm());
+  check("vertical speed", vertical, vehicle.max_vertical_speed_mps, "m/s", std::abs(start.velocity.z()));
+  check("acceleration", acceleration, vehicle.max_acceleration_mps2, "m/s^2", 0.0);
+  check("jerk", jerk, vehicle.max_jerk_mps3, "m/s^3", 0.0);
+  check("yaw rate", yaw_rate, vehicle.max_yaw_rate_dps, "deg/s", std::abs(start.velocity[kAxisYaw]) * kRadToDeg);
   if (r.min_clearance_m < -collision_tolerance_m) {
     char text[160];
     std::snprintf(text, sizeof text, "collision: %.2f m into the scene at t = %.2f s", -r.min_clearance_m,

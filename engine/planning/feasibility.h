@@ -34,7 +34,8 @@ struct FeasibilityReport {
   std::string Reason() const;  // the violations joined, or "feasible"
 };
 
-// Samples every `dt_s` (and the end). Clearance is counted from the body less
+// Samples every `dt_s` (and the end). A speed or yaw rate already beyond its limit at the start
+// (the vehicle flies faster than its limits allow) becomes that quantity's limit for this plan. Clearance is counted from the body less
 // `touchdown_offset_m` (its underside) to the scene within the vehicle's radius; a plan may come
 // down to `collision_tolerance_m` below it (the touchdown itself sits at zero).
 FeasibilityReport CheckFeasibility(const PolynomialTrajectory& trajectory, const VehicleOptions& vehicle,
