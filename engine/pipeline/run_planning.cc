@@ -126,8 +126,8 @@ StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField*
   if (interest && explore) {
     request.interest = InformationTarget{*interest, explore->kernel_sigma_m(), explore->AtPoint(*interest).support};
   }
-  if (out.site || interest) AimRequest(out.site, &field, interest ? *interest : Eigen::Vector3d::Zero(), heights,
-                                      options.planning, &request);
+  // Without a site there is an interest point (checked above) to search towards.
+  AimRequest(out.site, &field, interest.value_or(Eigen::Vector3d::Zero()), heights, options.planning, &request);
   const SensorModel sensor(start.rig.camera, start.rig.camera_from_body, options.field.sample_stride_px,
                            options.planning.min_stereo_altitude_m);
   out.plan = Planner(options.planning, options.vehicle, sensor).MakePlan(request, nullptr);

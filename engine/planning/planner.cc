@@ -305,7 +305,10 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
   plan.algorithm = options_.algorithm;
   plan.to_site = request.to_site;
   ParseObjective(options_.objective, &plan.used);
-  if (!request.to_site) plan.used = ObjectiveTerms{false, true, false, false};  // J1 and J3 alone
+  if (!request.to_site) {  // J1 and J3 alone
+    plan.used = ObjectiveTerms{};
+    plan.used.j3 = true;
+  }
   if (!request.heights) {
     plan.refusal = "no height map to plan over";
     return plan;
@@ -318,25 +321,28 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
     // The start: the previous plan carried over (a warm start) when it is at least as good on
     // this problem as the least-jerk polynomial, which it need not be — the K steps fall at other
     // times on the shorter interval, and the site may have moved.
-    std::vector<double> z = problem.MinimumJerkStart();
+    std::vector<double> lower, upper;
+    problem.Bounds(&lower, &upper);
+    const auto within_bounds = [&](std::vector<double> v) {
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::clamp(v[i], lower[i], upper[i]);
+      return v;
+    };
+    std::vector<double> z = within_bounds(problem.MinimumJerkStart());
+    double start_cost = problem.Evaluate(z.data(), nullptr, nullptr);
     if (previous && !previous->trajectory.empty() && previous->trajectory.order() == options_.order) {
-      std::vector<double> warm = problem.FitTo(previous->trajectory);
-      std::vector<double> lower, upper;
-      problem.Bounds(&lower, &upper);
-      for (std::size_t i = 0; i < warm.size(); ++i) warm[i] = std::clamp(warm[i], lower[i], upper[i]);
-      if (problem.Evaluate(warm.data(), nullptr, nullptr) <= problem.Evaluate(z.data(), nullptr, nullptr)) {
-        z = warm;
+      std::vector<double> warm = within_bounds(problem.FitTo(previous->trajectory));
+      const double warm_cost = problem.Evaluate(warm.data(), nullptr, nullptr);
+      if (warm_cost <= start_cost) {
+        z = std::move(warm);
+        start_cost = warm_cost;
         plan.warm_started = true;
       }
     }
     Search search;
     search.problem = &problem;
     search.best_z = z;
-    search.best = problem.Evaluate(z.data(), nullptr, nullptr);
+    search.best = start_cost;
     nlopt::opt opt(AlgorithmOf(options_.algorithm), static_cast<unsigned>(problem.size()));
-    std::vector<double> lower, upper;
-    problem.Bounds(&lower, &upper);
-    for (std::size_t i = 0; i < z.size(); ++i) z[i] = std::clamp(z[i], lower[i], upper[i]);
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     opt.set_min_objective(NloptObjective, &search);
