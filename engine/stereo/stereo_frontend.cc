@@ -79,7 +79,9 @@ StereoFrontEnd::Entry StereoFrontEnd::Prepare(int index, const cv::Mat& image, c
                                               StereoTimings* timings) {
   auto start = std::chrono::steady_clock::now();
   Entry entry{index, world_from_camera, {}, {}};
-  if (map_x_.empty()) entry.undistorted = image;
+  // The frame list outlives the caller's buffer, which a camera (or the simulator's renderer)
+  // fills again with the next frame: keep a copy, never a view of it.
+  if (map_x_.empty()) entry.undistorted = image.clone();
   else cv::remap(image, entry.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   timings->undistort_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();

@@ -73,13 +73,16 @@ TEST_F(FrameLoopTest, AReplayAndTheFrameLoopGiveTheSameReport) {
   EXPECT_EQ(Comparable(whole.report), Comparable(looped.report));
   EXPECT_TRUE(whole.report.field.has_field);
   EXPECT_GT(whole.report.field.candidates.size(), 0u);
-  // The frames from memory, as a camera in the loop would give them.
+  // The frames from memory, as a camera in the loop gives them: every frame into the same buffer
+  // (a driver's, or the simulator's renderer), so the pipeline must keep copies of what it holds.
   Pipeline in_memory(options);
   ASSERT_TRUE(in_memory.Begin(session, nullptr, CancelToken()).ok());
+  cv::Mat buffer;
   for (int i = 0; i < static_cast<int>(session.frames.size()); ++i) {
     cv::Mat grey;
     ASSERT_TRUE(DecodeImage(session.folder + "/" + session.frames[i].image, true, &grey).ok());
-    ASSERT_TRUE(in_memory.ProcessImage(i, session.frames[i].timestamp_s, grey, session.frames[i].world_from_camera).ok());
+    grey.copyTo(buffer);
+    ASSERT_TRUE(in_memory.ProcessImage(i, session.frames[i].timestamp_s, buffer, session.frames[i].world_from_camera).ok());
   }
   RunResult from_memory;
   ASSERT_TRUE(in_memory.Finish(&from_memory).ok());
