@@ -1,4 +1,4 @@
-// perch table1 --seeds N --out DIR [--perception emulated|vision] [--first-seed S] [--jobs J]
+// perch table1 --seeds N --out DIR [--perception emulated|vision] [--objectives A,B] [--first-seed S] [--jobs J]
 // The paper's Table I: the six objectives flown in closed loop on the rooftop scenario over N
 // seeds, with the initial state, re-plan rate, landing duration, vision rate and target the
 // same for every objective (the scenario's closed_loop block and the planning options), as the
@@ -46,6 +46,7 @@ struct Table1Args {
   std::string out;
   std::string perception = "emulated";
   std::string scenario = "rooftop";
+  std::vector<std::string> objectives = ObjectiveNames();
   std::string options_file;
 };
 
@@ -141,7 +142,7 @@ int RunTable1(const Table1Args& args) {
   }
   base.run.threads = 1;  // the flights run side by side, one core each
   std::vector<Flight> flights;
-  for (const std::string& objective : ObjectiveNames()) {
+  for (const std::string& objective : args.objectives) {
     for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) flights.push_back({objective, seed, {}, {}});
   }
   CancelToken cancel;
@@ -187,7 +188,7 @@ int RunTable1(const Table1Args& args) {
   std::vector<std::vector<InformationShares>> fig5;
   std::map<std::string, std::array<MeanSd, 3>> rows;
   std::map<std::string, int> safe_counts, landed_counts;
-  for (const std::string& objective : ObjectiveNames()) {
+  for (const std::string& objective : args.objectives) {
     std::vector<double> target, length, jerk;
     int safe = 0, landed = 0;
     for (const Flight& f : flights) {
@@ -251,8 +252,9 @@ int RunTable1(const Table1Args& args) {
   std::filesystem::create_directories(args.out, ec);
   const std::filesystem::path dir(args.out);
   s = WriteFileAtomically((dir / "flights.csv").string(), flights_csv.str());
-  if (s.ok()) s = WriteFileAtomically((dir / "fig5.csv").string(), fig5_csv.str());
-  if (s.ok()) s = WritePng((dir / "fig5.png").string(), DrawFigure5(fig5));
+  const bool with_fig5 = !fig5.empty();  // Fig. 5 is J1-2-3's
+  if (s.ok() && with_fig5) s = WriteFileAtomically((dir / "fig5.csv").string(), fig5_csv.str());
+  if (s.ok() && with_fig5) s = WritePng((dir / "fig5.png").string(), DrawFigure5(fig5));
   if (s.ok()) s = WriteFileAtomically((dir / "table1.json").string(), table.dump(2) + "\n");
   if (!s.ok()) {
     std::cerr << "perch table1: " << s.message() << "\n";
@@ -262,27 +264,28 @@ int RunTable1(const Table1Args& args) {
   std::printf("\nTable I on %s, %d seeds from %d, %s perception (ours: mean +- sd over the landed flights; paper in brackets)\n",
               scenario.name.c_str(), args.seeds, args.first_seed, args.perception.c_str());
   std::printf("%-22s", "objective");
-  for (const std::string& n : ObjectiveNames()) std::printf("%22s", n.c_str());
+  for (const std::string& n : args.objectives) std::printf("%22s", n.c_str());
   const char* const names[3] = {"site to target (m)", "path length (m)", "total jerk"};
   for (int r = 0; r < 3; ++r) {
     std::printf("\n%-22s", names[r]);
-    for (std::size_t c = 0; c < ObjectiveNames().size(); ++c) {
-      const MeanSd& m = rows[ObjectiveNames()[c]][r];
+    for (const std::string& n : args.objectives) {
+      const MeanSd& m = rows[n][r];
+      const std::size_t c = std::find(ObjectiveNames().begin(), ObjectiveNames().end(), n) - ObjectiveNames().begin();
       char cell[64];
       std::snprintf(cell, sizeof cell, "%.2f+-%.2f [%.2f]", m.mean, m.sd, kPaperTable[r][c]);
       std::printf("%22s", cell);
     }
   }
   std::printf("\n%-22s", "landed / safely");
-  for (const std::string& n : ObjectiveNames()) {
+  for (const std::string& n : args.objectives) {
     char cell[32];
     std::snprintf(cell, sizeof cell, "%d / %d of %d", landed_counts[n], safe_counts[n], args.seeds);
     std::printf("%22s", cell);
   }
   std::printf("\nre-plan: median %.1f ms, p90 %.1f ms over %zu plans (%d accepted, %d refused); equality constraints met to %.1e, "
-              "%d accepted plans breaking a limit\nwrote %s/table1.json, flights.csv, fig5.csv, fig5.png\n",
+              "%d accepted plans breaking a limit\nwrote %s/table1.json, flights.csv%s\n",
               Median(replan_ms), Percentile(replan_ms, 0.9), replan_ms.size(), accepted_plans, refused_plans,
-              worst_residual, accepted_breaking_limits, args.out.c_str());
+              worst_residual, accepted_breaking_limits, args.out.c_str(), with_fig5 ? ", fig5.csv, fig5.png" : "");
   return kExitOk;
 }
 
@@ -298,6 +301,9 @@ Command AddTable1Command(CLI::App& app) {
       ->check(CLI::IsMember({"vision", "emulated"}))
       ->capture_default_str();
   cmd->add_option("--scenario", args->scenario, "Scenario with a closed_loop block")->capture_default_str();
+  cmd->add_option("--objectives", args->objectives, "The objectives to fly, comma-separated (default: all six)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(ObjectiveNames()));
   cmd->add_option("--jobs", args->jobs, "Flights flown side by side")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--options", args->options_file, "Options JSON (see perch config --dump-defaults)");
   return {cmd, [args]() { return RunTable1(*args); }};
