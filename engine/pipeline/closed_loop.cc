@@ -210,8 +210,6 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       request.heights = heights.get();
       request.interest = InformationTarget{interest, explore->kernel_sigma_m(), explore->AtPoint(interest).support};
       AimRequest(site, field.get(), interest, *heights, options.planning, &request);
-      // Plans may dip on the way to a search goal — J3 counts measurements, and a lower camera
-      // makes more of them near the target — and the next search goal is then lower.
       // The landing's planned end, but never less time than the vehicle's limits need to get there.
       request.duration_s = std::max(planned_end - t, planner.DefaultDuration(now, 0.5 * (request.goal_lower + request.goal_upper)));
       PlanIteration iteration;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "engine/core/file_util.h"
 #include "engine/core/json_number.h"
@@ -98,6 +99,7 @@ void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* f
                 const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request) {
   if (site && field) {
     request->to_site = true;
+    request->floor_z_m = -std::numeric_limits<double>::infinity();
     const Eigen::Vector3d lift(0, 0, planning.touchdown_offset_m);
     request->goal_lower = site->lower_m + lift;
     request->goal_upper = site->upper_m + lift + Eigen::Vector3d(0, 0, kTouchdownBoxM);
@@ -106,9 +108,15 @@ void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* f
   }
   request->to_site = false;
   request->site.reset();
-  const double search_z = std::max(request->start.value.z(),
-                                   heights.MaxHeightWithin(interest.x(), interest.y(), 2.0) + planning.safe_altitude_m);
-  const Eigen::Vector3d above(interest.x(), interest.y(), search_z);
+  // The safe altitude holds along the whole search, not only at its goal: the vehicle stays clear
+  // of everything mapped so far (and of the roof it may not have seen yet) until there is a site.
+  request->floor_z_m = heights.max_z() + planning.safe_altitude_m;
+  Eigen::Vector3d above(interest.x(), interest.y(), request->floor_z_m + planning.touchdown_offset_m);
+  const Eigen::Vector2d from_interest = request->start.value.head<2>() - interest.head<2>();
+  if (planning.search_orbit_m > 0 && from_interest.norm() < 2 * planning.search_orbit_m) {
+    const double bearing = std::atan2(from_interest.y(), from_interest.x()) + M_PI / 2;
+    above.head<2>() += planning.search_orbit_m * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+  }
   request->goal_lower = above - Eigen::Vector3d(kInterestBoxM, kInterestBoxM, 0);
   request->goal_upper = above + Eigen::Vector3d(kInterestBoxM, kInterestBoxM, kTouchdownBoxM);
 }

@@ -45,8 +45,10 @@ std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const Heig
 
 // Aims a plan (the closed loop's and PlanOnRun's one rule): with a site, at its cell's box — x and y
 // the cell, z its surface plus planning.touchdown_offset_m (and 2 cm) — with J2's target there (the
-// field's kernel and K_T); without one, at the interest point at a safe height: safe_altitude_m
-// above the highest surface within 2 m of it, or the vehicle's height if that is higher.
+// field's kernel and K_T); without one, a search at the floor safe_altitude_m above the highest
+// surface mapped: towards the interest point, and from within twice planning.search_orbit_m of it
+// a quarter turn ahead on the circle of that radius around it (counter-clockwise), so that the
+// camera keeps moving — hovering, it has no baseline and motion stereo sees nothing new.
 // `request->start` must be set.
 void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
                 const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request);

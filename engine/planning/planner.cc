@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <initializer_list>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -18,6 +19,9 @@ constexpr int kClearanceSamples = 40;
 // The penalty per m^2 of missing clearance, spread over those samples: a 10 cm dip costs about
 // as much as a whole information term gains.
 constexpr double kClearanceWeight = 1000.0;
+// The share of a vehicle limit beyond which the optimiser pays for speed and acceleration (the
+// check after it holds the whole limit, between the samples too).
+constexpr double kLimitShare = 0.9;
 // Over this horizontal distance to the goal the clearance fades out (the touchdown is on the
 // surface), m.
 constexpr double kClearanceFadeM = 1.0;
@@ -38,6 +42,17 @@ Eigen::VectorXd Powers(int order, double tau) {
   phi[0] = 1;
   for (int i = 1; i <= order; ++i) phi[i] = phi[i - 1] * tau;
   return phi;
+}
+
+// The n-th derivative of Powers by tau: d^n(tau^i)/dtau^n.
+Eigen::VectorXd PowersDerivative(int order, double tau, int n) {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(order + 1);
+  for (int i = n; i <= order; ++i) {
+    double factor = 1;
+    for (int k = 0; k < n; ++k) factor *= i - k;
+    d[i] = factor * std::pow(tau, i - n);
+  }
+  return d;
 }
 
 // One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_4..a_p):
@@ -85,9 +100,20 @@ class Problem {
     rate_form_ = DerivativeGramian(order_, 1, 1.0) / duration_;
     for (int k = 1; k <= options.steps; ++k) step_powers_.push_back(Powers(order_, static_cast<double>(k) / options.steps));
     for (int j = 1; j <= kClearanceSamples; ++j) {
-      clearance_powers_.push_back(Powers(order_, static_cast<double>(j) / kClearanceSamples));
+      const double fraction = static_cast<double>(j) / kClearanceSamples;
+      clearance_powers_.push_back(Powers(order_, fraction));
+      rate_powers_.push_back(PowersDerivative(order_, fraction, 1) / duration_s);
+      acceleration_powers_.push_back(PowersDerivative(order_, fraction, 2) / (duration_s * duration_s));
+      // A vehicle below the floor (a search begun low, or the floor raised by what was just
+      // mapped) climbs to it at half its vertical speed limit, not at once.
+      floor_at_.push_back(std::min(request.floor_z_m, request.start.value.z() - options.touchdown_offset_m +
+                                                          0.5 * vehicle.max_vertical_speed_mps * fraction * duration_s));
     }
     goal_centre_ = 0.5 * (request.goal_lower + request.goal_upper);
+    // A start already beyond a speed limit makes that speed this plan's limit (as CheckFeasibility).
+    horizontal_limit_ = kLimitShare * std::max(vehicle.max_horizontal_speed_mps, request.start.rate.head<2>().norm());
+    vertical_limit_ = kLimitShare * std::max(vehicle.max_vertical_speed_mps, std::abs(request.start.rate.z()));
+    acceleration_limit_ = kLimitShare * vehicle.max_acceleration_mps2;
     if (request.site) site_subsample_ = SubsampleFor(*request.site);
     if (request.interest) explore_subsample_ = SubsampleFor(*request.interest);
   }
@@ -161,6 +187,7 @@ class Problem {
       pull_back(options_.alpha5);
     }
     cost += ClearancePenalty(a, grad ? &d_a[kAxisZ] : nullptr);
+    cost += LimitsPenalty(a, grad ? &d_a : nullptr);
     t.cost = cost;
     if (terms) *terms = t;
     if (grad) {
@@ -240,15 +267,40 @@ class Problem {
   double ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, Eigen::VectorXd* d_z) const {
     double penalty = 0;
     const double weight = penalty_weight_ / kClearanceSamples;
-    for (const Eigen::VectorXd& phi : clearance_powers_) {
+    for (std::size_t j = 0; j < clearance_powers_.size(); ++j) {
+      const Eigen::VectorXd& phi = clearance_powers_[j];
       const double x = phi.dot(a[kAxisX]), y = phi.dot(a[kAxisY]), z = phi.dot(a[kAxisZ]);
       const double to_goal = std::hypot(x - goal_centre_.x(), y - goal_centre_.y());
       const double clearance = options_.clearance_m * std::clamp(to_goal / kClearanceFadeM, 0.0, 1.0);
-      const double needed = request_.heights->MaxHeightWithin(x, y, vehicle_.radius_m) + options_.touchdown_offset_m + clearance;
+      const double needed = std::max(request_.heights->MaxHeightWithin(x, y, vehicle_.radius_m) + clearance,
+                                     floor_at_[j]) + options_.touchdown_offset_m;
       const double deficit = needed - z;
       if (deficit <= 0) continue;
       penalty += weight * deficit * deficit;
       if (d_z) *d_z -= 2 * weight * deficit * phi;
+    }
+    return penalty;
+  }
+
+  // Speed (horizontal, vertical) and acceleration beyond kLimitShare of the vehicle's limits, at
+  // the clearance samples, weighted as missing clearance is per metre: the optimiser keeps inside
+  // the limits instead of the check refusing what it found.
+  double LimitsPenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, std::array<Eigen::VectorXd, kFlatAxes>* d_a) const {
+    double penalty = 0;
+    const double weight = penalty_weight_ / kClearanceSamples;
+    // weight * excess^2 where excess = |v| - limit > 0, for v = (m . a_x, m . a_y[, m . a_z]).
+    const auto add = [&](const Eigen::VectorXd& m, std::initializer_list<int> axes, double limit) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      for (int axis : axes) v[axis] = m.dot(a[axis]);
+      const double norm = v.norm(), excess = norm - limit;
+      if (excess <= 0) return;
+      penalty += weight * excess * excess;
+      if (d_a) for (int axis : axes) (*d_a)[axis] += 2 * weight * excess * (v[axis] / norm) * m;
+    };
+    for (std::size_t j = 0; j < rate_powers_.size(); ++j) {
+      add(rate_powers_[j], {kAxisX, kAxisY}, horizontal_limit_);
+      add(rate_powers_[j], {kAxisZ}, vertical_limit_);
+      add(acceleration_powers_[j], {kAxisX, kAxisY, kAxisZ}, acceleration_limit_);
     }
     return penalty;
   }
@@ -263,6 +315,9 @@ class Problem {
   std::array<AxisMap, kFlatAxes> axes_;
   Eigen::MatrixXd jerk_form_, rate_form_;
   std::vector<Eigen::VectorXd> step_powers_, clearance_powers_;
+  std::vector<Eigen::VectorXd> rate_powers_, acceleration_powers_;  // d/dt, d^2/dt^2 of them, in s^-1, s^-2
+  double horizontal_limit_ = 0, vertical_limit_ = 0, acceleration_limit_ = 0;
+  std::vector<double> floor_at_;  // the floor at each clearance sample, world z of the underside
   Eigen::Vector3d goal_centre_;
   int site_subsample_ = 1, explore_subsample_ = 1;
 };
@@ -368,8 +423,10 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
     if (plan.feasibility.ok()) break;
     if (attempt == kMaxRepairs) break;
     ++plan.repairs;
+    // Both failures are in the penalty (clearance, and speed and acceleration): weigh it more; a
+    // plan too fast for its limits also gets more time.
     if (!plan.feasibility.limits_ok) duration *= kStretch;
-    if (!plan.feasibility.collision_free) penalty *= 10;
+    penalty *= 10;
   }
   plan.accepted = plan.feasibility.ok();
   if (!plan.accepted) {

@@ -11,10 +11,12 @@
 // quadratic form; J2..J5 through the sensor model's hits).
 //
 // A clearance penalty keeps the path above the scene (the height map within the vehicle's radius,
-// plus a clearance that fades out over the last metre to the goal). The result is checked
-// (CheckFeasibility): a plan that breaks the vehicle's limits is repaired by stretching its
-// duration, one that collides by a heavier penalty; what cannot be repaired is refused, with the
-// reason.
+// plus a clearance that fades out over the last metre to the goal) and, for a search, above the
+// request's floor (reached at half the vertical speed limit from a start below it). The result is checked
+// (CheckFeasibility): a plan that fails is optimised again with a heavier penalty, and one that
+// breaks the vehicle's limits also over a longer duration; what cannot be repaired is refused,
+// with the reason. Speed and acceleration beyond 90 % of the limits are in the penalty too, so
+// that the optimiser rarely leaves the check anything to repair.
 //
 //   Planner planner(options.planning, options.vehicle, sensor);
 //   PlanRequest request = ...;           // start, box, targets, height map
@@ -22,6 +24,7 @@
 //   if (!plan.accepted) log(plan.refusal);
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -49,6 +52,9 @@ struct PlanRequest {
   std::optional<InformationTarget> site;      // J2, and J4's point
   std::optional<InformationTarget> interest;  // J3, and J5's point
   const HeightGrid* heights = nullptr;        // required
+  // The lowest the vehicle's underside may come anywhere on the path, world z, m (a search plan's
+  // safe altitude); -inf: only the scene's clearance.
+  double floor_z_m = -std::numeric_limits<double>::infinity();
 };
 
 // The objective's terms of one plan, as minimised (J1) and maximised (J2, J3) or minimised (J4, J5).

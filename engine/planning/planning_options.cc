@@ -44,7 +44,8 @@ void PlanningOptions::VisitFields(OptionsVisitor& v) {
   v.Field("final_lock_s", final_lock_s, {"s", "No re-plan in the last seconds before touchdown", 0, 60});
   v.Field("min_stereo_altitude_m", min_stereo_altitude_m, {"m", "Below this height above the surface the sensor model predicts no measurement", 0, 100});
   v.Field("touchdown_offset_m", touchdown_offset_m, {"m", "Height of the body above the surface at touchdown", 0, 5});
-  v.Field("safe_altitude_m", safe_altitude_m, {"m", "Before there is a site, fly towards the interest point this high above the scene around it", 0.5, 200});
+  v.Field("safe_altitude_m", safe_altitude_m, {"m", "Before there is a site, fly towards the interest point no lower than this above the highest surface mapped", 0.5, 200});
+  v.Field("search_orbit_m", search_orbit_m, {"m", "Without a site, circle the interest point at this radius once near it (0: hover over it)", 0, 200});
   v.Field("clearance_m", clearance_m, {"m", "Clearance above the scene along the path, beyond the vehicle's radius", 0, 20});
   v.Field("algorithm", algorithm, FieldSpec::OneOf("NLopt algorithm of a re-plan: lbfgs, mma, slsqp (gradient based) or bobyqa (derivative free)", {"lbfgs", "mma", "slsqp", "bobyqa"}));
   v.Field("max_evaluations", max_evaluations, {"", "Objective evaluations one re-plan may take", 1, 100000});

@@ -56,9 +56,12 @@ struct PlanningOptions {
   double min_stereo_altitude_m = 1.0;
   // The body's height above the surface at touchdown (the landing gear), m.
   double touchdown_offset_m = 0.05;
-  // Before there is a site, the plan goes towards the interest point this high above the
-  // highest surface around it, m.
+  // Before there is a site, the plan goes towards the interest point and never lower than this
+  // above the highest surface the scene model holds, m: over ground it has not mapped yet, a
+  // roof may stand anywhere below the vehicle.
   double safe_altitude_m = 4.0;
+  // ... and circles it at this radius once near it, m (0: hovers over it instead).
+  double search_orbit_m = 5.0;
   // Clearance kept above the scene along the path (beyond the vehicle's radius), m.
   double clearance_m = 0.3;
   // The optimiser (NLopt): its algorithm, and the work one re-plan may take — its evaluations (the

@@ -138,6 +138,35 @@ TEST_F(PlannerTest, BeforeTheFieldItPlansOnSmoothnessAndExplorationAlone) {
   ExpectMeetsItsConstraints(plan, request);
 }
 
+TEST_F(PlannerTest, ASearchClimbsToItsFloorWithinTheLimitsAndStaysThere) {
+  // Low over the roof's west part, 2.5 m above it, when the floor is the stair house's top plus
+  // the safe altitude: the plan climbs at no more than the vertical limit, then holds the floor.
+  PlanRequest request = SiteRequest();
+  request.to_site = false;
+  request.site.reset();
+  request.start.value.z() = 10.5;
+  request.floor_z_m = heights_.max_z() + planning_.safe_altitude_m;
+  ASSERT_NEAR(request.floor_z_m, 14.6, 1e-3);
+  const Eigen::Vector3d above(scenario_.suggested_interest_point_m.x(), scenario_.suggested_interest_point_m.y(),
+                              request.floor_z_m + planning_.touchdown_offset_m);
+  request.goal_lower = above - Eigen::Vector3d(0.5, 0.5, 0);
+  request.goal_upper = above + Eigen::Vector3d(0.5, 0.5, 0.02);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, planning_.min_stereo_altitude_m);
+  const Planner planner(planning_, vehicle_, sensor);
+  request.duration_s = planner.DefaultDuration(request.start, above);
+  const Plan plan = planner.MakePlan(request, nullptr);
+  ASSERT_TRUE(plan.accepted) << plan.refusal;
+  EXPECT_TRUE(plan.feasibility.ok()) << plan.feasibility.Reason();
+  ExpectMeetsItsConstraints(plan, request);
+  // At half the vertical limit the 4.1 m climb takes 8.2 s; from then on the floor holds (the
+  // penalty is soft: to a few centimetres).
+  const PolynomialTrajectory& t = plan.trajectory;
+  const double reached = 4.15 / (0.5 * vehicle_.max_vertical_speed_mps);
+  for (double s = t.t0() + reached + 1.0; s <= t.tf(); s += 0.1) {
+    ASSERT_GT(t.Evaluate(s, 0).z() - planning_.touchdown_offset_m, request.floor_z_m - 0.05) << "t = " << s;
+  }
+}
+
 TEST_F(PlannerTest, RefusesWhatItCannotRepairWithTheReason) {
   // A goal inside the water tank: no path ends there clear of the scene.
   PlanRequest inside = SiteRequest();
