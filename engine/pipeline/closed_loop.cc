@@ -209,7 +209,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       request.t0 = t;
       request.heights = heights.get();
       request.interest = InformationTarget{interest, explore->kernel_sigma_m(), explore->AtPoint(interest).support};
-      AimRequest(site, field.get(), interest, *heights, options.planning, &request);
+      AimRequest(site, field.get(), interest, *heights, options.planning, start.value.z(), &request);
       // The landing's planned end, but never less time than the vehicle's limits need to get there.
       request.duration_s = std::max(planned_end - t, planner.DefaultDuration(now, 0.5 * (request.goal_lower + request.goal_upper)));
       PlanIteration iteration;

@@ -96,7 +96,7 @@ std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const Heig
 }
 
 void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
-                const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request) {
+                const HeightGrid& heights, const PlanningOptions& planning, double lowest_search_z, PlanRequest* request) {
   if (site && field) {
     request->to_site = true;
     request->floor_z_m = -std::numeric_limits<double>::infinity();
@@ -110,7 +110,7 @@ void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* f
   request->site.reset();
   // The safe altitude holds along the whole search, not only at its goal: the vehicle stays clear
   // of everything mapped so far (and of the roof it may not have seen yet) until there is a site.
-  request->floor_z_m = heights.max_z() + planning.safe_altitude_m;
+  request->floor_z_m = std::max(heights.max_z() + planning.safe_altitude_m, lowest_search_z - planning.touchdown_offset_m);
   Eigen::Vector3d above(interest.x(), interest.y(), request->floor_z_m + planning.touchdown_offset_m);
   const Eigen::Vector2d from_interest = request->start.value.head<2>() - interest.head<2>();
   if (planning.search_orbit_m > 0 && from_interest.norm() < 2 * planning.search_orbit_m) {
@@ -135,7 +135,8 @@ StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField*
     request.interest = InformationTarget{*interest, explore->kernel_sigma_m(), explore->AtPoint(*interest).support};
   }
   // Without a site there is an interest point (checked above) to search towards.
-  AimRequest(out.site, &field, interest.value_or(Eigen::Vector3d::Zero()), heights, options.planning, &request);
+  AimRequest(out.site, &field, interest.value_or(Eigen::Vector3d::Zero()), heights, options.planning,
+             start.state.value.z(), &request);
   const SensorModel sensor(start.rig.camera, start.rig.camera_from_body, options.field.sample_stride_px,
                            options.planning.min_stereo_altitude_m);
   out.plan = Planner(options.planning, options.vehicle, sensor).MakePlan(request, nullptr);

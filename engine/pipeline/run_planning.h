@@ -46,12 +46,13 @@ std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const Heig
 // Aims a plan (the closed loop's and PlanOnRun's one rule): with a site, at its cell's box — x and y
 // the cell, z its surface plus planning.touchdown_offset_m (and 2 cm) — with J2's target there (the
 // field's kernel and K_T); without one, a search at the floor safe_altitude_m above the highest
-// surface mapped: towards the interest point, and from within twice planning.search_orbit_m of it
+// surface mapped, never below `lowest_search_z` (the body's world z the search began at: while
+// the map is still empty, the only height known to be clear): towards the interest point, and from within twice planning.search_orbit_m of it
 // a quarter turn ahead on the circle of that radius around it (counter-clockwise), so that the
 // camera keeps moving — hovering, it has no baseline and motion stereo sees nothing new.
 // `request->start` must be set.
 void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
-                const HeightGrid& heights, const PlanningOptions& planning, PlanRequest* request);
+                const HeightGrid& heights, const PlanningOptions& planning, double lowest_search_z, PlanRequest* request);
 
 // The site PlanningSite gives for `options`, and the plan to it: to the site's
 // cell box when there is one, else (no site: the field has no candidate) towards the interest

@@ -35,7 +35,7 @@ TEST(AimRequestTest, ASearchFarFromTheInterestPointHeadsForItAboveEverythingMapp
   const PlanningOptions planning;
   const Eigen::Vector3d interest(15, 15, 0);
   PlanRequest request = From(-15, -15, 12);
-  AimRequest(std::nullopt, nullptr, interest, heights, planning, &request);
+  AimRequest(std::nullopt, nullptr, interest, heights, planning, 0.0, &request);
   EXPECT_FALSE(request.to_site);
   EXPECT_FALSE(request.site.has_value());
   // The floor is the block's top plus the safe altitude, wherever the vehicle is.
@@ -44,6 +44,11 @@ TEST(AimRequestTest, ASearchFarFromTheInterestPointHeadsForItAboveEverythingMapp
   EXPECT_NEAR(goal.x(), interest.x(), 1e-9);
   EXPECT_NEAR(goal.y(), interest.y(), 1e-9);
   EXPECT_NEAR(goal.z() - planning.touchdown_offset_m, request.floor_z_m, 0.02);
+  // Begun higher than that, the search keeps its height: the map may not hold the highest roof yet.
+  request = From(-15, -15, 12);
+  AimRequest(std::nullopt, nullptr, interest, heights, planning, 20.0, &request);
+  EXPECT_DOUBLE_EQ(request.floor_z_m, 20.0 - planning.touchdown_offset_m);
+  EXPECT_NEAR(GoalCentre(request).z(), 20.0, 0.02);
 }
 
 TEST(AimRequestTest, NearTheInterestPointASearchCirclesItAQuarterTurnAhead) {
@@ -52,19 +57,19 @@ TEST(AimRequestTest, NearTheInterestPointASearchCirclesItAQuarterTurnAhead) {
   const Eigen::Vector3d interest(15, 15, 0);
   // East of the point by 3 m: the goal is north of it on the orbit (counter-clockwise).
   PlanRequest request = From(18, 15, 14);
-  AimRequest(std::nullopt, nullptr, interest, heights, planning, &request);
+  AimRequest(std::nullopt, nullptr, interest, heights, planning, 0.0, &request);
   Eigen::Vector3d goal = GoalCentre(request);
   EXPECT_NEAR(goal.x(), interest.x(), 1e-9);
   EXPECT_NEAR(goal.y(), interest.y() + planning.search_orbit_m, 1e-9);
   // Just outside twice the radius it still heads for the point itself.
   request = From(15 + 2 * planning.search_orbit_m + 0.1, 15, 14);
-  AimRequest(std::nullopt, nullptr, interest, heights, planning, &request);
+  AimRequest(std::nullopt, nullptr, interest, heights, planning, 0.0, &request);
   goal = GoalCentre(request);
   EXPECT_NEAR((goal.head<2>() - interest.head<2>()).norm(), 0, 1e-9);
   // With the orbit off it hovers over the point.
   planning.search_orbit_m = 0;
   request = From(18, 15, 14);
-  AimRequest(std::nullopt, nullptr, interest, heights, planning, &request);
+  AimRequest(std::nullopt, nullptr, interest, heights, planning, 0.0, &request);
   goal = GoalCentre(request);
   EXPECT_NEAR((goal.head<2>() - interest.head<2>()).norm(), 0, 1e-9);
 }
@@ -80,7 +85,7 @@ TEST(AimRequestTest, ASiteTakesItsCellBoxWithoutAFloor) {
   site.upper_m = Eigen::Vector3d(-4.9, -4.9, 10);
   PlanRequest request = From(-15, -15, 16);
   request.floor_z_m = 3;  // left over from a search: a site's plan goes down to the roof
-  AimRequest(site, &field, Eigen::Vector3d(15, 15, 0), heights, planning, &request);
+  AimRequest(site, &field, Eigen::Vector3d(15, 15, 0), heights, planning, 0.0, &request);
   EXPECT_TRUE(request.to_site);
   EXPECT_TRUE(std::isinf(request.floor_z_m) && request.floor_z_m < 0);
   EXPECT_NEAR(request.goal_lower.z(), 10 + planning.touchdown_offset_m, 1e-9);
