@@ -38,8 +38,6 @@ bool FieldOptions::Check(std::string* error) const {
 namespace {
 
 constexpr double kTruncationSigmas = 3.0;
-// The fewest tests a kernel fit compares its candidates on (FitKernelSigma).
-constexpr std::size_t kMinFitTests = 100;
 // Nodes per block: x and y 64, z 4 (with the building's sigma of 0.14 m, cells of 7 cm, a block
 // is 4.6 m across: a frame's observations touch one to four). Blocks of 32 save a fifth of the
 // memory and cost 40 % more time per update (more of them per observation's sphere).
@@ -311,8 +309,7 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
     if (i % train_stride == 0) train.push_back(&observations[i]);
     if (i % test_stride == 0) tests.push_back(&observations[i]);
   }
-  // Per candidate, each test's squared error; NaN where the candidate has no weight there.
-  std::vector<std::vector<double>> per_test;
+  double best_error = std::numeric_limits<double>::infinity();
   for (double sigma : fit.candidates_m) {
     // Hash the training points into cubes of the truncation's reach: a test's neighbours are in
     // the 27 cubes around its own.
@@ -327,9 +324,8 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
       cubes[BlockKey(c.x(), c.y(), c.z())].push_back(o);
     }
     const double inv = 1.0 / (2 * sigma * sigma);
-    std::vector<double>& errors = per_test.emplace_back(tests.size(), std::numeric_limits<double>::quiet_NaN());
-    for (std::size_t i = 0; i < tests.size(); ++i) {
-      const FieldObservation* t = tests[i];
+    double error = 0;
+    for (const FieldObservation* t : tests) {
       const Eigen::Vector3i c = cube_of(t->position_m);
       double k_sum = 0, kl_sum = 0;
       for (int dz = -1; dz <= 1; ++dz)
@@ -346,34 +342,14 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
               kl_sum += k * o->confidence;
             }
           }
-      if (k_sum > 0) errors[i] = std::pow(kl_sum / k_sum - t->confidence, 2);
+      const double e = k_sum > 0 ? kl_sum / k_sum - t->confidence : 1.0;
+      error += e * e;
     }
-  }
-  // The common tests: those the narrowest candidate that predicts enough of them can predict (a
-  // wider kernel's reach holds a narrower one's, so every wider candidate predicts them too).
-  const std::size_t enough = std::max<std::size_t>(kMinFitTests, tests.size() / 10);
-  std::size_t first = per_test.size();
-  for (std::size_t c = 0; c < per_test.size() && first == per_test.size(); ++c) {
-    const auto supported = std::count_if(per_test[c].begin(), per_test[c].end(), [](double e) { return !std::isnan(e); });
-    if (static_cast<std::size_t>(supported) >= enough) first = c;
-  }
-  double best_error = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < per_test.size(); ++c) {
-    double error = std::numeric_limits<double>::quiet_NaN();
-    if (c >= first) {
-      double sum = 0;
-      std::size_t n = 0;
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        if (std::isnan(per_test[first][i])) continue;
-        sum += per_test[c][i];
-        ++n;
-      }
-      error = sum / n;
-    }
+    error = tests.empty() ? std::numeric_limits<double>::quiet_NaN() : error / tests.size();
     fit.errors.push_back(error);
     if (error < best_error) {
       best_error = error;
-      fit.sigma_m = fit.candidates_m[c];
+      fit.sigma_m = sigma;
     }
   }
   if (!(fit.sigma_m > 0)) fit.sigma_m = fit.candidates_m[steps / 2];  // no data: the ladder's middle

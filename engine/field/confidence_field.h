@@ -147,13 +147,10 @@ FieldSample BruteForceField(const std::vector<FieldObservation>& observations, c
 
 // sigma_k by leave-one-frame-out cross-validation: each observation (a subsample of at most
 // max_tests) is predicted by the smoother from the other frames' observations only; the
-// candidate with the least mean squared error wins. Neighbouring frames see the same surface from
-// other viewpoints, which is what the field must generalise across; leaving single observations
-// out would reward the narrowest kernel, their repeated neighbours from the next frame standing
-// in for them. Every candidate is judged on the same tests: those the narrowest candidate with
-// weight at a tenth of them (at least kMinFitTests) can predict — a wider kernel reaches more of
-// them, and counting the ones a narrow kernel cannot reach as errors would choose by coverage
-// (how far the frames overlap), not by accuracy. Narrower candidates get no error (NaN).
+// candidate with the least mean squared error wins (a prediction without any weight counts as
+// the worst error, 1). Neighbouring frames see the same surface from other viewpoints, which is
+// what the field must generalise across; leaving single observations out would reward the
+// narrowest kernel, their repeated neighbours from the next frame standing in for them.
 struct KernelFit {
   double sigma_m = 0;
   std::vector<double> candidates_m, errors;  // the ladder and each one's mean squared error

@@ -134,29 +134,6 @@ TEST(ConfidenceFieldTest, KernelFitFollowsTheScaleOfTheData) {
   EXPECT_EQ(fast.candidates_m[best - fast.errors.begin()], fast.sigma_m);
 }
 
-// Frames that overlap only at their edges, as a fast pass at a low frame rate gives: most of a
-// frame has no neighbour from another frame within a narrow kernel's reach. Counting those as
-// errors would pick the widest kernel for its reach alone; judged on the tests every candidate
-// can predict, the fit still follows the pattern's 0.8 m period.
-TEST(ConfidenceFieldTest, KernelFitIsNotChosenByTheFramesOverlap) {
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> along(0, 2.0), across(-1.5, 1.5);
-  std::normal_distribution<double> noise(0, 0.05);
-  std::vector<FieldObservation> data;
-  for (int frame = 0; frame < 12; ++frame) {
-    for (int i = 0; i < 1500; ++i) {
-      const Eigen::Vector3d p(1.7 * frame + along(rng), across(rng), 3.0);  // 0.3 m of overlap
-      const double l = 0.5 + 0.5 * std::sin(2 * M_PI * p.x() / 0.8) + noise(rng);
-      data.push_back({p, std::clamp(l, 0.0, 1.0), frame});
-    }
-  }
-  const KernelFit fit = FitKernelSigma(data, FieldOptions{});
-  EXPECT_LT(fit.sigma_m, 0.25);
-  // Every candidate that has an error was judged on the same tests; the narrowest may have none.
-  ASSERT_EQ(fit.errors.size(), fit.candidates_m.size());
-  EXPECT_FALSE(std::isnan(fit.errors.back()));
-}
-
 // A long approach over open ground, then the roof: the fit waits for the frames that saw a site
 // and keeps only the latest 2 fit_frames of the others.
 TEST(FieldBuilderTest, TheFitWaitsForSitesAndTheBufferStaysBounded) {
