@@ -89,9 +89,12 @@ Status PlanStartFromJson(const std::string& text, const std::string& source, Pla
 
 std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
                                         const PipelineOptions& options) {
+  // The plan may end anywhere in the cell's box (its terminal bounds): the whole box, not only its
+  // centre, must be clear by the vehicle's radius — half the cell's diagonal more.
+  const double clear_m = options.vehicle.radius_m + 0.5 * std::sqrt(2.0) * field.cell_m();
   std::vector<LandingCandidate> candidates =
       ConfirmedBySurface(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), heights,
-                         options.vehicle.radius_m, 2 * options.scene.resolution_m);
+                         clear_m, 2 * options.scene.resolution_m);
   return SelectSite(candidates, options.mission.interest_point_m, field.cell_m());
 }
 

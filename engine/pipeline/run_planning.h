@@ -39,7 +39,8 @@ std::string PlanStartToJson(const PlanStart& start);
 Status PlanStartFromJson(const std::string& text, const std::string& source, PlanStart* start);
 
 // The site a plan lands on (the closed loop's and PlanOnRun's): of the field's candidates those the
-// scene model confirms (ConfirmedBySurface, to twice its resolution), the one SelectSite picks.
+// scene model confirms (ConfirmedBySurface, to twice its resolution, clear of anything higher by
+// the vehicle's radius from every point of the cell's box), the one SelectSite picks.
 std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
                                         const PipelineOptions& options);
 
