@@ -159,6 +159,9 @@ int RunTable1(const Table1Args& args) {
       fly.seed = f.seed;
       fly.perception = args.perception;
       f.status = FlyClosedLoop(scenario, options, fly, nullptr, cancel, &f.outcome);
+      // The table needs the flight's summary and its plans, not its perception (the field, the
+      // scene model and the cloud: gigabytes over ten vision flights).
+      f.outcome.perception = RunResult{};
       std::lock_guard<std::mutex> lock(print);
       progress.OnProgress(static_cast<double>(++done) / flights.size(), f.objective + " seed " + std::to_string(f.seed));
     }
