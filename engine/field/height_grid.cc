@@ -43,21 +43,34 @@ bool HeightGrid::Known(double x, double y) const {
   return !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix]);
 }
 
-double HeightGrid::MaxHeightWithin(double x, double y, double radius_m) const {
+template <typename Visit>
+void HeightGrid::ForCellsWithin(double x, double y, double radius_m, Visit visit) const {
   const double reach = radius_m + 0.5 * cell_m_;
   const int x0 = static_cast<int>(std::floor((x - reach - origin_.x()) / cell_m_));
   const int x1 = static_cast<int>(std::floor((x + reach - origin_.x()) / cell_m_));
   const int y0 = static_cast<int>(std::floor((y - reach - origin_.y()) / cell_m_));
   const int y1 = static_cast<int>(std::floor((y + reach - origin_.y()) / cell_m_));
-  double highest = -std::numeric_limits<double>::infinity();
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
       const double cx = origin_.x() + (ix + 0.5) * cell_m_, cy = origin_.y() + (iy + 0.5) * cell_m_;
-      if ((cx - x) * (cx - x) + (cy - y) * (cy - y) > reach * reach) continue;
-      highest = std::max<double>(highest, CellHeight(ix, iy));
+      if ((cx - x) * (cx - x) + (cy - y) * (cy - y) <= reach * reach) visit(ix, iy);
     }
   }
+}
+
+double HeightGrid::MaxHeightWithin(double x, double y, double radius_m) const {
+  double highest = -std::numeric_limits<double>::infinity();
+  ForCellsWithin(x, y, radius_m, [&](int ix, int iy) { highest = std::max<double>(highest, CellHeight(ix, iy)); });
   return std::isfinite(highest) ? highest : HeightAt(x, y);
+}
+
+double HeightGrid::KnownShareWithin(double x, double y, double radius_m) const {
+  int cells = 0, known = 0;
+  ForCellsWithin(x, y, radius_m, [&](int ix, int iy) {
+    ++cells;
+    if (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_ && !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix])) ++known;
+  });
+  return cells > 0 ? static_cast<double>(known) / cells : (Known(x, y) ? 1.0 : 0.0);
 }
 
 template <typename Visit>

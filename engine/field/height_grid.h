@@ -39,6 +39,8 @@ class HeightGrid {
   // The highest surface within `radius_m` of (x, y) (cells whose centre is within radius + half a
   // cell): what a vehicle of that radius must clear there.
   double MaxHeightWithin(double x, double y, double radius_m) const;
+  // The share of those cells the scene model saw (0 to 1; 0 outside the grid).
+  double KnownShareWithin(double x, double y, double radius_m) const;
 
   struct Hit {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -56,6 +58,10 @@ class HeightGrid {
 
  private:
   float CellHeight(int ix, int iy) const;  // floor outside and where unknown
+  // Calls visit(ix, iy) for the cells whose centre is within radius + half a cell of (x, y),
+  // inside the grid or not.
+  template <typename Visit>
+  void ForCellsWithin(double x, double y, double radius_m, Visit visit) const;
   // Walks the cells of side `size` that the ray crosses for t in [t_begin, t_end], calling
   // visit(ix, iy, t_in, t_out, axis) until it returns true; `axis` is the one whose boundary the
   // ray crossed into the cell (`first_axis` for the first).

@@ -4,6 +4,14 @@
 #include <cmath>
 
 namespace perch {
+namespace {
+
+// The share of a candidate's clearance disk the scene model must have seen. Stereo leaves single
+// cells unmatched inside a seen roof; a side of the disk never in view (a roof's edge the camera
+// only reached at a low altitude) is not known to be clear, and may hold a parapet.
+constexpr double kMinMappedShare = 0.95;
+
+}  // namespace
 
 std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, const FieldOptions& options) {
   std::vector<LandingCandidate> out;
@@ -56,6 +64,7 @@ std::vector<LandingCandidate> ConfirmedBySurface(std::vector<LandingCandidate> c
     const Eigen::Vector3d& p = c.position_m;
     if (!surface.Known(p.x(), p.y())) continue;
     if (std::abs(surface.HeightAt(p.x(), p.y()) - p.z()) > tolerance_m) continue;
+    if (surface.KnownShareWithin(p.x(), p.y(), radius_m) < kMinMappedShare) continue;
     if (surface.MaxHeightWithin(p.x(), p.y(), radius_m) - p.z() > tolerance_m) continue;
     kept.push_back(std::move(c));
   }

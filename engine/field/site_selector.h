@@ -39,8 +39,8 @@ std::vector<LandingCandidate> FindCandidates(const std::vector<TopCell>& top, co
 std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candidates,
                                       const Eigen::Vector3d& interest_point_m, double cell_m);
 // The candidates the scene model confirms, for a planner that is to land there: its height map
-// knows the cell, has the candidate's surface there (within `tolerance_m`), and nothing higher
-// than that within the vehicle's radius. A wide kernel carries the field's weight past a roof's
+// knows the cell, has seen nearly all (95 %) of the disk of `radius_m` around it, has the
+// candidate's surface there (within `tolerance_m`), and nothing higher than that in the disk. A wide kernel carries the field's weight past a roof's
 // edge, over ground its camera never saw at that height, and onto the side of an obstacle: the
 // field alone would call that a site.
 std::vector<LandingCandidate> ConfirmedBySurface(std::vector<LandingCandidate> candidates, const HeightGrid& surface,

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "engine/field/confidence_field.h"
@@ -88,10 +89,20 @@ TEST(SiteSelectorTest, APlannerLandsOnlyWhereTheSceneModelHasTheSurface) {
       {candidate(1.0, 1.0, 3.02),     // on the roof: kept
        candidate(4.5, 1.0, 3.0),      // past the roof's edge, where the scene model saw nothing
        candidate(1.0, 1.0, 2.5),      // the field's surface half a metre off the scene's
-       candidate(2.7, 3.0, 3.0)},     // beside the box, within the vehicle's radius of it
+       candidate(2.7, 3.0, 3.0),      // beside the box, within the vehicle's radius of it
+       candidate(3.8, 1.0, 3.0)},     // on the roof, but a fifth of its disk never seen
       roof, 0.35, 0.2);
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_EQ(kept[0].position_m, Eigen::Vector3d(1.0, 1.0, 3.02));
+}
+
+TEST(SiteSelectorTest, AnUnmatchedCellInsideASeenRoofDoesNotRejectASite) {
+  std::vector<float> heights(40 * 40, 3.0f);
+  heights[10 * 40 + 11] = std::numeric_limits<float>::quiet_NaN();  // one stereo hole beside (1, 1)
+  const HeightGrid roof(Eigen::Vector2d(0, 0), 0.1, 40, 40, heights, 0.0);
+  EXPECT_LT(roof.KnownShareWithin(1.0, 1.0, 0.35), 1.0);
+  const LandingCandidate c{Eigen::Vector3d(1.0, 1.0, 3.0), 0.8, 50, 0, 0};
+  EXPECT_EQ(ConfirmedBySurface({c}, roof, 0.35, 0.2).size(), 1u);
 }
 
 }  // namespace
