@@ -210,8 +210,9 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       request.heights = heights.get();
       request.interest = InformationTarget{interest, explore->kernel_sigma_m(), explore->AtPoint(interest).support};
       AimRequest(site, field.get(), interest, *heights, options.planning, start.value.z(), &request);
-      // The landing's planned end, but never less time than the vehicle's limits need to get there.
-      request.duration_s = std::max(planned_end - t, planner.DefaultDuration(now, 0.5 * (request.goal_lower + request.goal_upper)));
+      // The arrival of the plan flown now (at first the scenario's landing time), held while the
+      // limits allow it.
+      request.duration_s = planner.HeldDuration(now, 0.5 * (request.goal_lower + request.goal_upper), planned_end - t);
       PlanIteration iteration;
       iteration.iteration = static_cast<int>(out->iterations.size());
       iteration.t_s = t;
@@ -229,7 +230,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
         out->flown_until.push_back(current.trajectory.tf());
         have_plan = true;
         tracking.Reset();
-        if (current.to_site) planned_end = current.trajectory.tf();
+        planned_end = current.trajectory.tf();
       } else {
         PERCH_LOG(kWarning, "fly") << "t = " << t << " s: plan refused: " << iteration.plan.refusal;
       }

@@ -353,6 +353,15 @@ double Planner::DefaultDuration(const FlatState& start, const Eigen::Vector3d& g
                    2 * vertical / vehicle_.max_vertical_speed_mps});
 }
 
+double Planner::HeldDuration(const FlatState& start, const Eigen::Vector3d& goal, double remaining_s) const {
+  constexpr double kMaxMeanShare = 0.75;
+  const double horizontal = (goal.head<2>() - start.value.head<2>()).norm();
+  const double vertical = std::abs(goal.z() - start.value.z());
+  const double needed = std::max({options_.min_duration_s, horizontal / (kMaxMeanShare * vehicle_.max_horizontal_speed_mps),
+                                  vertical / (kMaxMeanShare * vehicle_.max_vertical_speed_mps)});
+  return remaining_s >= needed ? remaining_s : std::max(needed, DefaultDuration(start, goal));
+}
+
 Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
   const auto started = std::chrono::steady_clock::now();
   Plan plan;

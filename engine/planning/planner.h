@@ -87,6 +87,13 @@ class Planner {
   Plan MakePlan(const PlanRequest& request, const Plan* previous) const;
   // The duration a plan from `start` to the box's centre gets when the request leaves it open.
   double DefaultDuration(const FlatState& start, const Eigen::Vector3d& goal) const;
+  // The duration of a re-plan that is to arrive by the time the plan flown now arrives,
+  // `remaining_s` from its start: that time while the limits allow it (a mean speed of at most
+  // three quarters of the limits, which a smooth plan flown on track never needs), else the
+  // default. Holding the arrival time is what lets a re-plan every second converge: a fresh
+  // default from a slow start would push the arrival back at every re-plan, and the vehicle,
+  // always at the gentle start of a new plan, would creep.
+  double HeldDuration(const FlatState& start, const Eigen::Vector3d& goal, double remaining_s) const;
 
   const PlanningOptions& options() const { return options_; }
   const SensorModel& sensor() const { return sensor_; }

@@ -167,6 +167,40 @@ TEST_F(PlannerTest, ASearchClimbsToItsFloorWithinTheLimitsAndStaysThere) {
   }
 }
 
+TEST_F(PlannerTest, ASearchReplannedEverySecondArrivesWhenItsFirstPlanSaid) {
+  // From rest 25 m from the point above the target, re-planned every second from where the last
+  // plan has the vehicle, as the closed loop does. Each re-plan holding the first plan's arrival,
+  // the vehicle gets there then; a fresh default duration from each start pushed the arrival back
+  // at every re-plan, and the vehicle crept at the slow start of ever-new plans.
+  PlanRequest request = SiteRequest();
+  request.to_site = false;
+  request.site.reset();
+  request.start.value = FlatVector(-15, 12, 16, 0);
+  request.start.rate.setZero();
+  request.t0 = 0;
+  request.floor_z_m = heights_.max_z() + planning_.safe_altitude_m;
+  const Eigen::Vector3d above(scenario_.suggested_interest_point_m.x(), scenario_.suggested_interest_point_m.y(), 16.0);
+  request.goal_lower = above - Eigen::Vector3d(0.5, 0.5, 0);
+  request.goal_upper = above + Eigen::Vector3d(0.5, 0.5, 0.02);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, planning_.min_stereo_altitude_m);
+  const Planner planner(planning_, vehicle_, sensor);
+  request.duration_s = planner.DefaultDuration(request.start, above);
+  Plan plan = planner.MakePlan(request, nullptr);
+  ASSERT_TRUE(plan.accepted) << plan.refusal;
+  const double arrival = plan.trajectory.tf();
+  for (double t = 1; t < arrival - planning_.min_duration_s; t += 1) {
+    request.t0 = t;
+    request.start.value = plan.trajectory.Evaluate(t, 0);
+    request.start.rate = plan.trajectory.Evaluate(t, 1);
+    request.duration_s = planner.HeldDuration(request.start, above, plan.trajectory.tf() - t);
+    Plan next = planner.MakePlan(request, &plan);
+    ASSERT_TRUE(next.accepted) << "t = " << t << " s: " << next.refusal;
+    plan = std::move(next);
+  }
+  EXPECT_NEAR(plan.trajectory.tf(), arrival, 1e-9);
+  EXPECT_LT((plan.trajectory.Evaluate(arrival, 0).head<2>() - above.head<2>()).norm(), 0.75);
+}
+
 TEST_F(PlannerTest, RefusesWhatItCannotRepairWithTheReason) {
   // A goal inside the water tank: no path ends there clear of the scene.
   PlanRequest inside = SiteRequest();
