@@ -54,13 +54,21 @@ SceneModel& SceneModel::operator=(SceneModel&&) noexcept = default;
 double SceneModel::resolution_m() const { return impl_->tree.getResolution(); }
 
 void SceneModel::Add(const std::vector<Eigen::Vector3f>& points_world) {
-  octomap::KeySet keys;  // one hit per voxel per frame
+  // The frame's points per voxel, and per column the fullest voxel's count.
+  std::unordered_map<octomap::OcTreeKey, int, octomap::OcTreeKey::KeyHash> counts;
+  counts.reserve(points_world.size() / 4);
   for (const Eigen::Vector3f& p : points_world) {
     if (!p.allFinite()) continue;
     octomap::OcTreeKey key;
-    if (impl_->tree.coordToKeyChecked(p.x(), p.y(), p.z(), key)) keys.insert(key);
+    if (impl_->tree.coordToKeyChecked(p.x(), p.y(), p.z(), key)) ++counts[key];
   }
-  for (const octomap::OcTreeKey& key : keys) {
+  std::unordered_map<uint64_t, int> fullest;
+  for (const auto& [key, n] : counts) {
+    int& most = fullest[ColumnKey(key)];
+    most = std::max(most, n);
+  }
+  for (const auto& [key, n] : counts) {
+    if (2 * n < fullest[ColumnKey(key)]) continue;  // the stereo's scatter about the column's surface
     octomap::OcTreeNode* node = impl_->tree.updateNode(key, true);
     if (!node || !impl_->tree.isNodeOccupied(node)) continue;
     auto [it, inserted] = impl_->top.try_emplace(ColumnKey(key), key[2]);

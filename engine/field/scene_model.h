@@ -2,7 +2,12 @@
 // octree (resolution configurable) and a 2.5-D height map of its top surface — for the 3D view,
 // for the planner's sensor model (where a future camera ray meets the scene) and for collision
 // checks of trajectories. A voxel counts as occupied once min_hits points of different frames
-// have fallen in it (a stray disparity of one frame does not make an obstacle).
+// have fallen in it (a stray disparity of one frame does not make an obstacle). Within a frame,
+// the points of each column (x, y cell) vote: a voxel takes that frame's hit only when it holds at
+// least half as many of them as the column's fullest voxel: a stereo frame puts a dozen points in
+// each column of a roof 8 m below, scattered in depth about the surface, and the top of that
+// scatter is not the roof. (Across frames the pairs' own depth offsets remain: in the vision
+// closed loop the top is still 0.6 m above the roof at the median; see the README.)
 //
 //   SceneModel scene(options.scene);
 //   scene.Add(pair.points_world);                 // per valid pair
@@ -43,8 +48,8 @@ class SceneModel {
   SceneModel(SceneModel&&) noexcept;
   SceneModel& operator=(SceneModel&&) noexcept;
 
-  // One frame's world points: each voxel they touch gets one hit, however many of the frame's
-  // points fall in it.
+  // One frame's world points: each voxel holding at least half as many of them as the fullest
+  // voxel of its column gets one hit, however many of the frame's points fall in it.
   void Add(const std::vector<Eigen::Vector3f>& points_world);
   // The top of the occupied voxels in the column holding (x, y): the upper face of the highest.
   bool HeightAt(double x, double y, double* z) const;

@@ -62,6 +62,30 @@ TEST(SceneSnapshotTest, ACopyOfTheSceneModelIsIndependent) {
   EXPECT_LT(copy.occupied_voxels(), live.occupied_voxels());
 }
 
+TEST(SceneModelTest, TheTopIsTheSurfaceNotTheStereoScatterAboveIt) {
+  // A roof at 3 m seen in 30 frames; each frame puts 12 points in each 0.1 m column: ten within
+  // 2 cm of the surface and two stray disparities between 0.3 and 0.8 m above it, as a stereo
+  // pair does 8 m away. One hit per voxel touched made the strays the roof.
+  SceneModel scene(SceneModelOptions{});
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> near(-0.02f, 0.02f), stray(0.3f, 0.8f);
+  for (int frame = 0; frame < 30; ++frame) {
+    std::vector<Eigen::Vector3f> points;
+    for (float x = -0.95f; x < 1; x += 0.1f) {
+      for (float y = -0.95f; y < 1; y += 0.1f) {
+        for (int i = 0; i < 10; ++i) points.emplace_back(x, y, 3.05f + near(random));
+        for (int i = 0; i < 2; ++i) points.emplace_back(x, y, 3.0f + stray(random));
+      }
+    }
+    scene.Add(points);
+  }
+  for (float x = -0.95f; x < 1; x += 0.3f) {
+    double z = 0;
+    ASSERT_TRUE(scene.HeightAt(x, 0.05, &z));
+    EXPECT_NEAR(z, 3.1, 1e-6) << "at x = " << x;
+  }
+}
+
 TEST(SiteSelectorTest, SelectSiteIsTheNearestOrWithoutAnInterestPointTheMostConfident) {
   const std::vector<LandingCandidate> candidates = {{Eigen::Vector3d(1, 0, 0), 0.9, 50, 10, 0},
                                                     {Eigen::Vector3d(-1, 0, 0), 0.6, 50, -10, 0}};
