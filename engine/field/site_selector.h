@@ -40,9 +40,9 @@ std::optional<LandingSite> ChooseSite(const std::vector<LandingCandidate>& candi
                                       const Eigen::Vector3d& interest_point_m, double cell_m);
 // The candidates the scene model confirms, for a planner that is to land there: its height map
 // knows the cell, has seen nearly all (95 %) of the disk of `radius_m` around it, has the
-// candidate's surface there (within `tolerance_m`), and nothing higher than that in the disk. A wide kernel carries the field's weight past a roof's
-// edge, over ground its camera never saw at that height, and onto the side of an obstacle: the
-// field alone would call that a site.
+// candidate's surface there (within `tolerance_m`), and nothing higher than that in the disk. A
+// wide kernel carries the field's weight past a roof's edge, over ground its camera never saw at
+// that height, and onto the side of an obstacle: the field alone would call that a site.
 std::vector<LandingCandidate> ConfirmedBySurface(std::vector<LandingCandidate> candidates, const HeightGrid& surface,
                                                  double radius_m, double tolerance_m);
 // The site of a run (the pipeline's and the GUI's one rule): the candidate nearest the interest
