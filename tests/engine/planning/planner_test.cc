@@ -168,7 +168,7 @@ TEST_F(PlannerTest, ASearchClimbsToItsFloorWithinTheLimitsAndStaysThere) {
 }
 
 TEST_F(PlannerTest, ASearchReplannedEverySecondArrivesWhenItsFirstPlanSaid) {
-  // From rest 25 m from the point above the target, re-planned every second from where the last
+  // From rest 26 m from the point above the target, re-planned every second from where the last
   // plan has the vehicle, as the closed loop does. Each re-plan holding the first plan's arrival,
   // the vehicle gets there then; a fresh default duration from each start pushed the arrival back
   // at every re-plan, and the vehicle crept at the slow start of ever-new plans.
