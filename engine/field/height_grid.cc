@@ -36,11 +36,14 @@ double HeightGrid::HeightAt(double x, double y) const {
                     static_cast<int>(std::floor((y - origin_.y()) / cell_m_)));
 }
 
-bool HeightGrid::Known(double x, double y) const {
-  const int ix = static_cast<int>(std::floor((x - origin_.x()) / cell_m_));
-  const int iy = static_cast<int>(std::floor((y - origin_.y()) / cell_m_));
+bool HeightGrid::CellKnown(int ix, int iy) const {
   if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return false;
   return !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix]);
+}
+
+bool HeightGrid::Known(double x, double y) const {
+  return CellKnown(static_cast<int>(std::floor((x - origin_.x()) / cell_m_)),
+                   static_cast<int>(std::floor((y - origin_.y()) / cell_m_)));
 }
 
 template <typename Visit>
@@ -68,7 +71,7 @@ double HeightGrid::KnownShareWithin(double x, double y, double radius_m) const {
   int cells = 0, known = 0;
   ForCellsWithin(x, y, radius_m, [&](int ix, int iy) {
     ++cells;
-    if (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_ && !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix])) ++known;
+    if (CellKnown(ix, iy)) ++known;
   });
   return cells > 0 ? static_cast<double>(known) / cells : (Known(x, y) ? 1.0 : 0.0);
 }

@@ -58,6 +58,7 @@ class HeightGrid {
 
  private:
   float CellHeight(int ix, int iy) const;  // floor outside and where unknown
+  bool CellKnown(int ix, int iy) const;    // inside the grid and seen
   // Calls visit(ix, iy) for the cells whose centre is within radius + half a cell of (x, y),
   // inside the grid or not.
   template <typename Visit>

@@ -344,21 +344,21 @@ double NloptObjective(const std::vector<double>& z, std::vector<double>& grad, v
 Planner::Planner(const PlanningOptions& options, const VehicleOptions& vehicle, const SensorModel& sensor)
     : options_(options), vehicle_(vehicle), sensor_(sensor) {}
 
+double Planner::TimeAtMeanSpeed(const FlatState& start, const Eigen::Vector3d& goal, double share) const {
+  const double horizontal = (goal.head<2>() - start.value.head<2>()).norm();
+  const double vertical = std::abs(goal.z() - start.value.z());
+  return std::max({options_.min_duration_s, horizontal / (share * vehicle_.max_horizontal_speed_mps),
+                   vertical / (share * vehicle_.max_vertical_speed_mps)});
+}
+
 double Planner::DefaultDuration(const FlatState& start, const Eigen::Vector3d& goal) const {
   if (options_.duration_s > 0) return options_.duration_s;
   // A smooth rest-to-rest polynomial peaks at about twice its mean speed.
-  const double horizontal = (goal.head<2>() - start.value.head<2>()).norm();
-  const double vertical = std::abs(goal.z() - start.value.z());
-  return std::max({options_.min_duration_s, 2 * horizontal / vehicle_.max_horizontal_speed_mps,
-                   2 * vertical / vehicle_.max_vertical_speed_mps});
+  return TimeAtMeanSpeed(start, goal, 0.5);
 }
 
 double Planner::HeldDuration(const FlatState& start, const Eigen::Vector3d& goal, double remaining_s) const {
-  constexpr double kMaxMeanShare = 0.75;
-  const double horizontal = (goal.head<2>() - start.value.head<2>()).norm();
-  const double vertical = std::abs(goal.z() - start.value.z());
-  const double needed = std::max({options_.min_duration_s, horizontal / (kMaxMeanShare * vehicle_.max_horizontal_speed_mps),
-                                  vertical / (kMaxMeanShare * vehicle_.max_vertical_speed_mps)});
+  const double needed = TimeAtMeanSpeed(start, goal, 0.75);
   return remaining_s >= needed ? remaining_s : std::max(needed, DefaultDuration(start, goal));
 }
 

@@ -99,6 +99,10 @@ class Planner {
   const SensorModel& sensor() const { return sensor_; }
 
  private:
+  // The time from `start` to `goal` at a mean speed of `share` of the vehicle's horizontal and
+  // vertical limits, and never less than min_duration_s.
+  double TimeAtMeanSpeed(const FlatState& start, const Eigen::Vector3d& goal, double share) const;
+
   PlanningOptions options_;
   VehicleOptions vehicle_;
   SensorModel sensor_;
