@@ -157,8 +157,11 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       out->end = "time limit";
       break;
     }
-    // What the camera sees from where the vehicle is.
-    const Pose camera_pose = sensor.CameraPose(now.value);
+    // What the camera sees from where the vehicle is, tilted as the plan accelerates it (past
+    // a plan's end the vehicle hovers, level).
+    const Eigen::Vector3d acceleration =
+        t <= current.trajectory.tf() ? Eigen::Vector3d(current.trajectory.Evaluate(t, 2).head<3>()) : Eigen::Vector3d::Zero();
+    const Pose camera_pose = sensor.CameraPose(BodyState(now.value, acceleration));
     const Pose estimate = estimator.Apply(camera_pose);
     const uint64_t noise_seed = seed * 1000003ULL + static_cast<uint64_t>(i);
     if (recorder) {

@@ -11,10 +11,10 @@ constexpr double kTinySupport = 1e-12;
 }  // namespace
 
 double InformationObjective(const SensorModel& sensor, const HeightGrid& heights, const InformationTarget& target,
-                            const std::vector<FlatVector>& states, int subsample, std::vector<FlatVector>* gradients) {
+                            const std::vector<BodyState>& states, int subsample, std::vector<BodyGradient>* gradients) {
   const std::size_t k_count = states.size();
   std::vector<double> predicted(k_count), total(k_count);
-  std::vector<FlatVector> d_predicted(gradients ? k_count : 0);
+  std::vector<BodyGradient> d_predicted(gradients ? k_count : 0);
   double running = target.prior_support;
   for (std::size_t k = 0; k < k_count; ++k) {
     predicted[k] = sensor.KernelSum(states[k], heights, target.point_m, target.sigma_m, subsample,
@@ -26,7 +26,7 @@ double InformationObjective(const SensorModel& sensor, const HeightGrid& heights
   for (std::size_t k = 0; k < k_count; ++k) value += predicted[k] / total[k];
   if (gradients) {
     // dJ / dP_m = 1 / S_m - sum over k >= m of P_k / S_k^2 (S_k = K_T + P_1 + ... + P_k).
-    gradients->assign(k_count, FlatVector::Zero());
+    gradients->assign(k_count, BodyGradient::Zero());
     double tail = 0;
     for (std::size_t m = k_count; m-- > 0;) {
       tail += predicted[m] / (total[m] * total[m]);
@@ -37,17 +37,17 @@ double InformationObjective(const SensorModel& sensor, const HeightGrid& heights
 }
 
 double FootprintDistance(const SensorModel& sensor, const HeightGrid& heights, const Eigen::Vector3d& point,
-                         const std::vector<FlatVector>& states, std::vector<FlatVector>* gradients) {
-  if (gradients) gradients->assign(states.size(), FlatVector::Zero());
+                         const std::vector<BodyState>& states, std::vector<BodyGradient>* gradients) {
+  if (gradients) gradients->assign(states.size(), BodyGradient::Zero());
   if (states.empty()) return 0;
   // A smoothed norm: differentiable where the footprint sits on the point.
   constexpr double kSmoothingM2 = 1e-4;
   double sum = 0;
   for (std::size_t k = 0; k < states.size(); ++k) {
     Eigen::Vector3d footprint;
-    Eigen::Matrix<double, 3, 4> jacobian;
+    Eigen::Matrix<double, 3, 7> jacobian;
     if (!sensor.AxisFootprint(states[k], heights, &footprint, &jacobian)) {
-      footprint = Eigen::Vector3d(states[k].x(), states[k].y(), point.z());
+      footprint = Eigen::Vector3d(states[k].flat.x(), states[k].flat.y(), point.z());
       jacobian.setZero();
       jacobian(0, 0) = jacobian(1, 1) = 1;
     }
@@ -57,7 +57,7 @@ double FootprintDistance(const SensorModel& sensor, const HeightGrid& heights, c
     if (gradients) (*gradients)[k] = (diff / distance).transpose() * jacobian;
   }
   const double n = static_cast<double>(states.size());
-  if (gradients) for (FlatVector& g : *gradients) g /= n;
+  if (gradients) for (BodyGradient& g : *gradients) g /= n;
   return sum / n;
 }
 

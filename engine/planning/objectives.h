@@ -12,7 +12,7 @@
 // point.
 //
 //   InformationTarget site{site_point, field.kernel_sigma_m(), field.AtPoint(site_point).support};
-//   std::vector<FlatVector> gradients;
+//   std::vector<BodyGradient> gradients;
 //   double j2 = InformationObjective(sensor, heights, site, states, 1, &gradients);
 #pragma once
 
@@ -33,14 +33,13 @@ struct InformationTarget {
   double prior_support = 0;  // K_T there now (the field's, or the exploration accumulator's)
 };
 
-// J_info over the poses `states` (x, y, z, psi). `gradients` (optional) gets dJ / d state_k, one
-// per state. `subsample` is passed to SensorModel::KernelSum.
+// J_info over the poses `states`. `gradients` (optional) gets dJ / d state_k, one per state. `subsample` is passed to SensorModel::KernelSum.
 double InformationObjective(const SensorModel& sensor, const HeightGrid& heights, const InformationTarget& target,
-                            const std::vector<FlatVector>& states, int subsample, std::vector<FlatVector>* gradients);
+                            const std::vector<BodyState>& states, int subsample, std::vector<BodyGradient>* gradients);
 
 // The mean distance (m) from the optical axis's footprint to `point` over the poses; a pose whose
 // axis meets nothing counts the horizontal distance of the body instead. `gradients` as above.
 double FootprintDistance(const SensorModel& sensor, const HeightGrid& heights, const Eigen::Vector3d& point,
-                         const std::vector<FlatVector>& states, std::vector<FlatVector>* gradients);
+                         const std::vector<BodyState>& states, std::vector<BodyGradient>* gradients);
 
 }  // namespace perch

@@ -98,7 +98,11 @@ class Problem {
     // J1 in normalised time: the jerk integral scales as T^-5, the yaw-rate integral as T^-1.
     jerk_form_ = DerivativeGramian(order_, 3, 1.0) / std::pow(duration_, 5);
     rate_form_ = DerivativeGramian(order_, 1, 1.0) / duration_;
-    for (int k = 1; k <= options.steps; ++k) step_powers_.push_back(Powers(order_, static_cast<double>(k) / options.steps));
+    for (int k = 1; k <= options.steps; ++k) {
+      const double tau = static_cast<double>(k) / options.steps;
+      step_powers_.push_back(Powers(order_, tau));
+      step_acceleration_powers_.push_back(PowersDerivative(order_, tau, 2) / (duration_s * duration_s));
+    }
     for (int j = 1; j <= kClearanceSamples; ++j) {
       const double fraction = static_cast<double>(j) / kClearanceSamples;
       clearance_powers_.push_back(Powers(order_, fraction));
@@ -152,17 +156,22 @@ class Problem {
     }
     double cost = options_.alpha1 * t.j1;
 
-    std::vector<FlatVector> states(step_powers_.size());
+    // The K poses: flat outputs and, for the camera's tilt, the acceleration.
+    std::vector<BodyState> states(step_powers_.size());
     for (std::size_t k = 0; k < states.size(); ++k) {
-      for (int axis = 0; axis < kFlatAxes; ++axis) states[k][axis] = step_powers_[k].dot(a[axis]);
+      for (int axis = 0; axis < kFlatAxes; ++axis) states[k].flat[axis] = step_powers_[k].dot(a[axis]);
+      for (int axis = 0; axis < 3; ++axis) states[k].acceleration[axis] = step_acceleration_powers_[k].dot(a[axis]);
     }
-    std::vector<FlatVector> g;
-    std::vector<FlatVector>* gp = grad ? &g : nullptr;
+    std::vector<BodyGradient> g;
+    std::vector<BodyGradient>* gp = grad ? &g : nullptr;
     // Adds weight * d(term)/d(state_k) to the coefficient gradient.
     const auto pull_back = [&](double weight) {
       if (!grad) return;
       for (std::size_t k = 0; k < g.size(); ++k) {
         for (int axis = 0; axis < kFlatAxes; ++axis) d_a[axis] += weight * g[k][axis] * step_powers_[k];
+        for (int axis = 0; axis < 3; ++axis) {
+          d_a[axis] += weight * g[k][kBodyAcceleration + axis] * step_acceleration_powers_[k];
+        }
       }
     };
     if (terms_.j2 && request_.site) {
@@ -315,6 +324,7 @@ class Problem {
   std::array<AxisMap, kFlatAxes> axes_;
   Eigen::MatrixXd jerk_form_, rate_form_;
   std::vector<Eigen::VectorXd> step_powers_, clearance_powers_;
+  std::vector<Eigen::VectorXd> step_acceleration_powers_;  // d^2/dt^2 of step_powers_, s^-2
   std::vector<Eigen::VectorXd> rate_powers_, acceleration_powers_;  // d/dt, d^2/dt^2 of them, in s^-1, s^-2
   double horizontal_limit_ = 0, vertical_limit_ = 0, acceleration_limit_ = 0;
   std::vector<double> floor_at_;  // the floor at each clearance sample, world z of the underside

@@ -8,7 +8,8 @@
 // value and its coefficients of order 4..p (in normalised time tau = (t - t0) / T), from which
 // the coefficients of order 0..3 follow; the terminal box is then a box bound on the end values,
 // which NLopt's bound-constrained algorithms take as it is. Gradients are analytic (J1's exact
-// quadratic form; J2..J5 through the sensor model's hits).
+// quadratic form; J2..J5 through the sensor model's hits, which move with the poses' positions,
+// yaw and the tilt their acceleration gives).
 //
 // A clearance penalty keeps the path above the scene (the height map within the vehicle's radius,
 // plus a clearance that fades out over the last metre to the goal) and, for a search, above the

@@ -11,20 +11,62 @@ constexpr double kMaxRangeM = 500.0;
 // The subsampled rays land at most this many kernel widths apart (KernelSubsample).
 constexpr double kKernelResolution = 0.5;
 
-// d(hit)/d(x, y, z, psi) for a hit that moves on the plane of the surface it met (its normal
-// n: the cell's top, or a wall), the body at `body` and the ray's world direction `d`. A change
-// dc of the ray's origin moves the hit by P dc, P = I - d n' / (n . d), the projection along the
-// ray onto the plane; yawing turns the ray about the vertical through the body, which moves
-// the point along the ray by u = e_z x (hit - body), projected the same way.
-Eigen::Matrix<double, 3, 4> HitJacobian(const HeightGrid::Hit& hit, const Eigen::Vector3d& body,
-                                        const Eigen::Vector3d& d) {
+// Gravity, m/s^2: a hovering quadrotor's thrust.
+constexpr double kGravityMps2 = 9.81;
+// The least vertical share of the thrust's direction a state may ask for (about 78 degrees of
+// tilt): an optimiser's trial may ask for any acceleration, and beyond this the tilt is held.
+constexpr double kMinThrustUp = 0.2;
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d k;
+  k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return k;
+}
+
+// The body's attitude at a state and how it turns with it: a small change of the state turns
+// the body by omega = yaw_axis dpsi + tilt da (world frame, rad).
+struct Attitude {
+  Eigen::Quaterniond rotation;
+  Eigen::Vector3d yaw_axis;
+  Eigen::Matrix3d tilt;  // rad per m/s^2
+};
+
+Attitude AttitudeOf(const BodyState& state) {
+  Eigen::Vector3d thrust = state.acceleration + Eigen::Vector3d(0, 0, kGravityMps2);
+  // Below the least upward share the thrust is held there (no derivative along z beyond it).
+  const bool held = thrust.z() < kMinThrustUp * kGravityMps2;
+  if (held) thrust.z() = kMinThrustUp * kGravityMps2;
+  const double norm = thrust.norm();
+  const Eigen::Vector3d b = thrust / norm;
+  Attitude out;
+  out.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b) *
+                 Eigen::Quaterniond(Eigen::AngleAxisd(state.flat[kAxisYaw], Eigen::Vector3d::UnitZ()));
+  // Yawing turns the body about its own z, b. Tilting: the least rotation T(b) from e_z turns
+  // by omega = b x db - b ((e_z x b) . db) / (1 + b_z) as b moves by db, and b moves by
+  // db = (I - b b') da / |thrust|.
+  out.yaw_axis = b;
+  const Eigen::Matrix3d turn = Skew(b) - b * Eigen::Vector3d::UnitZ().cross(b).transpose() / (1 + b.z());
+  Eigen::Matrix3d move = (Eigen::Matrix3d::Identity() - b * b.transpose()) / norm;
+  if (held) move.col(2).setZero();
+  out.tilt = turn * move;
+  return out;
+}
+
+// d(hit)/d(state) for a hit that moves on the plane of the surface it met (its normal n: the
+// cell's top, or a wall), the body at `body` and the ray's world direction `d`. A change dc of
+// the ray's origin moves the hit by P dc, P = I - d n' / (n . d), the projection along the ray
+// onto the plane; turning the body by omega (about its origin, camera and all) moves the point
+// along the ray by omega x (hit - body), projected the same way.
+Eigen::Matrix<double, 3, 7> HitJacobian(const HeightGrid::Hit& hit, const Eigen::Vector3d& body, const Eigen::Vector3d& d,
+                                        const Attitude& attitude) {
   const int n = hit.normal_axis;
   Eigen::Matrix3d projection = Eigen::Matrix3d::Identity();
   if (std::abs(d[n]) > 1e-12) projection.col(n) -= d / d[n];
   const Eigen::Vector3d arm = hit.point - body;
-  Eigen::Matrix<double, 3, 4> j;
+  Eigen::Matrix<double, 3, 7> j;
   j.leftCols<3>() = projection;
-  j.col(3) = projection * Eigen::Vector3d(-arm.y(), arm.x(), 0);
+  j.col(kAxisYaw) = projection * attitude.yaw_axis.cross(arm);
+  j.rightCols<3>() = -projection * Skew(arm) * attitude.tilt;
   return j;
 }
 
@@ -47,13 +89,13 @@ SensorModel::SensorModel(const CameraModel& camera, const Pose& camera_from_body
   }
 }
 
-Pose SensorModel::CameraPose(const FlatVector& state) const {
-  const Pose world_from_body{Eigen::Quaterniond(Eigen::AngleAxisd(state[kAxisYaw], Eigen::Vector3d::UnitZ())),
-                             state.head<3>()};
-  return world_from_body * body_from_camera_;
+Pose SensorModel::BodyPose(const BodyState& state) {
+  return Pose{AttitudeOf(state).rotation, state.flat.head<3>()};
 }
 
-bool SensorModel::Measures(const FlatVector& state, const HeightGrid& heights) const {
+Pose SensorModel::CameraPose(const BodyState& state) const { return BodyPose(state) * body_from_camera_; }
+
+bool SensorModel::Measures(const BodyState& state, const HeightGrid& heights) const {
   const Eigen::Vector3d c = CameraPose(state).translation;
   return c.z() - heights.HeightAt(c.x(), c.y()) >= min_altitude_m_;
 }
@@ -64,7 +106,7 @@ bool SensorModel::CastRay(const Pose& world_from_camera, const Eigen::Vector3d& 
   return heights.Cast(world_from_camera.translation, *direction_world, kMaxRangeM, hit);
 }
 
-std::vector<Eigen::Vector3d> SensorModel::Predict(const FlatVector& state, const HeightGrid& heights) const {
+std::vector<Eigen::Vector3d> SensorModel::Predict(const BodyState& state, const HeightGrid& heights) const {
   std::vector<Eigen::Vector3d> points;
   if (!Measures(state, heights)) return points;
   const Pose pose = CameraPose(state);
@@ -77,13 +119,14 @@ std::vector<Eigen::Vector3d> SensorModel::Predict(const FlatVector& state, const
   return points;
 }
 
-double SensorModel::KernelSum(const FlatVector& state, const HeightGrid& heights, const Eigen::Vector3d& r_t,
-                              double sigma, int subsample, FlatVector* gradient) const {
+double SensorModel::KernelSum(const BodyState& state, const HeightGrid& heights, const Eigen::Vector3d& r_t,
+                              double sigma, int subsample, BodyGradient* gradient) const {
   if (gradient) gradient->setZero();
   if (!Measures(state, heights) || sigma <= 0) return 0;
   subsample = std::max(1, subsample);
-  const Pose pose = CameraPose(state);
-  const Eigen::Vector3d c = pose.translation, body = state.head<3>();
+  const Attitude attitude = AttitudeOf(state);
+  const Pose pose = Pose{attitude.rotation, state.flat.head<3>()} * body_from_camera_;
+  const Eigen::Vector3d c = pose.translation, body = state.flat.head<3>();
   const double reach = 3 * sigma, inv_var = 1 / (sigma * sigma);
   // A ray can land within `reach` of r_t only if it passes within that cone around r_t.
   const Eigen::Vector3d to_target = r_t - c;
@@ -104,20 +147,21 @@ double SensorModel::KernelSum(const FlatVector& state, const HeightGrid& heights
       if (d2 > reach * reach) continue;
       const double k = weight * std::exp(-0.5 * d2 * inv_var);
       sum += k;
-      if (gradient) *gradient += (-k * inv_var * diff).transpose() * HitJacobian(hit, body, d);
+      if (gradient) *gradient += (-k * inv_var * diff).transpose() * HitJacobian(hit, body, d, attitude);
     }
   }
   return sum;
 }
 
-bool SensorModel::AxisFootprint(const FlatVector& state, const HeightGrid& heights, Eigen::Vector3d* point,
-                                Eigen::Matrix<double, 3, 4>* jacobian) const {
-  const Pose pose = CameraPose(state);
+bool SensorModel::AxisFootprint(const BodyState& state, const HeightGrid& heights, Eigen::Vector3d* point,
+                                Eigen::Matrix<double, 3, 7>* jacobian) const {
+  const Attitude attitude = AttitudeOf(state);
+  const Pose pose = Pose{attitude.rotation, state.flat.head<3>()} * body_from_camera_;
   HeightGrid::Hit hit;
   Eigen::Vector3d d;
   if (!CastRay(pose, Eigen::Vector3d::UnitZ(), heights, &hit, &d)) return false;
   *point = hit.point;
-  if (jacobian) *jacobian = HitJacobian(hit, state.head<3>(), d);
+  if (jacobian) *jacobian = HitJacobian(hit, state.flat.head<3>(), d, attitude);
   return true;
 }
 

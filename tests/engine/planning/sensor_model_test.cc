@@ -88,29 +88,55 @@ TEST_F(SensorModelTest, PredictsNothingBelowItsAltitude) {
   EXPECT_FALSE(sensor.Predict(FlatVector(0, -8, 9.0, 0), grid).empty());
 }
 
-// Central differences of `f` in each of the four state coordinates at each state.
+TEST_F(SensorModelTest, AnAcceleratingCameraTiltsWithTheThrust) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
+  // 8 m above the roof (at 8 m). Hovering, the optical axis meets the roof straight below.
+  Eigen::Vector3d footprint;
+  ASSERT_TRUE(sensor.AxisFootprint(FlatVector(0, 6, 16, 0.7), grid, &footprint, nullptr));
+  EXPECT_NEAR(footprint.x(), 0.0, 1e-9);
+  EXPECT_NEAR(footprint.y(), 6.0, 1e-9);
+  // Accelerating east at 2 m/s^2 the thrust leans east by atan(2 / g) and the camera, under the
+  // body, looks back west by 8 m times that slope, whatever the yaw.
+  for (const double yaw : {0.0, 0.7, -2.5}) {
+    ASSERT_TRUE(sensor.AxisFootprint(BodyState(FlatVector(0, 6, 16, yaw), {2, 0, 0}), grid, &footprint, nullptr));
+    EXPECT_NEAR(footprint.x(), -8 * 2 / 9.81, 1e-6) << "yaw " << yaw;
+    EXPECT_NEAR(footprint.y(), 6.0, 1e-6) << "yaw " << yaw;
+  }
+  // Climbing (thrust straight up, stronger) does not tilt; the yaw still turns the image.
+  const Pose hover = sensor.CameraPose(FlatVector(0, 6, 16, 0.7));
+  const Pose climb = sensor.CameraPose(BodyState(FlatVector(0, 6, 16, 0.7), {0, 0, 1.5}));
+  EXPECT_LT(hover.rotation.angularDistance(climb.rotation), 1e-9);
+}
+
+// Central differences of `f` in each of the seven state coordinates at each state.
 template <typename F>
-std::vector<FlatVector> NumericGradient(F f, std::vector<FlatVector> states, double h) {
-  std::vector<FlatVector> out(states.size());
+std::vector<BodyGradient> NumericGradient(F f, std::vector<BodyState> states, double h) {
+  std::vector<BodyGradient> out(states.size());
   for (std::size_t k = 0; k < states.size(); ++k) {
-    for (int a = 0; a < kFlatAxes; ++a) {
-      const double keep = states[k][a];
-      states[k][a] = keep + h;
+    for (int a = 0; a < 7; ++a) {
+      double& entry = a < kBodyAcceleration ? states[k].flat[a] : states[k].acceleration[a - kBodyAcceleration];
+      const double keep = entry;
+      entry = keep + h;
       const double plus = f(states);
-      states[k][a] = keep - h;
+      entry = keep - h;
       const double minus = f(states);
-      states[k][a] = keep;
+      entry = keep;
       out[k][a] = (plus - minus) / (2 * h);
     }
   }
   return out;
 }
 
-void ExpectGradientsMatch(const std::vector<FlatVector>& analytic, const std::vector<FlatVector>& numeric) {
+void ExpectGradientsMatch(const std::vector<BodyGradient>& analytic, const std::vector<BodyGradient>& numeric) {
   ASSERT_EQ(analytic.size(), numeric.size());
-  double scale = 0;
-  for (const FlatVector& g : numeric) scale = std::max(scale, g.cwiseAbs().maxCoeff());
+  double scale = 0, tilt_scale = 0;
+  for (const BodyGradient& g : numeric) {
+    scale = std::max(scale, g.cwiseAbs().maxCoeff());
+    tilt_scale = std::max(tilt_scale, g.tail<3>().cwiseAbs().maxCoeff());
+  }
   ASSERT_GT(scale, 0);  // the objective does depend on the poses
+  EXPECT_GT(tilt_scale, 0.01 * scale);  // and on the tilt the accelerations give them
   for (std::size_t k = 0; k < analytic.size(); ++k) {
     EXPECT_LT((analytic[k] - numeric[k]).cwiseAbs().maxCoeff(), 1e-4 * scale)
         << "step " << k << ": analytic " << analytic[k].transpose() << ", numeric " << numeric[k].transpose();
@@ -120,28 +146,30 @@ void ExpectGradientsMatch(const std::vector<FlatVector>& analytic, const std::ve
 TEST_F(SensorModelTest, InformationGradientsMatchFiniteDifferences) {
   const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
-  // Descending towards a site on the roof, passing by the interest point across the street.
-  const std::vector<FlatVector> states = {FlatVector(3.1, -4.2, 15.5, 0.2), FlatVector(2.7, -1.3, 14.0, 0.4),
-                                          FlatVector(2.3, 2.1, 12.3, 0.5), FlatVector(2.1, 4.6, 10.9, 0.6),
-                                          FlatVector(2.02, 5.7, 9.6, 0.6)};
+  // Descending towards a site on the roof, braking, passing by the interest point across the street.
+  const std::vector<BodyState> states = {BodyState(FlatVector(3.1, -4.2, 15.5, 0.2), {0.4, 1.2, -0.3}),
+                                         BodyState(FlatVector(2.7, -1.3, 14.0, 0.4), {0.1, 0.6, -0.1}),
+                                         BodyState(FlatVector(2.3, 2.1, 12.3, 0.5), {-0.2, -0.4, 0.2}),
+                                         BodyState(FlatVector(2.1, 4.6, 10.9, 0.6), {-0.1, -0.9, 0.3}),
+                                         BodyState(FlatVector(2.02, 5.7, 9.6, 0.6), {0.05, -0.5, 0.1})};
   const InformationTarget site{{2.0, 6.0, 8.0}, 0.25, 30.0};
   const InformationTarget interest{scenario_.suggested_interest_point_m, 3.0, 50.0};
   const int subsample = sensor.KernelSubsample(interest.sigma_m, 15.0);
   EXPECT_GT(subsample, 1);
   for (const auto& [target, step] : {std::pair{site, 1}, std::pair{interest, subsample}}) {
-    std::vector<FlatVector> analytic;
+    std::vector<BodyGradient> analytic;
     const double value = InformationObjective(sensor, grid, target, states, step, &analytic);
     EXPECT_GT(value, 0);
     EXPECT_LT(value, static_cast<double>(states.size()));  // each W is a share
-    const auto j = [&](const std::vector<FlatVector>& s) {
+    const auto j = [&](const std::vector<BodyState>& s) {
       return InformationObjective(sensor, grid, target, s, step, nullptr);
     };
     ExpectGradientsMatch(analytic, NumericGradient(j, states, 1e-6));
   }
   // The footprint distances J4 / J5.
-  std::vector<FlatVector> analytic;
+  std::vector<BodyGradient> analytic;
   FootprintDistance(sensor, grid, site.point_m, states, &analytic);
-  const auto j4 = [&](const std::vector<FlatVector>& s) { return FootprintDistance(sensor, grid, site.point_m, s, nullptr); };
+  const auto j4 = [&](const std::vector<BodyState>& s) { return FootprintDistance(sensor, grid, site.point_m, s, nullptr); };
   ExpectGradientsMatch(analytic, NumericGradient(j4, states, 1e-6));
 }
 
