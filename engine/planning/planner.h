@@ -7,9 +7,9 @@
 // (psi_f is free). The equality constraints are eliminated: each axis is parameterised by its end
 // value and its coefficients of order 4..p (in normalised time tau = (t - t0) / T), from which
 // the coefficients of order 0..3 follow; the terminal box is then a box bound on the end values,
-// which NLopt's bound-constrained algorithms take as it is. Gradients are analytic (J1's exact
-// quadratic form; J2..J5 through the sensor model's hits, which move with the poses' positions,
-// yaw and the tilt their acceleration gives).
+// which NLopt's bound-constrained algorithms take as it is (PlanProblem). Gradients are analytic
+// (J1's exact quadratic form; J2..J5 through the sensor model's hits, which move with the poses'
+// positions, yaw and the tilt their acceleration gives).
 //
 // A clearance penalty keeps the path above the scene (the height map within the vehicle's radius,
 // plus a clearance that fades out over the last metre to the goal) and, for a search, above the
@@ -25,44 +25,18 @@
 //   if (!plan.accepted) log(plan.refusal);
 #pragma once
 
-#include <limits>
-#include <optional>
 #include <string>
 
 #include <Eigen/Core>
 
-#include "engine/field/height_grid.h"
 #include "engine/planning/feasibility.h"
-#include "engine/planning/objectives.h"
+#include "engine/planning/plan_problem.h"
 #include "engine/planning/planning_options.h"
 #include "engine/planning/sensor_model.h"
 #include "engine/planning/trajectory.h"
 #include "engine/session/vehicle_options.h"
 
 namespace perch {
-
-struct PlanRequest {
-  FlatState start;  // at t0
-  double t0 = 0;
-  double duration_s = 0;  // 0: PlanningOptions::duration_s, or from the distance and limits
-  // The terminal box (x, y, z).
-  Eigen::Vector3d goal_lower = Eigen::Vector3d::Zero(), goal_upper = Eigen::Vector3d::Zero();
-  // False: there is no site yet and the plan heads for the interest point at a safe altitude on
-  // J1 and J3 alone (whatever the objective).
-  bool to_site = true;
-  std::optional<InformationTarget> site;      // J2, and J4's point
-  std::optional<InformationTarget> interest;  // J3, and J5's point
-  const HeightGrid* heights = nullptr;        // required
-  // The lowest the vehicle's underside may come anywhere on the path, world z, m (a search plan's
-  // safe altitude); -inf: only the scene's clearance.
-  double floor_z_m = -std::numeric_limits<double>::infinity();
-};
-
-// The objective's terms of one plan, as minimised (J1) and maximised (J2, J3) or minimised (J4, J5).
-struct PlanTerms {
-  double j1 = 0, j2 = 0, j3 = 0, j4 = 0, j5 = 0;
-  double cost = 0;  // the weighted objective with the penalty, as NLopt minimised it
-};
 
 struct Plan {
   PolynomialTrajectory trajectory;
