@@ -167,7 +167,7 @@ double PlanProblem::Evaluate(const double* z, double* grad, PlanTerms* terms) co
     cost += options_.alpha5 * t.j5;
     pull_back(options_.alpha5);
   }
-  cost += ClearancePenalty(a, grad ? &d_a[kAxisZ] : nullptr);
+  cost += ClearancePenalty(a, grad ? &d_a : nullptr);
   cost += LimitsPenalty(a, grad ? &d_a : nullptr);
   t.cost = cost;
   if (terms) *terms = t;
@@ -237,20 +237,31 @@ int PlanProblem::SubsampleFor(const InformationTarget& target) const {
   return sensor_.KernelSubsample(target.sigma_m, std::max(options_.min_stereo_altitude_m, std::min(start, end)));
 }
 
-double PlanProblem::ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, Eigen::VectorXd* d_z) const {
+double PlanProblem::ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a,
+                                     std::array<Eigen::VectorXd, kFlatAxes>* d_a) const {
   double penalty = 0;
   const double weight = penalty_weight_ / kClearanceSamples;
   for (std::size_t j = 0; j < clearance_powers_.size(); ++j) {
     const Eigen::VectorXd& phi = clearance_powers_[j];
     const double x = phi.dot(a[kAxisX]), y = phi.dot(a[kAxisY]), z = phi.dot(a[kAxisZ]);
-    const double to_goal = std::hypot(x - goal_centre_.x(), y - goal_centre_.y());
-    const double clearance = options_.clearance_m * std::clamp(to_goal / kClearanceFadeM, 0.0, 1.0);
-    const double needed = std::max(request_.heights->MaxHeightWithin(x, y, vehicle_.radius_m) + clearance,
-                                   floor_at_[j]) + options_.touchdown_offset_m;
+    const double dx = x - goal_centre_.x(), dy = y - goal_centre_.y();
+    const double to_goal = std::hypot(dx, dy);
+    const bool fading = to_goal < kClearanceFadeM;
+    const double clearance = options_.clearance_m * (fading ? to_goal / kClearanceFadeM : 1.0);
+    const double scene = request_.heights->MaxHeightWithin(x, y, vehicle_.radius_m) + clearance;
+    const double needed = std::max(scene, floor_at_[j]) + options_.touchdown_offset_m;
     const double deficit = needed - z;
     if (deficit <= 0) continue;
     penalty += weight * deficit * deficit;
-    if (d_z) *d_z -= 2 * weight * deficit * phi;
+    if (!d_a) continue;
+    (*d_a)[kAxisZ] -= 2 * weight * deficit * phi;
+    // Within the fade the clearance needed grows with the distance to the goal (the scene's
+    // height itself is a step function of x, y: no derivative).
+    if (fading && scene >= floor_at_[j] && to_goal > 0) {
+      const double slope = 2 * weight * deficit * options_.clearance_m / (kClearanceFadeM * to_goal);
+      (*d_a)[kAxisX] += slope * dx * phi;
+      (*d_a)[kAxisY] += slope * dy * phi;
+    }
   }
   return penalty;
 }

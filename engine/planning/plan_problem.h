@@ -87,7 +87,8 @@ class PlanProblem {
   // The ray grid's subsample for a target: resolving its kernel from the lower of the plan's two
   // ends (the rays are densest there), but no lower than a camera still measures.
   int SubsampleFor(const InformationTarget& target) const;
-  double ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, Eigen::VectorXd* d_z) const;
+  // Missing clearance above the scene (and the floor) at the clearance samples, m^2, weighted.
+  double ClearancePenalty(const std::array<Eigen::VectorXd, kFlatAxes>& a, std::array<Eigen::VectorXd, kFlatAxes>* d_a) const;
   // Speed (horizontal, vertical) and acceleration beyond a share of the vehicle's limits, at the
   // clearance samples, weighted as missing clearance is per metre: the optimiser keeps inside
   // the limits instead of the check refusing what it found.
