@@ -7,10 +7,38 @@
 
 namespace perch {
 
+namespace {
+
+// out[i] = the largest of in[(i - w) * stride .. (i + w) * stride] that is not NaN (NaN when all
+// are), for i in [0, n): a sliding maximum in O(n), over a queue of indices whose values fall.
+void SlidingMax(const float* in, int n, int stride, int w, float* out, std::vector<int>* queue) {
+  queue->resize(static_cast<std::size_t>(n));
+  int head = 0, tail = 0;  // the queue is (*queue)[head, tail)
+  for (int i = 0; i < n + w; ++i) {
+    if (i < n) {
+      const float v = in[static_cast<std::ptrdiff_t>(i) * stride];
+      if (!std::isnan(v)) {
+        while (tail > head && in[static_cast<std::ptrdiff_t>((*queue)[tail - 1]) * stride] <= v) --tail;
+        (*queue)[tail++] = i;
+      }
+    }
+    const int centre = i - w;
+    if (centre < 0) continue;
+    while (tail > head && (*queue)[head] < centre - w) ++head;
+    out[static_cast<std::ptrdiff_t>(centre) * stride] =
+        tail > head ? in[static_cast<std::ptrdiff_t>((*queue)[head]) * stride] : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
 HeightGrid::HeightGrid(const Eigen::Vector2d& origin, double cell_m, int nx, int ny, std::vector<float> heights,
-                       double floor_z)
+                       double floor_z, double fill_radius_m)
     : origin_(origin), cell_m_(cell_m), nx_(nx), ny_(ny), heights_(std::move(heights)), floor_z_(floor_z) {
   if (heights_.size() != static_cast<std::size_t>(nx_) * ny_) nx_ = ny_ = 0, heights_.clear();
+  known_.resize(heights_.size());
+  for (std::size_t i = 0; i < heights_.size(); ++i) known_[i] = !std::isnan(heights_[i]);
+  if (fill_radius_m > 0) FillUnknown(static_cast<int>(std::floor(fill_radius_m / cell_m_)));
   bx_ = (nx_ + kBlock - 1) / kBlock;
   by_ = (ny_ + kBlock - 1) / kBlock;
   block_max_.assign(static_cast<std::size_t>(bx_) * by_, static_cast<float>(floor_z_));
@@ -38,7 +66,22 @@ double HeightGrid::HeightAt(double x, double y) const {
 
 bool HeightGrid::CellKnown(int ix, int iy) const {
   if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return false;
-  return !std::isnan(heights_[static_cast<std::size_t>(iy) * nx_ + ix]);
+  return known_[static_cast<std::size_t>(iy) * nx_ + ix] != 0;
+}
+
+void HeightGrid::FillUnknown(int radius) {
+  if (radius <= 0 || heights_.empty()) return;
+  // The window's maximum of the known heights: along x, then along y (a square window).
+  std::vector<float> rows(heights_.size()), both(heights_.size());
+  std::vector<int> queue;
+  for (int iy = 0; iy < ny_; ++iy) {
+    const std::size_t row = static_cast<std::size_t>(iy) * nx_;
+    SlidingMax(heights_.data() + row, nx_, 1, radius, rows.data() + row, &queue);
+  }
+  for (int ix = 0; ix < nx_; ++ix) SlidingMax(rows.data() + ix, ny_, nx_, radius, both.data() + ix, &queue);
+  for (std::size_t i = 0; i < heights_.size(); ++i) {
+    if (!known_[i]) heights_[i] = both[i];
+  }
 }
 
 bool HeightGrid::Known(double x, double y) const {

@@ -1,7 +1,10 @@
 // A 2.5-D height map of the scene as a dense grid: the scene model's top surface frozen for a
 // planner (SceneModel::MakeHeightGrid). Where the scene model saw nothing the height is the
 // floor (the mission's ground level): the planner's sensor model then predicts the ground there,
-// and its collision check assumes open ground.
+// and its collision check assumes open ground — except within fill_radius_m of what it saw,
+// where an unseen cell takes the highest seen height around it. A roof's edge the camera never
+// had in view is then roof, not open ground: the planner neither flies through it nor predicts
+// views past it onto the street beyond (which the roof, in truth, hides).
 //
 // Casting a ray onto it walks the grid's cells along the ray (2-D DDA), skipping whole blocks of
 // cells whose highest point the ray passes above — the cost of a ray follows the blocks it crosses,
@@ -12,6 +15,7 @@
 //   if (grid.Cast(camera_centre, ray_world, 100.0, &hit)) use(hit.point);
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,8 +25,10 @@ namespace perch {
 class HeightGrid {
  public:
   // Cells of `cell_m` from `origin` (the corner of cell (0, 0)), row-major heights (world z of
-  // the top surface; NaN: unknown, read as floor_z).
-  HeightGrid(const Eigen::Vector2d& origin, double cell_m, int nx, int ny, std::vector<float> heights, double floor_z);
+  // the top surface; NaN: unknown, read as floor_z, or as the highest known height within
+  // fill_radius_m in x and in y when there is one).
+  HeightGrid(const Eigen::Vector2d& origin, double cell_m, int nx, int ny, std::vector<float> heights, double floor_z,
+             double fill_radius_m = 0.0);
   // No cells: the floor everywhere.
   explicit HeightGrid(double floor_z = 0.0) : HeightGrid(Eigen::Vector2d::Zero(), 1.0, 0, 0, {}, floor_z) {}
 
@@ -32,9 +38,10 @@ class HeightGrid {
   int ny() const { return ny_; }
   const Eigen::Vector2d& origin() const { return origin_; }
   double max_z() const { return max_z_; }
-  // The surface at (x, y): the cell's height, or the floor outside the grid and where unknown.
+  // The surface at (x, y): the cell's height (an unknown cell's filled one), or the floor outside
+  // the grid and where unknown and unfilled.
   double HeightAt(double x, double y) const;
-  // Whether the scene model saw the cell holding (x, y).
+  // Whether the scene model saw the cell holding (x, y) (a filled cell was not seen).
   bool Known(double x, double y) const;
   // The highest surface within `radius_m` of (x, y) (cells whose centre is within radius + half a
   // cell): what a vehicle of that radius must clear there.
@@ -54,10 +61,12 @@ class HeightGrid {
   bool Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range, Hit* hit) const;
 
   // Bytes held (the heights and the block maxima).
-  std::size_t memory_bytes() const { return (heights_.size() + block_max_.size()) * sizeof(float); }
+  std::size_t memory_bytes() const { return (heights_.size() + block_max_.size()) * sizeof(float) + known_.size(); }
 
  private:
-  float CellHeight(int ix, int iy) const;  // floor outside and where unknown
+  float CellHeight(int ix, int iy) const;  // floor outside and where unknown and unfilled
+  // Gives each unknown cell the highest known height within `radius` cells in x and in y.
+  void FillUnknown(int radius);
   bool CellKnown(int ix, int iy) const;    // inside the grid and seen
   // Calls visit(ix, iy) for the cells whose centre is within radius + half a cell of (x, y),
   // inside the grid or not.
@@ -74,7 +83,8 @@ class HeightGrid {
   Eigen::Vector2d origin_;
   double cell_m_;
   int nx_, ny_;
-  std::vector<float> heights_;
+  std::vector<float> heights_;   // NaN: unknown and unfilled
+  std::vector<uint8_t> known_;   // per cell, whether the scene model saw it
   double floor_z_;
   int bx_ = 0, by_ = 0;  // blocks per row, per column
   std::vector<float> block_max_;  // per block, its highest cell (or the floor)

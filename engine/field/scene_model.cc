@@ -17,6 +17,8 @@ namespace perch {
 void SceneModelOptions::VisitFields(OptionsVisitor& v) {
   v.Field("resolution_m", resolution_m, {"m", "Voxel edge of the OctoMap and cell of the height map", 0.01, 10});
   v.Field("min_hits", min_hits, {"", "Frames whose points must fall in a voxel before it counts as occupied", 1, 1000});
+  v.Field("unknown_fill_m", unknown_fill_m,
+          {"m", "In the planner's height map, unseen cells this near seen ones take their highest height (0: open floor)", 0, 50});
 }
 
 bool SceneModelOptions::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
@@ -32,7 +34,7 @@ uint64_t ColumnKey(const octomap::OcTreeKey& k) { return static_cast<uint64_t>(k
 }  // namespace
 
 struct SceneModel::Impl {
-  explicit Impl(const SceneModelOptions& o) : tree(o.resolution_m) {
+  explicit Impl(const SceneModelOptions& o) : tree(o.resolution_m), unknown_fill_m(o.unknown_fill_m) {
     tree.setProbHit(kHitProbability);
     tree.setClampingThresMax(0.999);
     // min_hits hits of log-odds L reach n L: the threshold just below that.
@@ -41,6 +43,7 @@ struct SceneModel::Impl {
     tree.setOccupancyThres(1.0 / (1.0 + std::exp(-threshold)));
   }
   octomap::OcTree tree;
+  double unknown_fill_m;
   // Per column (x, y key): the highest occupied voxel's key z.
   std::unordered_map<uint64_t, uint16_t> top;
 };
@@ -117,15 +120,19 @@ HeightGrid SceneModel::MakeHeightGrid(double floor_z) const {
     const uint16_t kx = static_cast<uint16_t>(column >> 16), ky = static_cast<uint16_t>(column & 0xffff);
     x0 = std::min(x0, kx), x1 = std::max(x1, kx), y0 = std::min(y0, ky), y1 = std::max(y1, ky);
   }
-  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
   const double res = tree.getResolution();
+  // The grid reaches the fill's width beyond the columns seen.
+  const int pad = static_cast<int>(std::floor(impl_->unknown_fill_m / res));
+  x0 = static_cast<uint16_t>(std::max(0, x0 - pad)), y0 = static_cast<uint16_t>(std::max(0, y0 - pad));
+  x1 = static_cast<uint16_t>(std::min<int>(UINT16_MAX, x1 + pad)), y1 = static_cast<uint16_t>(std::min<int>(UINT16_MAX, y1 + pad));
+  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
   std::vector<float> heights(static_cast<std::size_t>(nx) * ny, std::numeric_limits<float>::quiet_NaN());
   for (const auto& [column, z] : impl_->top) {
     const int ix = static_cast<int>(column >> 16) - x0, iy = static_cast<int>(column & 0xffff) - y0;
     heights[static_cast<std::size_t>(iy) * nx + ix] = static_cast<float>(tree.keyToCoord(z) + res / 2);
   }
   const Eigen::Vector2d origin(tree.keyToCoord(x0) - res / 2, tree.keyToCoord(y0) - res / 2);
-  return HeightGrid(origin, res, nx, ny, std::move(heights), floor_z);
+  return HeightGrid(origin, res, nx, ny, std::move(heights), floor_z, impl_->unknown_fill_m);
 }
 
 Status SceneModel::WriteOctoMap(const std::string& path) const {

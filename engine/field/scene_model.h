@@ -33,6 +33,9 @@ struct SceneModelOptions {
   double resolution_m = 0.10;
   // Points (from different frames) a voxel needs to count as occupied.
   int min_hits = 2;
+  // In the height map, an unseen cell within this of seen ones (in x and in y) takes the highest
+  // of their heights instead of the floor's, m; 0: unseen is open floor (HeightGrid).
+  double unknown_fill_m = 3.0;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
@@ -60,7 +63,8 @@ class SceneModel {
   // The occupied voxels' centres (the 3D view's layer).
   std::vector<Eigen::Vector3f> OccupiedCentres() const;
   double resolution_m() const;
-  // The height map as a dense grid over the columns seen (HeightGrid), unknown cells at
+  // The height map as a dense grid over the columns seen and unknown_fill_m around them
+  // (HeightGrid), unknown cells filled from their seen neighbours within unknown_fill_m, else at
   // `floor_z`: what a planner casts its predicted rays on and checks clearance against.
   HeightGrid MakeHeightGrid(double floor_z) const;
   // OctoMap's binary format (.bt: occupied / free bits), written atomically.
