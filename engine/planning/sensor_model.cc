@@ -96,7 +96,10 @@ Pose SensorModel::BodyPose(const BodyState& state) {
 Pose SensorModel::CameraPose(const BodyState& state) const { return BodyPose(state) * body_from_camera_; }
 
 bool SensorModel::Measures(const BodyState& state, const HeightGrid& heights) const {
-  const Eigen::Vector3d c = CameraPose(state).translation;
+  return HighEnough(CameraPose(state).translation, heights);
+}
+
+bool SensorModel::HighEnough(const Eigen::Vector3d& c, const HeightGrid& heights) const {
   return c.z() - heights.HeightAt(c.x(), c.y()) >= min_altitude_m_;
 }
 
@@ -122,10 +125,11 @@ std::vector<Eigen::Vector3d> SensorModel::Predict(const BodyState& state, const 
 double SensorModel::KernelSum(const BodyState& state, const HeightGrid& heights, const Eigen::Vector3d& r_t,
                               double sigma, int subsample, BodyGradient* gradient) const {
   if (gradient) gradient->setZero();
-  if (!Measures(state, heights) || sigma <= 0) return 0;
-  subsample = std::max(1, subsample);
+  if (sigma <= 0) return 0;
   const Attitude attitude = AttitudeOf(state);
   const Pose pose = Pose{attitude.rotation, state.flat.head<3>()} * body_from_camera_;
+  if (!HighEnough(pose.translation, heights)) return 0;
+  subsample = std::max(1, subsample);
   const Eigen::Vector3d c = pose.translation, body = state.flat.head<3>();
   const double reach = 3 * sigma, inv_var = 1 / (sigma * sigma);
   // A ray can land within `reach` of r_t only if it passes within that cone around r_t.

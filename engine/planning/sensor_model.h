@@ -79,6 +79,8 @@ class SensorModel {
   int stride_px() const { return stride_; }
 
  private:
+  // Whether a camera centred at `c` is min_altitude_m above the surface under it.
+  bool HighEnough(const Eigen::Vector3d& c, const HeightGrid& heights) const;
   // Casts a camera ray from the camera's pose; false when it meets nothing.
   bool CastRay(const Pose& world_from_camera, const Eigen::Vector3d& ray_camera, const HeightGrid& heights,
                HeightGrid::Hit* hit, Eigen::Vector3d* direction_world) const;
