@@ -13,46 +13,23 @@
 namespace perch {
 namespace {
 
-using testing::ExactHeights;
-using testing::LoadRooftop;
 using testing::NadirCameraFromBody;
 
 // The whole cost's gradient with respect to the free parameters, against central differences:
 // the chain from the terms' state gradients (positions, yaw and the tilt from the acceleration)
 // to the coefficients, and the clearance and limits penalties.
-class PlanProblemTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    scenario_ = LoadRooftop();
-    ASSERT_TRUE(sim::MakeCamera(scenario_, sim::SimulateOptions{}, &camera_).ok());
-    heights_ = ExactHeights(scenario_.scene, 0.1);
-    request_.start.value = FlatVector(-5, 9, 14, 0.3);
-    request_.start.rate = FlatVector(0.8, -0.4, 0.0, 0.05);
-    request_.t0 = 4.0;
-    const Eigen::Vector3d site(2.0, 6.0, 8.0);
-    request_.goal_lower = site + Eigen::Vector3d(-0.125, -0.125, planning_.touchdown_offset_m);
-    request_.goal_upper = site + Eigen::Vector3d(0.125, 0.125, planning_.touchdown_offset_m + 0.02);
-    request_.site = InformationTarget{site, 0.25, 20.0};
-    request_.interest = InformationTarget{scenario_.suggested_interest_point_m, planning_.sigma_explore_m, 5.0};
-    request_.heights = &heights_;
-  }
-
-  sim::Scenario scenario_;
-  CameraModel camera_;
-  HeightGrid heights_;
-  PlanningOptions planning_;
-  PlanRequest request_;
-};
+class PlanProblemTest : public testing::RooftopPlanningTest {};
 
 TEST_F(PlanProblemTest, TheCostsGradientMatchesFiniteDifferences) {
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, planning_.min_stereo_altitude_m);
+  const PlanRequest request = SiteRequest();
   std::mt19937 random(7);
   std::normal_distribution<double> jitter(0.0, 1.0);
   for (const char* name : {"J1-2-3", "J1+4", "J1+5"}) {
     ObjectiveTerms terms;
     ASSERT_TRUE(ParseObjective(name, &terms));
     // 5 s for 8 m: fast enough that the speed and acceleration penalties take part.
-    const PlanProblem problem(planning_, scenario_.vehicle, sensor, request_, terms, 5.0, 1000.0);
+    const PlanProblem problem(planning_, scenario_.vehicle, sensor, request, terms, 5.0, 1000.0);
     // The least-jerk start, shaken so that the path dips towards the roof and swings (the end
     // values, every axis's first parameter, stay in their box).
     std::vector<double> z = problem.MinimumJerkStart();

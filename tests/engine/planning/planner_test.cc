@@ -9,33 +9,13 @@
 namespace perch {
 namespace {
 
-using testing::ExactHeights;
-using testing::LoadRooftop;
 using testing::NadirCameraFromBody;
 
-class PlannerTest : public ::testing::Test {
+class PlannerTest : public testing::RooftopPlanningTest {
  protected:
   void SetUp() override {
-    scenario_ = LoadRooftop();
-    ASSERT_TRUE(sim::MakeCamera(scenario_, sim::SimulateOptions{}, &camera_).ok());
-    heights_ = ExactHeights(scenario_.scene, 0.1);
+    RooftopPlanningTest::SetUp();
     vehicle_ = scenario_.vehicle;
-  }
-
-  // From over the roof's west part at 14 m, drifting east, to a site in the roof's middle: the
-  // site and the street with the interest point are in view on the way.
-  PlanRequest SiteRequest() const {
-    PlanRequest r;
-    r.start.value = FlatVector(-5, 9, 14, 0.3);
-    r.start.rate = FlatVector(0.8, -0.4, 0.0, 0.05);
-    r.t0 = 4.0;
-    const Eigen::Vector3d site(2.0, 6.0, 8.0);
-    r.goal_lower = site + Eigen::Vector3d(-0.125, -0.125, planning_.touchdown_offset_m);
-    r.goal_upper = site + Eigen::Vector3d(0.125, 0.125, planning_.touchdown_offset_m + 0.02);
-    r.site = InformationTarget{site, 0.25, 20.0};
-    r.interest = InformationTarget{scenario_.suggested_interest_point_m, planning_.sigma_explore_m, 5.0};
-    r.heights = &heights_;
-    return r;
   }
 
   Plan MakePlan(const PlanningOptions& planning, const PlanRequest& request, const Plan* previous = nullptr) const {
@@ -43,11 +23,7 @@ class PlannerTest : public ::testing::Test {
     return Planner(planning, vehicle_, sensor).MakePlan(request, previous);
   }
 
-  sim::Scenario scenario_;
-  CameraModel camera_;
-  HeightGrid heights_;
   VehicleOptions vehicle_;
-  PlanningOptions planning_;
 };
 
 void ExpectMeetsItsConstraints(const Plan& plan, const PlanRequest& r) {
