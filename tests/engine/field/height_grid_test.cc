@@ -4,8 +4,10 @@
 // for views of the street past the roof's unseen southern band: 0 of them were flown).
 #include "engine/field/height_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -42,6 +44,35 @@ TEST(HeightGridTest, AnUnseenCellNearASeenRoofIsRoofButStaysUnseen) {
   EXPECT_DOUBLE_EQ(filled.HeightAt(15.0, 2.0), 0.0);
   EXPECT_DOUBLE_EQ(filled.MaxHeightWithin(7.0, 2.0, 0.5), 0.0);
   EXPECT_DOUBLE_EQ(filled.MaxHeightWithin(6.3, 2.0, 0.5), 8.0);
+}
+
+TEST(HeightGridTest, TheFillIsTheHighestSeenCellInTheSquareAroundIt) {
+  // A random grid, a quarter of it seen, against the window maximum taken cell by cell.
+  constexpr int kNx = 37, kNy = 23, kRadius = 3;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> height(0.0f, 9.0f);
+  std::bernoulli_distribution seen(0.25);
+  std::vector<float> heights(kNx * kNy, std::numeric_limits<float>::quiet_NaN());
+  for (float& h : heights) {
+    if (seen(random)) h = height(random);
+  }
+  const HeightGrid grid(Eigen::Vector2d(0, 0), 0.1, kNx, kNy, heights, -1.0, kRadius * 0.1 + 1e-9);
+  for (int iy = 0; iy < kNy; ++iy) {
+    for (int ix = 0; ix < kNx; ++ix) {
+      double expected = heights[iy * kNx + ix];
+      if (std::isnan(expected)) {
+        expected = -1.0;  // the floor, when no seen cell is near
+        double highest = -std::numeric_limits<double>::infinity();
+        for (int y = std::max(0, iy - kRadius); y <= std::min(kNy - 1, iy + kRadius); ++y) {
+          for (int x = std::max(0, ix - kRadius); x <= std::min(kNx - 1, ix + kRadius); ++x) {
+            if (!std::isnan(heights[y * kNx + x])) highest = std::max<double>(highest, heights[y * kNx + x]);
+          }
+        }
+        if (std::isfinite(highest)) expected = highest;
+      }
+      ASSERT_DOUBLE_EQ(grid.HeightAt((ix + 0.5) * 0.1, (iy + 0.5) * 0.1), expected) << "cell " << ix << ", " << iy;
+    }
+  }
 }
 
 TEST(HeightGridTest, ARayDoesNotSeePastAnUnseenRoofEdge) {
