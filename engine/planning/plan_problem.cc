@@ -39,21 +39,33 @@ Eigen::VectorXd PowersDerivative(int order, double tau, int n) {
 
 }  // namespace
 
-// One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_4..a_p):
-// a_0 = s_0 and a_1 = T s_0' fix the start, a_2 and a_3 follow from s(1) = s_f and s'(1) = 0.
+// One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_5..a_p):
+// a_0 = s_0 and a_1 = T s_0' fix the start; a_2, a_3 and a_4 follow from s(1) = s_f, s'(1) = 0
+// and s''(1) = 0 (the vehicle comes to rest at touchdown: zero velocity, and zero acceleration so
+// that it is not still braking there), solved as E [a_2 a_3 a_4]' = r with E's rows the end
+// conditions' factors tau^i, i tau^(i-1), i (i-1) tau^(i-2) at tau = 1.
 PlanProblem::AxisMap PlanProblem::MakeAxisMap(int order, double s0, double v0_scaled) {
-  const int free = order - 2;
+  const int free = order - 3;
   AxisMap map{Eigen::MatrixXd::Zero(order + 1, free), Eigen::VectorXd::Zero(order + 1)};
+  const auto factor = [](int derivative, int i) {  // d^k(tau^i)/dtau^k at tau = 1
+    double f = 1;
+    for (int k = 0; k < derivative; ++k) f *= i - k;
+    return f;
+  };
+  Eigen::Matrix3d e;
+  for (int row = 0; row < 3; ++row)
+    for (int i = 2; i <= 4; ++i) e(row, i - 2) = factor(row, i);
+  const Eigen::Matrix3d e_inv = e.inverse();
   map.b[0] = s0;
   map.b[1] = v0_scaled;
-  map.b[2] = -3 * s0 - 2 * v0_scaled;
-  map.b[3] = 2 * s0 + v0_scaled;
-  map.m(2, 0) = 3;
-  map.m(3, 0) = -2;
-  for (int i = 4; i <= order; ++i) {
-    map.m(2, i - 3) = i - 3;
-    map.m(3, i - 3) = 2 - i;
-    map.m(i, i - 3) = 1;
+  // r = (s_f, 0, 0) - (factors of a_0, a_1 and the free a_i); the fixed part first.
+  const Eigen::Vector3d r_fixed(-s0 - v0_scaled, -v0_scaled, 0.0);
+  map.b.segment<3>(2) = e_inv * r_fixed;
+  map.m.block<3, 1>(2, 0) = e_inv * Eigen::Vector3d::UnitX();  // s_f
+  for (int i = 5; i <= order; ++i) {
+    const Eigen::Vector3d r_i(-factor(0, i), -factor(1, i), -factor(2, i));
+    map.m.block<3, 1>(2, i - 4) = e_inv * r_i;
+    map.m(i, i - 4) = 1;
   }
   return map;
 }

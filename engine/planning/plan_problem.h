@@ -2,8 +2,9 @@
 // penalties as a function of the free parameters z, with its gradient.
 //
 // The equality constraints are eliminated: each axis is parameterised by its end value and its
-// coefficients of order 4..p in normalised time tau = (t - t0) / T, z = (s_f, a_4..a_p) per axis,
-// from which the coefficients of order 0..3 follow (s(t0), s'(t0) given, s'(tf) = 0). The cost is
+// coefficients of order 5..p in normalised time tau = (t - t0) / T, z = (s_f, a_5..a_p) per axis,
+// from which the coefficients of order 0..4 follow (s(t0), s'(t0) given, s'(tf) = 0, s''(tf) = 0).
+// The cost is
 //
 //   alpha1 J1 - alpha2 J2 - alpha3 J3 + alpha4 J4 + alpha5 J5 + clearance + limits,
 //
@@ -60,7 +61,7 @@ class PlanProblem {
               const PlanRequest& request, const ObjectiveTerms& terms, double duration_s, double penalty_weight);
 
   int size() const { return kFlatAxes * free_per_axis(); }
-  int free_per_axis() const { return order_ - 2; }
+  int free_per_axis() const { return order_ - 3; }
 
   // The coefficients in normalised time, per axis, at z.
   std::array<Eigen::VectorXd, kFlatAxes> Coefficients(const double* z) const;
