@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,16 @@ namespace perch {
 namespace {
 
 std::string ErrnoText() { return std::strerror(errno); }
+
+FileWriteSystem& RealSystem() {
+  static FileWriteSystem real;
+  return real;
+}
+std::atomic<FileWriteSystem*> installed{nullptr};
+FileWriteSystem& System() {
+  FileWriteSystem* s = installed.load();
+  return s ? *s : RealSystem();
+}
 
 // A name no other writer picks: the target's name, the process id and a random suffix.
 std::string TemporaryNameFor(const std::filesystem::path& target) {
@@ -58,7 +69,7 @@ Status WriteFileAtomically(const std::string& path, std::string_view contents) {
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
+    const long written = System().Write(fd, data, left);
     if (written < 0) {
       if (errno == EINTR) continue;
       const std::string why = ErrnoText();
@@ -66,21 +77,36 @@ Status WriteFileAtomically(const std::string& path, std::string_view contents) {
       ::unlink(temporary.c_str());
       return IoError(path + ": write failed: " + why);
     }
+    if (written == 0) {  // no progress and no error: give up rather than spin
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      return IoError(path + ": write failed: no bytes written");
+    }
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = ErrnoText();
+  // The descriptor is closed whether or not the flush worked.
+  const bool synced = System().Sync(fd) == 0;
+  std::string why = synced ? "" : ErrnoText();
+  const bool closed = ::close(fd) == 0;
+  if (synced && !closed) why = ErrnoText();
+  if (!synced || !closed) {
     ::unlink(temporary.c_str());
     return IoError(path + ": flush failed: " + why);
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (System().Rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string why = ErrnoText();
     ::unlink(temporary.c_str());
     return IoError(path + ": cannot replace it: " + why);
   }
   return Status::Ok();
 }
+
+long FileWriteSystem::Write(int fd, const char* data, std::size_t size) { return ::write(fd, data, size); }
+int FileWriteSystem::Sync(int fd) { return ::fsync(fd); }
+int FileWriteSystem::Rename(const char* from, const char* to) { return std::rename(from, to); }
+
+FileWriteSystem* SetFileWriteSystemForTesting(FileWriteSystem* system) { return installed.exchange(system); }
 
 Status WriteFileDirect(const std::string& path, std::string_view contents) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
