@@ -1,5 +1,6 @@
 #include "engine/pipeline/run_planning.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -27,25 +28,34 @@ FlatVector BodyAt(const Frame& frame, const Pose& camera_from_body) {
 
 }  // namespace
 
-PlanStart PlanStartFromSession(const Session& session) {
+PlanStart PlanStartAtFrame(const Session& session, std::size_t index) {
   PlanStart start;
   start.rig.name = session.name;
   start.rig.camera = session.camera;
   start.rig.camera_from_body = session.camera_from_body;
   start.rig.intrinsics_calibrated = session.intrinsics_calibrated;
+  start.rig.geodetic_origin = session.geodetic_origin;
   const std::size_t n = session.frames.size();
   if (n == 0) return start;
-  start.state.value = BodyAt(session.frames[n - 1], session.camera_from_body);
-  start.t0 = session.frames[n - 1].timestamp_s;
+  index = std::min(index, n - 1);
+  start.state.value = BodyAt(session.frames[index], session.camera_from_body);
+  start.t0 = session.frames[index].timestamp_s;
   if (n >= 2) {
-    const FlatVector before = BodyAt(session.frames[n - 2], session.camera_from_body);
-    const double dt = session.frames[n - 1].timestamp_s - session.frames[n - 2].timestamp_s;
+    // The velocity over the frame interval ending at `index` (the first frame: the one after it).
+    const std::size_t a = index == 0 ? 0 : index - 1, b = index == 0 ? 1 : index;
+    const FlatVector from = BodyAt(session.frames[a], session.camera_from_body);
+    const FlatVector to = BodyAt(session.frames[b], session.camera_from_body);
+    const double dt = session.frames[b].timestamp_s - session.frames[a].timestamp_s;
     if (dt > 0) {
-      start.state.rate = (start.state.value - before) / dt;
-      start.state.rate[kAxisYaw] = std::remainder(start.state.value[kAxisYaw] - before[kAxisYaw], 2 * M_PI) / dt;
+      start.state.rate = (to - from) / dt;
+      start.state.rate[kAxisYaw] = std::remainder(to[kAxisYaw] - from[kAxisYaw], 2 * M_PI) / dt;
     }
   }
   return start;
+}
+
+PlanStart PlanStartFromSession(const Session& session) {
+  return PlanStartAtFrame(session, session.frames.empty() ? 0 : session.frames.size() - 1);
 }
 
 std::string PlanStartToJson(const PlanStart& start) {

@@ -29,12 +29,15 @@ namespace perch {
 struct PlanStart {
   FlatState state;  // the body at the session's last frame: position, yaw, and their rates
   double t0 = 0;    // that frame's time, s
-  Session rig;      // name, camera and camera_from_body only (SensorRigToJson)
+  Session rig;      // name, camera, camera_from_body and geodetic origin only (SensorRigToJson)
 };
 
 // The body's state at the session's last frame (velocity from the last two frames); the body is
 // the estimator's camera pose through camera_from_body.
 PlanStart PlanStartFromSession(const Session& session);
+// The same at any frame (clamped to the last; the first frame's velocity from the one after it):
+// where a closed-loop flight began, for the export's start check.
+PlanStart PlanStartAtFrame(const Session& session, std::size_t index);
 std::string PlanStartToJson(const PlanStart& start);
 Status PlanStartFromJson(const std::string& text, const std::string& source, PlanStart* start);
 

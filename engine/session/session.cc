@@ -170,22 +170,7 @@ void ReadOptionalTop(JsonReader& r, const Json& doc, Session* s) {
   r.String(doc, "name", "", &s->name, false);
   r.String(doc, "source", "", &s->source, false);
   r.ReadPose(doc, "camera_from_body", "", &s->camera_from_body, false);
-  if (const Json* geo = r.Member(doc, "geodetic_origin", "", false)) {
-    GeodeticOrigin o;
-    if (!geo->is_object()) {
-      r.Error("geodetic_origin", "expected an object");
-    } else if (r.Number(*geo, "latitude_deg", "geodetic_origin", &o.latitude_deg) &
-               r.Number(*geo, "longitude_deg", "geodetic_origin", &o.longitude_deg) &
-               r.Number(*geo, "altitude_m", "geodetic_origin", &o.altitude_m)) {
-      if (std::fabs(o.latitude_deg) > 90) r.Error("geodetic_origin.latitude_deg", "outside [-90, 90]");
-      if (std::fabs(o.longitude_deg) > 180) r.Error("geodetic_origin.longitude_deg", "outside [-180, 180]");
-      if (r.String(*geo, "altitude_reference", "geodetic_origin", &o.altitude_reference, false) &&
-          o.altitude_reference != "ellipsoid" && o.altitude_reference != "msl") {
-        r.Error("geodetic_origin.altitude_reference", "must be 'ellipsoid' or 'msl'");
-      }
-      s->geodetic_origin = o;
-    }
-  }
+  session_internal::ReadGeodeticOrigin(r, doc, &s->geodetic_origin);
 }
 
 // Checks one image file of the session: inside the folder, readable, complete, the right size.
@@ -412,12 +397,7 @@ std::string SessionToJson(const Session& s) {
   Json doc{{"schema_version", kSessionSchemaVersion}, {"name", s.name}, {"source", s.source}};
   doc["camera"] = CameraToJson(s);
   doc["camera_from_body"] = PoseToJson(s.camera_from_body);
-  if (s.geodetic_origin) {
-    doc["geodetic_origin"] = {{"latitude_deg", s.geodetic_origin->latitude_deg},
-                              {"longitude_deg", s.geodetic_origin->longitude_deg},
-                              {"altitude_m", s.geodetic_origin->altitude_m},
-                              {"altitude_reference", s.geodetic_origin->altitude_reference}};
-  }
+  session_internal::WriteGeodeticOrigin(s.geodetic_origin, &doc);
   session_internal::WriteVehicleAndMission(s, &doc);
   if (s.ground_truth) doc["ground_truth"] = "ground_truth/ground_truth.json";
   Json frames = Json::array();
@@ -460,8 +440,9 @@ Status WriteSessionJson(const Session& session, const std::string& folder) {
 }
 
 std::string SensorRigToJson(const Session& session) {
-  const Json j{{"name", session.name}, {"camera", CameraToJson(session)},
-               {"camera_from_body", PoseToJson(session.camera_from_body)}};
+  Json j{{"name", session.name}, {"camera", CameraToJson(session)},
+         {"camera_from_body", PoseToJson(session.camera_from_body)}};
+  session_internal::WriteGeodeticOrigin(session.geodetic_origin, &j);
   return j.dump(2) + "\n";
 }
 
@@ -479,6 +460,7 @@ Status SensorRigFromJson(const std::string& json_text, const std::string& source
   r.String(doc, "name", "", &candidate.name, false);
   ReadCamera(r, doc, &candidate);
   r.ReadPose(doc, "camera_from_body", "", &candidate.camera_from_body, true);
+  session_internal::ReadGeodeticOrigin(r, doc, &candidate.geodetic_origin);
   if (!report.ok()) return report.ToStatus();
   *session = std::move(candidate);
   return Status::Ok();

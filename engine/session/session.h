@@ -123,8 +123,8 @@ Status WriteSessionJson(const Session& session, const std::string& folder);
 
 std::string SessionToJson(const Session& session);
 
-// The session's sensor alone — its name, camera and camera_from_body, as session.json writes
-// them: what a run folder keeps so a plan can be made again without the session (perch plan).
+// The session's sensor alone — its name, camera, camera_from_body and (when it has one) its
+// geodetic origin, as session.json writes them: what a run folder keeps so a plan can be made again without the session (perch plan).
 std::string SensorRigToJson(const Session& session);
 // Reads them into `session` (its other fields untouched); errors name `source` and the field.
 Status SensorRigFromJson(const std::string& json_text, const std::string& source, Session* session);

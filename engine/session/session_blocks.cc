@@ -1,5 +1,7 @@
 #include "engine/session/session_blocks.h"
 
+#include <cmath>
+
 namespace perch::session_internal {
 
 void ReadVehicleAndMission(JsonReader& r, const Json& doc, long long schema_version, Session* s) {
@@ -41,6 +43,38 @@ void WriteVehicleAndMission(const Session& s, Json* doc) {
   if (m.ground_cutoff_m) mission["ground_cutoff_m"] = *m.ground_cutoff_m;
   if (m.depth_accuracy_m) mission["depth_accuracy_m"] = *m.depth_accuracy_m;
   (*doc)["mission"] = std::move(mission);
+}
+
+void ReadGeodeticOrigin(JsonReader& r, const Json& doc, std::optional<GeodeticOrigin>* origin) {
+  const Json* geo = r.Member(doc, "geodetic_origin", "", false);
+  if (!geo) return;
+  GeodeticOrigin o;
+  if (!geo->is_object()) {
+    r.Error("geodetic_origin", "expected an object");
+    return;
+  }
+  if (!(r.Number(*geo, "latitude_deg", "geodetic_origin", &o.latitude_deg) &
+        r.Number(*geo, "longitude_deg", "geodetic_origin", &o.longitude_deg) &
+        r.Number(*geo, "altitude_m", "geodetic_origin", &o.altitude_m))) {
+    return;
+  }
+  bool ok = true;
+  if (std::fabs(o.latitude_deg) > 90) ok = false, r.Error("geodetic_origin.latitude_deg", "outside [-90, 90]");
+  if (std::fabs(o.longitude_deg) > 180) ok = false, r.Error("geodetic_origin.longitude_deg", "outside [-180, 180]");
+  if (r.String(*geo, "altitude_reference", "geodetic_origin", &o.altitude_reference, false) &&
+      o.altitude_reference != "ellipsoid" && o.altitude_reference != "msl") {
+    ok = false;
+    r.Error("geodetic_origin.altitude_reference", "must be 'ellipsoid' or 'msl'");
+  }
+  if (ok) *origin = o;
+}
+
+void WriteGeodeticOrigin(const std::optional<GeodeticOrigin>& origin, Json* doc) {
+  if (!origin) return;
+  (*doc)["geodetic_origin"] = {{"latitude_deg", origin->latitude_deg},
+                               {"longitude_deg", origin->longitude_deg},
+                               {"altitude_m", origin->altitude_m},
+                               {"altitude_reference", origin->altitude_reference}};
 }
 
 }  // namespace perch::session_internal

@@ -34,6 +34,7 @@ Session ScenarioSession(const Scenario& sc, const CameraModel& camera, const std
   // The session knows its vehicle and suggests the scenario's mission: a run on it is judged
   // for the vehicle the truth was made for, with the scenario's idea of a rooftop.
   session.vehicle = sc.vehicle;
+  session.geodetic_origin = sc.geodetic_origin;
   session.mission.interest_point_m = sc.suggested_interest_point_m;
   session.mission.ground_level_m = sc.scene.ground_z;
   session.mission.ground_cutoff_m = sc.ground_cutoff_m;

@@ -10,6 +10,7 @@
 #include "engine/core/log.h"
 #include "engine/session/image_io.h"
 #include "engine/session/json_reader.h"
+#include "engine/session/session_blocks.h"
 #include "engine/session/session_writer.h"
 #include "engine/sim/flight_recorder.h"
 #include "engine/sim/random.h"
@@ -157,6 +158,7 @@ Status LoadScenario(const std::string& path, Scenario* out) {
     }
   }
   r.Vector(j, "suggested_interest_point_m", "", 3, sc.suggested_interest_point_m.data());
+  session_internal::ReadGeodeticOrigin(r, j, &sc.geodetic_origin);
   const Json* vehicle = r.Member(j, "vehicle", "", false);
   if (vehicle) session_internal::ReadOptionsBlock(r, *vehicle, "vehicle", &sc.vehicle);
   if (const Json* loop = r.Member(j, "closed_loop", "", false)) {

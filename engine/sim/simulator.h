@@ -21,6 +21,7 @@
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/session/camera.h"
+#include "engine/session/session.h"
 #include "engine/session/vehicle_options.h"
 #include "engine/sim/renderer.h"
 #include "engine/sim/scene.h"
@@ -71,6 +72,9 @@ struct Scenario {
   double ground_cutoff_m = 0.20;
   double planarity_tolerance_m = 0.01;
   std::optional<ClosedLoopSetup> closed_loop;  // the `closed_loop` block, when the scenario has one
+  // Where on Earth the scenario's world origin is (its `geodetic_origin` block; the session
+  // records it, and the export to the vehicle needs it for latitudes and longitudes).
+  std::optional<GeodeticOrigin> geodetic_origin;
   Scene scene;
   Scene saturated_patches;  // extra shapes (over-exposed materials) added with the option
 };
