@@ -1,12 +1,14 @@
 #include "engine/core/file_util.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +38,23 @@ std::string TemporaryNameFor(const std::filesystem::path& target) {
   return target.string() + suffix;
 }
 
+// Removes temporaries beside `target` that a writer killed mid-write left (TemporaryNameFor's
+// names, of processes that no longer run): a crash leaves the target whole, and the next write
+// tidies up after it.
+void RemoveStaleTemporaries(const std::filesystem::path& target) {
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code ec;
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && pid != getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::filesystem::remove(it->path(), ec);
+    }
+  }
+}
+
 }  // namespace
 
 Status ReadFileToString(const std::string& path, std::string* out, std::size_t max_bytes) {
@@ -63,6 +82,7 @@ Status ReadFileToString(const std::string& path, std::string* out, std::size_t m
 
 Status WriteFileAtomically(const std::string& path, std::string_view contents) {
   const std::filesystem::path target(path);
+  RemoveStaleTemporaries(target);
   const std::string temporary = TemporaryNameFor(target);
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return IoError(path + ": cannot create a temporary file beside it: " + ErrnoText());

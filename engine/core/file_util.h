@@ -1,6 +1,7 @@
 // Whole-file reads with a size limit and atomic writes (temporary file in the same folder,
 // flushed to disk, then renamed over the target), so a crash or a full disk never leaves a
-// half-written file where a good one was.
+// half-written file where a good one was; the temporary a killed writer leaves is removed by the
+// next write of the same file.
 #pragma once
 
 #include <cstddef>

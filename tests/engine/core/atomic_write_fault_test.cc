@@ -125,10 +125,12 @@ TEST(AtomicWriteFaultTest, AProcessKilledMidWriteLeavesThePreviousFileWhole) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the child was to be killed mid-write";
   EXPECT_EQ(WTERMSIG(status), SIGKILL);
   EXPECT_EQ(testing::ReadAll(file), kPrevious);
-  // The killed writer's temporary stays beside it (nothing ran to remove it), under its own name.
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-    if (e.path().filename() != "landing.plan") EXPECT_NE(e.path().filename().string().find(".tmp-"), std::string::npos);
-  }
+  // The killed writer's temporary stays beside it (nothing ran to remove it) until the next write
+  // of the same file removes it.
+  EXPECT_EQ(FilesIn(dir.path()), 2u);
+  ASSERT_TRUE(WriteFileAtomically(file, kNext).ok());
+  EXPECT_EQ(testing::ReadAll(file), kNext);
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
 }
 
 }  // namespace
