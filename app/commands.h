@@ -33,5 +33,6 @@ Command AddTable2Command(CLI::App& app);
 Command AddPlanCommand(CLI::App& app);
 Command AddFlyCommand(CLI::App& app);
 Command AddTable1Command(CLI::App& app);
+Command AddExportCommand(CLI::App& app);
 
 }  // namespace perch::cli

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
                                          AddSimulateCommand(app), AddImportCommand(app),
                                          AddStereoCommand(app), AddReplayCommand(app),
                                          AddTable2Command(app), AddPlanCommand(app), AddFlyCommand(app),
-                                         AddTable1Command(app)};
+                                         AddTable1Command(app), AddExportCommand(app)};
 
   try {
     app.parse(argc, argv);

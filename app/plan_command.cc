@@ -3,8 +3,10 @@
 // perception again: the run's field, exploration accumulator, scene model, options and start
 // (field.bin, explore.bin, scene.bt, options.json, plan_start.json) are read back, the site is
 // chosen again for the interest point, and the plan is written to FILE as trajectory.json is.
-// The options: the run's, then FILE's keys, then the flags.
+// The options: the run's, then FILE's keys, then the flags. The file names the run (`run`,
+// absolute) for perch export.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -59,7 +61,11 @@ int RunPlanCommand(const PlanArgs& args) {
     std::cerr << "perch plan: " << args.run << ": " << plan.status().message() << "\n";
     return kExitFailure;
   }
-  const Status s = WriteFileAtomically(args.out, PlanJson(plan->plan, options.planning, options.vehicle).dump(2) + "\n");
+  // The run the plan was made on, absolute, so that perch export finds its start, field and origin.
+  nlohmann::ordered_json doc = PlanJson(plan->plan, options.planning, options.vehicle);
+  std::error_code ec;
+  doc["run"] = std::filesystem::absolute(args.run, ec).lexically_normal().string();
+  const Status s = WriteFileAtomically(args.out, doc.dump(2) + "\n");
   if (!s.ok()) {
     std::cerr << "perch plan: " << s.message() << "\n";
     return kExitFailure;

@@ -20,6 +20,7 @@ void PipelineOptions::VisitFields(OptionsVisitor& v) {
   v.Section("field", "Landing-confidence field (Sect. II-C): sampling, kernel width and its fit, grid, candidate sites", VisitSection(field));
   v.Section("scene", "Scene model: OctoMap occupancy and height map of the reconstruction", VisitSection(scene));
   v.Section("planning", "Landing trajectory (Sect. III): objective and weights, exploration kernel, polynomial, optimiser, re-planning", VisitSection(planning));
+  v.Section("export", "Export to the vehicle: its local frame, setpoint and waypoint spacing, altitude and geofence bounds, start tolerance", VisitSection(export_options));
 }
 
 bool PipelineOptions::Check(std::string* error) const {
@@ -31,7 +32,8 @@ bool PipelineOptions::Check(std::string* error) const {
     return false;
   };
   return section("run", run) && section("vehicle", vehicle) && section("mission", mission) && section("stereo", stereo) && section("landing", landing) && section("field", field) &&
-         section("scene", scene) && section("planning", planning);
+         section("scene", scene) && section("planning", planning) &&
+         section("export", export_options);
 }
 
 namespace {

@@ -20,6 +20,7 @@
 #include "engine/field/scene_model.h"
 #include "engine/landing/landing_map.h"
 #include "engine/planning/planning_options.h"
+#include "engine/session/export_options.h"
 #include "engine/session/mission_options.h"
 #include "engine/session/session.h"
 #include "engine/session/vehicle_options.h"
@@ -47,6 +48,7 @@ struct PipelineOptions {
   FieldOptions field;
   SceneModelOptions scene;
   PlanningOptions planning;
+  ExportOptions export_options;  // the "export" section
 
   void VisitFields(OptionsVisitor& v);
   // Runs every section's Check; the message names the key with its section: "run.threads: ...".

@@ -1,0 +1,45 @@
+// What an export reads: the trajectory and everything its checks and formats need, found from
+// what the user names (RUN):
+//   - a perch replay run folder: trajectory.json, options.json, plan_start.json (the session's
+//     last pose and its geodetic origin, copied into the run) and field.bin (the field at the
+//     touchdown);
+//   - a trajectory file from perch plan: the same, from the run folder its `run` key names;
+//   - a perch fly run folder: trajectory.json (the plans as flown), options.json, the flown
+//     session in session/ (its first pose and geodetic origin) and report.json (the field's site).
+//
+//   StatusOr<ExportSource> source = LoadExportSource("out/run");
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/field/confidence_field.h"
+#include "engine/pipeline/pipeline_options.h"
+#include "engine/planning/trajectory.h"
+#include "engine/session/session.h"
+#include "engine/vehicle/flight_path.h"
+
+namespace perch {
+
+struct ExportSource {
+  std::string input;       // what was named
+  std::string trajectory_file;
+  std::string kind;        // "plan" or "flight"
+  std::string objective;
+  FlightPath path;
+  PipelineOptions options;  // the run's
+  // Where the vehicle is when the trajectory begins, and what said so.
+  FlatState start;
+  double start_t = 0;
+  std::string start_source;
+  std::optional<GeodeticOrigin> geodetic_origin;
+  // The field where the trajectory touches down (its node nearest the surface under the end
+  // point), and what said so; unset when the run kept no field there.
+  std::optional<FieldSample> site;
+  std::string site_source;
+};
+
+StatusOr<ExportSource> LoadExportSource(const std::string& input);
+
+}  // namespace perch

@@ -1,0 +1,162 @@
+// `perch export` as a user meets it: every format from a replay run and from a perch plan file,
+// a refused export that writes nothing and keeps the previous file, an override recorded in the
+// file, an export killed at random moments that never leaves a truncated file, and each bad flag
+// or file refused by name.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+#include "tests/support/temp_dir.h"
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+testing::CommandResult Perch(const std::string& args) {
+  return testing::RunCommand(std::string(PERCH_CLI_PATH) + " " + args);
+}
+
+class ExportCommandTest : public ::testing::Test {
+ protected:
+  // A short box pass (its scenario has a geodetic origin) replayed with Table II's box options.
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir;
+    testing::CommandResult r =
+        Perch("simulate box --frames 90 --seed 3 --position-noise 0 --rotation-noise 0 --out " + dir_->File("box"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    dir_->Write("box.json", R"({"mission": {"depth_accuracy_m": 0.03}, "stereo": {"matcher": {"num_disparities": 112}},
+                                "planning": {"max_time_ms": 0}})");
+    r = Perch("replay " + dir_->File("box") + " --options " + dir_->File("box.json") + " --out " + dir_->File("run"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Run() { return dir_->File("run"); }
+  static testing::TempDir* dir_;
+  testing::TempDir out_;
+};
+testing::TempDir* ExportCommandTest::dir_ = nullptr;
+
+TEST_F(ExportCommandTest, EveryFormatIsWrittenFromAReplayRun) {
+  for (const char* format : {"csv", "yaml", "plan", "wpl"}) {
+    const std::string file = out_.File(std::string("landing.") + format);
+    const testing::CommandResult r = Perch("export " + Run() + " --format " + format + " --out " + file);
+    ASSERT_EQ(r.exit_code, 0) << format << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("final_state   ok"));
+    EXPECT_THAT(r.output, HasSubstr("wrote " + file));
+    EXPECT_GT(fs::file_size(file), 100u) << format;
+  }
+  const nlohmann::json plan = nlohmann::json::parse(testing::ReadAll(out_.File("landing.plan")));
+  EXPECT_EQ(plan["mission"]["plannedHomePosition"][0], 47.397742);  // the box scenario's origin
+  EXPECT_EQ(plan["mission"]["items"].back()["command"], 21);
+  EXPECT_THAT(testing::ReadAll(out_.File("landing.csv")), HasSubstr("t,x,y,z,yaw,vx,vy,vz,ax,ay,az"));
+}
+
+TEST_F(ExportCommandTest, APlanFileFindsItsRunFolder) {
+  const std::string plan = out_.File("j1.json");
+  testing::CommandResult r = Perch("plan " + Run() + " --objective J1 --out " + plan);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Perch("export " + plan + " --format wpl --out " + out_.File("j1.waypoints"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(testing::ReadAll(out_.File("j1.waypoints")).rfind("QGC WPL 110\n", 0), 0u);
+  // A trajectory file that does not say which run it was planned on.
+  const std::string orphan = out_.Write("orphan.json", testing::ReadAll(Run() + "/trajectory.json"));
+  r = Perch("export " + orphan + " --format csv --out " + out_.File("o.csv"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("orphan.json: run: missing"));
+  EXPECT_FALSE(fs::exists(out_.File("o.csv")));
+}
+
+TEST_F(ExportCommandTest, ARefusedExportWritesNothingAndKeepsThePreviousFile) {
+  const std::string file = out_.Write("landing.csv", "the previous export\n");
+  const testing::CommandResult r =
+      Perch("export " + Run() + " --format csv --max-acceleration 0.05 --out " + file);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("refused, nothing written"));
+  EXPECT_THAT(r.output, HasSubstr("acceleration: sample "));
+  EXPECT_THAT(r.output, HasSubstr("--max-acceleration"));
+  EXPECT_EQ(testing::ReadAll(file), "the previous export\n");
+  EXPECT_FALSE(fs::exists(out_.File("new.csv")));
+  EXPECT_EQ(Perch("export " + Run() + " --format plan --max-acceleration 0.05 --out " + out_.File("new.plan")).exit_code, 1);
+  EXPECT_FALSE(fs::exists(out_.File("new.plan")));
+}
+
+TEST_F(ExportCommandTest, AnOverrideLetsTheCheckThroughAndIsRecordedInTheFile) {
+  const std::string file = out_.File("fast.yaml");
+  const testing::CommandResult r =
+      Perch("export " + Run() + " --format yaml --max-acceleration 0.05 --override acceleration --out " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("acceleration  OVERRIDDEN"));
+  EXPECT_THAT(testing::ReadAll(file), HasSubstr("overridden_checks: [acceleration]"));
+}
+
+TEST_F(ExportCommandTest, BadFlagsAndFilesAreRefusedByName) {
+  struct Case {
+    std::string args, expected;
+  };
+  const std::vector<Case> cases = {
+      {"--format plan --origin 47.3,8.5", "--origin 47.3,8.5: expected LAT,LON,ALT"},
+      {"--format csv --override nosuch", "--override nosuch: no such check"},
+      {"--format csv --geofence " + out_.File("none.geojson"), "none.geojson: no such file"},
+      {"--format csv --geofence " + out_.Write("bad.geojson", "{\"type\": \"Point\"}"), "bad.geojson: no Polygon geometry"},
+      {"--format csv --offset 1,2", "--offset 1,2: expected three numbers"},
+      {"--format csv --max-speed -1", "max_horizontal_speed_mps"},
+  };
+  for (const Case& c : cases) {
+    const testing::CommandResult r = Perch("export " + Run() + " " + c.args + " --out " + out_.File("x.out"));
+    EXPECT_EQ(r.exit_code, 1) << c.args << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.expected)) << c.args;
+    EXPECT_FALSE(fs::exists(out_.File("x.out"))) << c.args;
+  }
+  const testing::CommandResult r = Perch("export " + out_.path().string() + " --format csv --out " + out_.File("x.out"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("trajectory.json: no such file"));
+}
+
+// The export killed at moments spread over its run: the target is always the previous file or
+// the whole new one, never a part.
+TEST_F(ExportCommandTest, AKilledExportLeavesThePreviousFileIntact) {
+  const std::string file = out_.File("landing.csv");
+  const std::string previous = "the previous export\n";
+  // The whole file once, to know what a complete one is (1 kHz setpoints: a larger write).
+  ASSERT_EQ(Perch("export " + Run() + " --format csv --rate 1000 --out " + file).exit_code, 0);
+  const std::string whole = testing::ReadAll(file);
+  int killed = 0;
+  for (int i = 0; i < 12; ++i) {
+    out_.Write("landing.csv", previous);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::execl(PERCH_CLI_PATH, PERCH_CLI_PATH, "export", Run().c_str(), "--format", "csv", "--rate", "1000", "--out",
+              file.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20 * i));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    if (WIFSIGNALED(status)) ++killed;
+    const std::string now = testing::ReadAll(file);
+    EXPECT_TRUE(now == previous || now == whole) << "after " << 20 * i << " ms: " << now.size() << " bytes";
+  }
+  EXPECT_GT(killed, 0) << "no export was killed before it finished";
+  // The next export tidies away what the killed ones left beside the file.
+  ASSERT_EQ(Perch("export " + Run() + " --format csv --out " + file).exit_code, 0);
+  for (const auto& e : fs::directory_iterator(out_.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+}  // namespace
+}  // namespace perch
