@@ -34,5 +34,7 @@ Command AddPlanCommand(CLI::App& app);
 Command AddFlyCommand(CLI::App& app);
 Command AddTable1Command(CLI::App& app);
 Command AddExportCommand(CLI::App& app);
+Command AddUploadCommand(CLI::App& app);
+Command AddStreamCommand(CLI::App& app);
 
 }  // namespace perch::cli

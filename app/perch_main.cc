@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
                                          AddSimulateCommand(app), AddImportCommand(app),
                                          AddStereoCommand(app), AddReplayCommand(app),
                                          AddTable2Command(app), AddPlanCommand(app), AddFlyCommand(app),
-                                         AddTable1Command(app), AddExportCommand(app)};
+                                         AddTable1Command(app), AddExportCommand(app),
+                                         AddUploadCommand(app), AddStreamCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -18,13 +18,19 @@ packages=(
   libnlopt-cxx-dev liboctomap-dev
   # formats, CLI, geodesy and photo metadata (session importers)
   nlohmann-json3-dev libcli11-dev libgeographiclib-dev libexiv2-dev libyaml-cpp-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for the MAVLink parser's fuzz target
+  libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
   # headless GUI tests: a virtual X server with Mesa's software OpenGL
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils
   # packaging
   dpkg-dev file
 )
+
+# Node.js and npm for the tests' peers (tests/peers, packaging/install-test-peers.sh). A Node.js
+# that came from elsewhere may bundle its own npm, which Debian's npm package conflicts with: each
+# is installed only when its command is missing.
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 
 if [[ "${1:-}" == "--list" ]]; then
   printf '%s\n' "${packages[@]}"

@@ -22,6 +22,7 @@ fi
 cmake --build "$build" -j "$jobs"
 
 if [[ $mode == test ]]; then
+  bash packaging/install-test-peers.sh "$build"
   # GUI tests start their own virtual X server (xvfb-run), so no display is needed here.
   exec ctest --test-dir "$build" --output-on-failure -j "$jobs"
 fi

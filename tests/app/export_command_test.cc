@@ -15,8 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/run_command.h"
-#include "tests/support/temp_dir.h"
+#include "tests/app/box_run.h"
 
 namespace perch {
 namespace {
@@ -24,29 +23,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-testing::CommandResult Perch(const std::string& args) {
-  return testing::RunCommand(std::string(PERCH_CLI_PATH) + " " + args);
-}
+using testing::Perch;
 
 class ExportCommandTest : public ::testing::Test {
  protected:
-  // A short box pass (its scenario has a geodetic origin) replayed with Table II's box options.
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir;
-    testing::CommandResult r =
-        Perch("simulate box --frames 90 --seed 3 --position-noise 0 --rotation-noise 0 --out " + dir_->File("box"));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    dir_->Write("box.json", R"({"mission": {"depth_accuracy_m": 0.03}, "stereo": {"matcher": {"num_disparities": 112}},
-                                "planning": {"max_time_ms": 0}})");
-    r = Perch("replay " + dir_->File("box") + " --options " + dir_->File("box.json") + " --out " + dir_->File("run"));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string Run() { return dir_->File("run"); }
-  static testing::TempDir* dir_;
+  static std::string Run() { return testing::BoxRun(); }
   testing::TempDir out_;
 };
-testing::TempDir* ExportCommandTest::dir_ = nullptr;
 
 TEST_F(ExportCommandTest, EveryFormatIsWrittenFromAReplayRun) {
   for (const char* format : {"csv", "yaml", "plan", "wpl"}) {
