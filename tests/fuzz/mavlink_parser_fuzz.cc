@@ -1,7 +1,7 @@
 // libFuzzer target for the MAVLink parser (engine/vehicle/mavlink_frame.h): arbitrary bytes, fed
 // in pieces whose sizes the input itself chooses. It must never crash or read out of bounds
 // (AddressSanitizer), never hold more than one frame's worth of bytes, and every frame it accepts
-// must decode and encode back to a frame that parses to the same message.
+// must decode, encode back to its own payload, and make a frame that parses to the same message.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,20 +18,24 @@ void Check(bool condition) {
   if (!condition) __builtin_trap();
 }
 
-// Decoding into every message type must be safe; the matching one must succeed.
+// Decodes `f` as T when it is one and checks that encoding the message gives its payload back.
+template <typename T>
+int DecodedAndReencoded(const perch::mavlink::Frame& f) {
+  T m;
+  if (!perch::mavlink::Decode(f, &m)) return 0;
+  Check(perch::mavlink::Encode(m) == f.payload);
+  return 1;
+}
+
+// Decoding into every message type must be safe; exactly the matching one succeeds (MISSION_REQUEST
+// decodes as MISSION_REQUEST_INT), and its encoding is the payload it came from.
 void DecodeEverything(const perch::mavlink::Frame& f) {
   using namespace perch::mavlink;
-  Heartbeat a;
-  MissionCount b;
-  MissionRequestInt c;
-  MissionItemInt d;
-  MissionAck e;
-  MissionClearAll g;
-  SetPositionTargetLocalNed h;
-  CommandLong i;
-  CommandAck j;
-  const int decoded = Decode(f, &a) + Decode(f, &b) + Decode(f, &c) + Decode(f, &d) + Decode(f, &e) + Decode(f, &g) +
-                      Decode(f, &h) + Decode(f, &i) + Decode(f, &j);
+  const int decoded = DecodedAndReencoded<Heartbeat>(f) + DecodedAndReencoded<MissionCount>(f) +
+                      DecodedAndReencoded<MissionRequestInt>(f) + DecodedAndReencoded<MissionItemInt>(f) +
+                      DecodedAndReencoded<MissionAck>(f) + DecodedAndReencoded<MissionClearAll>(f) +
+                      DecodedAndReencoded<SetPositionTargetLocalNed>(f) + DecodedAndReencoded<CommandLong>(f) +
+                      DecodedAndReencoded<CommandAck>(f);
   Check(decoded == 1);
 }
 
