@@ -168,8 +168,9 @@ void CheckFinalState(const FlightPath& path, CheckResult* c) {
 void CheckSite(const ExportSource& source, const ExportLimits& l, CheckResult* c) {
   const Eigen::Vector3d end = source.path.SampleAt(source.path.t_end()).position.head<3>();
   if (!source.site) {
-    Fail(c, Format("the touchdown (%.2f, %.2f, %.2f) m: the run kept no field there, so its confidence is "
-                   "unknown; export a perch replay run, or --override site", end.x(), end.y(), end.z()));
+    Fail(c, Format("the touchdown (%.2f, %.2f, %.2f) m: its confidence is unknown (%s); export a perch replay "
+                   "run, or --override site", end.x(), end.y(), end.z(),
+                   source.site_source.empty() ? "the run kept no field there" : source.site_source.c_str()));
     return;
   }
   const FieldSample& f = *source.site;
@@ -184,7 +185,7 @@ void CheckSite(const ExportSource& source, const ExportLimits& l, CheckResult* c
 void CheckStart(const ExportSource& source, const ExportLimits& l, CheckResult* c) {
   const TrajectorySample first = source.path.SampleAt(source.path.t_begin());
   const double dp = (first.position.head<3>() - source.start.value.head<3>()).norm();
-  const double dv = (first.velocity.head<3>() - source.start.rate.head<3>()).norm();
+  const double dv = source.start_velocity_known ? (first.velocity.head<3>() - source.start.rate.head<3>()).norm() : 0.0;
   const double dt = std::abs(source.path.t_begin() - source.start_t);
   if (dp > l.bounds.start_tolerance_m || dv > l.bounds.start_speed_tolerance_mps || dt > kStartTimeS) {
     Fail(c, Format("sample 0 (session time %.2f s): the trajectory starts %.3f m and %.3f m/s from the vehicle's "

@@ -1,5 +1,7 @@
 #include "engine/vehicle/export_source.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -89,6 +91,7 @@ Status ReadFlightRun(const fs::path& run, ExportSource* out) {
   out->start = start.state;
   out->start_t = start.t0;
   out->start_source = session_dir + " (the flight's frame " + std::to_string(index) + ")";
+  out->start_velocity_known = false;
   out->geodetic_origin = session->geodetic_origin;
   // perch fly keeps no field: its report's last site (the field's, at the end of the flight).
   nlohmann::json doc;
@@ -99,10 +102,18 @@ Status ReadFlightRun(const fs::path& run, ExportSource* out) {
     const auto p = site["position_m"].get<std::vector<double>>();
     const Eigen::Vector3d end = out->path.SampleAt(out->path.t_end()).position.head<3>();
     const double cell = out->options.field.cell_m > 0 ? out->options.field.cell_m : 0.5;
-    if (p.size() == 3 && (end.head<2>() - Eigen::Vector2d(p[0], p[1])).norm() <= cell) {
+    const double off = p.size() == 3 ? (end.head<2>() - Eigen::Vector2d(p[0], p[1])).norm() : HUGE_VAL;
+    if (off <= cell) {
       out->site = FieldSample{site["confidence"].get<double>(), site.value("support", 0.0)};
       out->site_source = report_path + " (the field's site at the end of the flight)";
+    } else {
+      char why[200];
+      std::snprintf(why, sizeof why, "perch fly keeps no field, and the field's last site in %s is %.2f m from the touchdown",
+                    report_path.c_str(), off);
+      out->site_source = why;
     }
+  } else {
+    out->site_source = "perch fly keeps no field, and " + report_path + " has no site";
   }
   return Status::Ok();
 }

@@ -33,9 +33,12 @@ struct ExportSource {
   FlatState start;
   double start_t = 0;
   std::string start_source;
+  // False for a perch fly run: its session's frame-to-frame velocity carries the simulated
+  // tracking error (0.5 m/s and more between frames 0.1 s apart), so only the position is compared.
+  bool start_velocity_known = true;
   std::optional<GeodeticOrigin> geodetic_origin;
   // The field where the trajectory touches down (its node nearest the surface under the end
-  // point), and what said so; unset when the run kept no field there.
+  // point), and what said so; unset when the run kept no field there, and site_source says why.
   std::optional<FieldSample> site;
   std::string site_source;
 };

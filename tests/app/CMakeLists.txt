@@ -2,6 +2,7 @@ perch_test(perch_cli_test SOURCES perch_cli_test.cc replay_command_test.cc plan_
   LIBS perch::vehicle perch::core perch::session opencv_imgcodecs)
 target_compile_definitions(perch_cli_test PRIVATE PERCH_CLI_PATH="$<TARGET_FILE:perch>"
   PERCH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
   # The MAVLink vehicle peer and its npm packages (packaging/install-test-peers.sh puts them there).
   PERCH_PEER_VEHICLE_JS="${PROJECT_SOURCE_DIR}/tests/peers/mavlink-vehicle/vehicle.js"
   PERCH_PEER_NODE_MODULES="${CMAKE_BINARY_DIR}/peers/mavlink-vehicle/node_modules")

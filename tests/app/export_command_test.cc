@@ -107,6 +107,31 @@ TEST_F(ExportCommandTest, BadFlagsAndFilesAreRefusedByName) {
   EXPECT_THAT(r.output, HasSubstr("trajectory.json: no such file"));
 }
 
+// A perch fly run: its plans as flown hand over where the loop re-planned from the vehicle's
+// tracked state, so the commanded position steps; the export says so, and with the override
+// writes the flight (a short landing from just above the roof, to keep the test quick).
+TEST_F(ExportCommandTest, AFlownTrajectoryIsRefusedForItsStepsUnlessOverridden) {
+  nlohmann::json scenario = nlohmann::json::parse(testing::ReadAll(std::string(PERCH_SCENARIO_DIR) + "/rooftop.json"));
+  scenario["closed_loop"]["start_position_m"] = {0.0, 3.0, 12.0};
+  scenario["closed_loop"]["start_velocity_mps"] = {0.0, 0.0, 0.0};
+  scenario["closed_loop"]["landing_duration_s"] = 8.0;
+  scenario["closed_loop"]["time_limit_s"] = 15.0;
+  const std::string file = out_.Write("short.json", scenario.dump());
+  testing::CommandResult r = Perch("fly " + file + " --out " + out_.File("flight"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = Perch("export " + out_.File("flight") + " --format csv --out " + out_.File("flown.csv"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("continuity: hand-over 0 -> 1"));
+  EXPECT_THAT(r.output, HasSubstr("the position is not continuous"));
+  EXPECT_FALSE(fs::exists(out_.File("flown.csv")));
+  r = Perch("export " + out_.File("flight") + " --format plan --override continuity --override site --out " +
+            out_.File("flown.plan"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json plan = nlohmann::json::parse(testing::ReadAll(out_.File("flown.plan")));
+  EXPECT_EQ(plan["mission"]["items"].back()["command"], 21);
+  EXPECT_THAT(plan["perch"]["overridden_checks"].dump(), HasSubstr("continuity"));
+}
+
 // The export killed at moments spread over its run: the target is always the previous file or
 // the whole new one, never a part.
 TEST_F(ExportCommandTest, AKilledExportLeavesThePreviousFileIntact) {

@@ -133,7 +133,8 @@ TEST(ExportChecksTest, TheSiteMustBeConfidentInTheField) {
   s.site = FieldSample{0.9, 1.0};  // confident, but on almost no evidence
   ExpectOnlyFailure(s, "site", {"support 1.0"});
   s.site.reset();
-  ExpectOnlyFailure(s, "site", {"kept no field there"});
+  s.site_source = "perch fly keeps no field";
+  ExpectOnlyFailure(s, "site", {"its confidence is unknown (perch fly keeps no field)"});
 }
 
 TEST(ExportChecksTest, TheStartMustBeWhereTheVehicleIs) {
