@@ -39,33 +39,37 @@ Eigen::VectorXd PowersDerivative(int order, double tau, int n) {
 
 }  // namespace
 
-// One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_5..a_p):
-// a_0 = s_0 and a_1 = T s_0' fix the start; a_2, a_3 and a_4 follow from s(1) = s_f, s'(1) = 0
-// and s''(1) = 0 (the vehicle comes to rest at touchdown: zero velocity, and zero acceleration so
-// that it is not still braking there), solved as E [a_2 a_3 a_4]' = r with E's rows the end
-// conditions' factors tau^i, i tau^(i-1), i (i-1) tau^(i-2) at tau = 1.
-PlanProblem::AxisMap PlanProblem::MakeAxisMap(int order, double s0, double v0_scaled) {
-  const int free = order - 3;
+// One axis's normalised coefficients a (s = sum a_i tau^i) as a = m z + b, z = (s_f, a_{k+2}..a_p)
+// with k = `end_conditions`: a_0 = s_0 and a_1 = T s_0' fix the start; a_2..a_{k+1} follow from
+// s(1) = s_f, s'(1) = 0 and, with k = 3, s''(1) = 0 (a landing comes to rest at touchdown: zero
+// velocity, and zero acceleration so that it is not still braking there), solved as
+// E [a_2..a_{k+1}]' = r with E's rows the end conditions' factors d^j(tau^i)/dtau^j at tau = 1.
+PlanProblem::AxisMap PlanProblem::MakeAxisMap(int order, int end_conditions, double s0, double v0_scaled) {
+  const int k = end_conditions;
+  const int free = order - k;
   AxisMap map{Eigen::MatrixXd::Zero(order + 1, free), Eigen::VectorXd::Zero(order + 1)};
-  const auto factor = [](int derivative, int i) {  // d^k(tau^i)/dtau^k at tau = 1
+  const auto factor = [](int derivative, int i) {  // d^j(tau^i)/dtau^j at tau = 1
     double f = 1;
-    for (int k = 0; k < derivative; ++k) f *= i - k;
+    for (int j = 0; j < derivative; ++j) f *= i - j;
     return f;
   };
-  Eigen::Matrix3d e;
-  for (int row = 0; row < 3; ++row)
-    for (int i = 2; i <= 4; ++i) e(row, i - 2) = factor(row, i);
-  const Eigen::Matrix3d e_inv = e.inverse();
+  Eigen::MatrixXd e(k, k);
+  for (int row = 0; row < k; ++row)
+    for (int i = 2; i < 2 + k; ++i) e(row, i - 2) = factor(row, i);
+  const Eigen::MatrixXd e_inv = e.inverse();
   map.b[0] = s0;
   map.b[1] = v0_scaled;
-  // r = (s_f, 0, 0) - (factors of a_0, a_1 and the free a_i); the fixed part first.
-  const Eigen::Vector3d r_fixed(-s0 - v0_scaled, -v0_scaled, 0.0);
-  map.b.segment<3>(2) = e_inv * r_fixed;
-  map.m.block<3, 1>(2, 0) = e_inv * Eigen::Vector3d::UnitX();  // s_f
-  for (int i = 5; i <= order; ++i) {
-    const Eigen::Vector3d r_i(-factor(0, i), -factor(1, i), -factor(2, i));
-    map.m.block<3, 1>(2, i - 4) = e_inv * r_i;
-    map.m(i, i - 4) = 1;
+  // r = (s_f, 0, ...) less the factors of a_0, a_1 and the free a_i; the fixed part first.
+  Eigen::VectorXd r_fixed = Eigen::VectorXd::Zero(k);
+  r_fixed[0] = -s0 - v0_scaled;
+  r_fixed[1] = -v0_scaled;
+  map.b.segment(2, k) = e_inv * r_fixed;
+  map.m.block(2, 0, k, 1) = e_inv.col(0);  // s_f
+  for (int i = 2 + k; i <= order; ++i) {
+    Eigen::VectorXd r_i(k);
+    for (int row = 0; row < k; ++row) r_i[row] = -factor(row, i);
+    map.m.block(2, i - 1 - k, k, 1) = e_inv * r_i;
+    map.m(i, i - 1 - k) = 1;
   }
   return map;
 }
@@ -78,10 +82,11 @@ PlanProblem::PlanProblem(const PlanningOptions& options, const VehicleOptions& v
       request_(request),
       terms_(terms),
       order_(options.order),
+      end_conditions_(request.to_site ? 3 : 2),
       duration_(duration_s),
       penalty_weight_(penalty_weight) {
   for (int a = 0; a < kFlatAxes; ++a) {
-    axes_[a] = MakeAxisMap(order_, request.start.value[a], request.start.rate[a] * duration_);
+    axes_[a] = MakeAxisMap(order_, end_conditions_, request.start.value[a], request.start.rate[a] * duration_);
   }
   // J1 in normalised time: the jerk integral scales as T^-5, the yaw-rate integral as T^-1.
   jerk_form_ = DerivativeGramian(order_, 3, 1.0) / std::pow(duration_, 5);

@@ -3,7 +3,8 @@
 //
 // The equality constraints are eliminated: each axis is parameterised by its end value and its
 // coefficients of order 5..p in normalised time tau = (t - t0) / T, z = (s_f, a_5..a_p) per axis,
-// from which the coefficients of order 0..4 follow (s(t0), s'(t0) given, s'(tf) = 0, s''(tf) = 0).
+// from which the coefficients of order 0..4 follow (s(t0), s'(t0) given, s'(tf) = 0, s''(tf) = 0);
+// a search (no site: re-planned before its end, never flown to it) drops s''(tf) = 0 and frees a_4.
 // The cost is
 //
 //   alpha1 J1 - alpha2 J2 - alpha3 J3 + alpha4 J4 + alpha5 J5 + clearance + limits,
@@ -61,7 +62,7 @@ class PlanProblem {
               const PlanRequest& request, const ObjectiveTerms& terms, double duration_s, double penalty_weight);
 
   int size() const { return kFlatAxes * free_per_axis(); }
-  int free_per_axis() const { return order_ - 3; }
+  int free_per_axis() const { return order_ - end_conditions_; }
 
   // The coefficients in normalised time, per axis, at z.
   std::array<Eigen::VectorXd, kFlatAxes> Coefficients(const double* z) const;
@@ -83,7 +84,7 @@ class PlanProblem {
     Eigen::MatrixXd m;
     Eigen::VectorXd b;
   };
-  static AxisMap MakeAxisMap(int order, double s0, double v0_scaled);
+  static AxisMap MakeAxisMap(int order, int end_conditions, double s0, double v0_scaled);
 
   // The ray grid's subsample for a target: resolving its kernel from the lower of the plan's two
   // ends (the rays are densest there), but no lower than a camera still measures.
@@ -101,6 +102,7 @@ class PlanProblem {
   const PlanRequest& request_;
   ObjectiveTerms terms_;
   int order_;
+  int end_conditions_;  // at tf: s = s_f and s' = 0 (2), and for a landing s'' = 0 too (3)
   double duration_, penalty_weight_;
   std::array<AxisMap, kFlatAxes> axes_;
   Eigen::MatrixXd jerk_form_, rate_form_;

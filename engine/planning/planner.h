@@ -4,10 +4,11 @@
 //   alpha1 J1 - alpha2 J2 - alpha3 J3 + alpha4 J4 + alpha5 J5     (the objective's terms only)
 //
 // subject to s(t0) = s0, s'(t0) = s0', s'(tf) = 0 and s_f- <= s(tf) <= s_f+ for s in x, y, z
-// (psi_f is free), and also s''(tf) = 0, which Eq. 6 does not ask: the vehicle is at rest at
-// touchdown, not still braking (the export to the vehicle checks both). The equality constraints
+// (psi_f is free), and for a plan to a site also s''(tf) = 0, which Eq. 6 does not ask: the
+// vehicle is at rest at touchdown, not still braking (the export to the vehicle checks both). A
+// search, re-planned long before its end, keeps Eq. 6's conditions. The equality constraints
 // are eliminated: each axis is parameterised by its end value and its coefficients of order 5..p
-// (in normalised time tau = (t - t0) / T), from which the coefficients of order 0..4 follow;
+// (4..p for a search; in normalised time tau = (t - t0) / T), from which the others follow;
 // the terminal box is then a box bound on the end values,
 // which NLopt's bound-constrained algorithms take as it is (PlanProblem). Gradients are analytic
 // (J1's exact quadratic form; J2..J5 through the sensor model's hits, which move with the poses'

@@ -59,5 +59,35 @@ TEST_F(PlanProblemTest, TheCostsGradientMatchesFiniteDifferences) {
   }
 }
 
+// Whatever the free parameters, a plan to a site starts at the vehicle's state and ends at rest
+// in its box (zero velocity and acceleration: the export checks it); a search, re-planned long
+// before its end, only stops (Eq. 6), with one more free coefficient per axis for it.
+TEST_F(PlanProblemTest, ALandingEndsAtRestAndASearchOnlyStops) {
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, planning_.min_stereo_altitude_m);
+  ObjectiveTerms terms;
+  ASSERT_TRUE(ParseObjective("J1-2-3", &terms));
+  PlanRequest search = SiteRequest();
+  search.to_site = false;
+  std::mt19937 random(11);
+  std::normal_distribution<double> jitter(0.0, 1.0);
+  for (const PlanRequest& request : {SiteRequest(), search}) {
+    const PlanProblem problem(planning_, scenario_.vehicle, sensor, request, terms, 6.0, 1.0);
+    EXPECT_EQ(problem.free_per_axis(), planning_.order - (request.to_site ? 3 : 2));
+    std::vector<double> z(problem.size());
+    for (double& v : z) v = jitter(random);
+    const PolynomialTrajectory t = problem.Trajectory(z.data());
+    EXPECT_LT((t.Evaluate(t.t0(), 0) - request.start.value).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((t.Evaluate(t.t0(), 1) - request.start.rate).cwiseAbs().maxCoeff(), 1e-9);
+    const double end = t.tf() - 1e-12;
+    EXPECT_LT(t.Evaluate(end, 1).cwiseAbs().maxCoeff(), 1e-8) << "to site " << request.to_site;
+    const double end_acceleration = t.Evaluate(end, 2).cwiseAbs().maxCoeff();
+    if (request.to_site) {
+      EXPECT_LT(end_acceleration, 1e-8);
+    } else {
+      EXPECT_GT(end_acceleration, 1e-3);  // free: random parameters leave it anything
+    }
+  }
+}
+
 }  // namespace
 }  // namespace perch

@@ -32,11 +32,11 @@ void ExpectMeetsItsConstraints(const Plan& plan, const PlanRequest& r) {
   EXPECT_DOUBLE_EQ(t.t0(), r.t0);
   EXPECT_LT((t.Evaluate(r.t0, 0) - r.start.value).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_LT((t.Evaluate(r.t0, 1) - r.start.rate).cwiseAbs().maxCoeff(), 1e-6);
-  // The final velocity and acceleration from the polynomial itself (Evaluate holds zero beyond
-  // tf): at rest at touchdown.
+  // The final velocity and, to a site, acceleration from the polynomial itself (Evaluate holds
+  // zero beyond tf).
   const double before_end = t.tf() - 1e-9;
   EXPECT_LT(t.Evaluate(before_end, 1).cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_LT(t.Evaluate(before_end, 2).cwiseAbs().maxCoeff(), 1e-6);
+  if (r.to_site) EXPECT_LT(t.Evaluate(before_end, 2).cwiseAbs().maxCoeff(), 1e-6);  // a landing ends at rest
   const FlatVector end = t.Evaluate(t.tf(), 0);
   for (int a = 0; a < 3; ++a) {
     EXPECT_GE(end[a], r.goal_lower[a] - 1e-9) << "axis " << a;
