@@ -28,16 +28,26 @@ Status ReadJson(const std::string& path, nlohmann::json* doc) {
   return Status::Ok();
 }
 
-Status ReadTrajectory(const std::string& path, ExportSource* out) {
-  nlohmann::json doc;
-  Status s = ReadJson(path, &doc);
+// The trajectory file, parsed once; `doc` keeps it for the caller.
+Status ReadTrajectory(const std::string& path, ExportSource* out, nlohmann::json* doc) {
+  Status s = ReadJson(path, doc);
   if (!s.ok()) return s;
-  StatusOr<FlightPath> flight = FlightPathFromJson(doc, path);
+  StatusOr<FlightPath> flight = FlightPathFromJson(*doc, path);
   if (!flight.ok()) return flight.status();
   out->trajectory_file = path;
   out->path = std::move(*flight);
-  out->objective = doc.value("objective", "");
+  if (doc->contains("objective") && (*doc)["objective"].is_string()) out->objective = (*doc)["objective"].get<std::string>();
   return Status::Ok();
+}
+
+// [x, y, z] of numbers, or false.
+bool ReadPoint(const nlohmann::json& j, Eigen::Vector3d* p) {
+  if (!j.is_array() || j.size() != 3) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number()) return false;
+    (*p)[i] = j[i].get<double>();
+  }
+  return true;
 }
 
 // The field at the surface under the path's end (the end point less the touchdown offset).
@@ -93,27 +103,37 @@ Status ReadFlightRun(const fs::path& run, ExportSource* out) {
   out->start_source = session_dir + " (the flight's frame " + std::to_string(index) + ")";
   out->start_velocity_known = false;
   out->geodetic_origin = session->geodetic_origin;
-  // perch fly keeps no field: its report's last site (the field's, at the end of the flight).
+  // perch fly keeps no field: its report's last site (the field's, at the end of the flight),
+  // when the touchdown is in that site's cell box (the terminal bounds its last plan aimed at).
   nlohmann::json doc;
   const std::string report_path = (run / "report.json").string();
   if (!(s = ReadJson(report_path, &doc)).ok()) return s;
-  const nlohmann::json site = doc.value("perception_run", nlohmann::json::object()).value("site", nlohmann::json());
-  if (site.is_object() && site.contains("confidence") && site.contains("position_m")) {
-    const auto p = site["position_m"].get<std::vector<double>>();
-    const Eigen::Vector3d end = out->path.SampleAt(out->path.t_end()).position.head<3>();
-    const double cell = out->options.field.cell_m > 0 ? out->options.field.cell_m : 0.5;
-    const double off = p.size() == 3 ? (end.head<2>() - Eigen::Vector2d(p[0], p[1])).norm() : HUGE_VAL;
-    if (off <= cell) {
-      out->site = FieldSample{site["confidence"].get<double>(), site.value("support", 0.0)};
-      out->site_source = report_path + " (the field's site at the end of the flight)";
-    } else {
-      char why[200];
-      std::snprintf(why, sizeof why, "perch fly keeps no field, and the field's last site in %s is %.2f m from the touchdown",
-                    report_path.c_str(), off);
-      out->site_source = why;
-    }
+  const nlohmann::json* site = nullptr;
+  if (doc.is_object() && doc.contains("perception_run") && doc["perception_run"].is_object() &&
+      doc["perception_run"].contains("site") && doc["perception_run"]["site"].is_object()) {
+    site = &doc["perception_run"]["site"];
+  }
+  Eigen::Vector3d lower, upper;
+  if (!site || !site->contains("confidence") || !(*site)["confidence"].is_number() || !site->contains("terminal_bounds_m") ||
+      !(*site)["terminal_bounds_m"].is_object() ||
+      !ReadPoint((*site)["terminal_bounds_m"].value("lower", nlohmann::json()), &lower) ||
+      !ReadPoint((*site)["terminal_bounds_m"].value("upper", nlohmann::json()), &upper)) {
+    out->site_source = "perch fly keeps no field, and " + report_path + " has no site with its confidence and cell box";
+    return Status::Ok();
+  }
+  constexpr double kRoundOffM = 0.01;
+  const Eigen::Vector2d end = out->path.SampleAt(out->path.t_end()).position.head<2>();
+  const Eigen::Vector2d below = (lower.head<2>() - end).cwiseMax(0.0), above = (end - upper.head<2>()).cwiseMax(0.0);
+  const double off = std::max(below.maxCoeff(), above.maxCoeff());
+  if (off <= kRoundOffM) {
+    const double support = (*site).contains("support") && (*site)["support"].is_number() ? (*site)["support"].get<double>() : 0.0;
+    out->site = FieldSample{(*site)["confidence"].get<double>(), support};
+    out->site_source = report_path + " (the field's site at the end of the flight)";
   } else {
-    out->site_source = "perch fly keeps no field, and " + report_path + " has no site";
+    char why[240];
+    std::snprintf(why, sizeof why, "perch fly keeps no field, and the touchdown is %.2f m outside the cell of the field's "
+                  "last site in %s", off, report_path.c_str());
+    out->site_source = why;
   }
   return Status::Ok();
 }
@@ -127,7 +147,8 @@ StatusOr<ExportSource> LoadExportSource(const std::string& input) {
   Status s;
   if (fs::is_directory(input, ec)) {
     const fs::path run(input);
-    if (!(s = ReadTrajectory((run / "trajectory.json").string(), &out)).ok()) return s;
+    nlohmann::json doc;
+    if (!(s = ReadTrajectory((run / "trajectory.json").string(), &out, &doc)).ok()) return s;
     if (fs::exists(run / "plan_start.json", ec)) {
       s = ReadReplayRun(run, &out);
     } else if (fs::exists(run / "session" / "session.json", ec)) {
@@ -139,9 +160,8 @@ StatusOr<ExportSource> LoadExportSource(const std::string& input) {
     return out;
   }
   // A trajectory file written by perch plan: its run folder holds the rest.
-  if (!(s = ReadTrajectory(input, &out)).ok()) return s;
   nlohmann::json doc;
-  if (!(s = ReadJson(input, &doc)).ok()) return s;
+  if (!(s = ReadTrajectory(input, &out, &doc)).ok()) return s;
   if (!doc.contains("run") || !doc["run"].is_string()) {
     return InvalidArgument(input + ": run: missing (a trajectory file names the run folder it was planned on; "
                            "write it with perch plan, or export the run folder itself)");
