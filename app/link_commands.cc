@@ -80,8 +80,7 @@ int RunUpload(const LinkArgs& args) {
       },
       &cancel);
   if (!r.ok()) {
-    std::cerr << "perch upload: " << args.udp << ": " << r.status().message()
-              << "; the vehicle keeps its previous mission\n";
+    std::cerr << "perch upload: " << args.udp << ": " << r.status().message() << "\n";
     return interrupt.interrupted() ? kExitInterrupted : kExitFailure;
   }
   std::printf("uploaded: %d items accepted by system %d component %d, %d requests answered, %d resends\n", r->items,

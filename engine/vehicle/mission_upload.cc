@@ -124,12 +124,18 @@ class Upload {
     return result_;
   }
 
-  // Tells the vehicle to drop what it has of this upload (it keeps its previous mission), then
-  // reports why.
+  // Tells the vehicle to drop what it has of this upload, then reports why and what the vehicle
+  // holds now: its previous mission while items were still to come; after the last item was
+  // asked for, the vehicle may have committed the whole new mission and its MISSION_ACK been lost
+  // (the protocol cannot tell the two apart), but never a part of it.
   Status Abort(const Status& why) {
     const VehicleId& v = gcs_->vehicle();
     (void)gcs_->Send(MissionAck{v.system, v.component, kMavMissionOperationCancelled, kMavMissionTypeMission, 0});
-    return why;
+    const bool all_asked = highest_ == static_cast<int>(items_.size());
+    return Status(why.code(), why.message() + (all_asked ? "; every item was asked for, so the vehicle holds either the "
+                                                            "whole new mission (its MISSION_ACK lost) or its previous "
+                                                            "one: read its mission back to know"
+                                                          : "; the vehicle keeps its previous mission"));
   }
 
   GroundStation* gcs_;

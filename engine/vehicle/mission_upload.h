@@ -3,7 +3,9 @@
 // with its MISSION_ITEM_INT, done on MISSION_ACK. A timeout resends the last message (1500 ms
 // for the protocol, 250 ms per item, at most 5 times in a row); an error ACK or exhausted retries
 // end the upload with the reason, after a cancelling MISSION_ACK so that the vehicle drops the
-// partial upload and keeps its previous mission.
+// partial upload and keeps its previous mission. The reason says what the vehicle holds: its
+// previous mission, or — when every item was asked for and only the acknowledgement is missing —
+// either that or the whole new one; never a part.
 //
 //   StatusOr<UploadResult> r = UploadMission(&gcs, mission, UploadOptions{}, on_progress);
 #pragma once

@@ -90,6 +90,19 @@ void ExpectSameMission(const Json& received, const Mission& planned) {
   }
 }
 
+// A failed upload says what the vehicle holds, and it does: its previous mission, or — when only
+// the acknowledgement of a whole upload was lost — possibly the whole new one; never a part.
+// Returns whether the failure came before the last item was asked for.
+bool ExpectCleanFailure(const std::string& output, const Json& got, const Mission& planned) {
+  if (output.find("read its mission back") != std::string::npos) {
+    if (got["mission"] != got["previous_mission"]) ExpectSameMission(got["mission"], planned);
+    return false;
+  }
+  EXPECT_THAT(output, HasSubstr("the vehicle keeps its previous mission"));
+  EXPECT_EQ(got["mission"], got["previous_mission"]);
+  return true;
+}
+
 TEST_F(VehicleLinkTest, TheVehicleReceivesTheMissionOfThePlan) {
   const Mission planned = PlannedMission();
   Vehicle vehicle(out_, "--previous-items 3");
@@ -103,8 +116,8 @@ TEST_F(VehicleLinkTest, TheVehicleReceivesTheMissionOfThePlan) {
 }
 
 // At 20 % loss each way (and 10 % duplicates), over several seeds: the upload either completes
-// with the identical mission or fails with a reason, and then the vehicle still has its previous
-// mission — never a part of the new one.
+// with the identical mission or fails with a reason that says what the vehicle holds — never a
+// part of the new mission.
 TEST_F(VehicleLinkTest, AtTwentyPercentLossTheUploadCompletesIdenticalOrFailsCleanly) {
   const Mission planned = PlannedMission();
   int completed = 0, failed = 0;
@@ -121,13 +134,32 @@ TEST_F(VehicleLinkTest, AtTwentyPercentLossTheUploadCompletesIdenticalOrFailsCle
     } else {
       ++failed;
       EXPECT_EQ(r.exit_code, 1) << r.output;
-      EXPECT_THAT(r.output, HasSubstr("the vehicle keeps its previous mission"));
-      EXPECT_EQ(got["mission"], got["previous_mission"]) << "seed " << seed;
+      ExpectCleanFailure(r.output, got, planned);
     }
   }
   // With five resends of each message, a 20 % loss rarely defeats an upload.
   std::printf("at 20 %% loss: %d of 6 uploads completed identical, %d failed cleanly\n", completed, failed);
   EXPECT_GE(completed, 4) << failed << " of 6 failed";
+}
+
+// A link too lossy for the retries allowed: uploads fail part-way, and a vehicle that had part of
+// the new mission when the ground station gave up still has its previous one.
+TEST_F(VehicleLinkTest, AnUploadThatFailsPartWayLeavesThePreviousMission) {
+  const Mission planned = PlannedMission();
+  int failed_part_way = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    Vehicle vehicle(out_, "--loss 0.5 --previous-items 3 --seed " + std::to_string(seed));
+    const testing::CommandResult r = Perch("upload " + Run() + " --udp " + vehicle.Address() +
+                                           " --retries 1 --item-timeout-ms 80 --protocol-timeout-ms 150");
+    const Json got = vehicle.Recorded();
+    if (r.exit_code == 0) {
+      ExpectSameMission(got["mission"], planned);
+      continue;
+    }
+    EXPECT_THAT(r.output, HasSubstr("no answer from the vehicle after 1 resends"));
+    if (ExpectCleanFailure(r.output, got, planned) && got["uploads_started"].get<int>() > 0) ++failed_part_way;
+  }
+  EXPECT_GT(failed_part_way, 0) << "no upload failed after it had begun: the test shows nothing";
 }
 
 TEST_F(VehicleLinkTest, AnErrorAckEndsTheUploadWithItsName) {
