@@ -60,6 +60,14 @@ StatusOr<PreparedExport> PrepareExport(const ExportSource& source, const ExportR
     return FailedPrecondition(source.input + ": refused, nothing written:\n" + out.review.Reason() +
                               "(--override CHECK lets a check through and records it in the file)");
   }
+  // A WPL file has no place for a note: an override could not be recorded in it, so none is let
+  // through into one.
+  if (request.format == "wpl" && !out.review.overrides().empty()) {
+    std::string names;
+    for (const std::string& n : out.review.overrides()) names += (names.empty() ? "" : ", ") + n;
+    return FailedPrecondition(source.input + ": refused, nothing written: QGC WPL 110 has no room to record the "
+                              "overridden checks (" + names + "); export a .plan, which records them");
+  }
   const VehicleFrame frame(source.options.export_options);
   ExportProvenance provenance;
   provenance.generator = std::string("Perch ") + kVersion;

@@ -263,6 +263,13 @@ TEST(ExporterTest, AnOverrideIsWrittenIntoEveryFormat) {
     EXPECT_THAT(out->text, HasSubstr("site")) << format;
     EXPECT_THAT(out->text, HasSubstr("overridden")) << format;
   }
+  // WPL has no room for the record: an override is refused there.
+  ExportRequest wpl;
+  wpl.format = "wpl";
+  wpl.overrides = {"site"};
+  StatusOr<PreparedExport> refused = PrepareExport(s, wpl);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(refused.status().message(), HasSubstr("QGC WPL 110 has no room to record the overridden checks (site)"));
 }
 
 }  // namespace
