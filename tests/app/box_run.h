@@ -1,10 +1,18 @@
-// One short box pass replayed once per test binary, for the tests of what reads a run folder
-// (perch export, upload, stream): its scenario has a geodetic origin, Table II's box options, and
-// no clock limit on the optimiser so that its plan repeats.
+// One short box pass replayed once, for the tests of what reads a run folder (perch export,
+// upload, stream): its scenario has a geodetic origin, Table II's box options, and no clock limit
+// on the optimiser so that its plan repeats. CTest runs each test case in a process of its own:
+// the run is kept in the build tree (PERCH_TEST_CACHE_DIR), made by the first process that needs
+// it under a lock, and made again when the perch binary changes.
 #pragma once
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tests/support/run_command.h"
@@ -14,23 +22,39 @@ namespace perch::testing {
 
 inline CommandResult Perch(const std::string& args) { return RunCommand(std::string(PERCH_CLI_PATH) + " " + args); }
 
-// The run folder, made on first use (an empty string after a failure, which the test reports).
+// The run folder (an empty string after a failure, which the test reports). Tests must not
+// modify it.
 inline const std::string& BoxRun() {
-  static TempDir* dir = new TempDir;  // lives as long as the test binary
   static const std::string run = [] {
-    CommandResult r = Perch("simulate box --frames 90 --seed 3 --position-noise 0 --rotation-noise 0 --out " + dir->File("box"));
-    if (r.exit_code != 0) {
-      ADD_FAILURE() << r.output;
-      return std::string();
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    // Which perch made it: a rebuilt binary makes the run again.
+    const auto stamp = fs::last_write_time(PERCH_CLI_PATH, ec).time_since_epoch().count();
+    const fs::path dir = fs::path(PERCH_TEST_CACHE_DIR) / ("box-run-" + std::to_string(stamp));
+    fs::create_directories(PERCH_TEST_CACHE_DIR, ec);
+    const int lock = ::open((std::string(PERCH_TEST_CACHE_DIR) + "/box-run.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    std::string made = (dir / "run").string();
+    if (!fs::exists(dir / "run" / "report.json")) {
+      for (const auto& old : fs::directory_iterator(PERCH_TEST_CACHE_DIR, ec)) {
+        if (old.path().filename().string().rfind("box-run-", 0) == 0) fs::remove_all(old.path(), ec);
+      }
+      fs::create_directories(dir, ec);
+      CommandResult r = Perch("simulate box --frames 90 --seed 3 --position-noise 0 --rotation-noise 0 --force --out " +
+                              (dir / "box").string());
+      if (r.exit_code == 0) {
+        const std::string options = (dir / "box.json").string();
+        std::ofstream(options) << R"({"mission": {"depth_accuracy_m": 0.03}, "stereo": {"matcher": {"num_disparities": 112}},
+                                     "planning": {"max_time_ms": 0}})";
+        r = Perch("replay " + (dir / "box").string() + " --options " + options + " --out " + made);
+      }
+      if (r.exit_code != 0) {
+        ADD_FAILURE() << r.output;
+        made.clear();
+      }
     }
-    dir->Write("box.json", R"({"mission": {"depth_accuracy_m": 0.03}, "stereo": {"matcher": {"num_disparities": 112}},
-                                "planning": {"max_time_ms": 0}})");
-    r = Perch("replay " + dir->File("box") + " --options " + dir->File("box.json") + " --out " + dir->File("run"));
-    if (r.exit_code != 0) {
-      ADD_FAILURE() << r.output;
-      return std::string();
-    }
-    return dir->File("run");
+    if (lock >= 0) ::close(lock);  // releases the lock
+    return made;
   }();
   return run;
 }

@@ -76,9 +76,13 @@ TEST_F(PlanCommandTest, PlanOnASavedRunEqualsThePlanMadeInTheRun) {
   const testing::CommandResult r = Perch("plan " + Run() + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   Json in_run = ReadJson(Run() + "/trajectory.json"), again = ReadJson(out);
-  // The time the optimiser took is not part of the plan.
+  // The time the optimiser took is not part of the plan; the file also names the run it was
+  // planned on (for perch export), absolute.
   in_run["optimiser"].erase("time_ms");
   again["optimiser"].erase("time_ms");
+  ASSERT_TRUE(again.contains("run"));
+  EXPECT_EQ(fs::path(again["run"].get<std::string>()), fs::absolute(Run()).lexically_normal());
+  again.erase("run");
   EXPECT_EQ(in_run, again);
 }
 

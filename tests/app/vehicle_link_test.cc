@@ -60,6 +60,8 @@ class Vehicle {
 
 class VehicleLinkTest : public ::testing::Test {
  protected:
+  // The run first: the vehicle gives up after a second of silence, and making the run takes longer.
+  void SetUp() override { ASSERT_FALSE(Run().empty()); }
   static std::string Run() { return testing::BoxRun(); }
   // The mission as the .plan of the same run writes it.
   Mission PlannedMission() {

@@ -214,5 +214,30 @@ TEST(ExportChecksTest, GeodeticFormatsNeedAnOrigin) {
   EXPECT_TRUE(PrepareExport(s, csv).ok());  // local setpoints need none
 }
 
+TEST(ExportOptionsTest, BadBoundsAreRefusedWithTheKey) {
+  std::string error;
+  ExportOptions o;
+  EXPECT_TRUE(o.Check(&error)) << error;
+  o.min_altitude_m = 50;
+  o.max_altitude_m = 40;
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, HasSubstr("min_altitude_m: must be below max_altitude_m"));
+  o = ExportOptions{};
+  o.geofence_min_m = Eigen::Vector3d(0, 0, 0);
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, HasSubstr("give both corners"));
+  o.geofence_max_m = Eigen::Vector3d(10, -1, 5);
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, HasSubstr("every coordinate must be above"));
+  o = ExportOptions{};
+  o.frame = "nwu";
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, HasSubstr("frame"));
+  o = ExportOptions{};
+  o.setpoint_rate_hz = 1;  // below PX4's offboard minimum
+  EXPECT_FALSE(o.Check(&error));
+  EXPECT_THAT(error, HasSubstr("setpoint_rate_hz"));
+}
+
 }  // namespace
 }  // namespace perch
