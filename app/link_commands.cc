@@ -54,23 +54,36 @@ Checked CheckForLink(const char* command, const LinkArgs& args, const std::strin
   return out;
 }
 
-StatusOr<std::unique_ptr<mavlink::UdpTransport>> OpenLink(const char* command, const std::string& udp) {
-  StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = mavlink::UdpTransport::Open(udp);
-  if (!link.ok()) std::cerr << command << ": " << link.status().message() << "\n";
-  return link;
+// The checks passed and the link open, or the exit code of what failed (its message printed).
+struct Connected {
+  int exit_code = kExitOk;
+  Checked checked;
+  std::unique_ptr<mavlink::UdpTransport> link;
+};
+
+Connected Connect(const char* command, const LinkArgs& args, const std::string& format) {
+  Connected out;
+  out.checked = CheckForLink(command, args, format);
+  if ((out.exit_code = out.checked.exit_code) != kExitOk) return out;
+  StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = mavlink::UdpTransport::Open(args.udp);
+  if (!link.ok()) {
+    std::cerr << command << ": " << link.status().message() << "\n";
+    out.exit_code = kExitFailure;
+    return out;
+  }
+  out.link = std::move(*link);
+  return out;
 }
 
 int RunUpload(const LinkArgs& args) {
-  Checked checked = CheckForLink("perch upload", args, "mission");
-  if (checked.exit_code != kExitOk) return checked.exit_code;
-  StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = OpenLink("perch upload", args.udp);
-  if (!link.ok()) return kExitFailure;
+  Connected c = Connect("perch upload", args, "mission");
+  if (c.exit_code != kExitOk) return c.exit_code;
   CancelToken cancel;
   const InterruptCancels interrupt(cancel);
-  mavlink::GroundStation gcs(link->get());
+  mavlink::GroundStation gcs(c.link.get());
   mavlink::UploadOptions options = args.upload;
   options.heartbeat_timeout_ms = args.heartbeat_timeout_ms;
-  const Mission& mission = *checked.prepared->mission;
+  const Mission& mission = *c.checked.prepared->mission;
   std::printf("uploading %zu mission items to %s\n", mission.items.size(), args.udp.c_str());
   StatusOr<mavlink::UploadResult> r = mavlink::UploadMission(
       &gcs, mission, options,
@@ -89,14 +102,12 @@ int RunUpload(const LinkArgs& args) {
 }
 
 int RunStream(const LinkArgs& args) {
-  Checked checked = CheckForLink("perch stream", args, "stream");
-  if (checked.exit_code != kExitOk) return checked.exit_code;
-  StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = OpenLink("perch stream", args.udp);
-  if (!link.ok()) return kExitFailure;
+  Connected c = Connect("perch stream", args, "stream");
+  if (c.exit_code != kExitOk) return c.exit_code;
   CancelToken cancel;
   const InterruptCancels interrupt(cancel);
-  mavlink::GroundStation gcs(link->get());
-  const ExportSource& source = *checked.source;
+  mavlink::GroundStation gcs(c.link.get());
+  const ExportSource& source = *c.checked.source;
   const double rate = source.options.export_options.setpoint_rate_hz;
   std::printf("streaming %.1f s of setpoints at %.4g Hz to %s\n", source.path.duration_s(), rate, args.udp.c_str());
   StatusOr<mavlink::StreamResult> r =
