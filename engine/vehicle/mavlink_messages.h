@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "engine/vehicle/mav_enums.h"
 #include "engine/vehicle/mavlink_frame.h"
 
 namespace perch::mavlink {
@@ -26,16 +27,6 @@ struct MessageInfo {
 const MessageInfo* FindMessage(std::uint32_t id);
 const std::vector<MessageInfo>& KnownMessages();
 
-// Enum values used (common.xml, minimal.xml).
-inline constexpr std::uint8_t kMavTypeGcs = 6;
-inline constexpr std::uint8_t kMavTypeQuadrotor = 2;
-inline constexpr std::uint8_t kMavAutopilotInvalid = 8;  // a ground station has no autopilot
-inline constexpr std::uint8_t kMavStateActive = 4;
-inline constexpr std::uint8_t kMavCompIdMissionPlanner = 190;
-inline constexpr std::uint8_t kMavFrameLocalNed = 1;
-inline constexpr std::uint8_t kMavMissionAccepted = 0;
-inline constexpr std::uint8_t kMavMissionOperationCancelled = 15;
-inline constexpr std::uint8_t kMavMissionTypeMission = 0;
 // Human-readable MAV_MISSION_RESULT ("MAV_MISSION_NO_SPACE").
 const char* MissionResultName(std::uint8_t result);
 

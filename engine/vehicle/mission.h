@@ -13,16 +13,10 @@
 
 #include "engine/session/export_options.h"
 #include "engine/vehicle/flight_path.h"
+#include "engine/vehicle/mav_enums.h"
 #include "engine/vehicle/vehicle_frame.h"
 
 namespace perch {
-
-// MAVLink's MAV_CMD and MAV_FRAME values the mission uses (common.xml).
-inline constexpr int kMavCmdNavWaypoint = 16;
-inline constexpr int kMavCmdNavLand = 21;
-inline constexpr int kMavFrameGlobal = 0;                 // altitude above mean sea level
-inline constexpr int kMavFrameGlobalRelativeAlt = 3;      // float lat/lon (MISSION_ITEM, files)
-inline constexpr int kMavFrameGlobalRelativeAltInt = 6;   // lat/lon as degrees * 1e7 (MISSION_ITEM_INT)
 
 struct MissionItem {
   int command = kMavCmdNavWaypoint;

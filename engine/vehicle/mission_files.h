@@ -19,10 +19,6 @@
 
 namespace perch {
 
-// MAV_AUTOPILOT_PX4 and MAV_TYPE_QUADROTOR: the firmware and vehicle the .plan is written for.
-inline constexpr int kMavAutopilotPx4 = 12;
-inline constexpr int kMavTypeQuadrotor = 2;
-
 // Each of `fences` holds the (latitude, longitude) vertices of an inclusion polygon.
 std::string QgcPlanJson(const Mission& mission, const std::vector<std::vector<Eigen::Vector2d>>& fences,
                         const ExportProvenance& provenance);

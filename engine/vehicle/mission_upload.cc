@@ -5,9 +5,6 @@
 namespace perch::mavlink {
 namespace {
 
-constexpr std::uint8_t kMavFrameGlobalInt = 5;
-constexpr std::uint8_t kMavFrameGlobalRelativeAltInt = 6;
-
 std::int32_t E7(double degrees) { return static_cast<std::int32_t>(std::llround(degrees * 1e7)); }
 
 }  // namespace

@@ -36,7 +36,9 @@ void ExpectMeetsItsConstraints(const Plan& plan, const PlanRequest& r) {
   // zero beyond tf).
   const double before_end = t.tf() - 1e-9;
   EXPECT_LT(t.Evaluate(before_end, 1).cwiseAbs().maxCoeff(), 1e-6);
-  if (r.to_site) EXPECT_LT(t.Evaluate(before_end, 2).cwiseAbs().maxCoeff(), 1e-6);  // a landing ends at rest
+  if (r.to_site) {  // a landing ends at rest
+    EXPECT_LT(t.Evaluate(before_end, 2).cwiseAbs().maxCoeff(), 1e-6);
+  }
   const FlatVector end = t.Evaluate(t.tf(), 0);
   for (int a = 0; a < 3; ++a) {
     EXPECT_GE(end[a], r.goal_lower[a] - 1e-9) << "axis " << a;

@@ -253,7 +253,7 @@ TEST(MissionFilesTest, AGeoJsonFenceIsItsFirstPolygonInLatitudeLongitude) {
 TEST(ExporterTest, AnOverrideIsWrittenIntoEveryFormat) {
   ExportSource s = testing::LandingSource();
   s.site = FieldSample{0.2, 100.0};
-  for (const std::string& format : {"csv", "yaml", "plan"}) {
+  for (const char* format : {"csv", "yaml", "plan"}) {
     ExportRequest request;
     request.format = format;
     EXPECT_FALSE(PrepareExport(s, request).ok()) << format;

@@ -16,12 +16,6 @@
 namespace perch::mavlink {
 namespace {
 
-std::vector<std::uint8_t> Hex(const std::string& hex) {
-  std::vector<std::uint8_t> out;
-  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
-  return out;
-}
-
 std::string ToHex(const std::vector<std::uint8_t>& bytes) {
   std::string out;
   char b[3];
@@ -222,7 +216,7 @@ TEST(MavlinkParserTest, EveryMessageRoundTripsThroughTheParser) {
 TEST(MavlinkParserTest, ItResynchronisesAfterGarbageAndBadFrames) {
   const std::vector<std::uint8_t> good = EncodeMessage(FrameHeader{0, 0, 1, 1, 1}, MissionCount{5, 1, 1, 0, 0});
   std::vector<std::uint8_t> bad_crc = good;
-  bad_crc.back() ^= 0x55;
+  bad_crc[kHeaderBytes] ^= 0x55;  // a payload byte: the CRC no longer matches
   std::vector<std::uint8_t> unknown = good;
   unknown[7] = 0x99;  // message id 153: not in the table
   std::vector<std::uint8_t> too_long = good;
