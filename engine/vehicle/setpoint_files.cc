@@ -21,16 +21,18 @@ std::string Join(const std::vector<std::string>& items) {
 FlightPath InVehicleFrame(const FlightPath& path, const VehicleFrame& frame) {
   FlightPath out;
   out.until_s = path.until_s;
+  // The frames are affine maps of the flat outputs: the constant coefficients map as a position
+  // and a yaw, the others as their rates.
   for (const PolynomialTrajectory& s : path.segments) {
     std::array<Eigen::VectorXd, kFlatAxes> c;
-    for (int a = 0; a < kFlatAxes; ++a) c[a] = s.coefficients(a);
-    if (frame.ned()) {
-      std::swap(c[kAxisX], c[kAxisY]);
-      c[kAxisZ] = -c[kAxisZ];
-      c[kAxisYaw] = -c[kAxisYaw];
-      c[kAxisYaw][0] += M_PI / 2;  // clockwise from north; unwrapped, as Perch's own yaw
+    for (int a = 0; a < kFlatAxes; ++a) c[a].resize(s.order() + 1);
+    for (int k = 0; k <= s.order(); ++k) {
+      const Eigen::Vector3d enu(s.coefficients(kAxisX)[k], s.coefficients(kAxisY)[k], s.coefficients(kAxisZ)[k]);
+      const Eigen::Vector3d local = k == 0 ? frame.Position(enu) : frame.Direction(enu);
+      for (int a = 0; a < 3; ++a) c[a][k] = local[a];
+      const double psi = s.coefficients(kAxisYaw)[k];
+      c[kAxisYaw][k] = k == 0 ? frame.ContinuousYaw(psi) : frame.YawRate(psi);
     }
-    for (int a = 0; a < 3; ++a) c[a][0] += frame.offset_m()[a];
     out.segments.emplace_back(s.t0(), s.duration_s(), std::move(c));
   }
   return out;

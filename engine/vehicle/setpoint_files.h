@@ -22,8 +22,8 @@ namespace perch {
 std::string SetpointCsv(const FlightPath& path, const VehicleFrame& frame, double rate_hz,
                         const ExportProvenance& provenance);
 
-// The segments with their coefficients carried into the vehicle's frame exactly (the frames are
-// affine maps of the flat outputs), and a `perch` map with the provenance.
+// The segments with their coefficients carried into the vehicle's frame exactly (InVehicleFrame),
+// and a `perch` map with the provenance.
 std::string PolynomialYaml(const FlightPath& path, const VehicleFrame& frame, const ExportProvenance& provenance);
 // Segments one after another from t = 0; errors name the source and the segment.
 StatusOr<FlightPath> ReadPolynomialYaml(const std::string& text, const std::string& source);

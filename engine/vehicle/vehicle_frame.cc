@@ -15,9 +15,13 @@ Eigen::Vector3d VehicleFrame::Direction(const Eigen::Vector3d& enu) const {
   return ned_ ? Eigen::Vector3d(enu.y(), enu.x(), -enu.z()) : enu;
 }
 
-double VehicleFrame::Yaw(double enu_yaw_rad) const {
+double VehicleFrame::ContinuousYaw(double enu_yaw_rad) const {
   // ENU yaw is counter-clockwise from east; NED yaw is clockwise from north.
-  return ned_ ? std::remainder(M_PI / 2 - enu_yaw_rad, 2 * M_PI) : enu_yaw_rad;
+  return ned_ ? M_PI / 2 - enu_yaw_rad : enu_yaw_rad;
+}
+
+double VehicleFrame::Yaw(double enu_yaw_rad) const {
+  return ned_ ? std::remainder(ContinuousYaw(enu_yaw_rad), 2 * M_PI) : enu_yaw_rad;
 }
 
 double VehicleFrame::YawRate(double enu_yaw_rate) const { return ned_ ? -enu_yaw_rate : enu_yaw_rate; }

@@ -30,7 +30,10 @@ class VehicleFrame {
   // vehicle's frame.
   Eigen::Vector3d Position(const Eigen::Vector3d& enu) const { return Direction(enu) + offset_m_; }
   Eigen::Vector3d Direction(const Eigen::Vector3d& enu) const;
-  double Yaw(double enu_yaw_rad) const;       // rad
+  // A yaw (rad) as an affine map of Perch's, continuous as Perch's own unwrapped yaw is (what a
+  // polynomial carries); Yaw reduces NED yaws to [-pi, pi] (what a setpoint carries).
+  double ContinuousYaw(double enu_yaw_rad) const;
+  double Yaw(double enu_yaw_rad) const;
   double YawRate(double enu_yaw_rate) const;  // rad/s
   // "ENU" or "NED", and the offset, as files record them: "frame ENU, Perch origin at (0, 0, 0) m".
   std::string Describe() const;
