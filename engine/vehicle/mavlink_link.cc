@@ -84,15 +84,19 @@ Status GroundStation::KeepAlive() {
   return Send(Heartbeat{});
 }
 
+Status GroundStation::ReceiveOnce(Clock::time_point deadline, std::vector<Frame>* frames) {
+  Status s = KeepAlive();
+  if (!s.ok()) return s;
+  const auto until = std::min(deadline, last_heartbeat_ + std::chrono::seconds(1));
+  const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+  return link_->Receive(static_cast<int>(std::max<long long>(wait, 1)), frames);
+}
+
 StatusOr<VehicleId> GroundStation::FindVehicle(int timeout_ms) {
   const Clock::time_point deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   while (Clock::now() < deadline) {
-    Status s = KeepAlive();
-    if (!s.ok()) return s;
     std::vector<Frame> frames;
-    const auto until = std::min(deadline, last_heartbeat_ + std::chrono::seconds(1));
-    const int wait = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count());
-    if (!(s = link_->Receive(std::max(wait, 1), &frames)).ok()) return s;
+    if (Status s = ReceiveOnce(deadline, &frames); !s.ok()) return s;
     for (const Frame& f : frames) {
       Heartbeat hb;
       if (Decode(f, &hb) && hb.type != kMavTypeGcs) {
@@ -108,19 +112,23 @@ StatusOr<VehicleId> GroundStation::FindVehicle(int timeout_ms) {
 
 Status GroundStation::ReceiveUntil(Clock::time_point deadline, std::vector<Frame>* frames) {
   for (;;) {
-    Status s = KeepAlive();
-    if (!s.ok()) return s;
-    const Clock::time_point now = Clock::now();
-    if (now >= deadline) return Status::Ok();
-    const auto until = std::min(deadline, last_heartbeat_ + std::chrono::seconds(1));
-    const int wait = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(until - now).count());
+    // Past the deadline still once: our HEARTBEAT may be due.
+    if (Clock::now() >= deadline) return KeepAlive();
     std::vector<Frame> got;
-    if (!(s = link_->Receive(std::max(wait, 1), &got)).ok()) return s;
+    if (Status s = ReceiveOnce(deadline, &got); !s.ok()) return s;
     for (Frame& f : got) {
       if (!have_vehicle_ || f.header.system_id == vehicle_.system) frames->push_back(std::move(f));
     }
     if (!frames->empty()) return Status::Ok();
   }
+}
+
+Status GroundStation::IdleUntil(Clock::time_point deadline) {
+  while (Clock::now() < deadline) {
+    std::vector<Frame> ignored;
+    if (Status s = ReceiveOnce(deadline, &ignored); !s.ok()) return s;
+  }
+  return KeepAlive();
 }
 
 }  // namespace perch::mavlink

@@ -38,7 +38,6 @@ class UdpTransport : public MavlinkTransport {
   Status Send(const std::vector<std::uint8_t>& frame) override;
   Status Receive(int timeout_ms, std::vector<Frame>* frames) override;
   std::string Describe() const override { return "udp " + address_; }
-  const FrameParser::Counts& counts() const { return parser_.counts(); }
 
  private:
   UdpTransport(int socket, std::string address) : socket_(socket), address_(std::move(address)) {}
@@ -61,7 +60,6 @@ class GroundStation {
 
   template <typename T>
   Status Send(const T& message) {
-    ++sent_;
     return link_->Send(EncodeMessage(NextHeader(), message));
   }
   // Sends our HEARTBEAT when one is due (every second).
@@ -71,19 +69,19 @@ class GroundStation {
   // Frames from the vehicle (FindVehicle's) received until `deadline`, keeping heartbeats going;
   // returns early once something arrived.
   Status ReceiveUntil(Clock::time_point deadline, std::vector<Frame>* frames);
+  // Keeps heartbeats going and drains what arrives (the vehicle's telemetry) until `deadline`.
+  Status IdleUntil(Clock::time_point deadline);
 
   const VehicleId& vehicle() const { return vehicle_; }
   std::uint8_t system_id() const { return system_id_; }
-  std::uint8_t component_id() const { return component_id_; }
-  MavlinkTransport* link() const { return link_; }
-  int sent() const { return sent_; }
 
  private:
   FrameHeader NextHeader() { return FrameHeader{0, 0, sequence_++, system_id_, component_id_}; }
+  // One wait: our HEARTBEAT if due, then what arrives before `deadline` or the next heartbeat.
+  Status ReceiveOnce(Clock::time_point deadline, std::vector<Frame>* frames);
   MavlinkTransport* link_;
   std::uint8_t system_id_, component_id_;
   std::uint8_t sequence_ = 0;
-  int sent_ = 0;
   VehicleId vehicle_;
   bool have_vehicle_ = false;
   Clock::time_point last_heartbeat_{};

@@ -47,12 +47,7 @@ StatusOr<StreamResult> StreamSetpoints(GroundStation* gcs, const FlightPath& pat
     if (cancel && cancel->cancelled()) return Cancelled("the stream was cancelled after " + std::to_string(i) + " setpoints");
     // Each setpoint at its own time from the start (the last at the trajectory's end).
     const auto due = start + std::chrono::microseconds(static_cast<long long>(setpoints[i].time_boot_ms) * 1000);
-    std::vector<Frame> ignored;  // the vehicle's telemetry: drained, heartbeats kept going
-    Status s = gcs->ReceiveUntil(due, &ignored);
-    while (s.ok() && GroundStation::Clock::now() < due) {
-      ignored.clear();
-      s = gcs->ReceiveUntil(due, &ignored);
-    }
+    Status s = gcs->IdleUntil(due);
     if (!s.ok()) return s;
     setpoints[i].target_system = vehicle->system;
     setpoints[i].target_component = vehicle->component;
