@@ -43,7 +43,7 @@ int RunExportCommand(const ExportArgs& args) {
   std::printf("checks on %d samples every %.0f ms:\n%s", prepared->review.samples, prepared->review.dt_s * 1e3,
               ReviewSummary(prepared->review).c_str());
   std::printf("wrote %s (%s, %.1f s", args.out.c_str(), args.format.c_str(), source->path.duration_s());
-  if (prepared->mission && (args.format == "plan" || args.format == "wpl")) {
+  if (prepared->mission) {
     std::printf(", %zu mission items", prepared->mission->items.size());
   }
   std::printf(")\n");
@@ -58,7 +58,7 @@ Command AddExportCommand(CLI::App& app) {
   AddVehicleFlags(cmd, &args->vehicle);
   cmd->add_option("--format", args->format, "csv (setpoints), yaml (polynomial segments), plan (QGroundControl), wpl (QGC WPL 110)")
       ->required()
-      ->check(CLI::IsMember({"csv", "yaml", "plan", "wpl"}));
+      ->check(CLI::IsMember(ExportFormats()));
   cmd->add_option("--out", args->out, "The file to write (replaced atomically)")->required();
   cmd->add_option("--rate", args->vehicle.rate, "CSV setpoints per second (default: the run's export.setpoint_rate_hz)");
   return {cmd, [args]() { return RunExportCommand(*args); }};

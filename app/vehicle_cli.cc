@@ -1,6 +1,6 @@
 #include "app/vehicle_cli.h"
 
-#include <cstdio>
+#include <algorithm>
 
 #include <CLI/CLI.hpp>
 
@@ -74,11 +74,10 @@ StatusOr<ExportSource> LoadForVehicle(const VehicleArgs& a, ExportRequest* reque
 
 std::string ReviewSummary(const ExportReview& review) {
   std::string out;
-  char line[700];
   for (const CheckResult& c : review.checks) {
-    std::snprintf(line, sizeof line, "  %-13s %s%s\n", c.name.c_str(),
-                  c.passed ? "ok" : c.overridden ? "OVERRIDDEN: " : "FAILED: ", c.passed ? "" : c.failure.c_str());
-    out += line;
+    std::string name = "  " + c.name;
+    name.resize(std::max<std::size_t>(name.size() + 1, 16), ' ');
+    out += name + (c.passed ? "ok" : (c.overridden ? "OVERRIDDEN: " : "FAILED: ") + c.failure) + "\n";
   }
   return out;
 }

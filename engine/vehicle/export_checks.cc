@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <functional>
 
 namespace perch {
 namespace {
@@ -20,12 +19,16 @@ constexpr double kRestAccelerationMps2 = 1e-2;
 // The trajectory's start time against the vehicle's pose time.
 constexpr double kStartTimeS = 1e-3;
 
+// printf into a string of whatever length the message needs (they hold file paths).
 std::string Format(const char* format, ...) {
-  char text[512];
-  va_list args;
+  va_list args, again;
   va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, format, args);
   va_end(args);
+  std::string text(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(text.data(), text.size() + 1, format, again);
+  va_end(again);
   return text;
 }
 
@@ -185,7 +188,8 @@ void CheckSite(const ExportSource& source, const ExportLimits& l, CheckResult* c
 void CheckStart(const ExportSource& source, const ExportLimits& l, CheckResult* c) {
   const TrajectorySample first = source.path.SampleAt(source.path.t_begin());
   const double dp = (first.position.head<3>() - source.start.value.head<3>()).norm();
-  const double dv = source.start_velocity_known ? (first.velocity.head<3>() - source.start.rate.head<3>()).norm() : 0.0;
+  const bool velocity_known = source.kind != "flight";  // see ExportSource::kind
+  const double dv = velocity_known ? (first.velocity.head<3>() - source.start.rate.head<3>()).norm() : 0.0;
   const double dt = std::abs(source.path.t_begin() - source.start_t);
   if (dp > l.bounds.start_tolerance_m || dv > l.bounds.start_speed_tolerance_mps || dt > kStartTimeS) {
     Fail(c, Format("sample 0 (session time %.2f s): the trajectory starts %.3f m and %.3f m/s from the vehicle's "

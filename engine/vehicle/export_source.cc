@@ -101,7 +101,6 @@ Status ReadFlightRun(const fs::path& run, ExportSource* out) {
   out->start = start.state;
   out->start_t = start.t0;
   out->start_source = session_dir + " (the flight's frame " + std::to_string(index) + ")";
-  out->start_velocity_known = false;
   out->geodetic_origin = session->geodetic_origin;
   // perch fly keeps no field: its report's last site (the field's, at the end of the flight),
   // when the touchdown is in that site's cell box (the terminal bounds its last plan aimed at).

@@ -25,7 +25,10 @@ namespace perch {
 struct ExportSource {
   std::string input;       // what was named
   std::string trajectory_file;
-  std::string kind;        // "plan" or "flight"
+  // "plan" (a replay run or a perch plan file) or "flight" (perch fly's plans as flown: its
+  // session's frame-to-frame velocity carries the simulated tracking error, 0.5 m/s and more
+  // between frames 0.1 s apart, so the start check compares only the position).
+  std::string kind;
   std::string objective;
   FlightPath path;
   PipelineOptions options;  // the run's
@@ -33,9 +36,6 @@ struct ExportSource {
   FlatState start;
   double start_t = 0;
   std::string start_source;
-  // False for a perch fly run: its session's frame-to-frame velocity carries the simulated
-  // tracking error (0.5 m/s and more between frames 0.1 s apart), so only the position is compared.
-  bool start_velocity_known = true;
   std::optional<GeodeticOrigin> geodetic_origin;
   // The field where the trajectory touches down (its node nearest the surface under the end
   // point), and what said so; unset when the run kept no field there, and site_source says why.

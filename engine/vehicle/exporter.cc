@@ -36,15 +36,23 @@ StatusOr<ExportLimits> LimitsFor(const ExportSource& source, const ExportRequest
   return limits;
 }
 
+namespace {
+
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
 StatusOr<PreparedExport> PrepareExport(const ExportSource& source, const ExportRequest& request) {
   const bool known = request.format == "mission" || request.format == "stream" ||
                      std::count(ExportFormats().begin(), ExportFormats().end(), request.format) > 0;
-  if (!known) return InvalidArgument("format " + request.format + ": expected csv, yaml, plan or wpl");
+  if (!known) return InvalidArgument("format " + request.format + ": expected one of " + Joined(ExportFormats()));
   for (const std::string& name : request.overrides) {
     if (std::count(ExportCheckNames().begin(), ExportCheckNames().end(), name) == 0) {
-      std::string all;
-      for (const std::string& n : ExportCheckNames()) all += (all.empty() ? "" : ", ") + n;
-      return InvalidArgument("--override " + name + ": no such check (the checks: " + all + ")");
+      return InvalidArgument("--override " + name + ": no such check (the checks: " + Joined(ExportCheckNames()) + ")");
     }
   }
   const std::optional<GeodeticOrigin> origin = OriginFor(source, request);
@@ -63,10 +71,9 @@ StatusOr<PreparedExport> PrepareExport(const ExportSource& source, const ExportR
   // A WPL file has no place for a note: an override could not be recorded in it, so none is let
   // through into one.
   if (request.format == "wpl" && !out.review.overrides().empty()) {
-    std::string names;
-    for (const std::string& n : out.review.overrides()) names += (names.empty() ? "" : ", ") + n;
     return FailedPrecondition(source.input + ": refused, nothing written: QGC WPL 110 has no room to record the "
-                              "overridden checks (" + names + "); export a .plan, which records them");
+                              "overridden checks (" + Joined(out.review.overrides()) + "); export a .plan, which "
+                              "records them");
   }
   const VehicleFrame frame(source.options.export_options);
   ExportProvenance provenance;
@@ -76,9 +83,11 @@ StatusOr<PreparedExport> PrepareExport(const ExportSource& source, const ExportR
   provenance.frame = frame.Describe();
   provenance.t0_s = source.path.t_begin();
   provenance.overrides = out.review.overrides();
-  if (origin) {
-    const GeodeticFrame geo(*origin);
-    out.mission = MissionFromPath(source.path, geo, source.options.export_options, request.amsl);
+  // The mission only for the formats that carry one (the origin is there: checked above).
+  std::optional<GeodeticFrame> geo;
+  if (FormatIsGeodetic(request.format)) {
+    geo.emplace(*origin);
+    out.mission = MissionFromPath(source.path, *geo, source.options.export_options, request.amsl);
   }
   if (request.format == "csv") {
     out.text = SetpointCsv(source.path, frame, source.options.export_options.setpoint_rate_hz, provenance);
@@ -89,13 +98,12 @@ StatusOr<PreparedExport> PrepareExport(const ExportSource& source, const ExportR
     if (!request.fence_latlon.empty()) fences.push_back(request.fence_latlon);
     const ExportOptions& e = source.options.export_options;
     if (e.geofence_min_m && e.geofence_max_m) {  // the options' box, its corners counter-clockwise
-      const GeodeticFrame geo(*origin);
       std::vector<Eigen::Vector2d> box;
       for (const auto& [x, y] : {std::pair{e.geofence_min_m->x(), e.geofence_min_m->y()},
                                  {e.geofence_max_m->x(), e.geofence_min_m->y()},
                                  {e.geofence_max_m->x(), e.geofence_max_m->y()},
                                  {e.geofence_min_m->x(), e.geofence_max_m->y()}}) {
-        const Geodetic g = geo.ToGeodetic(Eigen::Vector3d(x, y, 0));
+        const Geodetic g = geo->ToGeodetic(Eigen::Vector3d(x, y, 0));
         box.emplace_back(g.latitude_deg, g.longitude_deg);
       }
       fences.push_back(box);

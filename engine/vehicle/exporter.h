@@ -42,7 +42,7 @@ StatusOr<ExportLimits> LimitsFor(const ExportSource& source, const ExportRequest
 struct PreparedExport {
   ExportReview review;
   std::string text;  // the file, for a file format
-  std::optional<Mission> mission;  // for the geodetic formats and the upload
+  std::optional<Mission> mission;  // for the geodetic formats (plan, wpl, mission) only
 };
 
 // Fails (nothing to write) when a check fails without an override, with every failure in the

@@ -30,19 +30,19 @@ Mission MissionFromPath(const FlightPath& path, const GeodeticFrame& geo, const 
   mission.home = geo.origin();
   mission.amsl = amsl;
   const std::vector<TrajectorySample> samples = path.Sample(0.01);
-  double travelled = 0, since_last = 0;
-  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+  double travelled = 0, since_last = 0;  // m along the path: in all, since the last waypoint
+  for (std::size_t i = 0; i < samples.size(); ++i) {
     if (i > 0) {
       const double step = (samples[i].position.head<3>() - samples[i - 1].position.head<3>()).norm();
       travelled += step;
       since_last += step;
     }
-    if (i == 0 || since_last >= options.waypoint_spacing_m) {
+    const bool last = i + 1 == samples.size();  // the landing's, below
+    if (!last && (i == 0 || since_last >= options.waypoint_spacing_m)) {
       mission.items.push_back(ItemAt(samples[i], geo, kMavCmdNavWaypoint));
       since_last = 0;
     }
   }
-  if (samples.size() >= 2) travelled += (samples.back().position.head<3>() - samples[samples.size() - 2].position.head<3>()).norm();
   // The landing replaces a waypoint closer than half a spacing to it.
   const TrajectorySample& end = samples.back();
   if (mission.items.size() > 1 && since_last < 0.5 * options.waypoint_spacing_m) mission.items.pop_back();

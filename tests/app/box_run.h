@@ -2,7 +2,7 @@
 // upload, stream): its scenario has a geodetic origin, Table II's box options, and no clock limit
 // on the optimiser so that its plan repeats. CTest runs each test case in a process of its own:
 // the run is kept in the build tree (PERCH_TEST_CACHE_DIR), made by the first process that needs
-// it under a lock, and made again when the perch binary changes.
+// it under a lock, and made again when the perch binary or the box scenario changes.
 #pragma once
 
 #include <fcntl.h>
@@ -28,9 +28,11 @@ inline const std::string& BoxRun() {
   static const std::string run = [] {
     namespace fs = std::filesystem;
     std::error_code ec;
-    // Which perch made it: a rebuilt binary makes the run again.
+    // Which perch made it, from which scenario: a rebuilt binary or an edited box makes it again.
     const auto stamp = fs::last_write_time(PERCH_CLI_PATH, ec).time_since_epoch().count();
-    const fs::path dir = fs::path(PERCH_TEST_CACHE_DIR) / ("box-run-" + std::to_string(stamp));
+    const auto scenario = fs::last_write_time(std::string(PERCH_SCENARIO_DIR) + "/box.json", ec).time_since_epoch().count();
+    const fs::path dir =
+        fs::path(PERCH_TEST_CACHE_DIR) / ("box-run-" + std::to_string(stamp) + "-" + std::to_string(scenario));
     fs::create_directories(PERCH_TEST_CACHE_DIR, ec);
     const int lock = ::open((std::string(PERCH_TEST_CACHE_DIR) + "/box-run.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
     if (lock >= 0) ::flock(lock, LOCK_EX);
