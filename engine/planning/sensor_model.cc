@@ -109,6 +109,23 @@ bool SensorModel::CastRay(const Pose& world_from_camera, const Eigen::Vector3d& 
   return heights.Cast(world_from_camera.translation, *direction_world, kMaxRangeM, hit);
 }
 
+std::vector<Eigen::Vector3d> SensorModel::Outline(const BodyState& state, const HeightGrid& heights) const {
+  std::vector<Eigen::Vector3d> points;
+  if (rows_ == 0 || columns_ == 0 || !Measures(state, heights)) return points;
+  std::vector<int> border;  // indices into rays_, once each, in order around the image
+  for (int c = 0; c < columns_; ++c) border.push_back(c);
+  for (int r = 1; r < rows_; ++r) border.push_back(r * columns_ + columns_ - 1);
+  for (int c = columns_ - 2; c >= 0 && rows_ > 1; --c) border.push_back((rows_ - 1) * columns_ + c);
+  for (int r = rows_ - 2; r >= 1 && columns_ > 1; --r) border.push_back(r * columns_);
+  const Pose pose = CameraPose(state);
+  HeightGrid::Hit hit;
+  Eigen::Vector3d d;
+  for (int i : border) {
+    if (CastRay(pose, rays_[static_cast<std::size_t>(i)], heights, &hit, &d)) points.push_back(hit.point);
+  }
+  return points;
+}
+
 std::vector<Eigen::Vector3d> SensorModel::Predict(const BodyState& state, const HeightGrid& heights) const {
   std::vector<Eigen::Vector3d> points;
   if (!Measures(state, heights)) return points;

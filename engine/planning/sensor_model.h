@@ -71,6 +71,11 @@ class SensorModel {
   // to the state (columns, in BodyGradient's order). False when it meets nothing in range.
   bool AxisFootprint(const BodyState& state, const HeightGrid& heights, Eigen::Vector3d* point,
                      Eigen::Matrix<double, 3, 7>* jacobian) const;
+  // The outline of R_P: the grid's border rays, walked around the image (first row left to right,
+  // last column down, last row back, first column up), cast on the height map; empty below the
+  // altitude limit. Rays that meet nothing are left out. What the GUI draws as the predicted
+  // camera footprint along a plan.
+  std::vector<Eigen::Vector3d> Outline(const BodyState& state, const HeightGrid& heights) const;
   // The coarsest subsample whose rays land at most sigma / 2 apart seen from `altitude_m` above
   // the surface (the sparsest grid that still resolves the kernel).
   int KernelSubsample(double sigma, double altitude_m) const;

@@ -77,6 +77,39 @@ TEST_F(SensorModelTest, FootprintMatchesTheRenderersDepth) {
   }
 }
 
+// The outline is R_P's border: its points are predicted points, in order around the image, and
+// from a nadir view over flat ground they enclose every other predicted point.
+TEST_F(SensorModelTest, OutlineIsTheBorderOfThePredictedPoints) {
+  const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
+  const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.0);
+  const FlatVector over_street(0, -60, 12, 0.4);  // the ground plane under the whole view
+  const std::vector<Eigen::Vector3d> predicted = sensor.Predict(over_street, grid);
+  const std::vector<Eigen::Vector3d> outline = sensor.Outline(over_street, grid);
+  const int columns = (camera_.width - 4 + 7) / 8, rows = (camera_.height - 4 + 7) / 8;
+  ASSERT_EQ(static_cast<int>(outline.size()), 2 * columns + 2 * rows - 4);
+  ASSERT_EQ(static_cast<int>(predicted.size()), rows * columns);
+  // The first row, then down the last column: the outline starts with predicted[0 .. columns).
+  for (int c = 0; c < columns; ++c) EXPECT_LT((outline[c] - predicted[c]).norm(), 1e-9);
+  EXPECT_LT((outline[columns] - predicted[2 * columns - 1]).norm(), 1e-9);
+  // A convex outline (a nadir view of a plane): every predicted point on the inner side of every
+  // edge, with the same turning sense all round.
+  double sense = 0;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d a = outline[i].head<2>(), b = outline[(i + 1) % outline.size()].head<2>();
+    const Eigen::Vector2d edge = b - a;
+    if (edge.norm() < 1e-6) continue;
+    for (const Eigen::Vector3d& p : predicted) {
+      const Eigen::Vector2d to = p.head<2>() - a;
+      const double cross = edge.x() * to.y() - edge.y() * to.x();
+      if (std::abs(cross) < 1e-6) continue;
+      if (sense == 0) sense = cross > 0 ? 1 : -1;
+      ASSERT_GT(cross * sense, -1e-6) << "point outside edge " << i;
+    }
+  }
+  // Below its altitude the camera predicts nothing, and has no outline.
+  EXPECT_TRUE(sensor.Outline(FlatVector(0, -60, 0.5, 0), grid).empty());
+}
+
 TEST_F(SensorModelTest, PredictsNothingBelowItsAltitude) {
   const HeightGrid grid = ExactHeights(scenario_.scene, 0.1);
   const SensorModel sensor(camera_, NadirCameraFromBody(), 8, 1.5);
