@@ -65,4 +65,28 @@ PipelineOptions OptionsForSession(const Session& session) {
   return options;
 }
 
+namespace {
+
+// `options` with what perception does not read set to the defaults.
+PipelineOptions PerceivedPart(PipelineOptions options) {
+  const PipelineOptions defaults;
+  options.run = defaults.run;
+  const double sigma_explore_m = options.planning.sigma_explore_m;
+  options.planning = defaults.planning;
+  options.planning.sigma_explore_m = sigma_explore_m;
+  const double radius_m = options.vehicle.radius_m;
+  options.vehicle = defaults.vehicle;
+  options.vehicle.radius_m = radius_m;
+  options.mission.interest_point_m.reset();
+  options.mission.first_frame = 0;
+  options.export_options = defaults.export_options;
+  return options;
+}
+
+}  // namespace
+
+bool SamePerception(const PipelineOptions& a, const PipelineOptions& b) {
+  return OptionsToJson(PerceivedPart(a)) == OptionsToJson(PerceivedPart(b));
+}
+
 }  // namespace perch

@@ -59,6 +59,13 @@ struct PipelineOptions {
 // kept elsewhere (landing.vehicle_radius_m is vehicle.radius_m now, and so on).
 Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options);
 
+// Whether runs with `a` and with `b` perceive alike: the same reconstruction, landing maps, field
+// and exploration accumulator (planning.sigma_explore_m is J3's, but the accumulator is built with
+// it from the first frame on). What may differ: the run section, the planning section's other
+// keys, the vehicle's limits (not its size), the interest point, the first frame and the export
+// section — all the GUI re-plans for without running perception again.
+bool SamePerception(const PipelineOptions& a, const PipelineOptions& b);
+
 // The built-in defaults with what `session` says applied: its vehicle (when it carries one) and
 // its mission suggestions.
 PipelineOptions OptionsForSession(const Session& session);

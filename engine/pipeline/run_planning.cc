@@ -153,6 +153,8 @@ StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField*
   const SensorModel sensor(start.rig.camera, start.rig.camera_from_body, options.field.sample_stride_px,
                            options.planning.min_stereo_altitude_m);
   out.plan = Planner(options.planning, options.vehicle, sensor).MakePlan(request, nullptr);
+  out.goal_lower_m = request.goal_lower;
+  out.goal_upper_m = request.goal_upper;
   return out;
 }
 

@@ -65,6 +65,8 @@ void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* f
 struct RunPlan {
   std::optional<LandingSite> site;
   Plan plan;
+  // The terminal box the plan was to end in (Eq. 6's s_f- and s_f+; AimRequest's), world, m.
+  Eigen::Vector3d goal_lower_m = Eigen::Vector3d::Zero(), goal_upper_m = Eigen::Vector3d::Zero();
 };
 StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
                             const PlanStart& start, const PipelineOptions& options);

@@ -1,5 +1,8 @@
 #include "engine/pipeline/pipeline_options.h"
 
+#include <functional>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
@@ -25,6 +28,32 @@ TEST(PipelineOptionsTest, JsonRoundTrip) {
   EXPECT_EQ(OptionsToJson(b), OptionsToJson(a));
   EXPECT_EQ(b.run.threads, 3);
   EXPECT_EQ(b.run.log_level, "debug");
+}
+
+// The GUI re-plans without running perception again exactly when SamePerception holds.
+TEST(PipelineOptionsTest, SamePerceptionIgnoresWhatOnlyPlanningReads) {
+  const PipelineOptions base;
+  PipelineOptions planning_only = base;
+  planning_only.planning.objective = "J1-2";
+  planning_only.planning.alpha2 = 4.0;
+  planning_only.planning.order = 9;
+  planning_only.vehicle.max_horizontal_speed_mps = 1.0;
+  planning_only.mission.interest_point_m = Eigen::Vector3d(1, 2, 3);
+  planning_only.mission.first_frame = 40;
+  planning_only.run.threads = 1;
+  planning_only.export_options.frame = "ned";
+  EXPECT_TRUE(SamePerception(base, planning_only));
+  // What the field, the maps or the exploration accumulator are made with.
+  for (const auto& change : std::vector<std::function<void(PipelineOptions*)>>{
+           [](PipelineOptions* o) { o->planning.sigma_explore_m = 5.0; },
+           [](PipelineOptions* o) { o->vehicle.radius_m = 0.5; },
+           [](PipelineOptions* o) { o->field.site_min_support *= 2; },
+           [](PipelineOptions* o) { o->mission.ground_level_m = 1.0; },
+           [](PipelineOptions* o) { o->stereo.frame_list_length += 10; }}) {
+    PipelineOptions perceived = planning_only;
+    change(&perceived);
+    EXPECT_FALSE(SamePerception(base, perceived));
+  }
 }
 
 TEST(PipelineOptionsTest, CheckNamesTheSectionAndKey) {
