@@ -38,7 +38,7 @@ target_link_libraries(perch_nlopt INTERFACE PkgConfig::NLopt)
 add_library(perch::nlopt ALIAS perch_nlopt)
 
 if(PERCH_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Svg)
   if(PERCH_BUILD_TESTS)
     find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
   endif()

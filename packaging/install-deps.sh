@@ -13,6 +13,7 @@ packages=(
   # GUI: Qt 6 widgets and OpenGL widgets (QOpenGLWidget hosts the VTK view)
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl-dev
   libqt6svg6  # SVG icon plugin (the app icon is an SVG)
+  qt6-svg-dev  # QSvgGenerator: the planning chart saved as SVG
   # the design card's algorithm stack
   libvtk9-dev libopencv-dev libopencv-contrib-dev libeigen3-dev libpcl-dev
   libnlopt-cxx-dev liboctomap-dev

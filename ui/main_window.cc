@@ -35,7 +35,11 @@
 #include "ui/image_view.h"
 #include "ui/layers_dock.h"
 #include "ui/log_panel.h"
+#include "ui/information_chart.h"
+#include "ui/objective_panel.h"
 #include "ui/parameters_panel.h"
+#include "ui/planning_controller.h"
+#include "ui/planning_edit.h"
 #include "ui/pipeline_worker.h"
 #include "ui/replay_controller.h"
 #include "ui/session_dialogs.h"
@@ -51,7 +55,7 @@ static void InitPerchResources() { Q_INIT_RESOURCE(perch); }
 namespace perch::ui {
 namespace {
 // Bump when the docks change so an old saved layout is not applied to a new set of docks.
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 constexpr int kMaxRecentSessions = 8;
 }  // namespace
 
@@ -73,6 +77,7 @@ MainWindow::MainWindow(bool persist_layout, QWidget* parent) : QMainWindow(paren
   setCentralWidget(centre);
   BuildDocks();
   replay_ = new ReplayController(scene_view_, image_dock_, timeline_, this);
+  planning_ = new PlanningController(scene_view_, this);
   workspace_ = new WorkspaceController(this, kLayoutVersion, parameters_panel_, notes_, timeline_, persist_layout_, this);
   BuildMenus();
   BuildStatusBar();
@@ -86,29 +91,82 @@ MainWindow::MainWindow(bool persist_layout, QWidget* parent) : QMainWindow(paren
 MainWindow::~MainWindow() = default;
 
 void MainWindow::ConnectControllers() {
-  connect(parameters_panel_, &ParametersPanel::OptionsApplied, this, [this](const PipelineOptions& options) {
-    if (auto level = ParseLogLevel(options.run.log_level)) SetLogLevel(*level);
-    scene_view_->ShowVehicle(options.vehicle);  // the site is drawn as the applied vehicle's footprint
-    if (workspace_->applying()) return;
-    workspace_->MarkDirty();
-    // New perception or field options: run again from the frame the analyst is on (the
-    // frames before it keep their results, the later ones wait for the new run).
-    if (session_) StartReplay(timeline_->current_frame());
-  });
+  connect(parameters_panel_, &ParametersPanel::OptionsApplied, this, &MainWindow::OnOptionsApplied);
   connect(replay_, &ReplayController::FieldChanged, this, [this] { ChooseSiteAgain(); });
   connect(replay_, &ReplayController::ProgressChanged, this, &MainWindow::ShowProgress);
   connect(replay_, &ReplayController::StatusMessage, stage_label_, &QLabel::setText);
   connect(replay_, &ReplayController::BusyChanged, cancel_button_, &QWidget::setVisible);
-  connect(replay_, &ReplayController::Finished, this, &MainWindow::ReplayFinished);
+  connect(replay_, &ReplayController::Finished, this, &MainWindow::OnReplayFinished);
   connect(replay_, &ReplayController::JobFinished, this, &MainWindow::OnJobFinished);
   connect(workspace_, &WorkspaceController::InterestPointChanged, this, [this](const std::optional<Eigen::Vector3d>& p) {
     scene_view_->ShowInterestPoint(p);
     ChooseSiteAgain();
+    if (planning_->has_run() && !replay_->running()) planning_->RequestReplan(parameters_panel_->applied());
   });
   connect(workspace_, &WorkspaceController::StatusMessage, stage_label_, &QLabel::setText);
   connect(scene_view_, &VtkView::PointPicked, this,
           [this](double x, double y, double z) { PlaceInterestPoint(Eigen::Vector3d(x, y, z)); });
   connect(site_dock_, &SiteDock::InterestPointEntered, this, &MainWindow::PlaceInterestPoint);
+  ConnectPlanning();
+}
+
+void MainWindow::ConnectPlanning() {
+  connect(objective_panel_, &ObjectivePanel::PlanningEdited, this,
+          [this](const PlanningOptions& before, const PlanningOptions& after, const QString& what) {
+            undo_stack()->push(new PlanningEditCommand(before, after, what, [this](const PlanningOptions& p) { ApplyPlanning(p); }));
+          });
+  connect(objective_panel_, &ObjectivePanel::HistoryRequested, planning_, &PlanningController::ShowHistory);
+  connect(planning_, &PlanningController::PlanShown, this, [this](const std::shared_ptr<const PlanPreview>& preview) {
+    objective_panel_->ShowPlan(preview);
+    const auto& history = planning_->history();
+    const auto shown = std::find(history.begin(), history.end(), preview);
+    const int index = shown == history.end() ? static_cast<int>(history.size()) - 1 : static_cast<int>(shown - history.begin());
+    objective_panel_->SetHistory(static_cast<int>(history.size()), index);
+    objective_panel_->chart()->SetHighlighted(index);
+  });
+  connect(planning_, &PlanningController::HistoryChanged, this, [this] {
+    // A replay's planning iterations are the analyst's re-plans on it.
+    std::vector<ChartIteration> iterations;
+    for (const auto& p : planning_->history()) {
+      iterations.push_back({static_cast<int>(iterations.size()), p->plan.trajectory.t0(), p->plan.to_site, p->plan.terms.j2,
+                            p->plan.terms.j3, p->shares.exploitation, p->shares.exploration});
+    }
+    objective_panel_->chart()->SetIterations(std::move(iterations));
+  });
+}
+
+void MainWindow::OnOptionsApplied(const PipelineOptions& options) {
+  if (auto level = ParseLogLevel(options.run.log_level)) SetLogLevel(*level);
+  scene_view_->ShowVehicle(options.vehicle);  // the site is drawn as the applied vehicle's footprint
+  objective_panel_->SetPlanning(options.planning);
+  if (workspace_->applying()) return;
+  workspace_->MarkDirty();
+  if (replay_->running() && replay_options_ && SamePerception(*replay_options_, options)) return;  // planned at its end
+  const std::shared_ptr<const RunOutcome>& run = replay_->last_result();
+  if (!replay_->running() && run && run->ok && SamePerception(run->options, options)) {
+    planning_->RequestReplan(options);
+    return;
+  }
+  // New perception or field options: run again from the frame the analyst is on (the
+  // frames before it keep their results, the later ones wait for the new run).
+  if (session_) StartReplay(timeline_->current_frame());
+}
+
+void MainWindow::OnReplayFinished(bool ok) {
+  replay_options_.reset();
+  const std::shared_ptr<const RunOutcome>& run = replay_->last_result();
+  planning_->SetRun(ok ? run : nullptr);
+  if (ok && run) {
+    PipelineOptions applied = parameters_panel_->applied();
+    applied.mission.first_frame = run->options.mission.first_frame;
+    if (OptionsToJson(applied) != OptionsToJson(run->options)) planning_->RequestReplan(parameters_panel_->applied());
+  }
+  emit ReplayFinished(ok);
+}
+
+void MainWindow::ApplyPlanning(const PlanningOptions& planning) {
+  objective_panel_->SetPlanning(planning);
+  parameters_panel_->ApplyPlanning(planning);  // OptionsApplied: re-plans
 }
 
 QDockWidget* MainWindow::AddDock(QWidget* content, const QString& title, const char* name, Qt::DockWidgetArea area) {
@@ -124,12 +182,14 @@ void MainWindow::BuildDocks() {
   image_dock_ = new ImageDock(this);
   site_dock_ = new SiteDock(this);
   parameters_panel_ = new ParametersPanel(this);
+  objective_panel_ = new ObjectivePanel(this);
   notes_ = new QPlainTextEdit(this);
   notes_->setObjectName("notes");
   notes_->setPlaceholderText(tr("Notes on this session (saved with the workspace)"));
   log_panel_ = new LogPanel(this);
   QDockWidget* image = AddDock(image_dock_, tr("Image"), "imageDock", Qt::LeftDockWidgetArea);
   QDockWidget* parameters = AddDock(parameters_panel_, tr("Parameters"), "parametersDock", Qt::RightDockWidgetArea);
+  QDockWidget* plan = AddDock(objective_panel_, tr("Plan"), "planDock", Qt::RightDockWidgetArea);
   QDockWidget* layers = AddDock(new LayersDock(scene_view_, this), tr("Layers"), "layersDock", Qt::RightDockWidgetArea);
   QDockWidget* site = AddDock(site_dock_, tr("Landing site"), "siteDock", Qt::RightDockWidgetArea);
   QDockWidget* notes = AddDock(notes_, tr("Notes"), "notesDock", Qt::RightDockWidgetArea);
@@ -137,6 +197,7 @@ void MainWindow::BuildDocks() {
   tabifyDockWidget(parameters, layers);
   tabifyDockWidget(layers, site);
   tabifyDockWidget(site, notes);
+  tabifyDockWidget(notes, plan);
   site->raise();
   resizeDocks({image, parameters}, {460, 320}, Qt::Horizontal);
   resizeDocks({log}, {170}, Qt::Vertical);
@@ -191,6 +252,8 @@ bool MainWindow::OpenSession(const QString& folder, QString* problems) {
   }
   scene_view_->ShowFlightPath(centres);
   timeline_->SetFrameTimes(times);  // shows frame 0
+  planning_->SetRun(nullptr);
+  objective_panel_->SetDefaults(OptionsForSession(*session_).planning);  // what a preset puts back
   workspace_->Open(folder, *session_);
   QSettings settings;
   QStringList recent = settings.value("recentSessions").toStringList();
@@ -232,6 +295,8 @@ void MainWindow::UpdateRecentMenu() {
 
 bool MainWindow::StartReplay(int first_frame) {
   if (!session_) return false;
+  replay_options_ = parameters_panel_->applied();
+  planning_->SetRun(nullptr);  // the new run's plan replaces the old one at its end
   return replay_->Start(parameters_panel_->applied(), first_frame);  // its interest point is the workspace's
 }
 

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "engine/field/site_selector.h"
+#include "engine/pipeline/pipeline_options.h"
 #include "engine/session/session.h"
 #include "ui/frame_record.h"
 #include "ui/workspace_controller.h"
@@ -41,7 +42,9 @@ namespace perch::ui {
 class ImageDock;
 class ImageView;
 class LogPanel;
+class ObjectivePanel;
 class ParametersPanel;
+class PlanningController;
 class ReplayController;
 class SiteDock;
 class Timeline;
@@ -66,6 +69,8 @@ class MainWindow : public QMainWindow {
   ImageView* image_view() const;
   LogPanel* log_panel() const { return log_panel_; }
   ParametersPanel* parameters_panel() const { return parameters_panel_; }
+  ObjectivePanel* objective_panel() const { return objective_panel_; }
+  PlanningController* planning() const { return planning_; }
   Timeline* timeline() const { return timeline_; }
   QUndoStack* undo_stack() const;
   // The folder of the open session; empty when none is open.
@@ -144,6 +149,15 @@ class MainWindow : public QMainWindow {
   void OnJobFinished(bool ok, bool cancelled, const QString& message, const QString& folder);
   // The site for the current interest point on the latest field (SelectSite, as the engine).
   void ChooseSiteAgain();
+  // Applied options: re-plans on the last run when its perception holds for them
+  // (SamePerception), else replays from the frame shown.
+  void OnOptionsApplied(const PipelineOptions& options);
+  // A finished run: planning from now on is on it; re-planned at once when the options applied
+  // since its start differ from its own in what planning reads.
+  void OnReplayFinished(bool ok);
+  // The objective panel's edit, or its undo or redo.
+  void ApplyPlanning(const PlanningOptions& planning);
+  void ConnectPlanning();
 
   bool persist_layout_;
   QByteArray default_state_;  // the layout before any restore, for View > Reset Layout
@@ -152,6 +166,9 @@ class MainWindow : public QMainWindow {
   SiteDock* site_dock_ = nullptr;
   LogPanel* log_panel_ = nullptr;
   ParametersPanel* parameters_panel_ = nullptr;
+  ObjectivePanel* objective_panel_ = nullptr;
+  PlanningController* planning_ = nullptr;
+  std::optional<PipelineOptions> replay_options_;  // those of the replay under way
   QPlainTextEdit* notes_ = nullptr;
   std::vector<QDockWidget*> docks_;  // in the View menu's order
   QLabel* stage_label_ = nullptr;

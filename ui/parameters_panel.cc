@@ -286,6 +286,24 @@ bool ParametersPanel::Apply() {
   return true;
 }
 
+bool ParametersPanel::ApplyPlanning(const PlanningOptions& planning) {
+  PipelineOptions options = applied_;
+  options.planning = planning;
+  std::string error;
+  if (!options.Check(&error)) {
+    ShowError(QString::fromStdString(error));
+    return false;
+  }
+  error_label_->hide();
+  applied_ = options;
+  // The planning editors show it; edits of other sections not applied yet stay in theirs.
+  PipelineOptions shown = EditedOptions(nullptr, nullptr);
+  shown.planning = planning;
+  SetOptions(shown);
+  emit OptionsApplied(applied_);
+  return true;
+}
+
 void ParametersPanel::ResetToDefaults() {
   PipelineOptions defaults = defaults_;
   defaults.mission.interest_point_m = shown_.mission.interest_point_m;  // not the panel's to reset

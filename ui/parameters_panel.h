@@ -32,6 +32,10 @@ class ParametersPanel : public QWidget {
   // The interest point of the applied options, as the window places it (no OptionsApplied: a
   // new interest point chooses the site again, it runs nothing).
   void SetInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
+  // Applies `planning` as the planning section (the objective panel's edits and their undo):
+  // the applied options change in that section only, its editors follow, and OptionsApplied is
+  // emitted. False (nothing applied, the message shown) when Check refuses it.
+  bool ApplyPlanning(const PlanningOptions& planning);
   // The editors' values; `ok` is false (and `error` says why) when they fail Check().
   PipelineOptions EditedOptions(bool* ok, std::string* error) const;
   const PipelineOptions& applied() const { return applied_; }

@@ -36,6 +36,8 @@ struct SceneSnapshot;
 
 namespace perch::ui {
 
+struct PlanPreview;
+
 // A setting of a layer, shown in the layers dock: a choice (choices not empty; the value is the
 // index) or a number in [min, max].
 struct LayerControl {
@@ -105,6 +107,8 @@ class SceneLayer {
   virtual void OnFlightPath(const std::vector<std::array<double, 3>>& camera_centres_m) {}
   // The run's vehicle (its size: the site's footprint).
   virtual void OnVehicle(const VehicleOptions& vehicle) {}
+  // The landing plan shown (null: none).
+  virtual void OnPlan(const std::shared_ptr<const PlanPreview>& plan) {}
 
   // What FitAll frames (false: nothing, or not part of the scene's extent, as the grid).
   virtual bool Bounds(double bounds[6]) const { return false; }

@@ -205,6 +205,12 @@ void VtkView::ClearCloud() {
   RequestRender();
 }
 
+void VtkView::ShowPlan(std::shared_ptr<const PlanPreview> plan) {
+  for (const auto& layer : impl_->layers) layer->OnPlan(plan);
+  ApplyVisibility();
+  RequestRender();
+}
+
 void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
   if (!field) return;
   for (const auto& layer : impl_->layers) layer->OnField(field);

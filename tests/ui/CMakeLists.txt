@@ -64,3 +64,9 @@ target_compile_definitions(run_and_jobs_test PRIVATE
   PERCH_CLI_PATH="$<TARGET_FILE:perch>"
   PERCH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 add_dependencies(run_and_jobs_test perch)
+
+perch_gui_test(planning_window_test SOURCES planning_window_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim Qt6::Test)
+target_compile_definitions(planning_window_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")

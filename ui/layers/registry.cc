@@ -2,7 +2,9 @@
 // (a SceneLayer and its Make...Layer function) and its name in this list.
 #include "ui/scene_layer.h"
 
-#define PERCH_SCENE_LAYERS(X) X(Cloud) X(Voxel) X(Field) X(Candidates) X(Site) X(Interest) X(Camera) X(Path) X(Grid)
+#define PERCH_SCENE_LAYERS(X) \
+  X(Cloud) X(Voxel) X(Field) X(Candidates) X(Site) X(Interest) X(Camera) X(Path) X(Trajectory) X(Footprints) \
+  X(TerminalBox) X(Neighbourhoods) X(Grid)
 
 namespace perch::ui {
 
