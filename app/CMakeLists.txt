@@ -8,7 +8,7 @@ perch_set_warnings(perch)
 install(TARGETS perch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(PERCH_BUILD_GUI)
-  add_executable(perch-gui perch_gui_main.cc)
+  add_executable(perch-gui perch_gui_main.cc gui_benchmark.cc gui_benchmark.h)
   target_link_libraries(perch-gui PRIVATE perch_ui Qt6::Widgets)
   perch_set_warnings(perch-gui)
   install(TARGETS perch-gui RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

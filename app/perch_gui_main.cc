@@ -1,4 +1,5 @@
-// perch-gui [SESSION] [--replay] [--frame N] [--screenshot FILE]: the analyst's desktop front end.
+// perch-gui [SESSION] [--replay] [--frame N] [--screenshot FILE] [--bench-replan N]: the analyst's
+// desktop front end.
 // --replay runs the session through the engine at once; with --screenshot the picture is taken
 // when the replay has finished (exit 1 when it fails).
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <QStatusBar>
 #include <QTimer>
 
+#include "app/gui_benchmark.h"
 #include "engine/core/version.h"
 #include "ui/main_window.h"
 #include "ui/pipeline_worker.h"
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
       "frame", "Show frame N (0 = the first, as perch replay --first-frame counts) once SESSION is open, or once the replay has finished.",
       "N");
   parser.addOption(frame_option);
+  QCommandLineOption bench_option(
+      "bench-replan", "With --replay: after it, N weight changes; print how long each took to reach the screen, exit.", "N");
+  parser.addOption(bench_option);
   parser.process(app);  // --help, --version and unknown options exit here (code 0 / 1)
 
   if (parser.isSet(theme_option) && parser.value(theme_option) != "light" && parser.value(theme_option) != "dark") {
@@ -96,6 +101,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "perch-gui: expected at most one SESSION, got %lld\n",
                  static_cast<long long>(positional.size()));
     return 2;
+  }
+  int bench_edits = 0;
+  if (parser.isSet(bench_option)) {
+    bench_edits = parser.value(bench_option).toInt();
+    if (bench_edits < 1 || !parser.isSet(replay_option)) {
+      std::fprintf(stderr, "perch-gui: --bench-replan %s: expected a number of edits >= 1, with --replay\n",
+                   qPrintable(parser.value(bench_option)));
+      return 2;
+    }
   }
   if (parser.isSet(replay_option) && positional.isEmpty()) {
     std::fprintf(stderr, "perch-gui: --replay needs a SESSION\n");
@@ -127,8 +141,13 @@ int main(int argc, char** argv) {
   if (frame >= 0 && !parser.isSet(replay_option)) window.timeline()->SetCurrentFrame(frame);
   if (parser.isSet(replay_option)) {
     const QString path = screenshot ? parser.value(screenshot_option) : QString();
-    QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path, frame](bool ok) {
+    QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path, frame, bench_edits](bool ok) {
       if (ok && frame >= 0) window.timeline()->SetCurrentFrame(frame);
+      if (bench_edits > 0) {
+        if (!ok) QApplication::exit(1);
+        else perch::app::StartReplanBenchmark(&window, bench_edits);
+        return;
+      }
       if (path.isEmpty()) return;
       if (!ok) {
         const auto& result = window.last_result();

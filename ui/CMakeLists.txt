@@ -10,7 +10,7 @@ add_library(perch_ui STATIC
   image_dock.cc image_dock.h
   layers_dock.cc layers_dock.h
   site_dock.cc site_dock.h
-  vtk_view.cc vtk_view.h scene_layer.h
+  vtk_view.cc vtk_view_image.cc vtk_view.h vtk_view_impl.h scene_layer.h
   layers/registry.cc layers/vtk_support.cc layers/vtk_support.h
   layers/cloud_layer.cc layers/voxel_layer.cc layers/field_layer.cc layers/candidates_layer.cc
   layers/site_layer.cc layers/interest_layer.cc layers/camera_layer.cc layers/path_layer.cc

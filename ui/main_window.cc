@@ -21,6 +21,7 @@
 #include <QPainter>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QSaveFile>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolButton>
@@ -335,6 +336,45 @@ void MainWindow::SaveRunDialog() {
   if (dir.isEmpty()) return;
   QString error;
   if (!SaveRun(dir, &error)) QMessageBox::warning(this, tr("Run not saved"), error);
+}
+
+bool MainWindow::SaveSceneImage(const QString& path, const QSize& size_px, QString* error) {
+  const QImage image = scene_view_->RenderImage(size_px, error);
+  if (image.isNull()) return false;
+  QSaveFile file(path);
+  if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
+    if (error) *error = tr("%1: %2").arg(path, file.errorString());
+    return false;
+  }
+  stage_label_->setText(tr("3D view saved to %1 (%2×%3)").arg(path).arg(size_px.width()).arg(size_px.height()));
+  return true;
+}
+
+void MainWindow::SaveSceneImageDialog() {
+  const QSize window_size = scene_view_->size() * scene_view_->devicePixelRatioF();
+  const QStringList sizes = {QString("%1×%2 (the view)").arg(window_size.width()).arg(window_size.height()),
+                             "1920×1080", "2560×1440", "3840×2160", "7680×4320"};
+  bool ok = false;
+  const QString choice =
+      QInputDialog::getItem(this, tr("Save 3D view"), tr("Resolution (pixels):"), sizes, 3, false, &ok);
+  if (!ok) return;
+  const QStringList wh = choice.section(' ', 0, 0).split(QString::fromUtf8("×"));
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save 3D view as PNG"), "scene.png", tr("PNG image (*.png)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!SaveSceneImage(path, QSize(wh.value(0).toInt(), wh.value(1).toInt()), &error)) {
+    QMessageBox::warning(this, tr("3D view not saved"), error);
+  }
+}
+
+void MainWindow::SaveChartDialog() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save the Fig. 5 chart"), "fig5.svg",
+                                                    tr("SVG drawing (*.svg);;PNG image (*.png)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!objective_panel_->chart()->SaveImage(path, QSize(1200, 600), &error)) {
+    QMessageBox::warning(this, tr("Chart not saved"), error);
+  }
 }
 
 void MainWindow::StartSessionJob(const SessionJob& job) { replay_->StartJob(job); }

@@ -99,6 +99,9 @@ class MainWindow : public QMainWindow {
   // Writes the last run's outputs into `dir` as `perch replay --out DIR` does (staged: all or
   // nothing); false, with `error` saying why, when there is no finished run or it cannot.
   bool SaveRun(const QString& dir, QString* error);
+  // The 3D view rendered at `size_px` into the PNG `path` (written whole or not at all); false
+  // with `error` saying why.
+  bool SaveSceneImage(const QString& path, const QSize& size_px, QString* error);
   // Makes a session on the worker (what File > New Simulated Session and Import ask for), and
   // opens it when it is written; SessionJobFinished follows.
   void StartSessionJob(const SessionJob& job);
@@ -144,6 +147,8 @@ class MainWindow : public QMainWindow {
   void OpenSessionDialog();
   void OpenSessionReporting(const QString& folder);
   void SaveRunDialog();
+  void SaveSceneImageDialog();
+  void SaveChartDialog();
   void UpdateRecentMenu();
   void ConnectControllers();
   void OnJobFinished(bool ok, bool cancelled, const QString& message, const QString& folder);

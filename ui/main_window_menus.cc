@@ -36,6 +36,9 @@ void MainWindow::BuildMenus() {
   file->addSeparator();
   file->addAction(tr("Save &Workspace"), this, &MainWindow::SaveWorkspaceNow)->setShortcut(QKeySequence::Save);
   file->addAction(tr("Save R&un…"), this, &MainWindow::SaveRunDialog)->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  file->addAction(tr("Save 3D &View as PNG…"), this, &MainWindow::SaveSceneImageDialog)
+      ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+  file->addAction(tr("Save &Fig. 5 Chart…"), this, &MainWindow::SaveChartDialog);
   file->addAction(tr("&Replay"), this, [this] { StartReplay(); })->setShortcut(QKeySequence(Qt::Key_F5));
   file->addAction(tr("&Cancel"), this, &MainWindow::CancelReplay)->setShortcut(QKeySequence(Qt::Key_Escape));
   file->addSeparator();

@@ -1,4 +1,5 @@
 #include "ui/vtk_view.h"
+#include "ui/vtk_view_impl.h"
 
 #include <algorithm>
 #include <limits>
@@ -47,25 +48,6 @@ void SetSceneSurfaceFormat() {
   QSurfaceFormat::setDefaultFormat(format);
 }
 
-struct VtkView::Impl {
-  vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkGenericRenderWindowInteractor> interactor;
-  vtkNew<vtkInteractorStyleTrackballCamera> style;
-  vtkNew<vtkCellPicker> picker;
-  std::vector<std::unique_ptr<SceneLayer>> layers = MakeSceneLayers();
-  std::vector<vtkProp*> warm_up;  // owned by their layers; on the renderer for the first frame
-  bool replay_running = false;  // coarse until it ends, whatever the pauses
-  QTimer* settle = nullptr;     // single shot, kSettleMs after the last change: then refine
-  QTimer* refine = nullptr;     // a refine step per tick
-  bool paint_pending = false;   // an update() not yet painted
-  double pixel_ratio = 1.0;     // framebuffer pixels per logical pixel
-  QPoint press_position;
-  bool dragged = false;
-  bool camera_moved = false;  // by the analyst (a drag or the wheel) since the last fit
-  int frames_rendered = 0;
-  VehicleOptions vehicle;  // the one the layers were last shown
-};
 
 // The native window VTK draws in. Its mouse and wheel events go to the VtkView's handlers (the
 // window fills the widget: their coordinates are the same), so a click reaches the same code
@@ -239,6 +221,12 @@ void VtkView::ShowCamera(const Pose& world_from_camera, double focal_px, int wid
 const VehicleOptions& VtkView::vehicle() const { return impl_->vehicle; }
 
 void VtkView::ShowVehicle(const VehicleOptions& vehicle) {
+  // The layers draw the vehicle's size only: the same size is nothing to draw again (every
+  // weight change applies the options, and a render costs the re-plan tens of ms).
+  if (impl_->frames_rendered > 0 && vehicle.radius_m == impl_->vehicle.radius_m) {
+    impl_->vehicle = vehicle;
+    return;
+  }
   impl_->vehicle = vehicle;
   for (const auto& layer : impl_->layers) layer->OnVehicle(vehicle);
   RequestRender();

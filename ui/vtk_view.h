@@ -114,6 +114,11 @@ class VtkView : public QWidget {
   // The scene as it is on screen (device pixels, with the device pixel ratio set): a native
   // window is not part of QWidget::grab, so window snapshots paint this over the view's place.
   QImage GrabScene();
+  // The scene rendered off screen at `size_px` (framebuffer pixels), as the view frames it now,
+  // lines, points and text scaled as on a screen of that size: a figure at any resolution, with
+  // no window around it. Null, with `error` saying why, when the OpenGL implementation cannot
+  // hold a framebuffer of that size.
+  QImage RenderImage(const QSize& size_px, QString* error);
   // A repaint of the scene on the next turn of the event loop after a change (QWidget::update
   // repaints only the widget around the native window): the layers coarse until the view has
   // been still for a moment, then whole.

@@ -204,5 +204,30 @@ TEST_F(PlanningWindowTest, TheHistoryShowsAnyEarlierPlanAndTheChartSavesPngAndSv
   EXPECT_THAT(error.toStdString(), ::testing::HasSubstr("missing/fig5.png"));
 }
 
+TEST_F(PlanningWindowTest, TheSceneIsSavedAtTheAskedResolutionWithoutTheWindow) {
+  const std::string path = dir_.File("scene.png");
+  QString error;
+  ASSERT_TRUE(window_->SaveSceneImage(QString::fromStdString(path), QSize(3840, 2160), &error)) << error.toStdString();
+  const QImage image(QString::fromStdString(path));
+  ASSERT_EQ(image.size(), QSize(3840, 2160));
+  // The scene, not an empty frame: the cloud's greys (the background is a blue-grey gradient).
+  int greys = 0;
+  for (int y = 0; y < image.height(); y += 8) {
+    for (int x = 0; x < image.width(); x += 8) {
+      const QColor c = image.pixelColor(x, y);
+      greys += std::abs(c.red() - c.blue()) < 6 && std::abs(c.red() - c.green()) < 6 && c.red() > 70;
+    }
+  }
+  EXPECT_GT(greys, 1000);
+  // The screen's view is as it was.
+  EXPECT_EQ(window_->scene_view()->GrabScene().size(),
+            window_->scene_view()->size() * window_->scene_view()->devicePixelRatioF());
+  // A size no framebuffer holds is refused, with nothing written.
+  const std::string too_big = dir_.File("too-big.png");
+  EXPECT_FALSE(window_->SaveSceneImage(QString::fromStdString(too_big), QSize(200000, 100), &error));
+  EXPECT_THAT(error.toStdString(), ::testing::HasSubstr("200000"));
+  EXPECT_FALSE(fs::exists(too_big));
+}
+
 }  // namespace
 }  // namespace perch::ui
