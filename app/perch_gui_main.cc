@@ -1,21 +1,27 @@
-// perch-gui [SESSION] [--replay] [--frame N] [--screenshot FILE] [--bench-replan N]: the analyst's
-// desktop front end.
-// --replay runs the session through the engine at once; with --screenshot the picture is taken
-// when the replay has finished (exit 1 when it fails).
+// perch-gui [SESSION] [--replay] [--frame N] [--screenshot FILE] [--bench-replan N]
+// perch-gui SCENARIO --fly [--objective NAME] [--seed N] [--perception P] [--out DIR] [--screenshot FILE]
+// The analyst's desktop front end. --replay runs the session through the engine at once; --fly
+// flies the scenario's closed loop (recorded into DIR, or a temporary folder); with --screenshot
+// the picture is taken when the replay or the flight has finished and its landing plan is shown
+// (exit 1 when it fails).
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QElapsedTimer>
 #include <QPixmap>
 #include <QStatusBar>
+#include <QTemporaryDir>
 #include <QTimer>
 
 #include "app/gui_benchmark.h"
 #include "engine/core/version.h"
+#include "engine/planning/planning_options.h"
 #include "ui/main_window.h"
 #include "ui/pipeline_worker.h"
+#include "ui/planning_controller.h"
 #include "ui/process_tuning.h"
 #include "ui/theme.h"
 #include "ui/timeline.h"
@@ -34,7 +40,7 @@ void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
   auto waited = std::make_shared<QElapsedTimer>();
   waited->start();
   QObject::connect(poll, &QTimer::timeout, window, [window, path, poll, waited] {
-    if (!window->scene_view()->at_full_detail()) {
+    if (!window->scene_view()->at_full_detail() || window->planning()->busy()) {
       if (waited->elapsed() < kTimeoutMs) return;
       std::fprintf(stderr, "perch-gui: the 3D view did not render within %d s\n", kTimeoutMs / 1000);
       QApplication::exit(1);
@@ -51,6 +57,40 @@ void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
     QApplication::exit(0);
   });
   poll->start(kPollMs);
+}
+
+// The flight --fly asks for; nothing, with `error`, for a bad argument.
+std::optional<perch::ui::FlightJob> FlightFromArguments(const QCommandLineParser& parser, const QStringList& positional,
+                                                        const QCommandLineOption& objective,
+                                                        const QCommandLineOption& seed, const QCommandLineOption& perception,
+                                                        const QCommandLineOption& out, QString* error) {
+  if (positional.size() != 1) {
+    *error = "--fly needs one SCENARIO (a name, such as rooftop, or a scenario file)";
+    return std::nullopt;
+  }
+  perch::ui::FlightJob job;
+  job.scenario = positional.front().toStdString();
+  if (parser.isSet(objective)) job.objective = parser.value(objective).toStdString();
+  perch::ObjectiveTerms terms;
+  if (!perch::ParseObjective(job.objective, &terms)) {
+    *error = QString("--objective %1: expected J1, J1+4, J1-2, J1+5, J1-3 or J1-2-3").arg(parser.value(objective));
+    return std::nullopt;
+  }
+  if (parser.isSet(seed)) {
+    bool number = false;
+    job.seed = parser.value(seed).toInt(&number);
+    if (!number || job.seed < 0) {
+      *error = QString("--seed %1: expected a whole number >= 0").arg(parser.value(seed));
+      return std::nullopt;
+    }
+  }
+  if (parser.isSet(perception)) job.perception = parser.value(perception).toStdString();
+  if (job.perception != "emulated" && job.perception != "vision") {
+    *error = QString("--perception %1: expected emulated or vision").arg(parser.value(perception));
+    return std::nullopt;
+  }
+  if (parser.isSet(out)) job.out = parser.value(out).toStdString();
+  return job;
 }
 
 }  // namespace
@@ -84,6 +124,16 @@ int main(int argc, char** argv) {
       "frame", "Show frame N (0 = the first, as perch replay --first-frame counts) once SESSION is open, or once the replay has finished.",
       "N");
   parser.addOption(frame_option);
+  QCommandLineOption fly_option("fly", "Fly SCENARIO's closed loop at once (with --screenshot: shoot when it has landed).");
+  parser.addOption(fly_option);
+  QCommandLineOption objective_option("objective", "With --fly: J1, J1+4, J1-2, J1+5, J1-3 or J1-2-3 (default J1-2-3).", "NAME");
+  parser.addOption(objective_option);
+  QCommandLineOption seed_option("seed", "With --fly: the flight's seed (default 1).", "N");
+  parser.addOption(seed_option);
+  QCommandLineOption perception_option("perception", "With --fly: emulated (default) or vision.", "P");
+  parser.addOption(perception_option);
+  QCommandLineOption out_option("out", "With --fly: the folder the flight is recorded into (default: a temporary one).", "DIR");
+  parser.addOption(out_option);
   QCommandLineOption bench_option(
       "bench-replan", "With --replay: after it, N weight changes; print how long each took to reach the screen, exit.", "N");
   parser.addOption(bench_option);
@@ -116,8 +166,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   const bool screenshot = parser.isSet(screenshot_option);
+  std::optional<perch::ui::FlightJob> flight;
+  if (parser.isSet(fly_option)) {
+    QString error;
+    flight = FlightFromArguments(parser, positional, objective_option, seed_option, perception_option,
+                                 out_option, &error);
+    if (!flight) {
+      std::fprintf(stderr, "perch-gui: %s\n", qPrintable(error));
+      return 2;
+    }
+  }
+  QTemporaryDir flight_dir;  // the default home of a --fly flight's session: gone at exit
+  if (flight && flight->out.empty()) {
+    flight->out = (flight_dir.path() + "/" + QString::fromStdString(flight->scenario)).toStdString();
+  }
   perch::ui::MainWindow window(/*persist_layout=*/!screenshot);
-  if (!positional.isEmpty()) {
+  if (!positional.isEmpty() && !flight) {
     QString problems;
     if (!window.OpenSession(positional.front(), &problems)) {
       std::fprintf(stderr, "%s\nperch-gui: %s: not a valid session\n", qPrintable(problems),
@@ -138,6 +202,20 @@ int main(int argc, char** argv) {
     frame = n;
   }
   window.show();
+  if (flight) {
+    const QString path = screenshot ? parser.value(screenshot_option) : QString();
+    QObject::connect(&window, &perch::ui::MainWindow::FlightFinished, &window, [&window, path](bool ok, const QString& message) {
+      if (path.isEmpty()) return;
+      if (!ok) {
+        std::fprintf(stderr, "perch-gui: the flight failed: %s\n", qPrintable(message));
+        QApplication::exit(1);
+        return;
+      }
+      ScheduleScreenshot(&window, path);
+    });
+    window.StartFlight(*flight);
+    return app.exec();
+  }
   if (frame >= 0 && !parser.isSet(replay_option)) window.timeline()->SetCurrentFrame(frame);
   if (parser.isSet(replay_option)) {
     const QString path = screenshot ? parser.value(screenshot_option) : QString();

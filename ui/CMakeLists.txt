@@ -6,7 +6,7 @@ add_library(perch_ui STATIC
   main_window.cc main_window_menus.cc main_window.h
   replay_controller.cc replay_controller.h
   workspace_controller.cc workspace_controller.h
-  session_dialogs.cc session_dialogs.h
+  session_dialogs.cc session_dialogs.h flight_dialog.cc flight_dialog.h
   image_dock.cc image_dock.h
   layers_dock.cc layers_dock.h
   site_dock.cc site_dock.h
@@ -16,7 +16,7 @@ add_library(perch_ui STATIC
   layers/site_layer.cc layers/interest_layer.cc layers/camera_layer.cc layers/path_layer.cc
   layers/grid_layer.cc layers/trajectory_layer.cc layers/footprints_layer.cc layers/terminal_box_layer.cc
   layers/neighbourhoods_layer.cc
-  plan_preview.h planning_worker.cc planning_worker.h planning_controller.cc planning_controller.h
+  plan_preview.cc plan_preview.h planning_worker.cc planning_worker.h planning_controller.cc planning_controller.h
   planning_edit.cc planning_edit.h objective_panel.cc objective_panel.h information_chart.cc information_chart.h
   frame_record.cc frame_record.h
   pipeline_worker.cc pipeline_worker.h

@@ -11,6 +11,7 @@
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
+#include <QDir>
 #include <QFileInfo>
 #include <QInputDialog>
 #include <QKeySequence>
@@ -32,6 +33,7 @@
 #include "engine/core/version.h"
 #include "engine/pipeline/pipeline_observer.h"
 #include "engine/pipeline/run_result.h"
+#include "ui/flight_dialog.h"
 #include "ui/image_dock.h"
 #include "ui/image_view.h"
 #include "ui/layers_dock.h"
@@ -125,6 +127,8 @@ void MainWindow::ConnectPlanning() {
     objective_panel_->SetHistory(static_cast<int>(history.size()), index);
     objective_panel_->chart()->SetHighlighted(index);
   });
+  connect(replay_, &ReplayController::FlightPlanned, planning_, &PlanningController::AddFlightIteration);
+  connect(replay_, &ReplayController::FlightFinished, this, &MainWindow::OnFlightFinished);
   connect(planning_, &PlanningController::HistoryChanged, this, [this] {
     // A replay's planning iterations are the analyst's re-plans on it.
     std::vector<ChartIteration> iterations;
@@ -378,6 +382,51 @@ void MainWindow::SaveChartDialog() {
 }
 
 void MainWindow::StartSessionJob(const SessionJob& job) { replay_->StartJob(job); }
+
+void MainWindow::FlyDialog() {
+  const QString parent_dir = session_folder_.isEmpty() ? QDir::homePath() : QFileInfo(session_folder_).absolutePath();
+  if (auto job = AskForFlight(this, parent_dir)) StartFlight(*job);
+}
+
+void MainWindow::StartFlight(const FlightJob& job) {
+  workspace_->Leave();  // the open session's unsaved work stays recoverable
+  session_.reset();
+  session_folder_.clear();
+  site_.reset();
+  scene_view_->ShowSite(std::nullopt);
+  setWindowTitle(tr("Perch — flying %1").arg(QString::fromStdString(job.scenario)));
+  planning_->BeginFlight();
+  for (QDockWidget* dock : docks_) {
+    if (dock->objectName() == "planDock") dock->raise();  // the plans and Fig. 5 as they are made
+  }
+  replay_->StartFlight(job);
+}
+
+void MainWindow::OnFlightFinished(const std::shared_ptr<const FlightRun>& run) {
+  last_flight_ = run;
+  if (!run->ok) {
+    emit FlightFinished(false, run->message);
+    if (!run->cancelled) QMessageBox::warning(this, tr("The flight failed"), run->message);
+    return;
+  }
+  // The recorded session, for its images and its workspace; the views keep what the flight drew.
+  const QString folder = QString::fromStdString(run->folder);
+  ValidationReport report;
+  session_ = LoadSession(run->folder, &report, LoadOptions());
+  if (session_) {
+    session_folder_ = folder;
+    setWindowTitle(QString("Perch — %1").arg(QFileInfo(folder).fileName()));
+    replay_->AdoptSession(&*session_, folder);
+    objective_panel_->SetDefaults(OptionsForSession(*session_).planning);
+    workspace_->Open(folder, *session_);
+  } else {
+    PERCH_LOG(kError, "gui") << run->folder << ": the flown session does not open (" << report.errors() << " errors)";
+  }
+  parameters_panel_->SetOptions(run->options);  // what the flight flew with
+  parameters_panel_->Apply();
+  planning_->EndFlight(replay_->last_result());
+  emit FlightFinished(true, run->message);
+}
 
 void MainWindow::OnJobFinished(bool ok, bool cancelled, const QString& message, const QString& folder) {
   emit SessionJobFinished(ok, message);

@@ -49,6 +49,8 @@ class ReplayController;
 class SiteDock;
 class Timeline;
 class VtkView;
+struct FlightJob;
+struct FlightRun;
 struct RunOutcome;
 struct SessionJob;
 
@@ -81,6 +83,8 @@ class MainWindow : public QMainWindow {
   // The site for the current interest point on the latest field; empty without one.
   const std::optional<LandingSite>& site() const { return site_; }
   const std::optional<Eigen::Vector3d>& interest_point() const;
+  // The last flight's outcome (Flight > Fly…), null before one ended.
+  const std::shared_ptr<const FlightRun>& last_flight() const { return last_flight_; }
   // The last run's outcome: its report, its cloud, field and scene (what File > Save Run writes).
   const std::shared_ptr<const RunOutcome>& last_result() const;
   QPlainTextEdit* notes() const { return notes_; }
@@ -102,6 +106,10 @@ class MainWindow : public QMainWindow {
   // The 3D view rendered at `size_px` into the PNG `path` (written whole or not at all); false
   // with `error` saying why.
   bool SaveSceneImage(const QString& path, const QSize& size_px, QString* error);
+  // Flies the job's closed loop on the worker (Flight > Fly…): the views follow the flight as it
+  // is flown; at its end the recorded session is open, its plans in the history and the chart,
+  // and FlightFinished follows.
+  void StartFlight(const FlightJob& job);
   // Makes a session on the worker (what File > New Simulated Session and Import ask for), and
   // opens it when it is written; SessionJobFinished follows.
   void StartSessionJob(const SessionJob& job);
@@ -129,6 +137,7 @@ class MainWindow : public QMainWindow {
  signals:
   void ReplayFinished(bool ok);  // once the views show the run's end
   void SessionJobFinished(bool ok, const QString& message);
+  void FlightFinished(bool ok, const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -163,6 +172,8 @@ class MainWindow : public QMainWindow {
   // The objective panel's edit, or its undo or redo.
   void ApplyPlanning(const PlanningOptions& planning);
   void ConnectPlanning();
+  void OnFlightFinished(const std::shared_ptr<const FlightRun>& run);
+  void FlyDialog();
 
   bool persist_layout_;
   QByteArray default_state_;  // the layout before any restore, for View > Reset Layout
@@ -174,6 +185,7 @@ class MainWindow : public QMainWindow {
   ObjectivePanel* objective_panel_ = nullptr;
   PlanningController* planning_ = nullptr;
   std::optional<PipelineOptions> replay_options_;  // those of the replay under way
+  std::shared_ptr<const FlightRun> last_flight_;
   QPlainTextEdit* notes_ = nullptr;
   std::vector<QDockWidget*> docks_;  // in the View menu's order
   QLabel* stage_label_ = nullptr;

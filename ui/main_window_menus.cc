@@ -57,6 +57,9 @@ void MainWindow::BuildMenus() {
   edit->addAction(undo);
   edit->addAction(redo);
 
+  QMenu* flight = menuBar()->addMenu(tr("F&light"));
+  flight->addAction(tr("&Fly…"), this, &MainWindow::FlyDialog)->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_F));
+
   QMenu* playback = menuBar()->addMenu(tr("&Playback"));
   playback->addAction(tr("&Play / Pause"), timeline_, &Timeline::TogglePlay)->setShortcut(QKeySequence(Qt::Key_Space));
   playback->addAction(tr("Frame &Back"), timeline_, &Timeline::StepBack)->setShortcut(QKeySequence(Qt::Key_Comma));

@@ -10,7 +10,9 @@
 #include <string>
 
 #include "engine/core/log.h"
+#include "engine/planning/sensor_model.h"
 #include "engine/session/importers.h"
+#include "engine/sim/flight_recorder.h"
 
 namespace perch::ui {
 namespace {
@@ -139,10 +141,100 @@ void PipelineWorker::RunJob(const SessionJob& job) {
                    QString::fromStdString(job.out));
 }
 
+namespace {
+
+// The observer of one flight: each frame and each plan as the flight makes them, the field and
+// the scene as a run's observer forwards them.
+class FlightForwarder : public FlightObserver {
+ public:
+  FlightForwarder(PipelineWorker* worker, int generation, const PipelineOptions& options, const SensorModel& sensor,
+                  double focal_px)
+      : worker_(worker), generation_(generation), options_(options), sensor_(sensor), focal_px_(focal_px) {}
+
+  void OnFlightFrame(int index, double t_s, const Pose& camera_pose, const cv::Mat& image) override {
+    auto frame = std::make_shared<FlightFrame>();
+    frame->index = index;
+    frame->t_s = t_s;
+    frame->world_from_camera = camera_pose;
+    frame->image = image.clone();  // the flight renders the next frame into the same buffer
+    frame->focal_px = focal_px_;
+    frame->width = image.cols;
+    frame->height = image.rows;
+    emit worker_->FlightFrameReady(generation_, frame);
+  }
+  void OnIteration(const PlanIteration& it, const HeightGrid& heights) override {
+    auto preview = std::make_shared<PlanPreview>(MakePlanPreview(
+        it.plan, it.site, it.goal_lower_m, it.goal_upper_m, options_, &sensor_, heights, site_sigma_m_,
+        options_.planning.sigma_explore_m, it.iteration));
+    emit worker_->FlightPlanned(generation_, preview);
+  }
+  void OnField(std::shared_ptr<const FieldSnapshot> field) override {
+    site_sigma_m_ = field->kernel_sigma_m;
+    emit worker_->FieldUpdated(generation_, field);
+  }
+  bool wants_scene() const override { return true; }
+  void OnScene(std::shared_ptr<const SceneSnapshot> scene) override { emit worker_->SceneUpdated(generation_, scene); }
+
+ private:
+  PipelineWorker* worker_;
+  int generation_;
+  const PipelineOptions& options_;
+  const SensorModel& sensor_;
+  double focal_px_;
+  double site_sigma_m_ = 0;
+};
+
+}  // namespace
+
+void PipelineWorker::Fly(const FlightJob& job) {
+  LowerThisThreadsPriority();
+  auto run = std::make_shared<FlightRun>();
+  run->generation = job.generation;
+  run->folder = job.out;
+  Status s;
+  try {
+    std::string path;
+    sim::Scenario scenario;
+    s = sim::FindScenarioFile(job.scenario, sim::DefaultScenarioDirs(), &path);
+    if (s.ok()) s = sim::LoadScenario(path, &scenario);
+    CameraModel camera;
+    if (s.ok()) s = sim::MakeCamera(scenario, sim::SimulateOptions{}, &camera);
+    if (s.ok()) {
+      run->options = OptionsForScenario(scenario);
+      run->options.planning.objective = job.objective;
+      const Session rig = sim::ScenarioSession(scenario, camera, "");
+      const SensorModel sensor(camera, rig.camera_from_body, run->options.field.sample_stride_px,
+                               run->options.planning.min_stereo_altitude_m);
+      FlightForwarder observer(this, job.generation, run->options, sensor, camera.fx);
+      ProgressForwarder progress(this, job.generation);
+      FlyOptions fly;
+      fly.perception = job.perception;
+      fly.seed = job.seed;
+      fly.session_folder = job.out;
+      fly.overwrite = job.overwrite;
+      fly.observer = &observer;
+      s = FlyClosedLoop(scenario, run->options, fly, &progress, job.cancel, &run->outcome);
+      if (s.ok() && !run->outcome.iterations.empty()) {
+        run->start = PlanStart{run->outcome.iterations.front().start, run->outcome.iterations.front().t_s, rig};
+      }
+    }
+  } catch (const std::exception& e) {  // a bug or a library's surprise ends the flight, not the program
+    s = Internal(std::string("the flight stopped on an unexpected error: ") + e.what());
+  }
+  run->ok = s.ok();
+  run->cancelled = s.code() == StatusCode::kCancelled;
+  run->message = QString::fromStdString(s.message());
+  emit FlightFinished(run);
+}
+
 void RegisterWorkerTypes() {
   static const bool registered = [] {
     qRegisterMetaType<RunRequest>();
     qRegisterMetaType<SessionJob>();
+    qRegisterMetaType<FlightJob>();
+    qRegisterMetaType<std::shared_ptr<const FlightFrame>>();
+    qRegisterMetaType<std::shared_ptr<const FlightRun>>();
+    qRegisterMetaType<std::shared_ptr<const PlanPreview>>();
     qRegisterMetaType<std::shared_ptr<const FrameRecord>>();
     qRegisterMetaType<std::shared_ptr<const FieldSnapshot>>();
     qRegisterMetaType<std::shared_ptr<const SceneSnapshot>>();

@@ -15,9 +15,12 @@
 #include <QMetaType>
 
 #include "engine/field/site_selector.h"
+#include "engine/field/height_grid.h"
 #include "engine/pipeline/flight_report.h"
+#include "engine/pipeline/pipeline_options.h"
 #include "engine/planning/planner.h"
 #include "engine/planning/planning_options.h"
+#include "engine/planning/sensor_model.h"
 #include "engine/session/vehicle_options.h"
 
 namespace perch::ui {
@@ -44,6 +47,14 @@ struct PlanPreview {
   InformationShares shares;
   double worker_ms = 0;  // the whole re-plan on the worker: the plan and its footprints
 };
+
+// The preview of `plan` (ending in the box [goal_lower_m, goal_upper_m]) made with `options`:
+// its shares, its neighbourhoods (`site_sigma_m`: the field's kernel; `explore_sigma_m`: the
+// exploration accumulator's) and, with a sensor, the footprints at its K poses on `heights`.
+PlanPreview MakePlanPreview(const Plan& plan, const std::optional<LandingSite>& site, const Eigen::Vector3d& goal_lower_m,
+                            const Eigen::Vector3d& goal_upper_m, const PipelineOptions& options,
+                            const SensorModel* sensor, const HeightGrid& heights, double site_sigma_m,
+                            double explore_sigma_m, int revision);
 
 }  // namespace perch::ui
 

@@ -44,11 +44,34 @@ void PlanningController::SetRun(std::shared_ptr<const RunResult> run) {
   if (!run_ || !run_->plan) answered_ = requested_;  // nothing will come back
 }
 
+void PlanningController::BeginFlight() {
+  SetRun(nullptr);
+}
+
+void PlanningController::AddFlightIteration(std::shared_ptr<const PlanPreview> iteration) {
+  history_.push_back(iteration);
+  emit HistoryChanged(static_cast<int>(history_.size()));
+  // The plan the vehicle flies: a refused one leaves the accepted plan before it flown.
+  if (iteration->plan.accepted || !shown_) Show(iteration);
+}
+
+void PlanningController::EndFlight(std::shared_ptr<const RunResult> run) {
+  debounce_->stop();
+  pending_.reset();
+  run_ = std::move(run);
+  const int revision = ++requested_;
+  latest_->store(revision);
+  answered_ = revision;  // the worker previews nothing: the run carries no plan of its own
+  QMetaObject::invokeMethod(worker_, [worker = worker_, run = run_, revision] { worker->SetRun(run, revision); },
+                            Qt::QueuedConnection);
+}
+
 void PlanningController::RequestReplan(const PipelineOptions& options) {
   if (!run_) return;
   pending_ = options;
   ++requested_;
   since_request_.start();
+  view_->PauseRefinement();  // the plan is drawn the sooner; ShowPlan starts the refinement again
   debounce_->start();  // restarts: the newest request waits its full debounce
 }
 

@@ -44,6 +44,13 @@ class PlanningController : public QObject {
   void SetRun(std::shared_ptr<const RunResult> run);
   // Re-plans on the run with `options` once no newer request has come for kDebounceMs.
   void RequestReplan(const PipelineOptions& options);
+  // A flight under way: no run to re-plan on yet; each planning iteration joins the history as
+  // the flight makes it, and the view shows it.
+  void BeginFlight();
+  void AddFlightIteration(std::shared_ptr<const PlanPreview> iteration);
+  // The flight's end: re-plans from now on are made on `run` (its perception; its start the
+  // flight's), after the flight's iterations in the history.
+  void EndFlight(std::shared_ptr<const RunResult> run);
   // Shows the history's plan `index` (0: the first of the run) in the view; the newest comes
   // back with the next re-plan.
   void ShowHistory(int index);

@@ -24,40 +24,21 @@ PlanningWorker::PlanningWorker(std::shared_ptr<const std::atomic<int>> latest, Q
 
 PlanPreview PlanningWorker::Describe(const RunResult& run, const HeightGrid& heights, const PipelineOptions& options,
                                      const RunPlan& plan, int revision) {
-  PlanPreview preview;
-  preview.revision = revision;
-  preview.ok = true;
-  preview.planning = options.planning;
-  preview.vehicle = options.vehicle;
-  preview.site = plan.site;
-  preview.plan = plan.plan;
-  preview.goal_lower_m = plan.goal_lower_m;
-  preview.goal_upper_m = plan.goal_upper_m;
-  preview.interest_m = options.mission.interest_point_m;
-  if (run.field) preview.site_sigma_m = run.field->kernel_sigma_m();
-  if (run.explore) preview.explore_sigma_m = run.explore->kernel_sigma_m();
-  preview.shares = SharesOf(plan.plan, options.planning);
-  // The K poses of Eq. 4 (PlanProblem: tau = k / K, k = 1..K): where J2 and J3 are taken.
-  const PolynomialTrajectory& trajectory = plan.plan.trajectory;
-  if (run.plan_start && trajectory.duration_s() > 0) {
+  std::optional<SensorModel> sensor;
+  if (run.plan_start) {
     const Session& rig = run.plan_start->rig;
-    const SensorModel sensor(rig.camera, rig.camera_from_body, options.field.sample_stride_px,
-                             options.planning.min_stereo_altitude_m);
-    const int steps = std::max(1, options.planning.steps);
-    for (int k = 1; k <= steps; ++k) {
-      const double t = trajectory.t0() + trajectory.duration_s() * k / steps;
-      const BodyState state(trajectory.Evaluate(t, 0), trajectory.Evaluate(t, 2).head<3>());
-      preview.footprints.push_back(sensor.Outline(state, heights));
-      preview.footprint_times_s.push_back(t);
-    }
+    sensor.emplace(rig.camera, rig.camera_from_body, options.field.sample_stride_px, options.planning.min_stereo_altitude_m);
   }
-  return preview;
+  return MakePlanPreview(plan.plan, plan.site, plan.goal_lower_m, plan.goal_upper_m, options, sensor ? &*sensor : nullptr,
+                         heights, run.field ? run.field->kernel_sigma_m() : 0, run.explore ? run.explore->kernel_sigma_m() : 0,
+                         revision);
 }
 
 const HeightGrid& PlanningWorker::Heights(double ground_level_m) {
   if (!heights_ || heights_ground_m_ != ground_level_m) {
     heights_ = std::make_unique<HeightGrid>(run_->scene->MakeHeightGrid(ground_level_m));
     heights_ground_m_ = ground_level_m;
+    candidates_.reset();
   }
   return *heights_;
 }
@@ -65,12 +46,17 @@ const HeightGrid& PlanningWorker::Heights(double ground_level_m) {
 void PlanningWorker::SetRun(std::shared_ptr<const RunResult> run, int revision) {
   run_ = std::move(run);
   heights_.reset();
-  if (!run_ || !run_->plan || !run_->scene) return;
-  const auto start = std::chrono::steady_clock::now();
-  auto preview = std::make_shared<PlanPreview>(
-      Describe(*run_, Heights(run_->options.mission.ground_level_m), run_->options, *run_->plan, revision));
-  preview->worker_ms = MillisecondsSince(start);
-  emit Planned(preview);
+  candidates_.reset();
+  if (!run_ || !run_->scene) return;
+  if (run_->plan) {
+    const auto start = std::chrono::steady_clock::now();
+    auto preview = std::make_shared<PlanPreview>(
+        Describe(*run_, Heights(run_->options.mission.ground_level_m), run_->options, *run_->plan, revision));
+    preview->worker_ms = MillisecondsSince(start);
+    emit Planned(preview);
+  }
+  // Ready for the first re-plan: the analyst's first edit is as quick as the later ones.
+  if (run_->field) candidates_ = PlanningCandidates(*run_->field, Heights(run_->options.mission.ground_level_m), run_->options);
 }
 
 void PlanningWorker::Replan(int revision, const PipelineOptions& options) {
@@ -86,7 +72,11 @@ void PlanningWorker::Replan(int revision, const PipelineOptions& options) {
   } else {
     try {
       const HeightGrid& heights = Heights(options.mission.ground_level_m);
-      StatusOr<RunPlan> plan = PlanOnRun(*run_->field, run_->explore.get(), heights, *run_->plan_start, options);
+      // The window re-plans only while the run's perception holds (SamePerception), so the
+      // candidates found with the run's options are those of `options` too.
+      if (!candidates_) candidates_ = PlanningCandidates(*run_->field, heights, run_->options);
+      StatusOr<RunPlan> plan =
+          PlanOnRun(*run_->field, run_->explore.get(), heights, *run_->plan_start, options, &*candidates_);
       if (plan.ok()) {
         *preview = Describe(*run_, heights, options, *plan, revision);
       } else {

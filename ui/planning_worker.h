@@ -12,6 +12,8 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <QObject>
 
@@ -34,7 +36,8 @@ class PlanningWorker : public QObject {
                               const RunPlan& plan, int revision);
 
  public slots:
-  // The run to plan on from now on (null: none); previews its own plan under `revision`.
+  // The run to plan on from now on (null: none); previews its own plan, when it has one, under
+  // `revision`.
   void SetRun(std::shared_ptr<const perch::RunResult> run, int revision);
   // Plans on the kept run with `options` (its planning, vehicle and mission sections count).
   void Replan(int revision, const perch::PipelineOptions& options);
@@ -49,6 +52,9 @@ class PlanningWorker : public QObject {
   std::shared_ptr<const RunResult> run_;
   std::unique_ptr<HeightGrid> heights_;  // the run's scene model's, at heights_ground_m_
   double heights_ground_m_ = 0;
+  // PlanningCandidates on the run (with heights_): the same for every re-plan that reuses the
+  // run's perception, most of a re-plan's time on a large field when found anew.
+  std::optional<std::vector<LandingCandidate>> candidates_;
 };
 
 }  // namespace perch::ui

@@ -19,6 +19,9 @@ namespace {
 constexpr int kDisplayIntervalMs = 30;  // one view update per tick: at most 33 a second
 // The frame cache's budget: about 2.9 MB a frame at 752 x 480, so some 700 frames.
 constexpr std::size_t kFrameCacheBytes = std::size_t{2} << 30;
+// A flight keeps the images of its last frames (0.36 MB each at 752 x 480): the whole flight is
+// on disk once it has ended.
+constexpr std::size_t kFlightImages = 300;
 }  // namespace
 
 ReplayController::ReplayController(VtkView* view, ImageDock* image, Timeline* timeline, QObject* parent)
@@ -33,6 +36,9 @@ ReplayController::ReplayController(VtkView* view, ImageDock* image, Timeline* ti
   connect(worker_, &PipelineWorker::Progress, this, &ReplayController::OnProgress);
   connect(worker_, &PipelineWorker::Finished, this, &ReplayController::OnFinished);
   connect(worker_, &PipelineWorker::JobFinished, this, &ReplayController::OnJobFinished);
+  connect(worker_, &PipelineWorker::FlightFrameReady, this, &ReplayController::OnFlightFrame);
+  connect(worker_, &PipelineWorker::FlightPlanned, this, &ReplayController::OnFlightPlanned);
+  connect(worker_, &PipelineWorker::FlightFinished, this, &ReplayController::OnFlightFinished);
   thread_.setObjectName("pipeline");
   thread_.start();
   display_timer_ = new QTimer(this);
@@ -60,7 +66,7 @@ void ReplayController::SetSession(const Session* session, const QString& folder)
   field_.reset();
   last_result_.reset();
   if (running_) {  // the abandoned run's end is never announced: the views stop waiting for it
-    running_ = false;
+    running_ = flying_ = false;
     view_->SetReplayRunning(false);
     emit BusyChanged(false);
     emit ProgressChanged(-1, {});
@@ -72,7 +78,7 @@ void ReplayController::SetSession(const Session* session, const QString& folder)
 bool ReplayController::Start(PipelineOptions options, int first_frame) {
   if (!session_) return false;
   Cancel();  // a run, or a job making a session (abandoned: its end is dropped with its generation)
-  job_running_ = false;
+  job_running_ = flying_ = false;
   // Only from a frame the earlier runs reached: the ones before it must have their results.
   first_frame = std::max(0, std::min({first_frame, processed_, static_cast<int>(session_->frames.size()) - 1}));
   options.mission.first_frame = first_frame;
@@ -102,7 +108,7 @@ void ReplayController::StartJob(SessionJob job) {
   ++generation_;  // the replay's results are dropped: the new session replaces it
   ClearPending();
   if (running_) {
-    running_ = false;
+    running_ = flying_ = false;
     view_->SetReplayRunning(false);
   }
   cancel_ = CancelToken();
@@ -112,6 +118,113 @@ void ReplayController::StartJob(SessionJob job) {
   emit BusyChanged(true);
   emit ProgressChanged(0, job.kind == SessionJob::Kind::kSimulate ? tr("simulate") : tr("import"));
   QMetaObject::invokeMethod(worker_, [worker = worker_, job] { worker->RunJob(job); }, Qt::QueuedConnection);
+}
+
+void ReplayController::StartFlight(FlightJob job) {
+  Cancel();
+  ++generation_;  // the replay's results are dropped: the flight takes the views over
+  ClearPending();
+  session_ = nullptr;
+  folder_.clear();
+  cache_.Clear();
+  flight_frames_.clear();
+  flown_centres_.clear();
+  processed_ = 0;
+  current_options_from_ = 0;
+  field_.reset();
+  last_result_.reset();
+  job_running_ = false;
+  view_->ClearCloud();
+  view_->ShowField(std::make_shared<FieldSnapshot>());
+  view_->ShowFlightPath({});
+  timeline_->SetFrameTimes({});
+  cancel_ = CancelToken();
+  job.cancel = cancel_;
+  job.generation = generation_;
+  running_ = flying_ = true;
+  view_->SetReplayRunning(true);
+  emit BusyChanged(true);
+  emit ProgressChanged(0, tr("fly"));
+  QMetaObject::invokeMethod(worker_, [worker = worker_, job] { worker->Fly(job); }, Qt::QueuedConnection);
+}
+
+void ReplayController::AdoptSession(const Session* session, const QString& folder) {
+  session_ = session;
+  folder_ = folder;
+  flight_frames_.clear();  // the images are the session's now
+}
+
+void ReplayController::OnFlightFrame(int generation, std::shared_ptr<const FlightFrame> frame) {
+  if (generation != generation_) return;
+  pending_flight_frames_.push_back(std::move(frame));
+  ScheduleViewUpdate();
+}
+
+void ReplayController::OnFlightPlanned(int generation, std::shared_ptr<const PlanPreview> preview) {
+  if (generation != generation_) return;
+  emit FlightPlanned(std::move(preview));
+}
+
+void ReplayController::OnFlightFinished(std::shared_ptr<const FlightRun> run) {
+  if (run->generation != generation_) return;
+  pending_flight_ = std::move(run);
+  ScheduleViewUpdate();  // announced once the views have caught up
+}
+
+void ReplayController::ShowFlightFrames() {
+  const bool following = timeline_->current_frame() >= processed_ - 1 && !timeline_->playing();
+  std::vector<double> times;
+  for (; !pending_flight_frames_.empty(); pending_flight_frames_.pop_front()) {
+    const std::shared_ptr<const FlightFrame>& f = pending_flight_frames_.front();
+    times.push_back(f->t_s);
+    const Eigen::Vector3d& c = f->world_from_camera.translation;
+    flown_centres_.push_back({c.x(), c.y(), c.z()});
+    flight_frames_.push_back(f);
+    if (flight_frames_.size() > kFlightImages) {
+      std::shared_ptr<const FlightFrame>& old = flight_frames_[flight_frames_.size() - 1 - kFlightImages];
+      if (!old->image.empty()) {
+        auto without_image = std::make_shared<FlightFrame>(*old);
+        without_image->image.release();
+        old = std::move(without_image);
+      }
+    }
+  }
+  timeline_->AppendFrameTimes(times);
+  processed_ = static_cast<int>(flight_frames_.size());
+  timeline_->SetProcessedFrames(processed_);
+  view_->ShowFlightPath(flown_centres_);
+  if (following) display_target_ = processed_ - 1;
+}
+
+void ReplayController::FinishFlight(std::shared_ptr<const FlightRun> run) {
+  running_ = flying_ = false;
+  view_->SetReplayRunning(false);
+  if (!view_->camera_moved()) view_->FitAll();
+  emit BusyChanged(false);
+  emit ProgressChanged(-1, {});
+  if (run->cancelled) {
+    emit StatusMessage(tr("Flight cancelled after %1 frames: nothing was written").arg(processed_));
+  } else if (!run->ok) {
+    emit StatusMessage(tr("Flight failed: %1").arg(run->message));
+    PERCH_LOG(kError, "gui") << run->message.toStdString();
+  } else {
+    // The flight's perception is the run planned on from now on, from where the flight began.
+    auto outcome = std::make_shared<RunOutcome>();
+    static_cast<RunResult&>(*outcome) = run->outcome.perception;
+    outcome->generation = run->generation;
+    outcome->ok = true;
+    outcome->plan.reset();
+    outcome->plan_start = run->start;
+    last_result_ = std::move(outcome);
+    const FlightOutcome& o = run->outcome;
+    emit StatusMessage(tr("Flown: %1 in %2 s, %3 plans, %4 (%5)")
+                           .arg(QString::fromStdString(o.objective))
+                           .arg(o.duration_s, 0, 'f', 1)
+                           .arg(o.iterations.size())
+                           .arg(o.landed ? (o.landed_safely ? tr("landed safely") : tr("landed UNSAFELY")) : tr("did not land"))
+                           .arg(QString::fromStdString(o.end)));
+  }
+  emit FlightFinished(run);
 }
 
 void ReplayController::OnJobFinished(int generation, bool ok, bool cancelled, const QString& message,
@@ -130,6 +243,8 @@ void ReplayController::ClearPending() {
   pending_field_.reset();
   pending_scenes_.clear();
   pending_result_.reset();
+  pending_flight_frames_.clear();
+  pending_flight_.reset();
 }
 
 void ReplayController::OnFrameProcessed(int generation, std::shared_ptr<const FrameRecord> record) {
@@ -181,6 +296,9 @@ void ReplayController::UpdateViewsOnce() {
     const auto [fraction, stage] = *std::exchange(pending_progress_, std::nullopt);
     if (running_ || job_running_) emit ProgressChanged(fraction, stage);
   }
+  if (!pending_flight_frames_.empty()) {
+    ShowFlightFrames();  // cheap, and what the other updates of this tick refer to
+  }
   if (pending_field_) {
     field_ = std::move(pending_field_);
     view_->ShowField(field_);
@@ -203,8 +321,11 @@ void ReplayController::UpdateViewsOnce() {
     view_->ShowCamera(c.world_from_camera, c.focal_px, c.width, c.height);
   } else if (pending_result_) {
     FinishRun(std::move(pending_result_));
+  } else if (pending_flight_) {
+    FinishFlight(std::move(pending_flight_));
   }
-  if (pending_field_ || !pending_scenes_.empty() || display_target_ >= 0 || pending_camera_ || pending_result_) {
+  if (pending_field_ || !pending_scenes_.empty() || display_target_ >= 0 || pending_camera_ || pending_result_ ||
+      pending_flight_) {
     ScheduleViewUpdate();
   }
 }
@@ -232,6 +353,14 @@ void ReplayController::FinishRun(std::shared_ptr<const RunOutcome> outcome) {
 }
 
 void ReplayController::ShowFrame(int index) {
+  if (!session_ && index >= 0 && index < static_cast<int>(flight_frames_.size())) {  // a flight under way
+    const FlightFrame& f = *flight_frames_[static_cast<std::size_t>(index)];
+    image_->view()->ShowFrame(f.image, nullptr);
+    pending_camera_ = PendingCamera{f.world_from_camera, f.focal_px, f.width, f.height};
+    ScheduleViewUpdate();
+    image_->DescribeFrame(index, nullptr, false);
+    return;
+  }
   if (!session_ || index < 0 || index >= static_cast<int>(session_->frames.size())) return;
   const std::shared_ptr<const FrameRecord> record = cache_.Find(index);
   cv::Mat grey;

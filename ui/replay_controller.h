@@ -11,7 +11,9 @@
 //   connect(&replay, &ReplayController::Finished, ...);
 #pragma once
 
+#include <array>
 #include <deque>
+#include <vector>
 #include <memory>
 #include <optional>
 
@@ -52,12 +54,19 @@ class ReplayController : public QObject {
   // cancelled first): the frames before it keep what earlier runs found (clamped to the frames
   // processed).
   bool Start(PipelineOptions options, int first_frame);
+  // Flies the job's closed loop on the worker (a replay or job under way is cancelled): the views
+  // are the flight's from now on, the timeline growing frame by frame; FlightFinished at its end.
+  void StartFlight(FlightJob job);
+  // After a flight: the session it recorded, for the frames' images, without clearing what the
+  // views show.
+  void AdoptSession(const Session* session, const QString& folder);
   // Cancels the run or the job under way (it stops at its next frame).
   void Cancel();
   // Makes a session on the worker (a running replay is cancelled: the new session replaces it).
   void StartJob(SessionJob job);
 
   bool running() const { return running_; }
+  bool flying() const { return flying_; }
   FrameCache& cache() { return cache_; }
   const std::shared_ptr<const FieldSnapshot>& field() const { return field_; }
   const std::shared_ptr<const RunOutcome>& last_result() const { return last_result_; }
@@ -73,6 +82,8 @@ class ReplayController : public QObject {
   void BusyChanged(bool busy);  // a run or a job under way (the Cancel button)
   void Finished(bool ok);       // once the views show the run's end
   void JobFinished(bool ok, bool cancelled, const QString& message, const QString& folder);
+  void FlightPlanned(std::shared_ptr<const perch::ui::PlanPreview> preview);  // as the flight plans
+  void FlightFinished(std::shared_ptr<const perch::ui::FlightRun> run);       // once the views show its end
 
  private:
   void OnFrameProcessed(int generation, std::shared_ptr<const FrameRecord> record);
@@ -81,6 +92,11 @@ class ReplayController : public QObject {
   void OnProgress(int generation, double fraction, const QString& stage, double eta_s);
   void OnFinished(std::shared_ptr<const RunOutcome> outcome);
   void OnJobFinished(int generation, bool ok, bool cancelled, const QString& message, const QString& folder);
+  void OnFlightFrame(int generation, std::shared_ptr<const FlightFrame> frame);
+  void OnFlightPlanned(int generation, std::shared_ptr<const PlanPreview> preview);
+  void OnFlightFinished(std::shared_ptr<const FlightRun> run);
+  void ShowFlightFrames();  // the pending ones: the timeline and the flown path grow
+  void FinishFlight(std::shared_ptr<const FlightRun> run);
   void ScheduleViewUpdate();
   void UpdateViewsOnce();
   void ClearPending();
@@ -95,7 +111,13 @@ class ReplayController : public QObject {
   PipelineWorker* worker_ = nullptr;
   int generation_ = 0;
   CancelToken cancel_;
-  bool running_ = false, job_running_ = false;
+  bool running_ = false, job_running_ = false, flying_ = false;
+  // The flight's frames (their images dropped beyond kFlightImages back), those waiting for the
+  // display timer, the flown camera centres, and the flight's end once it has come.
+  std::vector<std::shared_ptr<const FlightFrame>> flight_frames_;
+  std::deque<std::shared_ptr<const FlightFrame>> pending_flight_frames_;
+  std::vector<std::array<double, 3>> flown_centres_;
+  std::shared_ptr<const FlightRun> pending_flight_;
   FrameCache cache_;
   int processed_ = 0;
   int current_options_from_ = 0;  // the frames before it were processed with earlier options

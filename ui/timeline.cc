@@ -131,6 +131,14 @@ void Timeline::SetFrameTimes(const std::vector<double>& times_s) {
   if (!times_s_.empty()) emit CurrentFrameChanged(0);
 }
 
+void Timeline::AppendFrameTimes(const std::vector<double>& times_s) {
+  const bool first = times_s_.empty() && !times_s.empty();
+  times_s_.insert(times_s_.end(), times_s.begin(), times_s.end());
+  if (first) play_time_s_ = times_s_.front();
+  UpdateControls();
+  if (first) emit CurrentFrameChanged(0);
+}
+
 void Timeline::SetProcessedFrames(int count) {
   processed_ = std::clamp(count, 0, frame_count());
   UpdateControls();

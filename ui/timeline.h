@@ -30,6 +30,8 @@ class Timeline : public QWidget {
 
   // The session's frame timestamps, seconds, non-decreasing; resets to frame 0, paused.
   void SetFrameTimes(const std::vector<double>& times_s);
+  // More frames at the end (a flight as it is flown): the current frame and playback stay.
+  void AppendFrameTimes(const std::vector<double>& times_s);
   // Frames 0 .. count - 1 have results; playback and stepping stop at the last of them.
   void SetProcessedFrames(int count);
   int current_frame() const { return current_; }

@@ -246,6 +246,11 @@ void VtkView::RequestRender() {
   surface_->update();
 }
 
+void VtkView::PauseRefinement() {
+  impl_->refine->stop();
+  impl_->settle->stop();
+}
+
 void VtkView::RefineStep() {
   Impl& d = *impl_;
   bool more = false;

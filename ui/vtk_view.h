@@ -123,6 +123,9 @@ class VtkView : public QWidget {
   // repaints only the widget around the native window): the layers coarse until the view has
   // been still for a moment, then whole.
   void RequestRender();
+  // Stops refining towards full detail until the next change (RequestRender): a change is on
+  // its way (a re-plan), and a full-detail render under way when it arrives would hold it up.
+  void PauseRefinement();
   // The native window the scene draws in: where the analyst's mouse events arrive.
   QWindow* surface_window() const;
 

@@ -117,7 +117,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
   }
 
   Pipeline pipeline(options);
-  s = pipeline.Begin(session, nullptr, cancel);
+  s = pipeline.Begin(session, fly.observer, cancel);
   if (!s.ok()) return s;
   const SensorModel sensor(camera, session->camera_from_body, options.field.sample_stride_px,
                            options.planning.min_stereo_altitude_m);
@@ -165,11 +165,13 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
     const Pose estimate = estimator.Apply(camera_pose);
     const uint64_t noise_seed = seed * 1000003ULL + static_cast<uint64_t>(i);
     if (recorder) {
-      s = recorder->Add(t, camera_pose, estimate, estimator.covariance(), noise_seed, vision ? &image : nullptr);
+      s = recorder->Add(t, camera_pose, estimate, estimator.covariance(), noise_seed,
+                        vision || fly.observer ? &image : nullptr);
       if (!s.ok()) return s;
     } else if (vision) {
       renderer->Render(camera_pose, noise_seed, &image, &depth);
     }
+    if (fly.observer) fly.observer->OnFlightFrame(i, t, camera_pose, image);
     if (vision) {
       s = pipeline.ProcessImage(i, t, image, estimate);
     } else {
@@ -224,6 +226,8 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       iteration.site_support = support;
       iteration.interest_support = request.interest->prior_support;
       iteration.start = now;
+      iteration.goal_lower_m = request.goal_lower;
+      iteration.goal_upper_m = request.goal_upper;
       iteration.plan = planner.MakePlan(request, have_plan ? &current : nullptr);
       out->replan_ms.push_back(iteration.plan.optimise_ms);
       if (iteration.plan.accepted) {
@@ -240,6 +244,7 @@ Status FlyClosedLoop(const sim::Scenario& scenario, const PipelineOptions& optio
       last_plan_t = t;
       last_site = site;
       last_support = support;
+      if (fly.observer) fly.observer->OnIteration(iteration, *heights);
       out->iterations.push_back(std::move(iteration));
     }
     tracking.Advance();

@@ -20,12 +20,28 @@
 #include "engine/core/progress.h"
 #include "engine/core/status.h"
 #include "engine/field/site_selector.h"
+#include "engine/pipeline/pipeline_observer.h"
 #include "engine/pipeline/pipeline_options.h"
 #include "engine/pipeline/run_result.h"
 #include "engine/planning/planner.h"
 #include "engine/sim/simulator.h"
 
 namespace perch {
+
+struct PlanIteration;
+
+// What a flight reports as it goes (the GUI's Fly: the timeline grows with the flight), on the
+// flying thread. Its PipelineObserver part receives the perception's field and scene as a
+// replay's observer does (not its progress: the flight's own is the ProgressObserver given).
+class FlightObserver : public PipelineObserver {
+ public:
+  // Each flown frame: its index and time, the camera's true pose, and the rendered image (empty
+  // when the flight renders nothing: emulated perception without a session written).
+  virtual void OnFlightFrame(int index, double t_s, const Pose& camera_pose, const cv::Mat& image) {}
+  // Each planning iteration as it is made, with the height map it was planned on.
+  virtual void OnIteration(const PlanIteration& iteration, const HeightGrid& heights) {}
+  void OnProgress(double, std::string_view) override {}
+};
 
 struct FlyOptions {
   std::string perception = "emulated";  // or "vision"
@@ -34,6 +50,7 @@ struct FlyOptions {
   // nothing at all).
   std::string session_folder;
   bool overwrite = false;
+  FlightObserver* observer = nullptr;  // may be null
 };
 
 // One planning iteration: what the planner was given and what it made.
@@ -45,6 +62,8 @@ struct PlanIteration {
   double site_support = 0;      // K_T at the site (the field's)
   double interest_support = 0;  // K_T at the interest point (the exploration accumulator's)
   FlatState start;              // the vehicle's state the plan starts from
+  // The terminal box the plan was to end in (AimRequest's), world, m.
+  Eigen::Vector3d goal_lower_m = Eigen::Vector3d::Zero(), goal_upper_m = Eigen::Vector3d::Zero();
   Plan plan;
 };
 

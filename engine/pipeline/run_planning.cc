@@ -97,15 +97,18 @@ Status PlanStartFromJson(const std::string& text, const std::string& source, Pla
   return Status::Ok();
 }
 
-std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
-                                        const PipelineOptions& options) {
+std::vector<LandingCandidate> PlanningCandidates(const ConfidenceField& field, const HeightGrid& heights,
+                                                 const PipelineOptions& options) {
   // The plan may end anywhere in the cell's box (its terminal bounds): the whole box, not only its
   // centre, must be clear by the vehicle's radius — half the cell's diagonal more.
   const double clear_m = options.vehicle.radius_m + 0.5 * std::sqrt(2.0) * field.cell_m();
-  std::vector<LandingCandidate> candidates =
-      ConfirmedBySurface(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), heights,
-                         clear_m, 2 * options.scene.resolution_m);
-  return SelectSite(candidates, options.mission.interest_point_m, field.cell_m());
+  return ConfirmedBySurface(FindCandidates(field.TopSurface(options.field.site_min_support), options.field), heights,
+                            clear_m, 2 * options.scene.resolution_m);
+}
+
+std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
+                                        const PipelineOptions& options) {
+  return SelectSite(PlanningCandidates(field, heights, options), options.mission.interest_point_m, field.cell_m());
 }
 
 void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* field, const Eigen::Vector3d& interest,
@@ -135,10 +138,11 @@ void AimRequest(const std::optional<LandingSite>& site, const ConfidenceField* f
 }
 
 StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
-                            const PlanStart& start, const PipelineOptions& options) {
+                            const PlanStart& start, const PipelineOptions& options,
+                            const std::vector<LandingCandidate>* candidates) {
   const std::optional<Eigen::Vector3d>& interest = options.mission.interest_point_m;
   RunPlan out;
-  out.site = PlanningSite(field, heights, options);
+  out.site = candidates ? SelectSite(*candidates, interest, field.cell_m()) : PlanningSite(field, heights, options);
   if (!out.site && !interest) return FailedPrecondition("no landing site and no interest point to plan towards");
   PlanRequest request;
   request.start = start.state;

@@ -46,6 +46,11 @@ Status PlanStartFromJson(const std::string& text, const std::string& source, Pla
 // the vehicle's radius from every point of the cell's box), the one SelectSite picks.
 std::optional<LandingSite> PlanningSite(const ConfidenceField& field, const HeightGrid& heights,
                                         const PipelineOptions& options);
+// Those confirmed candidates, most confident first, for any interest point: PlanningSite is
+// SelectSite over them. They depend on perception's options only (SamePerception), so a caller
+// re-planning on one run for many interest points or weights finds them once.
+std::vector<LandingCandidate> PlanningCandidates(const ConfidenceField& field, const HeightGrid& heights,
+                                                 const PipelineOptions& options);
 
 // Aims a plan (the closed loop's and PlanOnRun's one rule): with a site, at its cell's box — x and y
 // the cell, z its surface plus planning.touchdown_offset_m (and 2 cm) — with J2's target there (the
@@ -68,8 +73,10 @@ struct RunPlan {
   // The terminal box the plan was to end in (Eq. 6's s_f- and s_f+; AimRequest's), world, m.
   Eigen::Vector3d goal_lower_m = Eigen::Vector3d::Zero(), goal_upper_m = Eigen::Vector3d::Zero();
 };
+// `candidates` (may be null): PlanningCandidates(field, heights, options), found earlier.
 StatusOr<RunPlan> PlanOnRun(const ConfidenceField& field, const ConfidenceField* explore, const HeightGrid& heights,
-                            const PlanStart& start, const PipelineOptions& options);
+                            const PlanStart& start, const PipelineOptions& options,
+                            const std::vector<LandingCandidate>* candidates = nullptr);
 
 // What perch plan reads back from a run folder.
 struct RunForPlanning {

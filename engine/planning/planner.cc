@@ -1,5 +1,7 @@
 #include "engine/planning/planner.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,17 +27,28 @@ nlopt::algorithm AlgorithmOf(const std::string& name) {
   return nlopt::LD_LBFGS;
 }
 
-// NLopt's callback: counts evaluations and keeps the best point seen (an algorithm that stops on
-// a time or evaluation limit, or on round-off, still leaves the best one).
+// The CPU time this thread has used, ms: the time cap counts the planner's own work, not the
+// time a loaded machine keeps it waiting (a wall-clock cap made plans depend on the load).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+// NLopt's callback: counts evaluations, keeps the best point seen (an algorithm that stops on
+// a time or evaluation limit, or on round-off, still leaves the best one) and stops the search
+// once the thread's CPU time passes `cpu_deadline_ms`.
 struct Search {
   const PlanProblem* problem = nullptr;
   int evaluations = 0;
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> best_z;
+  double cpu_deadline_ms = std::numeric_limits<double>::infinity();
 };
 
 double NloptObjective(const std::vector<double>& z, std::vector<double>& grad, void* data) {
   Search& s = *static_cast<Search*>(data);
+  if (s.evaluations > 0 && ThreadCpuMs() > s.cpu_deadline_ms) throw nlopt::forced_stop();
   ++s.evaluations;
   const double f = s.problem->Evaluate(z.data(), grad.empty() ? nullptr : grad.data(), nullptr);
   if (f < s.best) s.best = f, s.best_z = z;
@@ -67,6 +80,7 @@ double Planner::HeldDuration(const FlatState& start, const Eigen::Vector3d& goal
 
 Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
   const auto started = std::chrono::steady_clock::now();
+  const double cpu_started_ms = ThreadCpuMs();
   Plan plan;
   plan.objective = options_.objective;
   plan.algorithm = options_.algorithm;
@@ -114,10 +128,10 @@ Plan Planner::MakePlan(const PlanRequest& request, const Plan* previous) const {
     opt.set_upper_bounds(upper);
     opt.set_min_objective(NloptObjective, &search);
     opt.set_maxeval(options_.max_evaluations);
-    // The time cap is the whole plan's, repairs included.
+    // The time cap is the whole plan's, repairs included; each attempt gets at least a tenth.
     if (options_.max_time_ms > 0) {
-      const double spent_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-      opt.set_maxtime(std::max(0.1 * options_.max_time_ms, options_.max_time_ms - spent_ms) / 1000.0);
+      const double spent_ms = ThreadCpuMs() - cpu_started_ms;
+      search.cpu_deadline_ms = ThreadCpuMs() + std::max(0.1 * options_.max_time_ms, options_.max_time_ms - spent_ms);
     }
     opt.set_ftol_rel(1e-8);
     double value = 0;

@@ -49,7 +49,7 @@ void PlanningOptions::VisitFields(OptionsVisitor& v) {
   v.Field("clearance_m", clearance_m, {"m", "Clearance above the scene along the path, beyond the vehicle's radius", 0, 20});
   v.Field("algorithm", algorithm, FieldSpec::OneOf("NLopt algorithm of a re-plan: lbfgs, mma, slsqp (gradient based) or bobyqa (derivative free)", {"lbfgs", "mma", "slsqp", "bobyqa"}));
   v.Field("max_evaluations", max_evaluations, {"", "Objective evaluations one re-plan may take", 1, 100000});
-  v.Field("max_time_ms", max_time_ms, {"ms", "Safety net on the time one re-plan may take, repairs included (0: none); the evaluations are the budget", 0, 60000});
+  v.Field("max_time_ms", max_time_ms, {"ms", "Safety net on the CPU time one re-plan may take, repairs included (0: none); the evaluations are the budget", 0, 60000});
 }
 
 bool PlanningOptions::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }

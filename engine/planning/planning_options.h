@@ -65,8 +65,9 @@ struct PlanningOptions {
   // Clearance kept above the scene along the path (beyond the vehicle's radius), m.
   double clearance_m = 0.3;
   // The optimiser (NLopt): its algorithm, and the work one re-plan may take — its evaluations (the
-  // budget: a plan is then the same whatever the machine's load) and, as a safety net, its time
-  // (repairs included; a plan the clock ends may differ from run to run).
+  // budget: a plan is then the same whatever the machine's load) and, as a safety net, the
+  // planning thread's CPU time (repairs included; not the wall clock, which a loaded machine
+  // stretches: a plan the cap ends differs only where the work itself ran long).
   std::string algorithm = "lbfgs";
   int max_evaluations = 80;
   double max_time_ms = 100.0;

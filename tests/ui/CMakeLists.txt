@@ -8,11 +8,14 @@ else()
   set(PERCH_GUI_TEST_WRAPPER "")
 endif()
 
-# perch_gui_test(NAME SOURCES ... [SERIAL_FILTER PATTERN]): one CTest test per GoogleTest case,
+# perch_gui_test(NAME SOURCES ... [SERIAL_FILTER PATTERN] [TIMEOUT S]): one CTest test per GoogleTest case,
 # each under its own Xvfb. Cases matching SERIAL_FILTER run with nothing else beside them (timing
 # measurements: a test sharing the 2 cores with another replay measures the neighbour).
 function(perch_gui_test name)
-  cmake_parse_arguments(ARG "" "SERIAL_FILTER" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SERIAL_FILTER;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 180)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
@@ -28,14 +31,14 @@ function(perch_gui_test name)
     gtest_discover_tests(${name}
       TEST_PREFIX "gui."
       TEST_FILTER "${ARG_SERIAL_FILTER}"
-      PROPERTIES LABELS "gui" TIMEOUT 180 RUN_SERIAL TRUE
+      PROPERTIES LABELS "gui" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL TRUE
       DISCOVERY_TIMEOUT 60
       DISCOVERY_MODE PRE_TEST)
   endif()
   gtest_discover_tests(${name}
     TEST_PREFIX "gui."
     TEST_FILTER "${filter}"
-    PROPERTIES LABELS "gui" TIMEOUT 180 RESOURCE_LOCK x_display
+    PROPERTIES LABELS "gui" TIMEOUT ${ARG_TIMEOUT} RESOURCE_LOCK x_display
     DISCOVERY_TIMEOUT 60
     DISCOVERY_MODE PRE_TEST)
 endfunction()
@@ -70,3 +73,11 @@ perch_gui_test(planning_window_test SOURCES planning_window_test.cc gui_test_mai
 target_compile_definitions(planning_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
   PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")
+
+# A closed-loop flight in the window (about a minute) beside perch table1 flying the same seed.
+perch_gui_test(flight_window_test SOURCES flight_window_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim Qt6::Test TIMEOUT 600)
+target_compile_definitions(flight_window_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_CLI_PATH="$<TARGET_FILE:perch>")
+add_dependencies(flight_window_test perch)

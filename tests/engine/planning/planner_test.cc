@@ -67,6 +67,19 @@ TEST_F(PlannerTest, EveryObjectiveMeetsTheConstraintsAndTheLimits) {
   }
 }
 
+// The time cap (the planning thread's CPU time) ends a search that would go on: a huge
+// evaluation budget stops at the cap, with the best plan seen.
+TEST_F(PlannerTest, TheTimeCapEndsASearchThatWouldGoOn) {
+  const PlanRequest request = SiteRequest();
+  PlanningOptions planning = planning_;
+  planning.max_evaluations = 1000000;
+  planning.max_time_ms = 30;
+  const Plan capped = MakePlan(planning, request);
+  EXPECT_GT(capped.evaluations, 1);
+  EXPECT_LT(capped.evaluations, planning.max_evaluations) << "the cap ended the search";
+  ExpectMeetsItsConstraints(capped, request);
+}
+
 TEST_F(PlannerTest, InformationTermsGainOverSmoothnessAlone) {
   const PlanRequest request = SiteRequest();
   PlanningOptions smooth = planning_, informed = planning_;
