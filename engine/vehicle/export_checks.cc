@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 
 namespace perch {
 namespace {
@@ -32,9 +33,11 @@ std::string Format(const char* format, ...) {
   return text;
 }
 
-// Records one failure of `check` (the first one's text is kept).
-void Fail(CheckResult* check, const std::string& text) {
+// Records one failure of `check` (the first one's text is kept), at trajectory time `t_s` when
+// it has one.
+void Fail(CheckResult* check, const std::string& text, double t_s = std::numeric_limits<double>::quiet_NaN()) {
   if (check->failures++ == 0) check->failure = text;
+  if (std::isfinite(t_s) && check->failed_at_s.size() < CheckResult::kMaxFailedTimes) check->failed_at_s.push_back(t_s);
 }
 
 // Sample times are given from the trajectory's start, as the exported files count them.
@@ -85,7 +88,8 @@ void CheckContinuity(const FlightPath& path, CheckResult* c) {
       Fail(c, Format("hand-over %zu -> %zu (t = %.2f s): position jumps %.3g m, velocity %.3g m/s, acceleration "
                      "%.3g m/s^2 (allowed %.0e m, %.0e m/s, %.2g m/s^2); the %s is not continuous: the vehicle "
                      "would be commanded a step. Export one plan instead, or --override continuity",
-                     i, i + 1, t - path.t_begin(), dp, dv, da, kJoinPositionM, kJoinVelocityMps, kJoinAccelerationMps2, what));
+                     i, i + 1, t - path.t_begin(), dp, dv, da, kJoinPositionM, kJoinVelocityMps, kJoinAccelerationMps2, what),
+           t);
     }
   }
 }
@@ -117,43 +121,43 @@ void CheckSamples(const std::vector<TrajectorySample>& samples, const ExportLimi
       Fail(c.speed, Format("%s: horizontal speed %.2f m/s > limit %.2f m/s (vehicle.max_horizontal_speed_mps, or the "
                            "vehicle's own speed at the start when higher); "
                            "plan with a longer duration, or --max-speed if the vehicle allows it",
-                           At(i, s.t - t_begin).c_str(), h, v.max_horizontal_speed_mps));
+                           At(i, s.t - t_begin).c_str(), h, v.max_horizontal_speed_mps), s.t);
     } else if (vz > v.max_vertical_speed_mps) {
       Fail(c.speed, Format("%s: vertical speed %.2f m/s > limit %.2f m/s (vehicle.max_vertical_speed_mps); "
                            "plan with a longer duration, or --max-vertical-speed if the vehicle allows it",
-                           At(i, s.t - t_begin).c_str(), vz, v.max_vertical_speed_mps));
+                           At(i, s.t - t_begin).c_str(), vz, v.max_vertical_speed_mps), s.t);
     }
     const double a = s.acceleration.head<3>().norm();
     if (a > v.max_acceleration_mps2) {
       Fail(c.acceleration, Format("%s: acceleration %.2f m/s^2 > limit %.2f m/s^2 (vehicle.max_acceleration_mps2); "
                                   "plan with a longer duration, or --max-acceleration", At(i, s.t - t_begin).c_str(), a,
-                                  v.max_acceleration_mps2));
+                                  v.max_acceleration_mps2), s.t);
     }
     const double j = s.jerk.head<3>().norm();
     if (j > v.max_jerk_mps3) {
       Fail(c.jerk, Format("%s: jerk %.2f m/s^3 > limit %.2f m/s^3 (vehicle.max_jerk_mps3); plan with a longer "
-                          "duration, or --max-jerk", At(i, s.t - t_begin).c_str(), j, v.max_jerk_mps3));
+                          "duration, or --max-jerk", At(i, s.t - t_begin).c_str(), j, v.max_jerk_mps3), s.t);
     }
     const double yaw_rate = std::abs(s.velocity[kAxisYaw]) * 180 / M_PI;
     if (yaw_rate > v.max_yaw_rate_dps) {
       Fail(c.yaw_rate, Format("%s: yaw rate %.1f deg/s > limit %.1f deg/s (vehicle.max_yaw_rate_dps); plan with a "
-                              "longer duration, or --max-yaw-rate", At(i, s.t - t_begin).c_str(), yaw_rate, v.max_yaw_rate_dps));
+                              "longer duration, or --max-yaw-rate", At(i, s.t - t_begin).c_str(), yaw_rate, v.max_yaw_rate_dps), s.t);
     }
     const double z = s.position.z();
     if (z < b.min_altitude_m || z > b.max_altitude_m) {
       Fail(c.altitude, Format("%s: altitude %.2f m outside [%.2f, %.2f] m (export.min_altitude_m, max_altitude_m); "
                               "re-plan, or --min-altitude / --max-altitude", At(i, s.t - t_begin).c_str(), z, b.min_altitude_m,
-                              b.max_altitude_m));
+                              b.max_altitude_m), s.t);
     }
     const Eigen::Vector3d p = s.position.head<3>();
     if (b.geofence_min_m && b.geofence_max_m &&
         ((p.array() < b.geofence_min_m->array()).any() || (p.array() > b.geofence_max_m->array()).any())) {
       Fail(c.geofence, Format("%s: (%.2f, %.2f, %.2f) m is outside the geofence box (export.geofence_min_m, "
                               "geofence_max_m); re-plan inside it, or widen the box", At(i, s.t - t_begin).c_str(), p.x(), p.y(),
-                              p.z()));
+                              p.z()), s.t);
     } else if (!l.fence_polygon.empty() && !InsidePolygon(l.fence_polygon, p.head<2>())) {
       Fail(c.geofence, Format("%s: (%.2f, %.2f) m is outside the geofence polygon (--geofence); re-plan inside it, "
-                              "or widen the fence", At(i, s.t - t_begin).c_str(), p.x(), p.y()));
+                              "or widen the fence", At(i, s.t - t_begin).c_str(), p.x(), p.y()), s.t);
     }
   }
 }
@@ -164,7 +168,8 @@ void CheckFinalState(const FlightPath& path, CheckResult* c) {
   if (v > kRestSpeedMps || a > kRestAccelerationMps2) {
     Fail(c, Format("the last sample (t = %.2f s): velocity %.3g m/s, acceleration %.3g m/s^2 (at rest means below "
                    "%.0e m/s and %.0e m/s^2): the vehicle would not be at rest at touchdown; plan again with this "
-                   "build (its plans end at rest)", path.duration_s(), v, a, kRestSpeedMps, kRestAccelerationMps2));
+                   "build (its plans end at rest)", path.duration_s(), v, a, kRestSpeedMps, kRestAccelerationMps2),
+         path.t_end());
   }
 }
 
@@ -173,7 +178,8 @@ void CheckSite(const ExportSource& source, const ExportLimits& l, CheckResult* c
   if (!source.site) {
     Fail(c, Format("the touchdown (%.2f, %.2f, %.2f) m: its confidence is unknown (%s); export a perch replay "
                    "run, or --override site", end.x(), end.y(), end.z(),
-                   source.site_source.empty() ? "the run kept no field there" : source.site_source.c_str()));
+                   source.site_source.empty() ? "the run kept no field there" : source.site_source.c_str()),
+         source.path.t_end());
     return;
   }
   const FieldSample& f = *source.site;
@@ -181,7 +187,8 @@ void CheckSite(const ExportSource& source, const ExportLimits& l, CheckResult* c
     Fail(c, Format("the touchdown (%.2f, %.2f, %.2f) m: field confidence %.3f with support %.1f, below the site "
                    "threshold %.2f with %.1f (field.site_min_confidence, site_min_support; %s); plan to a confident "
                    "site, or --override site", end.x(), end.y(), end.z(), f.mean, f.support, l.site_min_confidence,
-                   l.site_min_support, source.site_source.c_str()));
+                   l.site_min_support, source.site_source.c_str()),
+         source.path.t_end());
   }
 }
 
@@ -196,7 +203,8 @@ void CheckStart(const ExportSource& source, const ExportLimits& l, CheckResult* 
                    "state at session time %.2f s in %s (allowed %.2f m, %.2f m/s, %.0e s: export.start_tolerance_m, "
                    "start_speed_tolerance_mps); plan again from where the vehicle is (perch plan RUN)",
                    source.path.t_begin(), dp, dv, source.start_t, source.start_source.c_str(),
-                   l.bounds.start_tolerance_m, l.bounds.start_speed_tolerance_mps, kStartTimeS));
+                   l.bounds.start_tolerance_m, l.bounds.start_speed_tolerance_mps, kStartTimeS),
+         source.path.t_begin());
   }
 }
 

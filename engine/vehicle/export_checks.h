@@ -39,6 +39,11 @@ struct CheckResult {
   bool overridden = false;
   int failures = 0;     // samples (or items) that broke it
   std::string failure;  // the first: "sample 412 (t = 8.24 s): horizontal speed 2.41 m/s > ..."
+  // Where on the path it broke, trajectory time, s (the GUI marks them on the trajectory): the
+  // failing samples of the sampled checks, the hand-overs of continuity, the end for final_state
+  // and site, the start for start; at most kMaxFailedTimes.
+  std::vector<double> failed_at_s;
+  static constexpr std::size_t kMaxFailedTimes = 5000;
 };
 
 struct ExportReview {

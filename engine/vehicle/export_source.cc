@@ -173,4 +173,30 @@ StatusOr<ExportSource> LoadExportSource(const std::string& input) {
   return out;
 }
 
+ExportSource ExportSourceOfPlan(const PolynomialTrajectory& trajectory, const std::string& objective,
+                                const PipelineOptions& options, const PlanStart& start, const ConfidenceField* field,
+                                const std::string& input) {
+  ExportSource out;
+  out.input = input;
+  out.trajectory_file = input;
+  out.kind = "plan";
+  out.objective = objective;
+  out.path.segments = {trajectory};
+  out.path.until_s = {trajectory.tf()};
+  out.options = options;
+  out.start = start.state;
+  out.start_t = start.t0;
+  out.start_source = input + " (where the plan starts)";
+  out.geodetic_origin = start.rig.geodetic_origin;
+  if (field) {
+    Eigen::Vector3d end = trajectory.Evaluate(trajectory.tf(), 0).head<3>();
+    end.z() -= options.planning.touchdown_offset_m;
+    out.site = field->AtPoint(end);
+    out.site_source = input + " (the run's field)";
+  } else {
+    out.site_source = "the run kept no field";
+  }
+  return out;
+}
+
 }  // namespace perch

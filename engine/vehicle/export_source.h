@@ -16,6 +16,7 @@
 #include "engine/core/status.h"
 #include "engine/field/confidence_field.h"
 #include "engine/pipeline/pipeline_options.h"
+#include "engine/pipeline/run_planning.h"
 #include "engine/planning/trajectory.h"
 #include "engine/session/session.h"
 #include "engine/vehicle/flight_path.h"
@@ -44,5 +45,13 @@ struct ExportSource {
 };
 
 StatusOr<ExportSource> LoadExportSource(const std::string& input);
+
+// The export of a plan held in memory (the GUI's): its trajectory as the one segment, flown to
+// its end; the options it was planned with; `start` (where it begins, and the session's camera
+// and geodetic origin); the field's sample at the touchdown (none without a field). `input`
+// names it in the messages.
+ExportSource ExportSourceOfPlan(const PolynomialTrajectory& trajectory, const std::string& objective,
+                                const PipelineOptions& options, const PlanStart& start, const ConfidenceField* field,
+                                const std::string& input);
 
 }  // namespace perch

@@ -85,6 +85,22 @@ TEST(ExportChecksTest, EachVehicleLimitIsCheckedAlongTheSampledPath) {
   }
 }
 
+// Each failing sample's time is kept (the GUI marks them on the trajectory): exactly the samples
+// beyond the limit.
+TEST(ExportChecksTest, TheFailingSamplesAreWhereThePathBreaksTheLimit) {
+  const ExportSource s = testing::LandingSource();
+  ExportLimits limits = ExportLimitsFor(s.options);
+  limits.vehicle.max_horizontal_speed_mps = 1.5;
+  const ExportReview r = ReviewExport(s, limits, {});
+  const CheckResult& speed = Check(r, "speed");
+  ASSERT_EQ(static_cast<int>(speed.failed_at_s.size()), speed.failures);
+  std::size_t beyond = 0;
+  for (const TrajectorySample& sample : s.path.Sample(r.dt_s)) beyond += sample.velocity.head<2>().norm() > 1.5;
+  EXPECT_EQ(speed.failed_at_s.size(), beyond);
+  for (double t : speed.failed_at_s) EXPECT_GT(s.path.SampleAt(t).velocity.head<2>().norm(), 1.5) << t;
+  EXPECT_TRUE(Check(r, "jerk").failed_at_s.empty());
+}
+
 TEST(ExportChecksTest, ASpeedTheVehicleAlreadyHasIsItsLimitAtTheStart) {
   ExportSource s = testing::LandingSource();
   ExportLimits limits = ExportLimitsFor(s.options);

@@ -12,6 +12,7 @@
 #include "engine/pipeline/run_planning.h"
 #include "engine/planning/plan_json.h"
 #include "engine/vehicle/export_source.h"
+#include "engine/vehicle/exporter.h"
 #include "tests/engine/vehicle/vehicle_fixture.h"
 #include "tests/support/temp_dir.h"
 
@@ -66,6 +67,32 @@ TEST_F(ExportSourceTest, AReplayRunGivesItsStartOriginAndTheFieldAtTheTouchdown)
   EXPECT_NEAR(s->site->mean, 0.9, 1e-9);
   EXPECT_GT(s->site->support, 20);
   EXPECT_THAT(s->site_source, HasSubstr("field.bin"));
+}
+
+// A plan held in memory (the GUI's) exports as the same plan read from its run folder would.
+TEST_F(ExportSourceTest, APlanInMemoryIsTheSameSourceAsItsRunFolder) {
+  StatusOr<ExportSource> from_disk = LoadExportSource(MakeRun());
+  ASSERT_TRUE(from_disk.ok()) << from_disk.status().message();
+  PlanStart start;
+  ASSERT_TRUE(PlanStartFromJson(testing::ReadAll(dir_.File("run/plan_start.json")), "plan_start.json", &start).ok());
+  StatusOr<ConfidenceField> field = ConfidenceField::Deserialise(testing::ReadAll(dir_.File("run/field.bin")), "field.bin");
+  ASSERT_TRUE(field.ok());
+  const ExportSource in_memory =
+      ExportSourceOfPlan(from_disk->path.segments[0], "J1", from_disk->options, start, &*field, "the plan shown");
+  EXPECT_EQ(in_memory.kind, "plan");
+  EXPECT_EQ(in_memory.path.until_s, from_disk->path.until_s);
+  EXPECT_EQ(in_memory.start_t, from_disk->start_t);
+  EXPECT_EQ(in_memory.start.value, from_disk->start.value);
+  ASSERT_TRUE(in_memory.site && in_memory.geodetic_origin);
+  EXPECT_EQ(in_memory.site->mean, from_disk->site->mean);
+  EXPECT_EQ(in_memory.geodetic_origin->latitude_deg, from_disk->geodetic_origin->latitude_deg);
+  StatusOr<PreparedExport> a = PrepareExport(in_memory, ExportRequest{}), b = PrepareExport(*from_disk, ExportRequest{});
+  ASSERT_TRUE(a.ok() && b.ok()) << (a.ok() ? b.status().message() : a.status().message());
+  EXPECT_EQ(a->review.Reason(), b->review.Reason());
+  // Without a field the touchdown's confidence is unknown: the site check says so.
+  const ExportSource no_field = ExportSourceOfPlan(from_disk->path.segments[0], "J1", from_disk->options, start, nullptr, "x");
+  EXPECT_FALSE(no_field.site.has_value());
+  EXPECT_FALSE(PrepareExport(no_field, ExportRequest{}).ok());
 }
 
 TEST_F(ExportSourceTest, APlanFileReadsItsRunAndRefusesOneItCannotFind) {
