@@ -15,7 +15,8 @@ add_library(perch_ui STATIC
   layers/cloud_layer.cc layers/voxel_layer.cc layers/field_layer.cc layers/candidates_layer.cc
   layers/site_layer.cc layers/interest_layer.cc layers/camera_layer.cc layers/path_layer.cc
   layers/grid_layer.cc layers/trajectory_layer.cc layers/footprints_layer.cc layers/terminal_box_layer.cc
-  layers/neighbourhoods_layer.cc
+  layers/neighbourhoods_layer.cc layers/violations_layer.cc
+  export_dialog.cc export_dialog.h vehicle_link.cc vehicle_link.h
   plan_preview.cc plan_preview.h planning_worker.cc planning_worker.h planning_controller.cc planning_controller.h
   planning_edit.cc planning_edit.h objective_panel.cc objective_panel.h information_chart.cc information_chart.h
   frame_record.cc frame_record.h
@@ -30,7 +31,7 @@ add_library(perch_ui STATIC
   perch.qrc)
 target_include_directories(perch_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(perch_ui
-  PUBLIC perch::pipeline perch::session perch::sim Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC perch::pipeline perch::session perch::sim perch::vehicle Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE Qt6::OpenGL Qt6::Svg ${VTK_LIBRARIES})
 perch_set_warnings(perch_ui)
 # VTK's module system needs to see every target that includes VTK headers.

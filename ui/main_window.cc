@@ -33,6 +33,7 @@
 #include "engine/core/version.h"
 #include "engine/pipeline/pipeline_observer.h"
 #include "engine/pipeline/run_result.h"
+#include "ui/export_dialog.h"
 #include "ui/flight_dialog.h"
 #include "ui/image_dock.h"
 #include "ui/image_view.h"
@@ -382,6 +383,30 @@ void MainWindow::SaveChartDialog() {
 }
 
 void MainWindow::StartSessionJob(const SessionJob& job) { replay_->StartJob(job); }
+
+ExportDialog* MainWindow::OpenExportDialog(QString* error) {
+  const std::shared_ptr<const PlanPreview>& plan = planning_->shown();
+  const std::shared_ptr<const RunOutcome>& run = replay_->last_result();
+  if (!plan || !plan->ok || !run || !run->plan_start) {
+    if (error) *error = tr("No landing plan to export: replay the session or fly it first.");
+    return nullptr;
+  }
+  PipelineOptions options = parameters_panel_->applied();
+  options.planning = plan->planning;
+  options.vehicle = plan->vehicle;
+  const ExportSource source =
+      ExportSourceOfPlan(plan->plan.trajectory, plan->plan.objective, options, *run->plan_start, run->field.get(),
+                         tr("the plan shown (%1 of %2)").arg(planning_->history().empty() ? 1 : static_cast<int>(std::find(
+                             planning_->history().begin(), planning_->history().end(), plan) - planning_->history().begin()) + 1)
+                             .arg(std::max<std::size_t>(1, planning_->history().size())).toStdString());
+  auto* dialog = new ExportDialog(source, this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &ExportDialog::ViolationsChanged, scene_view_, &VtkView::ShowViolations);
+  scene_view_->ShowViolations({});
+  dialog->Review();  // marks its failures, now that the view listens
+  dialog->show();
+  return dialog;
+}
 
 void MainWindow::FlyDialog() {
   const QString parent_dir = session_folder_.isEmpty() ? QDir::homePath() : QFileInfo(session_folder_).absolutePath();

@@ -39,6 +39,7 @@ struct FieldSnapshot;
 
 namespace perch::ui {
 
+class ExportDialog;
 class ImageDock;
 class ImageView;
 class LogPanel;
@@ -106,6 +107,9 @@ class MainWindow : public QMainWindow {
   // The 3D view rendered at `size_px` into the PNG `path` (written whole or not at all); false
   // with `error` saying why.
   bool SaveSceneImage(const QString& path, const QSize& size_px, QString* error);
+  // The export dialog on the plan shown (File > Export Plan…), open beside the window; null, with
+  // `error`, without a plan.
+  ExportDialog* OpenExportDialog(QString* error);
   // Flies the job's closed loop on the worker (Flight > Fly…): the views follow the flight as it
   // is flown; at its end the recorded session is open, its plans in the history and the chart,
   // and FlightFinished follows.

@@ -36,6 +36,10 @@ void MainWindow::BuildMenus() {
   file->addSeparator();
   file->addAction(tr("Save &Workspace"), this, &MainWindow::SaveWorkspaceNow)->setShortcut(QKeySequence::Save);
   file->addAction(tr("Save R&un…"), this, &MainWindow::SaveRunDialog)->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  file->addAction(tr("E&xport Plan…"), this, [this] {
+    QString error;
+    if (!OpenExportDialog(&error)) QMessageBox::information(this, tr("Export"), error);
+  })->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E));
   file->addAction(tr("Save 3D &View as PNG…"), this, &MainWindow::SaveSceneImageDialog)
       ->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
   file->addAction(tr("Save &Fig. 5 Chart…"), this, &MainWindow::SaveChartDialog);

@@ -107,8 +107,9 @@ class SceneLayer {
   virtual void OnFlightPath(const std::vector<std::array<double, 3>>& camera_centres_m) {}
   // The run's vehicle (its size: the site's footprint).
   virtual void OnVehicle(const VehicleOptions& vehicle) {}
-  // The landing plan shown (null: none).
+  // The landing plan shown (null: none), and where it fails the export's checks (world, m).
   virtual void OnPlan(const std::shared_ptr<const PlanPreview>& plan) {}
+  virtual void OnViolations(const std::vector<Eigen::Vector3d>& points_m) {}
 
   // What FitAll frames (false: nothing, or not part of the scene's extent, as the grid).
   virtual bool Bounds(double bounds[6]) const { return false; }

@@ -193,6 +193,12 @@ void VtkView::ShowPlan(std::shared_ptr<const PlanPreview> plan) {
   RequestRender();
 }
 
+void VtkView::ShowViolations(const std::vector<Eigen::Vector3d>& points_m) {
+  for (const auto& layer : impl_->layers) layer->OnViolations(points_m);
+  ApplyVisibility();
+  RequestRender();
+}
+
 void VtkView::ShowField(std::shared_ptr<const FieldSnapshot> field) {
   if (!field) return;
   for (const auto& layer : impl_->layers) layer->OnField(field);

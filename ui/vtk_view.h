@@ -86,6 +86,8 @@ class VtkView : public QWidget {
   void ShowInterestPoint(const std::optional<Eigen::Vector3d>& point_m);
   // The landing plan and what is drawn with it (null: none).
   void ShowPlan(std::shared_ptr<const PlanPreview> plan);
+  // Where the plan fails the export's checks (the export dialog's), marked on it; empty: none.
+  void ShowViolations(const std::vector<Eigen::Vector3d>& points_m);
   // The current frame's camera as a frustum (`focal_px`, `width` x `height` of its image).
   void ShowCamera(const Pose& world_from_camera, double focal_px, int width, int height);
   // The run's vehicle (the site is drawn as its footprint), and the one shown.

@@ -16,6 +16,7 @@
 
 #include "engine/vehicle/mission_files.h"
 #include "tests/app/box_run.h"
+#include "tests/support/node_vehicle.h"
 
 namespace perch {
 namespace {
@@ -23,40 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing::Perch;
+using testing::Vehicle;
 using Json = nlohmann::json;
-
-// The vehicle, started with `flags`; its port is the first line it prints. Recorded() waits for it
-// to fall idle and exit, then reads what it received.
-class Vehicle {
- public:
-  Vehicle(const testing::TempDir& dir, const std::string& flags) : record_(dir.File("vehicle.json")) {
-    if (!fs::exists(std::string(PERCH_PEER_NODE_MODULES) + "/node-mavlink")) {
-      ADD_FAILURE() << "node-mavlink is not installed in " << PERCH_PEER_NODE_MODULES
-                    << ": run bash packaging/install-test-peers.sh BUILD_DIR (the Quick start's test command does)";
-      return;
-    }
-    const std::string command = "NODE_PATH=" + std::string(PERCH_PEER_NODE_MODULES) + " node " + PERCH_PEER_VEHICLE_JS +
-                                " --record " + record_ + " --idle-ms 1200 " + flags;
-    pipe_ = ::popen(command.c_str(), "r");
-    char line[64] = {0};
-    if (pipe_ && std::fgets(line, sizeof line, pipe_)) port_ = std::atoi(line);
-    if (port_ <= 0) ADD_FAILURE() << "the vehicle did not start: " << command;
-  }
-  ~Vehicle() {
-    if (pipe_) ::pclose(pipe_);
-  }
-  std::string Address() const { return "127.0.0.1:" + std::to_string(port_); }
-  Json Recorded() {
-    if (pipe_) ::pclose(pipe_);
-    pipe_ = nullptr;
-    return fs::exists(record_) ? Json::parse(testing::ReadAll(record_)) : Json();
-  }
-
- private:
-  std::string record_;
-  FILE* pipe_ = nullptr;
-  int port_ = 0;
-};
 
 class VehicleLinkTest : public ::testing::Test {
  protected:

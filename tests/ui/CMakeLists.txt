@@ -81,3 +81,12 @@ target_compile_definitions(flight_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
   PERCH_CLI_PATH="$<TARGET_FILE:perch>")
 add_dependencies(flight_window_test perch)
+
+# The export dialog, and its upload to the Node.js MAVLink test vehicle (tests/peers).
+perch_gui_test(export_window_test SOURCES export_window_test.cc gui_test_main.cc
+  LIBS perch_ui perch::sim perch::vehicle Qt6::Test nlohmann_json::nlohmann_json)
+target_compile_definitions(export_window_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions"
+  PERCH_PEER_VEHICLE_JS="${PROJECT_SOURCE_DIR}/tests/peers/mavlink-vehicle/vehicle.js"
+  PERCH_PEER_NODE_MODULES="${CMAKE_BINARY_DIR}/peers/mavlink-vehicle/node_modules")

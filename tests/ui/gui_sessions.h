@@ -26,11 +26,12 @@ inline const std::string& BuildingSession() {
     for (const char* workspace : {".perch-workspace.json", ".perch-workspace.autosave.json"}) {
       fs::remove(target.string() + workspace);
     }
-    // Reused when an earlier run of this build's schema made it (an older one lacks the vehicle).
+    // Reused when an earlier run of this build's schema made it (an older one lacks the vehicle)
+    // with the scenario's geodetic origin (older still: the export's missions need it).
     ValidationReport cached;
     const std::optional<Session> existing =
         fs::exists(target / "session.json") ? LoadSession(target.string(), &cached) : std::nullopt;
-    if (existing && existing->schema_version == kSessionSchemaVersion) return target.string();
+    if (existing && existing->schema_version == kSessionSchemaVersion && existing->geodetic_origin) return target.string();
     std::string path;
     EXPECT_TRUE(sim::FindScenarioFile("building", {PERCH_SCENARIO_DIR}, &path).ok());
     sim::Scenario scenario;

@@ -4,7 +4,7 @@
 
 #define PERCH_SCENE_LAYERS(X) \
   X(Cloud) X(Voxel) X(Field) X(Candidates) X(Site) X(Interest) X(Camera) X(Path) X(Trajectory) X(Footprints) \
-  X(TerminalBox) X(Neighbourhoods) X(Grid)
+  X(TerminalBox) X(Neighbourhoods) X(Violations) X(Grid)
 
 namespace perch::ui {
 

@@ -25,7 +25,7 @@ namespace perch::ui {
 namespace {
 
 constexpr double kSampleS = 0.05;
-constexpr int kTitlePt = 12, kLabelPt = 11, kBarWidthPx = 70, kBarHeightPx = 260;
+constexpr int kTitlePt = 12, kLabelPt = 11, kBarWidthPx = 60, kBarHeightPx = 200;
 
 // Blue (at rest) through green and yellow to red (at the limit): apart from the field's viridis.
 vtkSmartPointer<vtkLookupTable> SpeedTable(double limit) {

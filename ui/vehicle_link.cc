@@ -1,0 +1,93 @@
+#include "ui/vehicle_link.h"
+
+#include <chrono>
+
+#include "engine/vehicle/mavlink_link.h"
+#include "engine/vehicle/setpoint_stream.h"
+
+namespace perch::ui {
+
+VehicleLink::VehicleLink(QObject* parent) : QObject(parent) {}
+
+VehicleLink::~VehicleLink() {
+  cancel_.Cancel();
+  Join();
+}
+
+void VehicleLink::Join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+bool VehicleLink::Begin(QString* error) {
+  if (busy_) {
+    if (error) *error = tr("a send to the vehicle is under way");
+    return false;
+  }
+  Join();  // the previous one has ended: its thread is done
+  cancel_ = CancelToken();
+  busy_ = true;
+  return true;
+}
+
+void VehicleLink::Cancel() { cancel_.Cancel(); }
+
+bool VehicleLink::Upload(const QString& address, const Mission& mission, const mavlink::UploadOptions& options,
+                         QString* error) {
+  if (!Begin(error)) return false;
+  thread_ = std::thread([this, address = address.toStdString(), mission, options, cancel = cancel_] {
+    StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = mavlink::UdpTransport::Open(address);
+    if (!link.ok()) {
+      busy_ = false;
+      emit Finished(false, QString::fromStdString(link.status().message()));
+      return;
+    }
+    mavlink::GroundStation gcs(link->get());
+    StatusOr<mavlink::UploadResult> r = mavlink::UploadMission(
+        &gcs, mission, options, [this](const mavlink::UploadProgress& p) { emit UploadProgress(p.sent, p.total, p.retries); },
+        &cancel);
+    busy_ = false;
+    if (!r.ok()) {
+      emit Finished(false, QString::fromStdString(address + ": " + r.status().message()));
+      return;
+    }
+    emit Finished(true, tr("uploaded: %1 items accepted by system %2 component %3, %4 resends")
+                            .arg(r->items).arg(r->vehicle.system).arg(r->vehicle.component).arg(r->retries));
+  });
+  return true;
+}
+
+bool VehicleLink::Stream(const QString& address, const FlightPath& path, const ExportOptions& options, double rate_hz,
+                         int heartbeat_timeout_ms, QString* error) {
+  if (!Begin(error)) return false;
+  thread_ = std::thread([this, address = address.toStdString(), path, options, rate_hz, heartbeat_timeout_ms,
+                         cancel = cancel_] {
+    StatusOr<std::unique_ptr<mavlink::UdpTransport>> link = mavlink::UdpTransport::Open(address);
+    if (!link.ok()) {
+      busy_ = false;
+      emit Finished(false, QString::fromStdString(link.status().message()));
+      return;
+    }
+    mavlink::GroundStation gcs(link->get());
+    std::chrono::steady_clock::time_point first;
+    StatusOr<mavlink::StreamResult> r = mavlink::StreamSetpoints(
+        &gcs, path, options, rate_hz, heartbeat_timeout_ms,
+        [this, &first](int sent, int total) {
+          const auto now = std::chrono::steady_clock::now();
+          if (sent == 1) first = now;
+          const double seconds = std::chrono::duration<double>(now - first).count();
+          emit StreamProgress(sent, total, sent > 1 && seconds > 0 ? (sent - 1) / seconds : 0.0);
+        },
+        &cancel);
+    busy_ = false;
+    if (!r.ok()) {
+      emit Finished(false, QString::fromStdString(address + ": " + r.status().message()));
+      return;
+    }
+    emit Finished(true, tr("streamed: %1 setpoints in %2 s (%3 Hz) to system %4 component %5")
+                            .arg(r->sent).arg(r->seconds, 0, 'f', 2).arg(r->rate_hz, 0, 'f', 2)
+                            .arg(r->vehicle.system).arg(r->vehicle.component));
+  });
+  return true;
+}
+
+}  // namespace perch::ui
