@@ -8,6 +8,7 @@
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QSignalSpy>
@@ -147,6 +148,27 @@ TEST_F(ExportWindowTest, SendToVehicleUploadsTheMissionToTheTestVehicle) {
     EXPECT_EQ(got["mission"][i]["y"].get<long long>(), std::llround(planned->items[i].longitude_deg * 1e7)) << i;
   }
   EXPECT_EQ(got["uploads_started"], 1);
+}
+
+TEST_F(ExportWindowTest, StreamSetpointsSendsThePathAtTheLiveRateShown) {
+  ASSERT_TRUE(dialog_->export_allowed()) << dialog_->review().Reason();
+  testing::Vehicle vehicle(dir_, "");
+  dialog_->address_edit()->setText(QString::fromStdString(vehicle.Address()));
+  QSignalSpy done(dialog_, &ExportDialog::LinkFinished);
+  QSignalSpy progress(dialog_->link(), &VehicleLink::StreamProgress);
+  dialog_->StreamSetpoints();
+  const double duration_s = window_->planning()->shown()->plan.trajectory.duration_s();
+  ASSERT_TRUE(done.wait(static_cast<int>(1000 * duration_s) + 30000));
+  EXPECT_TRUE(done.front().front().toBool()) << done.front().at(1).toString().toStdString();
+  ASSERT_GT(progress.size(), 10);
+  // The live rate, as shown while it streamed, near the export's rate (20 Hz by default).
+  const double rate = progress.back().at(2).toDouble();
+  EXPECT_NEAR(rate, 20.0, 2.0);
+  auto* status = dialog_->findChild<QLabel*>("linkStatus");
+  ASSERT_NE(status, nullptr);
+  EXPECT_THAT(status->text().toStdString(), HasSubstr("streamed:"));
+  const nlohmann::json got = vehicle.Recorded();
+  EXPECT_EQ(static_cast<int>(got["setpoints"].size()), progress.back().at(1).toInt()) << "every setpoint arrived";
 }
 
 }  // namespace
