@@ -29,18 +29,40 @@
 
 namespace {
 
-// Waits until the 3D view shows everything at full detail (its cloud is drawn coarse for a
-// moment after each change), grabs the whole window and quits with 0 (1 when the file cannot be
-// written or the view never settles).
-void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path) {
+// Shows the run's plan `index` (-1: leaves the newest); false (and exits 2) when it has none such.
+bool ShowPlan(perch::ui::MainWindow* window, int index) {
+  if (index < 0) return true;
+  const int plans = static_cast<int>(window->planning()->history().size());
+  if (index >= plans) {
+    std::fprintf(stderr, "perch-gui: --plan %d: the run has plans 0 to %d\n", index, plans - 1);
+    QApplication::exit(2);
+    return false;
+  }
+  window->planning()->ShowHistory(index);
+  return true;
+}
+
+// Waits until the run's plans are in and the 3D view shows everything at full detail (its cloud
+// is drawn coarse for a moment after each change), with the run's plan `plan` shown (-1: the
+// newest), grabs the whole window and quits with 0 (1 when the file cannot be written or the
+// view never settles).
+void ScheduleScreenshot(perch::ui::MainWindow* window, const QString& path, int plan = -1) {
   constexpr int kTimeoutMs = 60000;  // software OpenGL on a loaded 2-core machine can be slow
   constexpr int kPollMs = 100;
   window->scene_view()->RequestRender();  // a render after whatever the window shows now
   auto* poll = new QTimer(window);
   auto waited = std::make_shared<QElapsedTimer>();
   waited->start();
-  QObject::connect(poll, &QTimer::timeout, window, [window, path, poll, waited] {
-    if (!window->scene_view()->at_full_detail() || window->planning()->busy()) {
+  auto plan_shown = std::make_shared<bool>(plan < 0);
+  QObject::connect(poll, &QTimer::timeout, window, [window, path, poll, waited, plan, plan_shown] {
+    if (!*plan_shown && !window->planning()->busy()) {  // the run's plans are in: show the one asked for
+      poll->stop();
+      if (!ShowPlan(window, plan)) return;
+      *plan_shown = true;
+      poll->start();
+      return;
+    }
+    if (!*plan_shown || !window->scene_view()->at_full_detail() || window->planning()->busy()) {
       if (waited->elapsed() < kTimeoutMs) return;
       std::fprintf(stderr, "perch-gui: the 3D view did not render within %d s\n", kTimeoutMs / 1000);
       QApplication::exit(1);
@@ -134,6 +156,8 @@ int main(int argc, char** argv) {
   parser.addOption(perception_option);
   QCommandLineOption out_option("out", "With --fly: the folder the flight is recorded into (default: a temporary one).", "DIR");
   parser.addOption(out_option);
+  QCommandLineOption plan_option("plan", "With --fly or --replay and --screenshot: show the run's plan N (0 = its first) in the picture.", "N");
+  parser.addOption(plan_option);
   QCommandLineOption bench_option(
       "bench-replan", "With --replay: after it, N weight changes; print how long each took to reach the screen, exit.", "N");
   parser.addOption(bench_option);
@@ -202,16 +226,25 @@ int main(int argc, char** argv) {
     frame = n;
   }
   window.show();
+  int plan = -1;  // -1: the newest
+  if (parser.isSet(plan_option)) {
+    bool number = false;
+    plan = parser.value(plan_option).toInt(&number);
+    if (!number || plan < 0) {
+      std::fprintf(stderr, "perch-gui: --plan %s: expected a plan number >= 0\n", qPrintable(parser.value(plan_option)));
+      return 2;
+    }
+  }
   if (flight) {
     const QString path = screenshot ? parser.value(screenshot_option) : QString();
-    QObject::connect(&window, &perch::ui::MainWindow::FlightFinished, &window, [&window, path](bool ok, const QString& message) {
+    QObject::connect(&window, &perch::ui::MainWindow::FlightFinished, &window, [&window, path, plan](bool ok, const QString& message) {
       if (path.isEmpty()) return;
       if (!ok) {
         std::fprintf(stderr, "perch-gui: the flight failed: %s\n", qPrintable(message));
         QApplication::exit(1);
         return;
       }
-      ScheduleScreenshot(&window, path);
+      ScheduleScreenshot(&window, path, plan);
     });
     window.StartFlight(*flight);
     return app.exec();
@@ -219,7 +252,7 @@ int main(int argc, char** argv) {
   if (frame >= 0 && !parser.isSet(replay_option)) window.timeline()->SetCurrentFrame(frame);
   if (parser.isSet(replay_option)) {
     const QString path = screenshot ? parser.value(screenshot_option) : QString();
-    QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path, frame, bench_edits](bool ok) {
+    QObject::connect(&window, &perch::ui::MainWindow::ReplayFinished, &window, [&window, path, frame, bench_edits, plan](bool ok) {
       if (ok && frame >= 0) window.timeline()->SetCurrentFrame(frame);
       if (bench_edits > 0) {
         if (!ok) QApplication::exit(1);
@@ -233,7 +266,7 @@ int main(int argc, char** argv) {
         QApplication::exit(1);
         return;
       }
-      ScheduleScreenshot(&window, path);
+      ScheduleScreenshot(&window, path, plan);
     });
     window.StartReplay();
   } else if (screenshot) {

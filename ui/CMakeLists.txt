@@ -3,7 +3,7 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
 add_library(perch_ui STATIC
-  main_window.cc main_window_menus.cc main_window.h
+  main_window.cc main_window_menus.cc main_window_planning.cc main_window.h
   replay_controller.cc replay_controller.h
   workspace_controller.cc workspace_controller.h
   session_dialogs.cc session_dialogs.h flight_dialog.cc flight_dialog.h

@@ -64,4 +64,9 @@ void ImageDock::DescribeFrame(int index, const FrameRecord* record, bool earlier
   }
 }
 
+void ImageDock::DescribeFlightFrame(int index, double t_s) {
+  inspector_->setText(tr("Frame %1 of the flight, t = %2 s: the camera's view (replay the flown session for its "
+                         "landing maps)").arg(index).arg(t_s, 0, 'f', 2));
+}
+
 }  // namespace perch::ui

@@ -24,6 +24,9 @@ class ImageDock : public QWidget {
   // The inspector's line for frame `index` (its record null when not processed yet);
   // `earlier_options`: processed before the options now applied.
   void DescribeFrame(int index, const FrameRecord* record, bool earlier_options);
+  // The inspector's line for frame `index` of a flight (flown now, or the session one recorded):
+  // its time; its landing maps are a replay's to make.
+  void DescribeFlightFrame(int index, double t_s);
 
  private:
   ImageView* view_ = nullptr;

@@ -57,7 +57,8 @@ void InformationChart::Draw(QPainter* p, const QRect& rect) const {
   p->fillRect(rect, pal.color(QPalette::Base));
   const QFontMetrics fm(p->font());
   const int line = fm.height();
-  const QRect plot = rect.adjusted(fm.horizontalAdvance("100 %") + line, line * 2, -line / 2, -line * 2);
+  // Rows from the bottom: the legend, the axis's name, the iteration numbers.
+  const QRect plot = rect.adjusted(fm.horizontalAdvance("100 %") + line, line * 2, -line / 2, -line * 3 - line / 2);
   p->setPen(pal.color(QPalette::Text));
   p->drawText(QRect(rect.left(), rect.top(), rect.width(), line * 2), Qt::AlignCenter,
               tr("Information terms per planning iteration (Fig. 5)"));
@@ -95,12 +96,10 @@ void InformationChart::Draw(QPainter* p, const QRect& rect) const {
                   QString::number(it.iteration));
     }
   }
-  // The legend under the axis label.
+  p->setPen(pal.color(QPalette::Text));
+  p->drawText(QRect(plot.left(), plot.bottom() + line + 2, plot.width(), line), Qt::AlignHCenter, tr("planning iteration"));
   const int y = rect.bottom() - line;
   int x = plot.left();
-  p->setPen(pal.color(QPalette::Text));
-  const QString along = tr("iteration");
-  p->drawText(QRect(plot.right() - fm.horizontalAdvance(along), y, fm.horizontalAdvance(along), line), Qt::AlignRight, along);
   for (const auto& [colour, label] : {std::pair{kExploitation, tr("J2 exploitation")}, std::pair{kExploration, tr("J3 exploration")}}) {
     p->fillRect(QRect(x, y + line / 4, line / 2 + 2, line / 2 + 2), colour);
     x += line;

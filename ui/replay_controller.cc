@@ -60,6 +60,7 @@ void ReplayController::SetSession(const Session* session, const QString& folder)
   ClearPending();
   session_ = session;
   folder_ = folder;
+  flown_session_ = false;
   cache_.Clear();
   processed_ = 0;
   current_options_from_ = 0;
@@ -151,6 +152,7 @@ void ReplayController::StartFlight(FlightJob job) {
 void ReplayController::AdoptSession(const Session* session, const QString& folder) {
   session_ = session;
   folder_ = folder;
+  flown_session_ = true;
   flight_frames_.clear();  // the images are the session's now
 }
 
@@ -172,7 +174,10 @@ void ReplayController::OnFlightFinished(std::shared_ptr<const FlightRun> run) {
 }
 
 void ReplayController::ShowFlightFrames() {
-  const bool following = timeline_->current_frame() >= processed_ - 1 && !timeline_->playing();
+  // Following the flight as a replay follows its run (OnFrameProcessed): a frame still waiting to
+  // be shown counts as being at the frontier.
+  const bool following =
+      display_target_ >= 0 || (timeline_->current_frame() >= processed_ - 1 && !timeline_->playing());
   std::vector<double> times;
   for (; !pending_flight_frames_.empty(); pending_flight_frames_.pop_front()) {
     const std::shared_ptr<const FlightFrame>& f = pending_flight_frames_.front();
@@ -358,7 +363,7 @@ void ReplayController::ShowFrame(int index) {
     image_->view()->ShowFrame(f.image, nullptr);
     pending_camera_ = PendingCamera{f.world_from_camera, f.focal_px, f.width, f.height};
     ScheduleViewUpdate();
-    image_->DescribeFrame(index, nullptr, false);
+    image_->DescribeFlightFrame(index, f.t_s);
     return;
   }
   if (!session_ || index < 0 || index >= static_cast<int>(session_->frames.size())) return;
@@ -379,7 +384,11 @@ void ReplayController::ShowFrame(int index) {
   }
   image_->view()->ShowFrame(grey, record);
   ScheduleViewUpdate();  // the frustum on the next tick: the two views then repaint apart
-  image_->DescribeFrame(index, record.get(), index < current_options_from_);
+  if (flown_session_ && !record) {
+    image_->DescribeFlightFrame(index, session_->frames[index].timestamp_s);
+  } else {
+    image_->DescribeFrame(index, record.get(), index < current_options_from_);
+  }
 }
 
 }  // namespace perch::ui

@@ -118,6 +118,7 @@ class ReplayController : public QObject {
   std::deque<std::shared_ptr<const FlightFrame>> pending_flight_frames_;
   std::vector<std::array<double, 3>> flown_centres_;
   std::shared_ptr<const FlightRun> pending_flight_;
+  bool flown_session_ = false;  // the session is a flight's (AdoptSession), not replayed yet
   FrameCache cache_;
   int processed_ = 0;
   int current_options_from_ = 0;  // the frames before it were processed with earlier options

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -125,6 +126,32 @@ TEST(GuiSmokeTest, ReplayOfAnInvalidSessionFailsWithTheValidatorsMessage) {
   EXPECT_EQ(RunGui(dir.path().string() + " --replay --screenshot " + dir.File("w.png"), &output), 2);
   EXPECT_NE(output.find("unknown schema_version 7"), std::string::npos) << output;
   EXPECT_NE(output.find("not a valid session"), std::string::npos) << output;
+}
+
+// Every bad argument of --fly, --plan and --bench-replan is refused with exit 2 and a message
+// naming it, before anything is flown.
+TEST(GuiSmokeTest, BadFlightArgumentsAreRefusedByName) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "no DISPLAY (run through ctest: xvfb-run)";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--fly", "--fly needs one SCENARIO"},
+      {"rooftop --fly --objective J9", "--objective J9: expected J1, J1+4"},
+      {"rooftop --fly --seed -3", "--seed -3: expected a whole number"},
+      {"rooftop --fly --seed two", "--seed two: expected a whole number"},
+      {"rooftop --fly --perception lidar", "--perception lidar: expected emulated or vision"},
+      {"rooftop --fly --plan -1", "--plan -1: expected a plan number"},
+      {"rooftop --replay --bench-replan 0", "--bench-replan 0: expected a number of edits"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::string output;
+    EXPECT_EQ(RunGui(args, &output), 2) << args;
+    EXPECT_NE(output.find(message), std::string::npos) << args << ": " << output;
+  }
+  // A scenario without a closed_loop block: the flight fails with the engine's reason, exit 1.
+  testing::TempDir dir;
+  std::string output;
+  EXPECT_EQ(RunGui(std::string("box --fly --screenshot ") + dir.File("f.png"), &output), 1);
+  EXPECT_NE(output.find("has no closed_loop block"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("f.png")));
 }
 
 }  // namespace
