@@ -5,6 +5,7 @@
 // chosen again for the interest point, and the plan is written to FILE as trajectory.json is.
 // The options: the run's, then FILE's keys, then the flags. The file names the run (`run`,
 // absolute) for perch export.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -54,6 +55,15 @@ int RunPlanCommand(const PlanArgs& args) {
       return kExitUsage;
     }
     options.mission.interest_point_m = p;
+  }
+  // J3's accumulator was built at the run's sigma_explore from its first frame on: another one
+  // needs the run again, not a re-plan (the GUI replays for it too).
+  if (std::abs(options.planning.sigma_explore_m - run->explore->kernel_sigma_m()) > 1e-9) {
+    std::fprintf(stderr,
+                 "perch plan: planning.sigma_explore_m %.4g m: the run's exploration accumulator (%s/explore.bin) was "
+                 "built at %.4g m; replay the session with the new value (perch replay --options FILE)\n",
+                 options.planning.sigma_explore_m, args.run.c_str(), run->explore->kernel_sigma_m());
+    return kExitFailure;
   }
   const HeightGrid heights = run->scene->MakeHeightGrid(options.mission.ground_level_m);
   StatusOr<RunPlan> plan = PlanOnRun(*run->field, run->explore.get(), heights, run->start, options);

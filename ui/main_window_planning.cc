@@ -141,11 +141,14 @@ ExportDialog* MainWindow::OpenExportDialog(QString* error) {
   PipelineOptions options = parameters_panel_->applied();
   options.planning = plan->planning;
   options.vehicle = plan->vehicle;
+  PlanStart start = *run->plan_start;  // the session's camera and origin; the plan's own start
+  start.state = plan->start;
+  start.t0 = plan->start_t;
+  const auto& history = planning_->history();
+  const auto index = std::find(history.begin(), history.end(), plan) - history.begin();
+  const QString name = history.empty() ? tr("the plan shown") : tr("the plan shown (%1 of %2)").arg(index + 1).arg(history.size());
   const ExportSource source =
-      ExportSourceOfPlan(plan->plan.trajectory, plan->plan.objective, options, *run->plan_start, run->field.get(),
-                         tr("the plan shown (%1 of %2)").arg(planning_->history().empty() ? 1 : static_cast<int>(std::find(
-                             planning_->history().begin(), planning_->history().end(), plan) - planning_->history().begin()) + 1)
-                             .arg(std::max<std::size_t>(1, planning_->history().size())).toStdString());
+      ExportSourceOfPlan(plan->plan.trajectory, plan->plan.objective, options, start, run->field.get(), name.toStdString());
   auto* dialog = new ExportDialog(source, this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
   connect(dialog, &ExportDialog::ViolationsChanged, scene_view_, &VtkView::ShowViolations);

@@ -166,6 +166,8 @@ class FlightForwarder : public FlightObserver {
     auto preview = std::make_shared<PlanPreview>(MakePlanPreview(
         it.plan, it.site, it.goal_lower_m, it.goal_upper_m, options_, &sensor_, heights, site_sigma_m_,
         options_.planning.sigma_explore_m, it.iteration));
+    preview->start = it.start;
+    preview->start_t = it.t_s;
     emit worker_->FlightPlanned(generation_, preview);
   }
   void OnField(std::shared_ptr<const FieldSnapshot> field) override {

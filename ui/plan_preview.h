@@ -38,6 +38,10 @@ struct PlanPreview {
   Plan plan;
   Eigen::Vector3d goal_lower_m = Eigen::Vector3d::Zero(), goal_upper_m = Eigen::Vector3d::Zero();  // the terminal box
   std::optional<Eigen::Vector3d> interest_m;
+  // Where the vehicle was when the plan was made (the export's start check): the run's start
+  // for a re-plan, the vehicle's state at the iteration for a flight's plan.
+  FlatState start;
+  double start_t = 0;
   double site_sigma_m = 0;     // sigma_kappa: the field's kernel (J2's neighbourhood of the site)
   double explore_sigma_m = 0;  // sigma_explore: J3's neighbourhood of the interest point
   // R_P's outline (SensorModel::Outline) at footprint_times_s along the plan; empty where the

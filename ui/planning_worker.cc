@@ -29,9 +29,15 @@ PlanPreview PlanningWorker::Describe(const RunResult& run, const HeightGrid& hei
     const Session& rig = run.plan_start->rig;
     sensor.emplace(rig.camera, rig.camera_from_body, options.field.sample_stride_px, options.planning.min_stereo_altitude_m);
   }
-  return MakePlanPreview(plan.plan, plan.site, plan.goal_lower_m, plan.goal_upper_m, options, sensor ? &*sensor : nullptr,
-                         heights, run.field ? run.field->kernel_sigma_m() : 0, run.explore ? run.explore->kernel_sigma_m() : 0,
-                         revision);
+  PlanPreview preview =
+      MakePlanPreview(plan.plan, plan.site, plan.goal_lower_m, plan.goal_upper_m, options, sensor ? &*sensor : nullptr,
+                      heights, run.field ? run.field->kernel_sigma_m() : 0, run.explore ? run.explore->kernel_sigma_m() : 0,
+                      revision);
+  if (run.plan_start) {
+    preview.start = run.plan_start->state;
+    preview.start_t = run.plan_start->t0;
+  }
+  return preview;
 }
 
 const HeightGrid& PlanningWorker::Heights(double ground_level_m) {

@@ -124,6 +124,11 @@ TEST_F(PlanCommandTest, RefusesABadRunFolderOrCommandLineByName) {
   EXPECT_THAT(r.output, HasSubstr("--weights 1,2: expected three non-negative numbers"));
   r = Perch("plan " + Run() + " --interest 1,x,2 --out " + dir_->File("x.json"));
   EXPECT_EQ(r.exit_code, 2);
+  // Another sigma_explore needs the run again: its accumulator was built at the run's.
+  dir_->Write("sigma.json", R"({"planning": {"sigma_explore_m": 5.0}})");
+  r = Perch("plan " + Run() + " --options " + dir_->File("sigma.json") + " --out " + dir_->File("x.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("planning.sigma_explore_m 5 m: the run's exploration accumulator"));
   EXPECT_FALSE(fs::exists(dir_->File("x.json")));
 }
 

@@ -17,6 +17,7 @@
 #include <QTimer>
 
 #include "tests/support/temp_dir.h"
+#include "ui/export_dialog.h"
 #include "ui/information_chart.h"
 #include "ui/main_window.h"
 #include "ui/objective_panel.h"
@@ -114,6 +115,18 @@ TEST(FlightWindowTest, AClosedLoopIsFlownToTouchdownAndItsChartIsTable1sFig5) {
     EXPECT_NEAR(bars[i].share_j2, rows[i].share_j2, 5e-5) << i;
     EXPECT_NEAR(bars[i].share_j3, rows[i].share_j3, 5e-5) << i;
   }
+
+  // A plan of the flight exports from where the vehicle was when it was made: its start passes.
+  window.planning()->ShowHistory(10);
+  QString error;
+  ExportDialog* dialog = window.OpenExportDialog(&error);
+  ASSERT_NE(dialog, nullptr) << error.toStdString();
+  for (const CheckResult& c : dialog->review().checks) {
+    if (c.name == "start") {
+      EXPECT_TRUE(c.passed) << c.failure;
+    }
+  }
+  dialog->close();
 
   // A weight change re-plans on the flight's perception, from where the flight began.
   auto* alpha2 = qobject_cast<QDoubleSpinBox*>(window.objective_panel()->EditorFor("alpha2"));
