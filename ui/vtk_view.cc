@@ -48,7 +48,6 @@ void SetSceneSurfaceFormat() {
   QSurfaceFormat::setDefaultFormat(format);
 }
 
-
 // The native window VTK draws in. Its mouse and wheel events go to the VtkView's handlers (the
 // window fills the widget: their coordinates are the same), so a click reaches the same code
 // whether it lands on the window or is sent to the widget.
