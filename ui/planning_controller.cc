@@ -51,7 +51,7 @@ void PlanningController::BeginFlight() {
 void PlanningController::AddFlightIteration(std::shared_ptr<const PlanPreview> iteration) {
   history_.push_back(iteration);
   emit HistoryChanged(static_cast<int>(history_.size()));
-  // The plan the vehicle flies: a refused one leaves the accepted plan before it flown.
+  // The plan the vehicle flies: after a refused one it flies on the accepted plan before it.
   if (iteration->plan.accepted || !shown_) Show(iteration);
 }
 
