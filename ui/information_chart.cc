@@ -92,7 +92,8 @@ void InformationChart::Draw(QPainter* p, const QRect& rect) const {
     }
     if (i % label_every == 0) {
       p->setPen(pal.color(QPalette::Text));
-      p->drawText(QRectF(x - width, plot.bottom() + 2, w + 2 * width, line), Qt::AlignHCenter | Qt::AlignTop,
+      const double half = fm.horizontalAdvance("0000") / 2.0;  // wider than the bar: not clipped to it
+      p->drawText(QRectF(x + w / 2 - half, plot.bottom() + 2, 2 * half, line), Qt::AlignHCenter | Qt::AlignTop,
                   QString::number(it.iteration));
     }
   }
