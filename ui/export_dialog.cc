@@ -326,6 +326,13 @@ void ExportDialog::ExportDialogSave() {
   if (!ExportTo(path, &error)) link_status_->setText(tr("Not exported: %1").arg(error));
 }
 
+void ExportDialog::OnLinkStarted() {
+  link_status_->setText(tr("Waiting for the vehicle's heartbeat at %1…").arg(address_->text()));
+  send_->setEnabled(false);
+  stream_->setEnabled(false);
+  stop_->setEnabled(true);
+}
+
 void ExportDialog::SendToVehicle() {
   ExportRequest request = Request();
   request.format = "mission";
@@ -339,10 +346,7 @@ void ExportDialog::SendToVehicle() {
     link_status_->setText(error);
     return;
   }
-  link_status_->setText(tr("Waiting for the vehicle's heartbeat at %1…").arg(address_->text()));
-  send_->setEnabled(false);
-  stream_->setEnabled(false);
-  stop_->setEnabled(true);
+  OnLinkStarted();
 }
 
 void ExportDialog::StreamSetpoints() {
@@ -360,10 +364,7 @@ void ExportDialog::StreamSetpoints() {
     link_status_->setText(error);
     return;
   }
-  link_status_->setText(tr("Waiting for the vehicle's heartbeat at %1…").arg(address_->text()));
-  send_->setEnabled(false);
-  stream_->setEnabled(false);
-  stop_->setEnabled(true);
+  OnLinkStarted();
 }
 
 }  // namespace perch::ui

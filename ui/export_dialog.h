@@ -73,6 +73,7 @@ class ExportDialog : public QDialog {
   QWidget* BuildLink();
   void ShowChecks();
   void ExportDialogSave();
+  void OnLinkStarted();  // an upload or stream under way: the buttons and the status say so
 
   ExportSource base_;
   ExportReview review_;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -12,8 +13,10 @@
 #include <QString>
 
 #include "engine/core/cancel.h"
+#include "engine/core/status.h"
 #include "engine/session/export_options.h"
 #include "engine/vehicle/flight_path.h"
+#include "engine/vehicle/mavlink_link.h"
 #include "engine/vehicle/mission.h"
 #include "engine/vehicle/mission_upload.h"
 
@@ -40,6 +43,12 @@ class VehicleLink : public QObject {
   void Finished(bool ok, const QString& message);
 
  private:
+  // What runs on the link's thread once the link is open: the upload or the stream, its success
+  // message or why not.
+  using Work = std::function<StatusOr<QString>(mavlink::GroundStation* gcs, const CancelToken& cancel)>;
+  // Opens the link to `address` and runs `work` on the thread, then Finished (a failure prefixed
+  // with the address, as the CLI's messages are).
+  bool Start(const QString& address, QString* error, Work work);
   bool Begin(QString* error);
   void Join();
 

@@ -17,7 +17,7 @@
 #include "engine/vehicle/mission_files.h"
 #include "tests/support/node_vehicle.h"
 #include "tests/support/temp_dir.h"
-#include "tests/ui/gui_sessions.h"
+#include "tests/ui/replayed_window.h"
 #include "ui/export_dialog.h"
 #include "ui/main_window.h"
 #include "ui/planning_controller.h"
@@ -29,26 +29,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-constexpr int kRunTimeoutMs = 240000;
-
-class ExportWindowTest : public ::testing::Test {
+class ExportWindowTest : public ReplayedWindowTest {
  protected:
   void SetUp() override {
-    window_ = std::make_unique<MainWindow>(false);
-    window_->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
-    QString problems;
-    ASSERT_TRUE(window_->OpenSession(QString::fromStdString(PrivateSession(dir_)), &problems)) << problems.toStdString();
-    QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
-    ASSERT_TRUE(window_->StartReplay());
-    ASSERT_TRUE(finished.wait(kRunTimeoutMs));
-    for (int waited = 0; !window_->planning()->shown() && waited < 30000; waited += 20) QTest::qWait(20);
-    ASSERT_TRUE(window_->planning()->shown() && window_->planning()->shown()->ok);
+    ReplayedWindowTest::SetUp();
+    if (HasFatalFailure()) return;
     QString error;
     dialog_ = window_->OpenExportDialog(&error);
     ASSERT_NE(dialog_, nullptr) << error.toStdString();
   }
-  void TearDown() override { window_->set_close_prompt([] { return MainWindow::CloseAnswer::kDiscard; }); }
   const CheckResult& Check(const std::string& name) const {
     for (const CheckResult& c : dialog_->review().checks) {
       if (c.name == name) return c;
@@ -57,15 +46,8 @@ class ExportWindowTest : public ::testing::Test {
     ADD_FAILURE() << "no check " << name;
     return none;
   }
-  int Marks() const {
-    for (const auto& layer : window_->scene_view()->layers()) {
-      if (layer->id() == "violations") return layer->count();
-    }
-    return -1;
-  }
+  int Marks() const { return LayerCount("violations"); }
 
-  testing::TempDir dir_;
-  std::unique_ptr<MainWindow> window_;
   ExportDialog* dialog_ = nullptr;
 };
 

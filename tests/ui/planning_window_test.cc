@@ -17,7 +17,7 @@
 #include <QUndoStack>
 
 #include "tests/support/temp_dir.h"
-#include "tests/ui/gui_sessions.h"
+#include "tests/ui/replayed_window.h"
 #include "ui/information_chart.h"
 #include "ui/main_window.h"
 #include "ui/objective_panel.h"
@@ -31,27 +31,8 @@ namespace perch::ui {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kRunTimeoutMs = 240000;
-constexpr int kPlanTimeoutMs = 30000;
-
-class PlanningWindowTest : public ::testing::Test {
+class PlanningWindowTest : public ReplayedWindowTest {
  protected:
-  void SetUp() override {
-    window_ = std::make_unique<MainWindow>(false);
-    window_->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
-    QString problems;
-    ASSERT_TRUE(window_->OpenSession(QString::fromStdString(PrivateSession(dir_)), &problems)) << problems.toStdString();
-    QSignalSpy finished(window_.get(), &MainWindow::ReplayFinished);
-    QSignalSpy shown(window_->planning(), &PlanningController::PlanShown);
-    ASSERT_TRUE(window_->StartReplay());
-    ASSERT_TRUE(finished.wait(kRunTimeoutMs));
-    ASSERT_TRUE(finished.front().front().toBool());
-    ASSERT_TRUE(!shown.isEmpty() || shown.wait(kPlanTimeoutMs)) << "the run's own plan is shown";
-    run_ = window_->last_result();
-  }
-  void TearDown() override { window_->set_close_prompt([] { return MainWindow::CloseAnswer::kDiscard; }); }
-
   ObjectivePanel* panel() const { return window_->objective_panel(); }
   QDoubleSpinBox* Spin(const char* key) const { return qobject_cast<QDoubleSpinBox*>(panel()->EditorFor(key)); }
   // Waits until the view shows the plan of the newest request.
@@ -61,21 +42,11 @@ class PlanningWindowTest : public ::testing::Test {
     EXPECT_FALSE(planning->busy()) << "the re-plan was answered";
     return planning->shown();
   }
-  int LayerCount(const std::string& id) const {
-    for (const auto& layer : window_->scene_view()->layers()) {
-      if (layer->id() == id) return layer->count();
-    }
-    return -1;
-  }
   // Perception did not run again: the window keeps the same run and started none.
   void ExpectSameRun() const {
     EXPECT_FALSE(window_->replay_running());
     EXPECT_EQ(window_->last_result(), run_);
   }
-
-  testing::TempDir dir_;
-  std::unique_ptr<MainWindow> window_;
-  std::shared_ptr<const RunOutcome> run_;
 };
 
 TEST_F(PlanningWindowTest, AWeightChangeReplansWithoutPerceptionAndTheJValuesFollow) {
