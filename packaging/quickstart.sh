@@ -29,10 +29,10 @@ fi
 
 # The main job on the bundled default session: the building overflight at 6.51 m (see
 # sessions/README.md), simulated once; bit-identical for its seed, so it is not stored. A session
-# an older build simulated (without the geodetic origin the export needs, or older still without
-# the vehicle block) is made again.
+# an older build simulated (without the landing target Table II's measure judges on, the
+# geodetic origin the export needs, or older still without the vehicle block) is made again.
 session="$build/sessions/building-6.51"
-if ! grep -qs '"geodetic_origin"' "$session/session.json"; then
+if ! grep -qs '"geodetic_origin"' "$session/session.json" || ! grep -qs '"evaluation"' "$session/ground_truth/scene.json"; then
   mkdir -p "$build/sessions"
   "$build/bin/perch" simulate building --altitude 6.51 --seed 1 --out "$session" --force
 fi

@@ -15,6 +15,9 @@ namespace {
 // A candidate and a truth cell are on the same surface within this (m): well under the height
 // of anything a vehicle could not land across, well over the field's height error.
 constexpr double kSameSurfaceM = 0.3;
+// A true surface point is on a shape's top within this (m): the truth's depth is exact, but the
+// evaluators look it up at the nearest raw pixel, which at a top's edge can be a neighbour's.
+constexpr double kOnTopM = 0.02;
 
 }  // namespace
 
@@ -48,6 +51,26 @@ Status FieldEvaluator::Create(const Session& session, double vehicle_radius_m, s
 bool FieldEvaluator::IsSafe(const Eigen::Vector3d& point_m) const { return impl_->safe->IsSafe(point_m); }
 
 bool FieldEvaluator::differs_from_stored_masks() const { return impl_->differs_from_stored_masks; }
+
+bool FieldEvaluator::has_target() const { return impl_->scenario.evaluation.has_value(); }
+
+bool FieldEvaluator::OnTarget(const Eigen::Vector3d& point_m) const {
+  if (!impl_->scenario.evaluation) return false;
+  const std::string& label = impl_->scenario.evaluation->target_label;
+  for (const sim::Shape& shape : impl_->scenario.scene.shapes) {
+    double top = 0;
+    if (shape.label == label && shape.TopAt(point_m.x(), point_m.y(), &top) && std::abs(point_m.z() - top) <= kOnTopM) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TargetVisibility FieldEvaluator::target_visibility() const {
+  const auto& evaluation = impl_->scenario.evaluation;
+  return evaluation && evaluation->visible_when == "part_of_safe_zone" ? TargetVisibility::kPartOfSafeZone
+                                                                        : TargetVisibility::kWholeTarget;
+}
 
 FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const {
   FieldEvaluation e;

@@ -10,11 +10,13 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "engine/core/status.h"
 #include "engine/field/confidence_field.h"
 #include "engine/field/site_selector.h"
+#include "engine/landing/landing_evaluation.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -40,6 +42,11 @@ class FieldEvaluator {
   bool IsSafe(const Eigen::Vector3d& point_m) const;
   // The vehicle radius the truth's stored masks were made for differs from this evaluator's.
   bool differs_from_stored_masks() const;
+  // The scenario's landing target (its `evaluation` block), when it names one: whether a surface
+  // point lies on the target's top, and the rule for the frames that see it.
+  bool has_target() const;
+  bool OnTarget(const Eigen::Vector3d& point_m) const;
+  TargetVisibility target_visibility() const;
 
  private:
   struct Impl;

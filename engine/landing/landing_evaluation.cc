@@ -16,9 +16,21 @@ double Ratio(long long a, long long b) { return b > 0 ? static_cast<double>(a) /
 
 }  // namespace
 
+void LandingEvaluator::Tally::operator+=(const Tally& t) {
+  zone += t.zone;
+  zone_not_safe += t.zone_not_safe;
+  border += t.border;
+  border_safe += t.border_safe;
+  ground += t.ground;
+  ground_safe += t.ground_safe;
+  off_target += t.off_target;
+  off_target_safe += t.off_target_safe;
+  for (int r = 0; r < kLandingReasonCount; ++r) zone_by_reason[r] += t.zone_by_reason[r];
+}
+
 LandingEvaluator::LandingEvaluator(const Session& session, GroundTruthImages* truth, double ground_cutoff_m,
-                                   double large_target_view_fraction)
-    : session_(session), truth_(truth), ground_cutoff_m_(ground_cutoff_m),
+                                   TargetVisibility visibility, double large_target_view_fraction)
+    : session_(session), truth_(truth), ground_cutoff_m_(ground_cutoff_m), visibility_(visibility),
       large_target_view_fraction_(large_target_view_fraction) {}
 
 LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pair) {
@@ -27,10 +39,19 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
   const GroundTruthFrame& frame = gt.frames[pair.reference];
   const cv::Mat mask = truth_->SafeMask(pair.reference), depth = truth_->Depth(pair.reference);
   if (mask.empty() || depth.empty()) return t;  // unreadable: logged by GroundTruthImages
+  const cv::Mat target = truth_->TargetMask(pair.reference);
   t.safe_raw_pixels = cv::countNonZero(mask);
   const int last_row = mask.rows - 1, last_col = mask.cols - 1;
-  t.target_touches_border = cv::countNonZero(mask.row(0)) + cv::countNonZero(mask.row(last_row)) +
-                                cv::countNonZero(mask.col(0)) + cv::countNonZero(mask.col(last_col)) > 0;
+  t.safe_touches_border = cv::countNonZero(mask.row(0)) + cv::countNonZero(mask.row(last_row)) +
+                              cv::countNonZero(mask.col(0)) + cv::countNonZero(mask.col(last_col)) > 0;
+  if (!target.empty()) {
+    t.target_raw_pixels = cv::countNonZero(target);
+    // Within the matcher's half window of the frame's edge the target is not in the disparity
+    // image however the pair lines up.
+    constexpr int kMargin = 3;
+    const cv::Rect inner(kMargin, kMargin, target.cols - 2 * kMargin, target.rows - 2 * kMargin);
+    t.target_near_border = cv::countNonZero(target(inner)) < t.target_raw_pixels;
+  }
   const CameraModel& camera = session_.camera;
   const Eigen::Matrix3d K_inv = camera.K().inverse();
   // Rectified pixel -> ray in the reference camera (z = 1).
@@ -39,6 +60,7 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
   const Eigen::Vector3d world_origin = frame.world_from_camera.translation;
   const cv::Size size = pair.disparity.size();
   t.safe = cv::Mat(size, CV_8UC1, cv::Scalar(kNoTruth));
+  if (!target.empty()) t.target = cv::Mat(size, CV_8UC1, cv::Scalar(0));
   t.height = cv::Mat(size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   t.disparity = cv::Mat(size, CV_32FC1, cv::Scalar(0));
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
@@ -54,6 +76,7 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
       const float z = depth.at<float>(y, x);
       if (!(z > 0)) continue;
       t.safe.at<uint8_t>(v, u) = mask.at<uint8_t>(y, x) > 0 ? 1 : 0;
+      if (!target.empty()) t.target.at<uint8_t>(v, u) = target.at<uint8_t>(y, x) > 0 ? 1 : 0;
       const Eigen::Vector3d world = world_rotation * (z * ray) + world_origin;
       t.height.at<float>(v, u) = static_cast<float>(world.z() - gt.ground_level_m);
       const double z_rect = (pair.rect_from_reference * (z * ray)).z();
@@ -67,28 +90,44 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   if (!pair.valid || !session_.ground_truth) return;
   const Truth t = TruthInRectified(pair);
   if (t.safe.empty()) return;
+  const bool has_target = !t.target.empty();
   // Which truly known pixels the current view sees: the right view at x - d (the true point's
   // disparity) must be inside the warped current image.
   long long safe_in_view = 0, safe_matchable = 0, matchable = 0, safe_with_disparity = 0;
+  long long target_in_view = 0, target_matchable = 0, zone_matchable = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
     for (int u = 0; u < t.safe.cols; ++u) {
       const uint8_t safe = t.safe.at<uint8_t>(v, u);
       if (safe == kNoTruth || pair.left.at<uint8_t>(v, u) == 0) continue;
+      const bool on_target = has_target && t.target.at<uint8_t>(v, u);
       safe_in_view += safe;
+      target_in_view += on_target;
       const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
       if (ur < 0 || ur >= pair.right.cols || pair.right.at<uint8_t>(v, ur) == 0) continue;
       ++matchable;
       safe_matchable += safe;
+      target_matchable += on_target;
+      zone_matchable += on_target && safe;
       safe_with_disparity += safe && pair.disparity.at<float>(v, u) > 0;
     }
   }
-  const bool wholly = t.safe_raw_pixels > 0 && !t.target_touches_border && safe_in_view > 0 &&
+  // The strict measure's frames: the whole safe zone in view, or a safe zone filling the view.
+  const bool wholly = t.safe_raw_pixels > 0 && !t.safe_touches_border && safe_in_view > 0 &&
                       safe_matchable >= 0.98 * safe_in_view;
   const bool fills_view = matchable > 0 && safe_matchable >= large_target_view_fraction_ * matchable;
-  if (!wholly && !fills_view) return;
-  ++visible_;
-  safe_matchable_ += safe_matchable;
-  safe_matchable_with_disparity_ += safe_with_disparity;
+  const bool strict_visible = wholly || fills_view;
+  // The paper's. The whole top: none of it near the raw frame's edge, none lost to the
+  // rectification's crop (the rectified view keeps the raw view's scale within a few per cent)
+  // or outside the part the current view sees.
+  bool paper_visible = false;
+  if (has_target && visibility_ == TargetVisibility::kWholeTarget) {
+    paper_visible = t.target_raw_pixels > 0 && !t.target_near_border && target_in_view >= 0.97 * t.target_raw_pixels &&
+                    target_matchable >= 0.98 * target_in_view;
+  } else if (has_target) {
+    paper_visible = zone_matchable > 0;
+  }
+  if (!strict_visible && !paper_visible) return;
+  Tally paper, strict;  // this frame's
   long long on_target = 0, on_ground = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
     const uint8_t* label = map.labels.ptr<uint8_t>(v);
@@ -96,25 +135,54 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
     for (int u = 0; u < t.safe.cols; ++u) {
       const auto l = static_cast<LandingLabel>(label[u]);
       const uint8_t safe = t.safe.at<uint8_t>(v, u);
-      if (l == LandingLabel::kNone || safe == kNoTruth) continue;
+      if (l == LandingLabel::kNone || safe == kNoTruth) continue;  // valid disparities only
       const bool labelled_safe = l == LandingLabel::kSafe;
+      const int why = std::min<int>(reason[u], kLandingReasonCount - 1);
+      const float h = t.height.at<float>(v, u);
+      const bool ground = h < ground_cutoff_m_;
+      const bool target = has_target && t.target.at<uint8_t>(v, u) != 0;
       if (safe) {
-        ++inside_valid_;
-        inside_not_safe_ += !labelled_safe;
-        ++inside_by_reason_[std::min<int>(reason[u], kLandingReasonCount - 1)];
+        ++strict.zone;
+        strict.zone_not_safe += !labelled_safe;
+        ++strict.zone_by_reason[why];
+        if (target) {
+          ++paper.zone;
+          paper.zone_not_safe += !labelled_safe;
+          ++paper.zone_by_reason[why];
+        }
+      } else if (target) {
+        ++paper.border;
+        paper.border_safe += labelled_safe;
+      } else if (ground) {
+        ++strict.ground;
+        strict.ground_safe += labelled_safe;
       } else {
-        ++outside_valid_;
-        outside_safe_labelled_ += labelled_safe;
+        ++strict.off_target;
+        strict.off_target_safe += labelled_safe;
       }
-      if (labelled_safe) {
-        const float h = t.height.at<float>(v, u);
-        if (h >= ground_cutoff_m_) ++on_target;
-        else if (h < ground_cutoff_m_) ++on_ground;
-      }
+      // Without a target any rooftop counts as it.
+      if (labelled_safe && (has_target ? target : !ground)) ++on_target;
+      if (labelled_safe && ground) ++on_ground;
     }
   }
-  if (on_target > 0 && on_ground == 0) ++successful_;
-  if (map.has_best) {
+  strict.border = paper.border;
+  strict.border_safe = paper.border_safe;
+  const bool successful = on_target > 0 && on_ground == 0;
+  if (strict_visible) {
+    ++strict_visible_;
+    strict_successful_ += successful;
+    strict_ += strict;
+    safe_matchable_ += safe_matchable;
+    safe_matchable_with_disparity_ += safe_with_disparity;
+  }
+  if (paper_visible) {
+    ++paper_visible_;
+    if (successful) {
+      ++paper_successful_;
+      paper_ += paper;
+    }
+  }
+  if (map.has_best && (paper_visible || (!has_target && strict_visible))) {
     const float h = t.height.at<float>(map.best_px);
     if (std::isfinite(h)) {
       best_errors_m_.push_back(std::fabs(map.best_height_m - h));
@@ -123,43 +191,80 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   }
 }
 
-std::vector<std::pair<const char*, double>> NamedFnCauses(const LandingEvaluation& e) {
+std::vector<std::pair<const char*, double>> NamedFnCauses(const FnCauses& causes) {
   std::vector<std::pair<const char*, double>> out;
   for (int r = 0; r < kLandingReasonCount; ++r) {
-    if (r != static_cast<int>(LandingReason::kSafe)) out.emplace_back(ReasonName(static_cast<LandingReason>(r)), e.fn_causes[r]);
+    if (r != static_cast<int>(LandingReason::kSafe)) out.emplace_back(ReasonName(static_cast<LandingReason>(r)), causes[r]);
   }
   return out;
 }
 
+namespace {
+
+ReportJson CausesJson(const FnCauses& causes) {
+  ReportJson out = ReportJson::object();
+  for (const auto& [name, share] : NamedFnCauses(causes)) out[name] = JsonNumber(share);
+  return out;
+}
+
+}  // namespace
+
 ReportJson LandingEvaluationJson(const LandingEvaluation& e) {
-  ReportJson causes = ReportJson::object();
-  for (const auto& [name, share] : NamedFnCauses(e)) causes[name] = JsonNumber(share);
-  return ReportJson{{"frames_visible", e.frames_visible},
-                    {"frames_successful", e.frames_successful},
-                    {"success_rate", JsonNumber(e.success_rate)},
-                    {"fp_rate", JsonNumber(e.fp_rate)},
-                    {"fn_rate", JsonNumber(e.fn_rate)},
+  const PaperLandingMeasure& p = e.paper;
+  const StrictLandingMeasure& s = e.strict;
+  return ReportJson{{"paper",
+                     {{"frames_visible", p.frames_visible},
+                      {"frames_successful", p.frames_successful},
+                      {"success_rate", JsonNumber(p.success_rate)},
+                      {"fp_rate", JsonNumber(p.fp_rate)},
+                      {"fn_rate", JsonNumber(p.fn_rate)},
+                      {"fn_causes", CausesJson(p.fn_causes)}}},
+                    {"strict",
+                     {{"frames_visible", s.frames_visible},
+                      {"frames_successful", s.frames_successful},
+                      {"success_rate", JsonNumber(s.success_rate)},
+                      {"fp_border_rate", JsonNumber(s.fp_border_rate)},
+                      {"fp_ground_rate", JsonNumber(s.fp_ground_rate)},
+                      {"fp_off_target_rate", JsonNumber(s.fp_off_target_rate)},
+                      {"fn_rate", JsonNumber(s.fn_rate)},
+                      {"fn_causes", CausesJson(s.fn_causes)}}},
                     {"best_point_height_error_m", JsonNumber(e.best_point_height_error_m)},
                     {"best_point_height_error_p90_m", JsonNumber(e.best_point_height_error_p90_m)},
                     {"depth_accuracy_m", JsonNumber(e.depth_accuracy_m)},
-                    {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)},
-                    {"fn_causes", causes}};
+                    {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)}};
 }
 
 LandingEvaluation LandingEvaluator::Summarise() const {
   LandingEvaluation e;
   e.has_ground_truth = session_.ground_truth.has_value();
-  e.frames_visible = visible_;
-  e.frames_successful = successful_;
-  e.success_rate = Ratio(successful_, visible_);
-  e.fp_rate = Ratio(outside_safe_labelled_, outside_valid_);
-  e.fn_rate = Ratio(inside_not_safe_, inside_valid_);
+  e.has_target = truth_->has_target();
+  const double nan = std::nan("");
+  auto causes = [](const Tally& t) {
+    FnCauses out{};
+    for (int r = 0; r < kLandingReasonCount; ++r) {
+      if (r != static_cast<int>(LandingReason::kSafe)) out[r] = Ratio(t.zone_by_reason[r], t.zone);
+    }
+    return out;
+  };
+  PaperLandingMeasure& p = e.paper;
+  p.frames_visible = paper_visible_;
+  p.frames_successful = paper_successful_;
+  p.success_rate = e.has_target ? Ratio(paper_successful_, paper_visible_) : nan;
+  p.fp_rate = e.has_target ? Ratio(paper_.border_safe, paper_.border) : nan;
+  p.fn_rate = e.has_target ? Ratio(paper_.zone_not_safe, paper_.zone) : nan;
+  p.fn_causes = causes(paper_);
+  StrictLandingMeasure& s = e.strict;
+  s.frames_visible = strict_visible_;
+  s.frames_successful = strict_successful_;
+  s.success_rate = Ratio(strict_successful_, strict_visible_);
+  s.fp_border_rate = e.has_target ? Ratio(strict_.border_safe, strict_.border) : nan;
+  s.fp_ground_rate = Ratio(strict_.ground_safe, strict_.ground);
+  s.fp_off_target_rate = Ratio(strict_.off_target_safe, strict_.off_target);
+  s.fn_rate = Ratio(strict_.zone_not_safe, strict_.zone);
+  s.fn_causes = causes(strict_);
   e.best_point_height_error_m = Percentile(best_errors_m_, 0.5);
   e.best_point_height_error_p90_m = Percentile(best_errors_m_, 0.9);
   e.depth_accuracy_m = Percentile(accuracies_m_, 0.5);
-  for (int r = 0; r < kLandingReasonCount; ++r) {
-    if (r != static_cast<int>(LandingReason::kSafe)) e.fn_causes[r] = Ratio(inside_by_reason_[r], inside_valid_);
-  }
   e.safe_zone_disparity_coverage = Ratio(safe_matchable_with_disparity_, safe_matchable_);
   return e;
 }

@@ -63,7 +63,7 @@ struct Pipeline::Run {
         threads(o.run.threads),
         front(session->camera, o.stereo, o.mission),
         truth(*session),
-        stereo_evaluator(*session, &truth, o.stereo.matcher.num_disparities),
+        stereo_evaluator(*session, &truth),
         mapper(o.landing, o.vehicle, o.mission),
         field_builder(o.field),
         explore(FieldOptions{}, o.planning.sigma_explore_m),
@@ -78,8 +78,16 @@ struct Pipeline::Run {
       const FieldEvaluator* judge = field_truth.get();
       truth.SetSafeTest([judge](const Eigen::Vector3d& p) { return judge->IsSafe(p); });
     }
+    TargetVisibility visibility = TargetVisibility::kWholeTarget;
+    if (field_truth && field_truth->has_target()) {
+      const FieldEvaluator* judge = field_truth.get();
+      truth.SetTargetTest([judge](const Eigen::Vector3d& p) { return judge->OnTarget(p); });
+      visibility = judge->target_visibility();
+    }
     // The truth's own cut-off separates rooftop from ground when judging the maps.
-    if (session->ground_truth) landing_evaluator.emplace(*session, &truth, session->ground_truth->ground_cutoff_m);
+    if (session->ground_truth) {
+      landing_evaluator.emplace(*session, &truth, session->ground_truth->ground_cutoff_m, visibility);
+    }
     if (observer && observer->wants_scene()) display.emplace();
   }
 

@@ -39,20 +39,29 @@ class GroundTruthImages {
     safe_test_ = std::move(test);
     entries_.clear();
   }
+  // Whether a true world point lies on the landing target's top (the scenario's `evaluation`
+  // block): with it set, TargetMask gives that per pixel.
+  void SetTargetTest(SafeTest test) {
+    target_test_ = std::move(test);
+    entries_.clear();
+  }
+  bool has_target() const { return static_cast<bool>(target_test_); }
+  // CV_8UC1, non-zero where the pixel sees the target's top; empty without a target test.
+  cv::Mat TargetMask(int frame) { return Get(frame).target; }
 
  private:
   struct Entry {
     int frame = -1;
-    cv::Mat depth, safe;
+    cv::Mat depth, safe, target;
   };
   const Entry& Get(int frame);
 
-  // The mask of frame `frame` from its depth: each pixel's true world point through safe_test_.
-  cv::Mat MaskFromDepth(int frame, const cv::Mat& depth) const;
+  // A mask of frame `frame` from its depth: each pixel's true world point through `test`.
+  cv::Mat MaskFromDepth(int frame, const cv::Mat& depth, const SafeTest& test) const;
 
   const Session& session_;
   std::size_t capacity_;
-  SafeTest safe_test_;
+  SafeTest safe_test_, target_test_;
   std::deque<Entry> entries_;
 };
 

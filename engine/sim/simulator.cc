@@ -1,5 +1,6 @@
 #include "engine/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -175,11 +176,27 @@ Status LoadScenario(const std::string& path, Scenario* out) {
     r.Number(*mask, "ground_cutoff_m", "safe_mask", &sc.ground_cutoff_m);
     r.Number(*mask, "planarity_tolerance_m", "safe_mask", &sc.planarity_tolerance_m);
   }
+  if (const Json* evaluation = r.Member(j, "evaluation", "", false)) {
+    sc.evaluation.emplace();
+    r.String(*evaluation, "target", "evaluation", &sc.evaluation->target_label);
+    r.String(*evaluation, "visible_when", "evaluation", &sc.evaluation->visible_when, false);
+    if (sc.evaluation->visible_when != "whole_target" && sc.evaluation->visible_when != "part_of_safe_zone") {
+      r.Error("evaluation.visible_when", "must be \"whole_target\" or \"part_of_safe_zone\", got \"" +
+                                             sc.evaluation->visible_when + "\"");
+    }
+  }
   if (!report.ok()) return report.ToStatus();
   const Json* scene = r.Member(j, "scene", "", true);
   if (!scene) return report.ToStatus();
   s = ParseScene(scene->dump(), &sc.scene);
   if (!s.ok()) return InvalidArgument(path + ": " + s.message());
+  if (sc.evaluation) {
+    const auto& shapes = sc.scene.shapes;
+    const std::string& target = sc.evaluation->target_label;
+    if (std::none_of(shapes.begin(), shapes.end(), [&](const Shape& shape) { return shape.label == target; })) {
+      return InvalidArgument(path + ": evaluation.target: no shape of the scene is labelled \"" + target + "\"");
+    }
+  }
   if (const Json* patches = r.Member(j, "saturated_patches", "", false)) {
     // Patches share the scene's materials: parse them as shapes of a copy of the scene.
     Json with_patches = *scene;

@@ -52,6 +52,15 @@ struct ClosedLoopSetup {
   bool Check(std::string* error) const;
 };
 
+// How a simulated flight's landing maps are judged (the `evaluation` block; Table II, Sect. V-B):
+// the shapes whose top is the landing target — the box, the roof — and which frames see it: the
+// indoor rows count a frame when the target's whole top is in the disparity image
+// ("whole_target"), the outdoor rows when any part of its safe zone is ("part_of_safe_zone").
+struct EvaluationSetup {
+  std::string target_label;          // Shape::label of the target's shapes
+  std::string visible_when = "whole_target";
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -72,6 +81,7 @@ struct Scenario {
   double ground_cutoff_m = 0.20;
   double planarity_tolerance_m = 0.01;
   std::optional<ClosedLoopSetup> closed_loop;  // the `closed_loop` block, when the scenario has one
+  std::optional<EvaluationSetup> evaluation;   // the `evaluation` block, when the scenario has one
   // Where on Earth the scenario's world origin is (its `geodetic_origin` block; the session
   // records it, and the export to the vehicle needs it for latitudes and longitudes).
   std::optional<GeodeticOrigin> geodetic_origin;

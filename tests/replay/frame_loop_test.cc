@@ -237,7 +237,7 @@ TEST_F(FrameLoopTest, SafeMasksAreMadeAgainForAnotherVehicle) {
   RunResult result;
   ASSERT_TRUE(Pipeline(options).Replay(session, nullptr, CancelToken(), &result).ok());
   ASSERT_TRUE(result.report.evaluation.has_ground_truth);
-  EXPECT_LE(result.report.evaluation.fp_rate, 0.0005);
+  EXPECT_LE(result.report.evaluation.paper.fp_rate, 0.0005);
   RunResult own;
   ASSERT_TRUE(Pipeline(BoxOptions(session)).Replay(session, nullptr, CancelToken(), &own).ok());
   EXPECT_LT(result.report.field.evaluation.safe_roof_area_m2, 0.8 * own.report.field.evaluation.safe_roof_area_m2);

@@ -233,5 +233,38 @@ TEST(SimulatorTest, TheVehicleRadiusOfAnOlderScenarioFileIsRead) {
   EXPECT_THAT(s.message(), HasSubstr("safe_mask.vehicle_radius_m: the vehicle's radius is vehicle.radius_m: give it once"));
 }
 
+// The evaluation block names the landing target Table II judges on: it must be a shape of the
+// scene, and its visibility rule one of the two the paper uses.
+TEST(SimulatorTest, TheEvaluationBlockNamesAShapeAndAKnownVisibilityRule) {
+  const Scenario box = Load("box"), building = Load("building");
+  ASSERT_TRUE(box.evaluation.has_value() && building.evaluation.has_value());
+  EXPECT_EQ(box.evaluation->target_label, "box");
+  EXPECT_EQ(box.evaluation->visible_when, "whole_target");
+  EXPECT_EQ(building.evaluation->target_label, "roof");
+  EXPECT_EQ(building.evaluation->visible_when, "part_of_safe_zone");
+  testing::TempDir dir;
+  std::string path;
+  ASSERT_TRUE(FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok());
+  const std::string text = testing::ReadAll(path);
+  const std::string block = R"("evaluation": {"target": "box", "visible_when": "whole_target"})";
+  ASSERT_NE(text.find(block), std::string::npos);
+  auto with = [&](const std::string& replacement) {
+    std::string t = text;
+    t.replace(t.find(block), block.size(), replacement);
+    Scenario scenario;
+    return LoadScenario(dir.Write("e.json", t), &scenario);
+  };
+  Status s = with(R"("evaluation": {"target": "crate"})");
+  EXPECT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("evaluation.target: no shape of the scene is labelled \"crate\""));
+  s = with(R"("evaluation": {"target": "box", "visible_when": "sometimes"})");
+  EXPECT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("evaluation.visible_when: must be \"whole_target\" or \"part_of_safe_zone\""));
+  s = with(R"("evaluation": {"visible_when": "whole_target"})");
+  EXPECT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("evaluation.target"));
+  EXPECT_TRUE(with(R"("evaluation": {"target": "box"})").ok()) << "whole_target by default";
+}
+
 }  // namespace
 }  // namespace perch::sim
