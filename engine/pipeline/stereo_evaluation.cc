@@ -27,8 +27,8 @@ Pose Relative(const Pose& world_from_reference, const Pose& world_from_current) 
 
 }  // namespace
 
-StereoEvaluator::StereoEvaluator(const Session& session, GroundTruthImages* truth, int num_disparities)
-    : session_(session), truth_(truth), num_disparities_(num_disparities) {}
+StereoEvaluator::StereoEvaluator(const Session& session, GroundTruthImages* truth)
+    : session_(session), truth_(truth) {}
 
 void StereoEvaluator::Add(const StereoPair& pair) {
   if (!pair.valid || !session_.ground_truth) return;
@@ -73,7 +73,9 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   for (std::size_t i = 0; i < pair.points_reference.size(); i += 4) {
     const Eigen::Vector3d p = pair.points_reference[i].cast<double>();
     double z;
-    if (true_depth_at(p, &z)) depth_errors_m_.push_back(std::fabs(p.z() - z));
+    if (!true_depth_at(p, &z)) continue;
+    depth_errors_m_.push_back(std::fabs(p.z() - z));
+    depth_samples_m_.emplace_back(static_cast<float>(p.z()), static_cast<float>(z));
   }
   // Coverage: rectified-left pixels that are textured, whose true match lies in the right view
   // and the search range, and that the current view is not occluded from.
@@ -94,7 +96,7 @@ void StereoEvaluator::Add(const StereoPair& pair) {
       const Eigen::Vector3d in_rect = pair.rect_from_reference * (z * ray);
       const double d = fb / in_rect.z();
       const int ur = static_cast<int>(std::lround(u - d));
-      if (d < 1 || d > num_disparities_ - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
+      if (d < 1 || d > pair.num_disparities - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
       if (!seen_by_current(z * ray)) continue;
       ++textured_seen_;
       textured_valid_ += pair.disparity.at<float>(v, u) > 0;
@@ -106,6 +108,14 @@ void StereoEvaluator::Summarise(StereoReport* report) const {
   report->has_ground_truth = session_.ground_truth.has_value();
   report->valid_fraction = textured_seen_ ? static_cast<double>(textured_valid_) / textured_seen_ : std::nan("");
   report->depth_error_median_m = Median(depth_errors_m_);
+  // Shape apart from scale: every depth times one global scale (the median ratio of true to
+  // estimated depth), against the truth.
+  std::vector<double> ratios, scaled_errors;
+  for (const auto& [estimated, truth] : depth_samples_m_) ratios.push_back(truth / estimated);
+  const double scale = Median(ratios);
+  for (const auto& [estimated, truth] : depth_samples_m_) scaled_errors.push_back(std::fabs(scale * estimated - truth));
+  report->global_depth_scale = scale;
+  report->scale_free_depth_error_median_m = Median(std::move(scaled_errors));
   report->expected_depth_accuracy_m = Median(accuracies_m_);
   report->rotation_error_deg_median = Median(rotation_errors_deg_);
   report->translation_direction_error_deg_median = Median(direction_errors_deg_);

@@ -4,6 +4,7 @@
 // motion (and, for comparison, the session's own noisy poses) against the true relative motion.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,17 +18,17 @@ namespace perch {
 
 class StereoEvaluator {
  public:
-  // `num_disparities`: the matcher's search range; true matches outside it are not counted.
-  // `truth`: the session's truth images, shared with the other evaluators of the run.
-  StereoEvaluator(const Session& session, GroundTruthImages* truth, int num_disparities);
+  // `truth`: the session's truth images, shared with the other evaluators of the run. True
+  // matches outside a pair's search range (StereoPair::num_disparities) are not counted.
+  StereoEvaluator(const Session& session, GroundTruthImages* truth);
   void Add(const StereoPair& pair);
   void Summarise(StereoReport* report) const;
 
  private:
   const Session& session_;
   GroundTruthImages* truth_;
-  int num_disparities_;
   std::vector<double> depth_errors_m_, accuracies_m_;
+  std::vector<std::pair<float, float>> depth_samples_m_;  // (estimated, true) depth of each point
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;
   std::vector<double> baseline_errors_m_, session_baseline_errors_m_;

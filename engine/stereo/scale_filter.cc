@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <Eigen/Geometry>
 
@@ -38,6 +39,35 @@ void ScaleOptions::VisitFields(OptionsVisitor& v) {
   v.Field("drift_per_pair", drift_per_pair, {"", "Relative scale error one pair-to-pair alignment adds (1 sigma)", 1e-6, 1});
   v.Field("min_shared_points", min_shared_points, {"", "Fewer tracks shared with the previous pair restart the chain", 3, 100000});
   v.Field("reset_sigmas", reset_sigmas, {"", "An estimator baseline this many sigmas off the prediction restarts the chain", 1, 1000});
+  v.Field("ground", ground, {"", "Measure the scale on the ground too: its tracks against the estimator's height above the mission's ground level"});
+  v.Field("altitude_sigma_m", altitude_sigma_m, {"m", "1-sigma error of the estimator's height above the ground level", 1e-5, 10});
+  v.Field("ground_band", ground_band, {"", "The ground's tracks lie within this share of one distance below the camera", 0.001, 0.5});
+  v.Field("ground_min_share", ground_min_share, {"", "The ground's tracks are at least this share of the pair's tracks", 0.01, 1});
+}
+
+double GroundBaseline(const std::vector<Eigen::Vector3d>& unit_points, const GroundView& ground,
+                      const ScaleOptions& options, int* tracks) {
+  *tracks = 0;
+  if (!(ground.altitude_m > 0)) return 0;
+  std::vector<double> below;
+  for (const Eigen::Vector3d& p : unit_points) {
+    const double d = p.dot(ground.down_in_camera);
+    if (std::isfinite(d) && d > 0) below.push_back(d);
+  }
+  std::sort(below.begin(), below.end(), std::greater<>());
+  const std::size_t needed = std::max<std::size_t>(8, static_cast<std::size_t>(std::ceil(options.ground_min_share * below.size())));
+  // From the farthest track inwards, the first band [d (1 - ground_band), d] that holds enough:
+  // a few stray far tracks (a wrong triangulation) hold too few.
+  for (std::size_t first = 0, end = 0; first < below.size(); ++first) {
+    const double limit = below[first] * (1 - options.ground_band);
+    end = std::max(end, first);
+    while (end < below.size() && below[end] >= limit) ++end;
+    if (end - first < needed) continue;
+    *tracks = static_cast<int>(end - first);
+    const double median = below[first + (end - first) / 2];
+    return ground.altitude_m / median;
+  }
+  return 0;
 }
 
 double AlignedScale(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
@@ -78,7 +108,7 @@ void ScaleFilter::Reset() {
 }
 
 ScaleEstimate ScaleFilter::Update(const std::vector<long long>& ids, const std::vector<Eigen::Vector3d>& unit_points,
-                                  double estimator_baseline_m) {
+                                  double estimator_baseline_m, const GroundView* ground) {
   ScaleEstimate estimate;
   const double measurement = std::log(std::max(estimator_baseline_m, 1e-9));
   const double measurement_variance = std::pow(options_.baseline_sigma_m / std::max(estimator_baseline_m, 1e-9), 2);
@@ -110,6 +140,19 @@ ScaleEstimate ScaleFilter::Update(const std::vector<long long>& ids, const std::
   } else {
     log_scale_ = measurement;
     variance_ = measurement_variance;
+  }
+  // The ground's measurement, when the ground is in view and the measurement agrees with the
+  // scale so far (a roof filling the view would not).
+  if (options_.enabled && options_.ground && ground) {
+    int tracks = 0;
+    const double b = GroundBaseline(unit_points, *ground, options_, &tracks);
+    const double variance = std::pow(options_.altitude_sigma_m / std::max(ground->altitude_m, 1e-9), 2);
+    if (b > 0 && std::fabs(std::log(b) - log_scale_) <= options_.reset_sigmas * std::sqrt(variance_ + variance)) {
+      const double gain = variance_ / (variance_ + variance);
+      log_scale_ += gain * (std::log(b) - log_scale_);
+      variance_ *= 1 - gain;
+      estimate.ground_tracks = tracks;
+    }
   }
   estimate.baseline_m = std::exp(log_scale_);
   estimate.relative_sigma = std::sqrt(variance_);

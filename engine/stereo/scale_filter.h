@@ -11,6 +11,17 @@
 // telescopes their errors (the error of each baseline is a difference of two pose errors), so
 // the filtered scale is much better than any single baseline.
 //
+// Only when the estimator's errors are independent from pair to pair, though: they are
+// correlated over about a second (an EKF's, the simulator's Gauss-Markov ones), and pairs a
+// frame apart share nearly all of them, so a short flight averages few. The ground gives a
+// second metric measurement every pair: the ground's tracks lie the camera's height above the
+// mission's ground level below it, along the world's down, whatever the camera's tilt; in
+// unit-baseline units their distance there is that height over the baseline. Against a height
+// error of a couple of centimetres this measures the scale to about 1 % at 2 m, where one
+// baseline of 0.3 m measures it to 9 % (issue 20: the depth error on 120-frame box flights).
+// The ground's tracks are the farthest band that holds a share of them (a roof filling the view
+// is a band too: its measurement, off by the roof's height, fails the filter's gate).
+//
 //   ScaleFilter filter(ScaleOptions{});
 //   double b = filter.Update(ids, unit_points_current, estimator_baseline_m);  // metres
 #pragma once
@@ -31,6 +42,10 @@ struct ScaleOptions {
   double drift_per_pair = 0.0005;     // relative scale error one alignment adds (1 sigma)
   int min_shared_points = 20;         // fewer shared tracks: the chain restarts
   double reset_sigmas = 5;            // an estimator baseline this far off the prediction restarts it
+  bool ground = true;                 // measure the scale on the ground too
+  double altitude_sigma_m = 0.02;     // 1-sigma error of the estimator's height above the ground level
+  double ground_band = 0.03;          // the ground's tracks lie within this share of one distance below the camera
+  double ground_min_share = 0.15;     // and are at least this share of the pair's tracks
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
@@ -41,7 +56,22 @@ struct ScaleEstimate {
   double relative_sigma = 0;      // its 1-sigma relative error, as the filter sees it
   bool chained = false;           // predicted from the previous pair (else a restart)
   int shared_points = 0;          // tracks the alignment used
+  int ground_tracks = 0;          // tracks the ground measurement used (0: none made or it failed the gate)
 };
+
+// Where the ground is from the current camera: the world's down in its frame, and the
+// estimator's height of the camera above the mission's ground level (m).
+struct GroundView {
+  Eigen::Vector3d down_in_camera = Eigen::Vector3d::UnitZ();
+  double altitude_m = 0;
+};
+
+// The baseline the ground gives: `unit_points` (a pair's tracks at unit baseline in the current
+// camera) whose distance along `ground.down_in_camera` is the farthest that ground_min_share
+// of them share within ground_band, their median distance scaled to ground.altitude_m. 0 when
+// no band holds enough tracks; `tracks` gets the band's size.
+double GroundBaseline(const std::vector<Eigen::Vector3d>& unit_points, const GroundView& ground,
+                      const ScaleOptions& options, int* tracks);
 
 // Similarity alignment dst ~ s R src + t of corresponding points, robust to a few outliers
 // (one pass, then again without the points whose residual exceeds 3x the median). Returns the
@@ -54,8 +84,9 @@ class ScaleFilter {
   explicit ScaleFilter(const ScaleOptions& options) : options_(options) {}
   // `ids`, `unit_points`: the pair's inlier tracks triangulated in the current camera at unit
   // baseline; `estimator_baseline_m`: |c_current - c_reference| from the estimator's poses.
+  // `ground`: where the ground is (null: no ground measurement).
   ScaleEstimate Update(const std::vector<long long>& ids, const std::vector<Eigen::Vector3d>& unit_points,
-                       double estimator_baseline_m);
+                       double estimator_baseline_m, const GroundView* ground = nullptr);
   // Forget the chain (after a gap in the pair sequence, or a new session).
   void Reset();
 

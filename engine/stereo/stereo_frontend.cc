@@ -120,7 +120,7 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
       pair.reject_stage = "motion";
     } else {
       pair.motion = *motion;
-      UpdateScale(&pair);
+      UpdateScale(world_from_camera, &pair);
       if (dense) {
         Densify(*reference, entry, &pair);
       } else {
@@ -141,7 +141,14 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
   pair->timings.rectify_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
-  matcher_.Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
+  pair->num_disparities = SearchRange(*pair);
+  if (pair->num_disparities == matcher_.options().num_disparities) {
+    matcher_.Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
+  } else {
+    BlockMatcherOptions wider = matcher_.options();
+    wider.num_disparities = pair->num_disparities;
+    BlockMatcher(wider).Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
+  }
   pair->timings.match_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   Triangulate(pair);
@@ -251,9 +258,25 @@ int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
   return static_cast<int>(std::floor(options_.ground_disparity_fraction * lowest));
 }
 
+// With the automatic z_acc the depth accuracy is sized to the search range (DepthAccuracyAt).
+// With a fixed one the range follows the scene instead: the nearest surface the pair's sparse
+// tracks show (the third-nearest inlier, as for the relief) must lie within
+// nearest_surface_range_fraction of it. The tracks are not limited by any range, and nothing of
+// the truth is read: an operator's stereo range, sized by what the camera sees.
+int StereoFrontEnd::SearchRange(const StereoPair& pair) const {
+  const int configured = matcher_.options().num_disparities;
+  if (mission_.depth_accuracy_m <= 0 || pair.track_depths_m.size() < 3) return configured;
+  std::vector<double> depths = pair.track_depths_m;
+  std::nth_element(depths.begin(), depths.begin() + 2, depths.end());
+  if (!(depths[2] > 0)) return configured;
+  const double nearest_px = pair.K_rect(0, 0) * pair.baseline_m / depths[2];
+  const int needed = 16 * static_cast<int>(std::ceil(nearest_px / options_.nearest_surface_range_fraction / 16));
+  return std::clamp(needed, configured, kMaxSearchRange);
+}
+
 // The pair's inlier tracks (triangulated at unit baseline by the motion estimator), moved into
 // the current camera, go to the scale filter; its baseline replaces the estimator's.
-void StereoFrontEnd::UpdateScale(StereoPair* pair) {
+void StereoFrontEnd::UpdateScale(const Pose& world_from_current, StereoPair* pair) {
   const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();
   const Eigen::Vector3d unit_t = pair->motion.translation.normalized();
   std::vector<long long> ids;
@@ -266,7 +289,12 @@ void StereoFrontEnd::UpdateScale(StereoPair* pair) {
     points.push_back(R * X + unit_t);
     unit_depths.push_back(X.z());
   }
-  pair->scale = scale_.Update(ids, points, pair->estimator_baseline_m);
+  // The ground from the current camera: the world's down in its frame (the estimator's
+  // attitude) and its height above the mission's ground level.
+  GroundView ground;
+  ground.down_in_camera = world_from_current.rotation.inverse() * -Eigen::Vector3d::UnitZ();
+  ground.altitude_m = pair->altitude_m;
+  pair->scale = scale_.Update(ids, points, pair->estimator_baseline_m, &ground);
   pair->baseline_m = pair->scale.baseline_m;
   pair->track_depths_m.clear();
   for (double z : unit_depths) pair->track_depths_m.push_back(z * pair->baseline_m);

@@ -39,7 +39,9 @@ struct StereoOptions {
   // within a share p of the range (nearest_surface_range_fraction), so the ground gets
   // d = p n (1 - q) with q the relief (the nearest surface's height as a share of the altitude,
   // from the sparse tracks of every pair, the largest within the frame list's window;
-  // initial_relief_fraction before the first), and z_acc = h dd / d.
+  // initial_relief_fraction before the first), and z_acc = h dd / d. With a fixed z_acc the
+  // search range grows instead, pair by pair, until the nearest tracked surface lies within that
+  // share of it (matcher.num_disparities is then the least range searched).
   double initial_relief_fraction = 0.6;
   double nearest_surface_range_fraction = 0.8;
   double ground_disparity_fraction = 0.8;  // the search starts at 0.8x the ground's disparity
@@ -88,6 +90,7 @@ struct StereoPair {
   std::vector<double> track_depths_m;  // the inlier tracks' depths in the reference camera
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   int min_disparity_px = 0;        // where the search started (below the ground's disparity)
+  int num_disparities = 0;         // and below which it ended (SearchRange)
   double row_offset_px_median = 0;  // inlier tracks' vertical offset after rectification; NaN: none
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
@@ -131,8 +134,10 @@ class StereoFrontEnd {
   void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;
   void UpdateRelief(const StereoPair& pair);
-  void UpdateScale(StereoPair* pair);
+  void UpdateScale(const Pose& world_from_current, StereoPair* pair);
   int GroundMinDisparity(const StereoPair& pair) const;
+  int SearchRange(const StereoPair& pair) const;
+  static constexpr int kMaxSearchRange = 512;  // the matcher's own limit
 
   CameraModel camera_;
   StereoOptions options_;

@@ -1,5 +1,7 @@
 #include "engine/stereo/stereo_report.h"
 
+#include <algorithm>
+
 #include "engine/core/json_number.h"
 #include "engine/core/statistics.h"
 
@@ -12,6 +14,8 @@ void StereoTally::Add(const StereoPair& pair) {
     return;
   }
   ++pairs_;
+  ground_scaled_ += pair.scale.ground_tracks > 0;
+  num_disparities_max_ = std::max(num_disparities_max_, pair.num_disparities);
   baseline_sum_ += pair.baseline_m;
   reprojection_sum_ += pair.motion.reprojection_error_px;
   if (std::isfinite(pair.row_offset_px_median)) row_offsets_px_.push_back(pair.row_offset_px_median);
@@ -24,6 +28,8 @@ void StereoTally::Summarise(StereoReport* report) const {
   report->baseline_m_mean = pairs_ ? baseline_sum_ / pairs_ : std::nan("");
   report->reprojection_error_px_mean = pairs_ ? reprojection_sum_ / pairs_ : std::nan("");
   report->row_offset_px_median = Median(row_offsets_px_);
+  report->ground_scaled_share = pairs_ ? static_cast<double>(ground_scaled_) / pairs_ : std::nan("");
+  report->num_disparities_max = num_disparities_max_;
 }
 
 ReportJson StereoReportJson(const StereoReport& s) {
@@ -33,9 +39,13 @@ ReportJson StereoReportJson(const StereoReport& s) {
                     {"valid_fraction", JsonNumber(s.has_ground_truth ? s.valid_fraction : std::nan(""))},
                     {"baseline_m_mean", JsonNumber(s.baseline_m_mean)},
                     {"reprojection_error_px_mean", JsonNumber(s.reprojection_error_px_mean)},
-                    {"row_offset_px_median", JsonNumber(s.row_offset_px_median)}};
+                    {"row_offset_px_median", JsonNumber(s.row_offset_px_median)},
+                    {"ground_scaled_share", JsonNumber(s.ground_scaled_share)},
+                    {"num_disparities_max", s.num_disparities_max}};
   if (s.has_ground_truth) {
     stereo["depth_error_median_m"] = JsonNumber(s.depth_error_median_m);
+    stereo["scale_free_depth_error_median_m"] = JsonNumber(s.scale_free_depth_error_median_m);
+    stereo["global_depth_scale"] = JsonNumber(s.global_depth_scale);
     stereo["expected_depth_accuracy_m"] = JsonNumber(s.expected_depth_accuracy_m);
     stereo["rotation_error_deg_median"] = JsonNumber(s.rotation_error_deg_median);
     stereo["translation_direction_error_deg_median"] = JsonNumber(s.translation_direction_error_deg_median);

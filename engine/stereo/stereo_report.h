@@ -27,8 +27,14 @@ struct StereoReport {
   double baseline_m_mean = 0;
   double reprojection_error_px_mean = 0;
   double row_offset_px_median = 0;  // the pairs' median vertical offset of inlier tracks after rectification
+  double ground_scaled_share = 0;   // share of the pairs whose scale the ground measured too (ScaleFilter)
+  int num_disparities_max = 0;      // the widest search range a pair used (StereoOptions)
   bool has_ground_truth = false;
   double depth_error_median_m = 0;
+  // The same after one global scale fit (every depth times global_depth_scale, the median ratio
+  // of true to estimated depth): the shape's error apart from the scale's.
+  double scale_free_depth_error_median_m = 0;
+  double global_depth_scale = 0;
   double expected_depth_accuracy_m = 0;  // median z_acc the pair selection aimed for
   double rotation_error_deg_median = 0;  // image-based relative motion against the truth
   double translation_direction_error_deg_median = 0;
@@ -46,7 +52,7 @@ class StereoTally {
   void Summarise(StereoReport* report) const;
 
  private:
-  int frames_ = 0, pairs_ = 0;
+  int frames_ = 0, pairs_ = 0, ground_scaled_ = 0, num_disparities_max_ = 0;
   std::map<std::string, int> rejected_;
   double baseline_sum_ = 0, reprojection_sum_ = 0;
   std::vector<double> row_offsets_px_;

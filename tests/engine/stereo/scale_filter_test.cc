@@ -102,6 +102,77 @@ TEST(ScaleFilterTest, ChainedPairsBeatTheEstimatorsBaselines) {
   EXPECT_LT(smoothed, 0.5 * raw) << "raw " << raw << " m, filtered " << smoothed << " m";
 }
 
+// The ground measures the scale where the correlated baseline errors cannot: a flight over a
+// floor 2 m below with a roof 0.5 m high under a third of the tracks, the estimator's height
+// off by a Gauss-Markov error of 2 cm like its positions. With the ground the median baseline
+// error falls to under a third of what the chain alone gives.
+TEST(ScaleFilterTest, TheGroundBeatsCorrelatedBaselineErrors) {
+  std::mt19937 random(21);
+  std::uniform_real_distribution<double> lateral(-2, 2);
+  std::vector<Eigen::Vector3d> scene;
+  for (int i = 0; i < 3000; ++i) scene.emplace_back(lateral(random), lateral(random), i % 3 ? 2.0 : 1.5);
+  std::normal_distribution<double> white(0, 1);
+  const int lag = 25, pairs = 120;
+  const double a = std::exp(-1.0 / 30), sigma = 0.02, speed = 0.015;
+  auto gauss_markov = [&](int n) {
+    std::vector<double> e(n);
+    e[0] = sigma * white(random);
+    for (int i = 1; i < n; ++i) e[i] = a * e[i - 1] + sigma * std::sqrt(1 - a * a) * white(random);
+    return e;
+  };
+  const std::vector<double> along = gauss_markov(pairs + lag), height = gauss_markov(pairs + lag);
+  ScaleOptions with_ground, without;
+  without.ground = false;
+  ScaleFilter a_filter(with_ground), b_filter(without);
+  std::vector<double> truth, grounded, chained;
+  int measured = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const int current = k + lag;
+    const double x = current * speed, baseline = lag * speed;
+    std::vector<long long> ids;
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t j = 0; j < scene.size(); ++j) {
+      const Eigen::Vector3d in_camera = scene[j] - Eigen::Vector3d(x - 2.0, 0, 0);
+      if (std::fabs(in_camera.x()) > 1.5) continue;
+      ids.push_back(static_cast<long long>(j));
+      points.push_back(in_camera / baseline);
+    }
+    const double estimator_baseline = baseline + along[current] - along[current - lag];
+    GroundView ground;
+    ground.altitude_m = 2.0 + height[current];
+    const ScaleEstimate e = a_filter.Update(ids, points, estimator_baseline, &ground);
+    measured += e.ground_tracks > 0;
+    grounded.push_back(e.baseline_m);
+    chained.push_back(b_filter.Update(ids, points, estimator_baseline, &ground).baseline_m);
+    truth.push_back(baseline);
+  }
+  EXPECT_EQ(measured, pairs) << "the floor is in view throughout";
+  const double with = MedianAbsoluteError(grounded, truth), alone = MedianAbsoluteError(chained, truth);
+  EXPECT_LT(with, alone / 3) << "with the ground " << with << " m, the chain alone " << alone << " m";
+}
+
+// A roof filling the view is the farthest band too; its measurement is off by the roof's height
+// and fails the gate, so the scale stays the chain's.
+TEST(ScaleFilterTest, ARoofFillingTheViewIsNotTakenForTheGround) {
+  std::mt19937 random(22);
+  std::uniform_real_distribution<double> lateral(-1, 1);
+  std::vector<long long> ids;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 400; ++i) {
+    ids.push_back(i);
+    points.emplace_back(lateral(random) / 0.4, lateral(random) / 0.4, 1.0 / 0.4);  // a roof 1 m below, baseline 0.4 m
+  }
+  GroundView ground;
+  ground.altitude_m = 2.0;  // the ground is 2 m below
+  int tracks = 0;
+  EXPECT_NEAR(GroundBaseline(points, ground, ScaleOptions{}, &tracks), 0.8, 1e-9) << "the band it would take";
+  EXPECT_EQ(tracks, 400);
+  ScaleFilter filter(ScaleOptions{});
+  const ScaleEstimate e = filter.Update(ids, points, 0.41, &ground);
+  EXPECT_EQ(e.ground_tracks, 0);
+  EXPECT_NEAR(e.baseline_m, 0.41, 1e-12);
+}
+
 TEST(ScaleFilterTest, DisabledTakesTheEstimatorsBaseline) {
   std::mt19937 random(12);
   const Flight f = SimulateFlight(20, &random);
