@@ -44,6 +44,8 @@ void BlockMatcherOptions::VisitFields(OptionsVisitor& v) {
   v.Field("speckle_range_px", speckle_range_px, {"px", "Disparity variation within one region", 0, 16});
   v.Field("edge_guard", edge_guard, {"", "Disable pixels within half a window of a disparity edge (the paper's border-fattening guard)"});
   v.Field("edge_jump_px", edge_jump_px, {"px", "A disparity step larger than this is an edge", 0.1, 64});
+  v.Field("hole_edge_jump_px", hole_edge_jump_px,
+          {"px", "A hole whose two sides differ by more than this (and no wider than that plus the guard's reach) is an edge too; 0: off", 0, 512});
 }
 
 bool BlockMatcherOptions::Check(std::string* error) const {
@@ -118,7 +120,9 @@ void BlockMatcher::Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* d
   if (options_.speckle_window_px > 0) {
     RemoveSpeckles(options_.speckle_window_px, options_.speckle_range_px, disparity);
   }
-  if (options_.edge_guard) ApplyEdgeGuard(options_.window / 2, options_.edge_jump_px, disparity);
+  if (options_.edge_guard) {
+    ApplyEdgeGuard(options_.window / 2, options_.edge_jump_px, options_.hole_edge_jump_px, disparity);
+  }
 }
 
 // Row by row, with per-column window sums kept for every disparity ([x][d], d contiguous, so
@@ -555,11 +559,11 @@ void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity) {
 
 // Edges in one pass over the rows (a jump between two valid 4-neighbours marks both), then the
 // marks are fattened by a square of side 2 radius + 1 and the pixels under them cleared.
-void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {
+void ApplyEdgeGuard(int radius, double jump_px, double hole_jump_px, cv::Mat* disparity) {
   const int width = disparity->cols, height = disparity->rows;
   thread_local cv::Mat edge, fattened;
   edge.create(height, width, CV_8UC1);
-  const float jump = static_cast<float>(jump_px);
+  const float jump = static_cast<float>(jump_px), hole_jump = static_cast<float>(hole_jump_px);
   // Whether a and b are both valid (> 0) and differ by more than the jump.
   auto step = [jump](float a, float b) -> uint8_t { return (a > 0) & (b > 0) & (std::abs(a - b) > jump); };
   for (int y = 0; y < height; ++y) {
@@ -572,6 +576,34 @@ void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity) {
       e[x] = step(d[x], up[x]) | step(d[x], down[x]) | step(d[x], d[x - 1]) | step(d[x], d[x + 1]);
     }
     if (width > 1) e[width - 1] = step(d[width - 1], up[width - 1]) | step(d[width - 1], down[width - 1]) | step(d[width - 1], d[width - 2]);
+  }
+  // A hole at a depth jump is an edge too: the left-right check clears the occluded strip
+  // beside a nearer surface, and the fattened border sits next to it. Along rows and columns,
+  // the valid pixels at the two ends of a hole whose disparities differ by more than the jump
+  // are edge pixels, when the hole is no wider than that difference and the guard's reach
+  // (an occlusion is as wide as the jump; a hole in a slanted surface is far wider than the
+  // disparity it spans).
+  auto mark_hole_ends = [&](const float* d, uint8_t* e, int n, int stride_d, int stride_e) {
+    for (int i = 0; i < n;) {
+      if (d[i * stride_d] > 0) {
+        ++i;
+        continue;
+      }
+      const int first = i;
+      while (i < n && !(d[i * stride_d] > 0)) ++i;
+      if (first == 0 || i == n) continue;  // touches the image's edge: no second side
+      const float before = d[(first - 1) * stride_d], after = d[i * stride_d];
+      const float difference = std::abs(before - after);
+      if (difference > hole_jump && i - first <= difference + 2 * radius + 2) {
+        e[(first - 1) * stride_e] = 1;
+        e[i * stride_e] = 1;
+      }
+    }
+  };
+  if (hole_jump_px > 0) {
+    const int d_step = static_cast<int>(disparity->step1()), e_step = static_cast<int>(edge.step1());
+    for (int y = 0; y < height; ++y) mark_hole_ends(disparity->ptr<float>(y), edge.ptr<uint8_t>(y), width, 1, 1);
+    for (int x = 0; x < width; ++x) mark_hole_ends(disparity->ptr<float>(0) + x, edge.ptr<uint8_t>(0) + x, height, d_step, e_step);
   }
   cv::dilate(edge, fattened, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
   for (int y = 0; y < height; ++y) {

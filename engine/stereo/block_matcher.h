@@ -28,6 +28,10 @@
 
 namespace perch {
 
+// The jump across a hole that makes it an edge when the guard takes holes (the method addition
+// "hole_edges": BlockMatcherOptions::hole_edge_jump_px).
+inline constexpr double kHoleEdgeJumpPx = 3.0;
+
 struct BlockMatcherOptions {
   int num_disparities = 64;    // searched disparities: 0 .. num_disparities - 1, pixels
   int window = 5;              // odd window width, pixels (the paper's SAD5)
@@ -46,6 +50,11 @@ struct BlockMatcherOptions {
   double speckle_range_px = 1.0;  // a region's disparities vary by at most this
   bool edge_guard = true;       // disable pixels within half a window of a disparity edge
   double edge_jump_px = 1.0;    // a disparity step larger than this is an edge
+  // Across a hole the matcher's noise on its two sides adds up, and small holes in a textured
+  // surface have sides a pixel or more apart: a hole is an edge from a larger jump (an
+  // occlusion beside a 27 cm box top at 2.19 m spans 10 px; kHoleEdgeJumpPx is a start). 0:
+  // holes are never edges — the default until the held-out table decides (README, Table II).
+  double hole_edge_jump_px = 0.0;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
@@ -85,8 +94,10 @@ void MedianOfValid(int size, cv::Mat* disparity);
 void RemoveSpeckles(int max_size, double max_diff_px, cv::Mat* disparity);
 
 // Disables pixels within `radius` pixels of a disparity edge: a jump over `jump_px` between
-// valid 4-neighbours. (Invalid pixels are no edge: isolated holes would otherwise erase their
-// surroundings.)
-void ApplyEdgeGuard(int radius, double jump_px, cv::Mat* disparity);
+// valid 4-neighbours, or across a hole along a row or a column by more than `hole_jump_px` (0:
+// never), the hole no wider than that difference and the guard's reach (the occluded strip the left-right check clears beside a nearer surface). A
+// hole with the same disparity on both sides is no edge: isolated holes would otherwise erase
+// their surroundings.
+void ApplyEdgeGuard(int radius, double jump_px, double hole_jump_px, cv::Mat* disparity);
 
 }  // namespace perch

@@ -300,11 +300,41 @@ TEST(BlockMatcherTest, SpeckleRemovalEqualsOpenCvFilterSpeckles) {
 TEST(BlockMatcherTest, EdgeGuardDisablesHalfAWindowAroundDisparityEdges) {
   cv::Mat d(20, 40, CV_32FC1, cv::Scalar(10));
   d(cv::Rect(20, 0, 20, 20)).setTo(20);  // a step at x = 20
-  ApplyEdgeGuard(2, 1.0, &d);
+  ApplyEdgeGuard(2, 1.0, 0, &d);
   for (int x = 0; x < 40; ++x) {
     const bool near_edge = x >= 17 && x <= 22;
     EXPECT_EQ(d.at<float>(10, x) == 0, near_edge) << x;
   }
+}
+
+// The occluded strip between a nearer surface (disparity 20) and the far one (10) is an edge
+// too: half a window of each side beside it is disabled. A hole inside one surface, and a wide
+// hole in a slanted one (its two sides 4 px apart over 30 px), are not.
+TEST(BlockMatcherTest, EdgeGuardCoversTheBordersOfAnOcclusionHole) {
+  cv::Mat d(20, 60, CV_32FC1, cv::Scalar(10));
+  d(cv::Rect(30, 0, 30, 20)).setTo(20);
+  d(cv::Rect(22, 0, 8, 20)).setTo(0);  // the strip the other view does not see, 8 px
+  ApplyEdgeGuard(2, 1.0, kHoleEdgeJumpPx, &d);
+  for (int x = 0; x < 60; ++x) {
+    const bool cleared = x >= 19 && x <= 32;  // the hole 22..29 and 2 px beyond each end (21, 30)
+    EXPECT_EQ(d.at<float>(10, x) == 0, cleared) << x;
+  }
+  cv::Mat off(20, 60, CV_32FC1, cv::Scalar(10));
+  off(cv::Rect(30, 0, 30, 20)).setTo(20);
+  off(cv::Rect(22, 0, 8, 20)).setTo(0);
+  ApplyEdgeGuard(2, 1.0, 0, &off);
+  EXPECT_EQ(cv::countNonZero(off), 60 * 20 - 8 * 20) << "0: holes are no edges";
+  cv::Mat flat(20, 60, CV_32FC1, cv::Scalar(10));
+  flat(cv::Rect(25, 8, 4, 4)).setTo(0);
+  const cv::Mat flat_before = flat.clone();
+  ApplyEdgeGuard(2, 1.0, kHoleEdgeJumpPx, &flat);
+  EXPECT_EQ(cv::countNonZero(flat != flat_before), 0);
+  cv::Mat slanted(20, 80, CV_32FC1);
+  for (int x = 0; x < 80; ++x) slanted.col(x).setTo(10 + 0.1 * x);
+  slanted(cv::Rect(20, 0, 40, 20)).setTo(0);  // 4 px of disparity across a 40 px hole
+  const cv::Mat slanted_before = slanted.clone();
+  ApplyEdgeGuard(2, 1.0, kHoleEdgeJumpPx, &slanted);
+  EXPECT_EQ(cv::countNonZero(slanted != slanted_before), 0);
 }
 
 TEST(BlockMatcherTest, UniquenessRejectsRepetitiveTexture) {
@@ -316,6 +346,48 @@ TEST(BlockMatcherTest, UniquenessRejectsRepetitiveTexture) {
   cv::Mat disparity;
   matcher.Compute(stripes, stripes, &disparity);
   EXPECT_EQ(cv::countNonZero(disparity), 0);
+}
+
+// A textured square 20 px nearer than its textured background: the background just left of it
+// is seen by the left view only (the right view has the square there), and winner-take-all
+// finds it some wrong match. The left-right check alone (no uniqueness, median, speckle or edge
+// guard) leaves that strip without a disparity and keeps both surfaces'.
+TEST(BlockMatcherTest, LeftRightCheckClearsTheOccludedStripAndKeepsBothSurfaces) {
+  cv::RNG random(7);
+  cv::Mat background(120, 260, CV_8UC1), square(60, 60, CV_8UC1);
+  random.fill(background, cv::RNG::UNIFORM, 0, 255);
+  random.fill(square, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(background, background, cv::Size(3, 3), 0.8);
+  cv::GaussianBlur(square, square, cv::Size(3, 3), 0.8);
+  constexpr int kFar = 8, kNear = 28, kLeft = 120, kTop = 30;  // disparities; the square's place in the left view
+  cv::Mat left = background.clone(), right(background.size(), CV_8UC1, cv::Scalar(0));
+  background(cv::Rect(kFar, 0, background.cols - kFar, background.rows)).copyTo(right(cv::Rect(0, 0, background.cols - kFar, background.rows)));
+  square.copyTo(left(cv::Rect(kLeft, kTop, 60, 60)));
+  square.copyTo(right(cv::Rect(kLeft - kNear, kTop, 60, 60)));
+  BlockMatcherOptions options;
+  options.num_disparities = 48;
+  options.presmooth_sigma_px = 0;
+  options.uniqueness_percent = 0;
+  options.median_px = 0;
+  options.speckle_window_px = 0;
+  options.edge_guard = false;
+  cv::Mat checked, unchecked;
+  BlockMatcher(options).Compute(left, right, &checked);
+  options.lr_max_diff_px = -1;
+  BlockMatcher(options).Compute(left, right, &unchecked);
+  // The occluded strip: left-view columns whose background point the right view sees covered
+  // by the square (kLeft - kNear + kFar <= x < kLeft), inside the window's reach of neither edge.
+  const cv::Rect strip(kLeft - kNear + kFar + 3, kTop + 3, kNear - kFar - 6, 54);
+  const cv::Rect near_surface(kLeft + 5, kTop + 5, 50, 50), far_surface(60, 5, 40, 110);
+  EXPECT_GT(cv::countNonZero(unchecked(strip)), 0.9 * strip.area()) << "without the check the strip gets matches";
+  EXPECT_LT(cv::countNonZero(checked(strip)), 0.1 * strip.area());
+  for (const cv::Rect& r : {near_surface, far_surface}) {
+    const int truth = r == near_surface ? kNear : kFar;
+    int right_valid = 0;
+    for (int y = r.y; y < r.br().y; ++y)
+      for (int x = r.x; x < r.br().x; ++x) right_valid += std::fabs(checked.at<float>(y, x) - truth) < 0.5;
+    EXPECT_GT(right_valid, 0.95 * r.area()) << "disparity " << truth;
+  }
 }
 
 }  // namespace
