@@ -54,6 +54,42 @@ TEST(MotionEstimatorTest, RecoversAKnownMotionFromSyntheticCorrespondences) {
   EXPECT_GE(motion->inliers, 250);
 }
 
+// The paper's gate on the motion: the mean reprojection error of the triangulated inliers. The
+// same two-plane scene with 0.2 px and with 0.8 px of noise (RANSAC's 1 px keeps most inliers
+// of both; their mean error is then about 0.1 and 0.3 px): a gate at 0.2 px passes the first
+// and refuses the second, which the default 0.5 px passes.
+TEST(MotionEstimatorTest, ReprojectionGateRefusesANoisyMotion) {
+  const Eigen::Matrix3d K = (Eigen::Matrix3d() << 315.5, 0, 375.5, 0, 315.5, 239.5, 0, 0, 1).finished();
+  const Eigen::Vector3d t(-0.4, 0.02, 0.01);
+  auto correspondences = [&](double noise_px, std::vector<cv::Point2f>* ref, std::vector<cv::Point2f>* cur) {
+    std::mt19937 random(4);
+    std::normal_distribution<double> noise(0, noise_px);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    for (int i = 0; i < 300; ++i) {
+      const Eigen::Vector3d X(u(random), u(random), i % 3 ? 3.0 : 2.2);
+      const Eigen::Vector3d a = K * X, b = K * (X + t);
+      ref->emplace_back(a.x() / a.z() + noise(random), a.y() / a.z() + noise(random));
+      cur->emplace_back(b.x() / b.z() + noise(random), b.y() / b.z() + noise(random));
+    }
+  };
+  std::vector<cv::Point2f> ref, cur, noisy_ref, noisy_cur;
+  correspondences(0.2, &ref, &cur);
+  correspondences(0.8, &noisy_ref, &noisy_cur);
+  MotionOptions tight;
+  tight.max_reprojection_error_px = 0.2;
+  auto clean = MotionEstimator(tight).Estimate(ref, cur, K, t.norm());
+  ASSERT_TRUE(clean.ok()) << clean.status().message();
+  EXPECT_LT(clean->reprojection_error_px, 0.2);
+  auto refused = MotionEstimator(tight).Estimate(noisy_ref, noisy_cur, K, t.norm());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_THAT(refused.status().message(), ::testing::HasSubstr("reprojection error"));
+  auto passed = MotionEstimator(MotionOptions{}).Estimate(noisy_ref, noisy_cur, K, t.norm());
+  ASSERT_TRUE(passed.ok()) << passed.status().message();
+  EXPECT_GT(passed->reprojection_error_px, 0.2);
+  EXPECT_GE(passed->inliers, 200) << "the inliers stay: the gate, not RANSAC, refuses";
+}
+
 TEST(MotionEstimatorTest, TooFewCorrespondencesAreRefused) {
   std::vector<cv::Point2f> few(10, cv::Point2f(1, 1));
   auto motion = MotionEstimator(MotionOptions{}).Estimate(few, few, Eigen::Matrix3d::Identity(), 1);
