@@ -10,7 +10,30 @@
 #include <cstdlib>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 namespace perch::cli {
+
+MeanSd Summarise(const std::vector<double>& values) {
+  MeanSd m{std::nan(""), std::nan("")};
+  std::vector<double> v;
+  for (double x : values) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  if (v.empty()) return m;
+  double sum = 0;
+  for (double x : v) sum += x;
+  m.mean = sum / v.size();
+  double sq = 0;
+  for (double x : v) sq += (x - m.mean) * (x - m.mean);
+  m.sd = v.size() > 1 ? std::sqrt(sq / (v.size() - 1)) : 0.0;
+  return m;
+}
+
+nlohmann::ordered_json MeanSdJson(const MeanSd& m) {
+  const auto number = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+  return {{"mean", number(m.mean)}, {"sd", number(m.sd)}};
+}
 
 TerminalProgress::TerminalProgress() : tty_(::isatty(STDERR_FILENO)) {}
 

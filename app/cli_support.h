@@ -1,8 +1,11 @@
-// Pieces the CLI's subcommands share: a terminal progress bar, Ctrl-C.
+// Pieces the CLI's subcommands share: a terminal progress bar, Ctrl-C, the tables' statistics
+// over seeds.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "engine/core/cancel.h"
 #include "engine/core/progress.h"
@@ -27,9 +30,6 @@ class TerminalProgress : public ProgressObserver {
   EtaClock clock_;
 };
 
-// While it lives, Ctrl-C (SIGINT) and SIGTERM cancel `token` instead of killing the process: the
-// engine stops at its next frame, the command cleans up (a staged output folder is removed) and
-// exits with kExitInterrupted. A second Ctrl-C kills at once. One at a time.
 // "X,Y,Z" (metres, world frame) -> the point; false when it is not three finite numbers.
 bool ParsePoint(const std::string& text, Eigen::Vector3d* point);
 // "a,b,c" -> the numbers; false unless there are exactly `count` finite ones.
@@ -39,6 +39,17 @@ bool ApplyWeights(const std::string& command, const std::string& text, PlanningO
 // --objective NAME onto the planning options; false (with the known names on stderr) when unknown.
 bool ApplyObjective(const std::string& command, const std::string& name, PlanningOptions* planning);
 
+// The mean and the sample standard deviation of one figure over seeds (NaN: no values; sd 0 for
+// one), and as {"mean", "sd"} in the tables' JSON (null for NaN).
+struct MeanSd {
+  double mean = 0, sd = 0;
+};
+MeanSd Summarise(const std::vector<double>& values);
+nlohmann::ordered_json MeanSdJson(const MeanSd& m);
+
+// While it lives, Ctrl-C (SIGINT) and SIGTERM cancel `token` instead of killing the process: the
+// engine stops at its next frame, the command cleans up (a staged output folder is removed) and
+// exits with kExitInterrupted. A second Ctrl-C kills at once. One at a time.
 class InterruptCancels {
  public:
   explicit InterruptCancels(CancelToken token);

@@ -57,25 +57,6 @@ struct Flight {
   Status status;
 };
 
-struct MeanSd {
-  double mean = std::nan(""), sd = std::nan("");
-};
-MeanSd Summarise(const std::vector<double>& v) {
-  MeanSd m;
-  if (v.empty()) return m;
-  double sum = 0;
-  for (double x : v) sum += x;
-  m.mean = sum / v.size();
-  double sq = 0;
-  for (double x : v) sq += (x - m.mean) * (x - m.mean);
-  m.sd = v.size() > 1 ? std::sqrt(sq / (v.size() - 1)) : 0.0;
-  return m;
-}
-nlohmann::ordered_json MeanSdJson(const MeanSd& m) {
-  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
-  return {{"mean", num(m.mean)}, {"sd", num(m.sd)}};
-}
-
 // Fig. 5: the mean share of J2 (exploitation) and J3 (exploration) per planning iteration over
 // the J1-2-3 flights, drawn as two lines.
 cv::Mat DrawFigure5(const std::vector<std::vector<InformationShares>>& per_flight) {

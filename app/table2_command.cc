@@ -1,22 +1,27 @@
-// perch table2 --out DIR: the paper's Table II (Sect. V-B) regenerated on simulated flights.
+// perch table2 --out DIR [--seeds N] [--first-seed K] [--frames F] [--rows NAME,...] [--method SPEC]
+// The paper's Table II (Sect. V-B) regenerated on simulated flights, over seeds.
 //
 // Five rows: `box` at 1.47, 2.19 and 3.34 m with 3 cm depth accuracy at ground level, `building`
-// at 6.51 and 10.15 m with 20 cm. Each flight is simulated into DIR/sessions/NAME (a valid session
-// already there is reused), replayed with the row's options into DIR/NAME (report.json,
-// options.json, cloud.ply), and summarised in DIR/table2.json beside the paper's figures.
+// at 6.51 and 10.15 m with 20 cm. Each row is flown with N seeds from K: each flight simulated
+// into DIR/sessions/NAME-sSEED (a valid session already there is reused), replayed into
+// DIR/runs/NAME-sSEED (report.json, options.json, cloud.ply), and the row's figures summarised
+// in DIR/table2.json as the mean and the standard deviation over the seeds, in two measures
+// (engine/landing/landing_evaluation.h): `paper`, Table II's own definitions, and `strict`.
 //
 // Per row the options are the session's (its vehicle and its suggested ground cut-off: 13 cm and
-// 20 cm indoors, as in the paper) and differ from them only where the experiment fixes them: the
-// target depth accuracy, and a disparity search range that holds the landing target's top (the
-// scenario's "box" or "roof" shape) with a quarter of margin — the paper's operators equally
-// sized their stereo range to the experiment. Ctrl-C stops it cleanly (exit 130): the rows done
-// are complete, the current one is not written, table2.json only when every row is done.
+// 20 cm indoors, as in the paper) and differ from them only where the experiment fixes them:
+// the target depth accuracy. Nothing of the truth enters a run: the stereo search range follows
+// the sparse tracks (StereoOptions). `--method` takes the method's additions off (paper) or
+// back on (pipeline_options.h). Ctrl-C stops it cleanly (exit 130): the flights done are
+// complete, the current one is not written, table2.json only when every flight is done.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +32,7 @@
 #include "app/commands.h"
 #include "engine/core/cancel.h"
 #include "engine/core/file_util.h"
+#include "engine/field/field_evaluation.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/sim/simulator.h"
 
@@ -37,7 +43,6 @@ using Json = nlohmann::ordered_json;
 
 struct Row {
   const char* scenario;
-  const char* target;  // label of the landing target's shape in the scenario
   double altitude_m, depth_accuracy_m;
   // The paper's figures (Table II): baseline m, reprojection error px, frames visible and
   // successful, FP and FN in per cent (NaN: not given).
@@ -47,11 +52,20 @@ struct Row {
 };
 
 const Row kRows[] = {
-    {"box", "box", 1.47, 0.03, 0.39, 0.21, 116, 106, 0.028, 39.34},
-    {"box", "box", 2.19, 0.03, 0.86, 0.20, 63, 62, 0.046, 43.57},
-    {"box", "box", 3.34, 0.03, 2.00, 0.18, 67, 63, 0.0026, 53.14},
-    {"building", "roof", 6.51, 0.20, 1.16, 0.28, 337, 325, NAN, NAN},
-    {"building", "roof", 10.15, 0.20, 2.28, 0.22, 480, 433, NAN, NAN},
+    {"box", 1.47, 0.03, 0.39, 0.21, 116, 106, 0.028, 39.34},
+    {"box", 2.19, 0.03, 0.86, 0.20, 63, 62, 0.046, 43.57},
+    {"box", 3.34, 0.03, 2.00, 0.18, 67, 63, 0.0026, 53.14},
+    {"building", 6.51, 0.20, 1.16, 0.28, 337, 325, NAN, NAN},
+    {"building", 10.15, 0.20, 2.28, 0.22, 480, 433, NAN, NAN},
+};
+
+struct Table2Args {
+  std::string out;
+  int seeds = 3;
+  int first_seed = 11;
+  int frames = 0;  // 0: the scenario's
+  std::vector<std::string> rows;  // empty: all
+  std::string method = "default";
 };
 
 std::string RowName(const Row& row) {
@@ -60,111 +74,164 @@ std::string RowName(const Row& row) {
   return name;
 }
 
+// The flight's folder name: the row, the seed, and the frame count when it is not the scenario's.
+std::string FlightName(const Row& row, int seed, int frames) {
+  return RowName(row) + "-s" + std::to_string(seed) + (frames > 0 ? "-f" + std::to_string(frames) : "");
+}
+
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-// The top of the scenario's landing target: the highest shape with the target's label.
-double TargetTopM(const sim::Scenario& scenario, const std::string& label) {
-  double top = scenario.scene.ground_z;
-  for (const sim::Shape& s : scenario.scene.shapes) {
-    if (s.label == label) top = std::max(top, s.max.z());
-  }
-  return top;
-}
-
-// The row's options: the session's (its vehicle, its cut-off), z_acc, and a search range that
-// holds the target's top (a whole number of 16-disparity vectors, at least 64).
-PipelineOptions RowOptions(const Row& row, const sim::Scenario& scenario, const Session& session) {
-  PipelineOptions o = OptionsForSession(session);
-  o.mission.depth_accuracy_m = row.depth_accuracy_m;
-  const double b_min = o.stereo.MinimumBaselineM(row.altitude_m, session.camera.fx, row.depth_accuracy_m);
-  const double range_to_top = row.altitude_m - (TargetTopM(scenario, row.target) - scenario.scene.ground_z);
-  const double top_disparity = session.camera.fx * b_min / std::max(range_to_top, 0.1);
-  o.stereo.matcher.num_disparities = std::max(64, 16 * static_cast<int>(std::ceil(1.25 * top_disparity / 16)));
-  return o;
-}
-
-// A session already in `folder` that loads is reused; anything else there is replaced.
-// A session that loads and is of this build's schema is reused (an older one lacks the vehicle
-// and the mission it would suggest); anything else there is replaced.
-Status EnsureSession(const sim::Scenario& scenario, double altitude_m, const std::string& folder,
+// A session in `folder` that loads, is of this build's schema and whose truth names its landing
+// target is reused; anything else there is simulated again.
+Status EnsureSession(const sim::Scenario& scenario, const Row& row, int seed, int frames, const std::string& folder,
                      const CancelToken& cancel) {
   if (std::filesystem::exists(std::filesystem::path(folder) / "session.json")) {
     ValidationReport validation;
     const std::optional<Session> session = LoadSession(folder, &validation);
-    if (session && session->schema_version == kSessionSchemaVersion) return Status::Ok();
+    std::unique_ptr<FieldEvaluator> truth;
+    if (session && session->schema_version == kSessionSchemaVersion &&
+        FieldEvaluator::Create(*session, session->ground_truth ? session->ground_truth->vehicle_radius_m : 0, &truth).ok() &&
+        truth && truth->has_target()) {
+      return Status::Ok();
+    }
   }
   sim::SimulateOptions options;
-  options.altitude_m = altitude_m;
+  options.altitude_m = row.altitude_m;
+  options.seed = seed;
+  options.frames = frames;
   TerminalProgress progress;
   return sim::SimulateSession(scenario, options, folder, true, &progress, cancel);
 }
 
-Json RowJson(const Row& row, const PipelineOptions& options, const RunReport& report) {
-  Json out{{"scenario", row.scenario},
-           {"altitude_m", row.altitude_m},
-           {"num_disparities", options.stereo.matcher.num_disparities},
-           {"baseline_m", Number(report.stereo.baseline_m_mean)},
-           {"reprojection_error_px", Number(report.stereo.reprojection_error_px_mean)}};
-  // The evaluation's figures as report.json has them; its depth_accuracy_m (the median z_acc the
-  // maps used) is the row's target, which every pair aimed for.
-  out.update(LandingEvaluationJson(report.evaluation));
-  out["depth_accuracy_m"] = row.depth_accuracy_m;
-  out["paper"] = {{"baseline_m", row.paper_baseline_m},
-                  {"reprojection_error_px", row.paper_reprojection_px},
-                  {"frames_visible", row.paper_visible},
-                  {"frames_successful", row.paper_successful},
-                  {"success_rate", static_cast<double>(row.paper_successful) / row.paper_visible},
-                  {"fp_rate", Number(row.paper_fp_percent / 100)},
-                  {"fn_rate", Number(row.paper_fn_percent / 100)}};
+// One flight's figures by name ("paper.fn_rate", "stereo.baseline_m", ...).
+using Figures = std::map<std::string, double>;
+
+Figures FlightFigures(const RunReport& report) {
+  const LandingEvaluation& e = report.evaluation;
+  const StereoReport& s = report.stereo;
+  Figures f{{"paper.frames_visible", e.paper.frames_visible},
+            {"paper.frames_successful", e.paper.frames_successful},
+            {"paper.success_rate", e.paper.success_rate},
+            {"paper.fp_rate", e.paper.fp_rate},
+            {"paper.fn_rate", e.paper.fn_rate},
+            {"paper.best_point_height_error_m", e.best_point_height_error_m},
+            {"strict.frames_visible", e.strict.frames_visible},
+            {"strict.success_rate", e.strict.success_rate},
+            {"strict.fp_border_rate", e.strict.fp_border_rate},
+            {"strict.fp_ground_rate", e.strict.fp_ground_rate},
+            {"strict.fp_off_target_rate", e.strict.fp_off_target_rate},
+            {"strict.fn_rate", e.strict.fn_rate},
+            {"stereo.pairs_used", s.pairs_used},
+            {"stereo.baseline_m", s.baseline_m_mean},
+            {"stereo.reprojection_error_px", s.reprojection_error_px_mean},
+            {"stereo.depth_error_median_m", s.depth_error_median_m},
+            {"stereo.scale_free_depth_error_median_m", s.scale_free_depth_error_median_m},
+            {"stereo.depth_accuracy_m", s.expected_depth_accuracy_m}};
+  for (const auto& [name, share] : NamedFnCauses(e.paper.fn_causes)) f[std::string("fn_causes.") + name] = share;
+  return f;
+}
+
+// The row's JSON: every figure's mean and sd over the seeds, grouped as the names say.
+Json RowJson(const Row& row, const std::vector<int>& seeds, const std::vector<Figures>& flights) {
+  Json out{{"scenario", row.scenario}, {"altitude_m", row.altitude_m}, {"depth_accuracy_m", row.depth_accuracy_m},
+           {"seeds", seeds}};
+  std::map<std::string, std::vector<double>> values;
+  for (const Figures& flight : flights) {
+    for (const auto& [name, value] : flight) values[name].push_back(value);
+  }
+  for (const auto& [name, v] : values) {
+    const std::size_t dot = name.find('.');
+    const std::string group = name.substr(0, dot), key = name.substr(dot + 1);
+    if (group == "fn_causes") out["paper"]["fn_causes"][key] = MeanSdJson(Summarise(v));
+    else out[group][key] = MeanSdJson(Summarise(v));
+  }
+  out["published"] = {{"baseline_m", row.paper_baseline_m},
+                      {"reprojection_error_px", row.paper_reprojection_px},
+                      {"frames_visible", row.paper_visible},
+                      {"frames_successful", row.paper_successful},
+                      {"success_rate", static_cast<double>(row.paper_successful) / row.paper_visible},
+                      {"fp_rate", Number(row.paper_fp_percent / 100)},
+                      {"fn_rate", Number(row.paper_fn_percent / 100)}};
   return out;
 }
 
-std::string Percent(const Json& v, int decimals) {
-  if (v.is_null()) return "-";
-  char s[32];
-  std::snprintf(s, sizeof s, "%.*f", decimals, 100 * v.get<double>());
+// "12.3+-0.4" of a {"mean", "sd"} figure, scaled (100: per cent); "-" when it has none.
+std::string Cell(const Json& figure, double scale, int decimals) {
+  if (!figure.is_object() || figure["mean"].is_null()) return "-";
+  char s[48];
+  std::snprintf(s, sizeof s, "%.*f+-%.*f", decimals, scale * figure["mean"].get<double>(), decimals,
+                figure["sd"].is_null() ? 0.0 : scale * figure["sd"].get<double>());
   return s;
 }
 
-void PrintTable(const Json& rows) {
-  std::printf("\n%-9s %6s | %-13s | %-13s | %-11s | %-11s | %-13s | %-15s | %-13s | %s\n", "scenario", "alt m",
-              "baseline m", "repro px", "visible", "successful", "success %", "FP %", "FN %", "best height err m");
-  std::printf("%-9s %6s | %-13s | %-13s | %-11s | %-11s | %-13s | %-15s | %-13s |\n", "", "", "ours paper",
-              "ours paper", "ours paper", "ours paper", "ours paper", "ours paper", "ours paper");
+std::string Published(const Json& v, double scale, int decimals) {
+  if (v.is_null()) return "-";
+  char s[32];
+  std::snprintf(s, sizeof s, "%.*f", decimals, scale * v.get<double>());
+  return s;
+}
+
+void PrintTable(const Json& rows, const Table2Args& args) {
+  std::printf("\nTable II, method %s, %d seeds from %d (mean+-sd over the seeds; the paper's in brackets)\n",
+              args.method.c_str(), args.seeds, args.first_seed);
+  std::printf("%-15s | %-16s | %-12s | %-14s | %-22s | %-20s | %-13s | %s\n", "flight", "baseline m", "visible",
+              "successful", "paper: success %", "FP %", "FN %", "best height err m");
   for (const Json& r : rows) {
-    const Json& p = r["paper"];
-    std::printf("%-9s %6.2f | %5.2f  %5.2f | %5.2f  %5.2f | %4d  %4d  | %4d  %4d  | %5s  %5s | %6s  %6s | %5s  %5s | %s\n",
-                r["scenario"].get<std::string>().c_str(), r["altitude_m"].get<double>(),
-                r["baseline_m"].is_null() ? NAN : r["baseline_m"].get<double>(), p["baseline_m"].get<double>(),
-                r["reprojection_error_px"].is_null() ? NAN : r["reprojection_error_px"].get<double>(),
-                p["reprojection_error_px"].get<double>(), r["frames_visible"].get<int>(), p["frames_visible"].get<int>(),
-                r["frames_successful"].get<int>(), p["frames_successful"].get<int>(), Percent(r["success_rate"], 1).c_str(),
-                Percent(p["success_rate"], 1).c_str(), Percent(r["fp_rate"], 3).c_str(), Percent(p["fp_rate"], 3).c_str(),
-                Percent(r["fn_rate"], 1).c_str(), Percent(p["fn_rate"], 1).c_str(),
-                r["best_point_height_error_m"].is_null() ? "-"
-                                                         : std::to_string(r["best_point_height_error_m"].get<double>()).c_str());
+    const Json &p = r["paper"], &pub = r["published"];
+    char name[32];
+    std::snprintf(name, sizeof name, "%s %.2f", r["scenario"].get<std::string>().c_str(), r["altitude_m"].get<double>());
+    std::printf("%-15s | %-9s [%4.2f] | %-6s [%3d] | %-6s [%3d] | %-13s [%5.1f] | %-11s [%6s] | %-9s [%4s] | %s\n", name,
+                Cell(r["stereo"]["baseline_m"], 1, 2).c_str(), pub["baseline_m"].get<double>(),
+                Cell(p["frames_visible"], 1, 0).c_str(), pub["frames_visible"].get<int>(),
+                Cell(p["frames_successful"], 1, 0).c_str(), pub["frames_successful"].get<int>(),
+                Cell(p["success_rate"], 100, 1).c_str(), 100 * pub["success_rate"].get<double>(),
+                Cell(p["fp_rate"], 100, 3).c_str(), Published(pub["fp_rate"], 100, 3).c_str(),
+                Cell(p["fn_rate"], 100, 1).c_str(), Published(pub["fn_rate"], 100, 0).c_str(),
+                Cell(p["best_point_height_error_m"], 1, 3).c_str());
+  }
+  std::printf("\n%-15s | %-8s | %-13s | %-15s | %-15s | %-15s | %-13s | %s\n", "strict", "visible", "success %",
+              "FP border %", "FP ground %", "FP off target %", "FN %", "depth err m (z_acc)");
+  for (const Json& r : rows) {
+    const Json& s = r["strict"];
+    char name[32];
+    std::snprintf(name, sizeof name, "%s %.2f", r["scenario"].get<std::string>().c_str(), r["altitude_m"].get<double>());
+    std::printf("%-15s | %-8s | %-13s | %-15s | %-15s | %-15s | %-13s | %s (%s)\n", name,
+                Cell(s["frames_visible"], 1, 0).c_str(), Cell(s["success_rate"], 100, 1).c_str(),
+                Cell(s["fp_border_rate"], 100, 3).c_str(), Cell(s["fp_ground_rate"], 100, 3).c_str(),
+                Cell(s["fp_off_target_rate"], 100, 3).c_str(), Cell(s["fn_rate"], 100, 1).c_str(),
+                Cell(r["stereo"]["depth_error_median_m"], 1, 3).c_str(), Cell(r["stereo"]["depth_accuracy_m"], 1, 3).c_str());
   }
 }
 
-// One row: simulates (or reuses) its flight and replays it into DIR/NAME, staged (all or nothing).
-Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel, Json* row_json) {
-  const std::string name = RowName(row);
+// The row's options: the session's (its vehicle, its cut-off), the row's z_acc, the method.
+Status RowOptions(const Row& row, const Session& session, const std::string& method, PipelineOptions* options) {
+  *options = OptionsForSession(session);
+  options->mission.depth_accuracy_m = row.depth_accuracy_m;
+  std::string error;
+  if (!ApplyMethod(method, options, &error)) return InvalidArgument(error);
+  return Status::Ok();
+}
+
+// One flight: simulates (or reuses) it and replays it into DIR/runs/NAME, staged (all or nothing).
+Status RunFlight(const Row& row, int seed, const Table2Args& args, const CancelToken& cancel, Figures* figures) {
+  const std::string name = FlightName(row, seed, args.frames);
   std::string path;
   sim::Scenario scenario;
   Status s = sim::FindScenarioFile(row.scenario, sim::DefaultScenarioDirs(), &path);
   if (s.ok()) s = sim::LoadScenario(path, &scenario);
   if (!s.ok()) return s;
-  const std::string session_dir = (std::filesystem::path(out) / "sessions" / name).string();
+  const std::filesystem::path out(args.out);
+  const std::string session_dir = (out / "sessions" / name).string();
   std::cout << name << ": simulating (or reusing) " << session_dir << "\n";
-  if (!(s = EnsureSession(scenario, row.altitude_m, session_dir, cancel)).ok()) return s;
+  if (!(s = EnsureSession(scenario, row, seed, args.frames, session_dir, cancel)).ok()) return s;
   ValidationReport validation;
   const std::optional<Session> session = LoadSession(session_dir, &validation);
   if (!session) return InvalidArgument(session_dir + ": the simulated session does not load");
-  const PipelineOptions options = RowOptions(row, scenario, *session);
-  auto folder = BeginRunFolder((std::filesystem::path(out) / name).string());
+  PipelineOptions options;
+  if (!(s = RowOptions(row, *session, args.method, &options)).ok()) return s;
+  auto folder = BeginRunFolder((out / "runs" / name).string());
   if (!folder.ok()) return folder.status();
-  std::cout << name << ": replaying with z_acc " << row.depth_accuracy_m << " m, "
-            << options.stereo.matcher.num_disparities << " disparities\n";
+  std::cout << name << ": replaying with z_acc " << row.depth_accuracy_m << " m, method " << args.method << "\n";
   Pipeline pipeline(options);
   struct Progress : PipelineObserver {
     TerminalProgress bar;
@@ -173,52 +240,99 @@ Status RunRow(const Row& row, const std::string& out, const CancelToken& cancel,
   RunResult result;
   if (!(s = pipeline.Replay(*session, &observer, cancel, &result)).ok()) return s;
   if (!(s = CommitRunFolder(result, folder->get())).ok()) return s;
-  *row_json = RowJson(row, options, result.report);
+  *figures = FlightFigures(result.report);
   return Status::Ok();
 }
 
-int RunTable2(const std::string& out) {
+bool Selected(const Row& row, const Table2Args& args) {
+  if (args.rows.empty()) return true;
+  for (const std::string& name : args.rows) {
+    if (name == RowName(row)) return true;
+  }
+  return false;
+}
+
+int RunTable2(const Table2Args& args) {
+  for (const std::string& name : args.rows) {
+    bool known = false;
+    std::string names;
+    for (const Row& row : kRows) {
+      known = known || name == RowName(row);
+      names += (names.empty() ? "" : ", ") + RowName(row);
+    }
+    if (!known) {
+      std::cerr << "perch table2: --rows: no row " << name << " (the rows: " << names << ")\n";
+      return kExitUsage;
+    }
+  }
+  PipelineOptions probe;
+  std::string error;
+  if (!ApplyMethod(args.method, &probe, &error)) {
+    std::cerr << "perch table2: --" << error << "\n";
+    return kExitUsage;
+  }
   std::error_code ec;
-  std::filesystem::create_directories(std::filesystem::path(out) / "sessions", ec);
+  for (const char* sub : {"sessions", "runs"}) std::filesystem::create_directories(std::filesystem::path(args.out) / sub, ec);
   if (ec) {
-    std::cerr << "perch table2: " << out << ": cannot create: " << ec.message() << "\n";
+    std::cerr << "perch table2: " << args.out << ": cannot create: " << ec.message() << "\n";
     return kExitFailure;
   }
   CancelToken cancel;
   const InterruptCancels interrupt(cancel);
   Json rows = Json::array();
   for (const Row& row : kRows) {
-    Json row_json;
-    const Status s = RunRow(row, out, cancel, &row_json);
-    if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
-      std::cerr << "\nperch table2: interrupted at " << RowName(row) << "; the rows before it are complete, "
-                << "table2.json is not written\n";
-      return kExitInterrupted;
+    if (!Selected(row, args)) continue;
+    std::vector<int> seeds;
+    std::vector<Figures> flights;
+    for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
+      Figures figures;
+      const Status s = RunFlight(row, seed, args, cancel, &figures);
+      if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
+        std::cerr << "\nperch table2: interrupted at " << FlightName(row, seed, args.frames)
+                  << "; the flights before it are complete, table2.json is not written\n";
+        return kExitInterrupted;
+      }
+      if (!s.ok()) {
+        std::cerr << "perch table2: " << FlightName(row, seed, args.frames) << ": " << s.message() << "\n";
+        return kExitFailure;
+      }
+      seeds.push_back(seed);
+      flights.push_back(std::move(figures));
     }
-    if (!s.ok()) {
-      std::cerr << "perch table2: " << RowName(row) << ": " << s.message() << "\n";
-      return kExitFailure;
-    }
-    rows.push_back(std::move(row_json));
+    rows.push_back(RowJson(row, seeds, flights));
   }
-  const std::string table = (std::filesystem::path(out) / "table2.json").string();
-  const Status s = WriteFileAtomically(table, Json{{"rows", rows}}.dump(2) + "\n");
+  const Json table{{"method", args.method},
+                   {"seeds", {{"first", args.first_seed}, {"count", args.seeds}}},
+                   {"frames", args.frames > 0 ? Json(args.frames) : Json("the scenario's")},
+                   {"rows", rows}};
+  const std::string file = (std::filesystem::path(args.out) / "table2.json").string();
+  const Status s = WriteFileAtomically(file, table.dump(2) + "\n");
   if (!s.ok()) {
     std::cerr << "perch table2: " << s.message() << "\n";
     return kExitFailure;
   }
-  PrintTable(rows);
-  std::cout << "\nwrote " << table << "\n";
+  PrintTable(rows, args);
+  std::cout << "\nwrote " << file << "\n";
   return kExitOk;
 }
 
 }  // namespace
 
 Command AddTable2Command(CLI::App& app) {
-  auto out = std::make_shared<std::string>();
+  auto args = std::make_shared<Table2Args>();
   CLI::App* cmd = app.add_subcommand("table2", "Regenerate the paper's Table II (landing-site detection) on simulated flights");
-  cmd->add_option("--out", *out, "Output folder: table2.json, one replay folder per row, the simulated sessions")->required();
-  return {cmd, [out]() { return RunTable2(*out); }};
+  cmd->add_option("--out", args->out, "Output folder: table2.json, the replays (runs/), the simulated sessions (sessions/)")->required();
+  cmd->add_option("--seeds", args->seeds, "Flights per row (seeds)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-seed", args->first_seed, "The first seed (the README says which seeds the method was tuned on)")
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "Frames per flight; 0: the scenario's")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--rows", args->rows, "Only these rows: box-1.47, box-2.19, box-3.34, building-6.51, building-10.15")
+      ->delimiter(',');
+  cmd->add_option("--method", args->method,
+                  "default, or paper (the method's additions off), each followed by +NAME or -NAME: an addition on or "
+                  "off (presmoothing, median, speckle_removal, uniqueness, hole_edges, hole_filling, rise_guard, kernel_margin)")
+      ->capture_default_str();
+  return {cmd, [args]() { return RunTable2(*args); }};
 }
 
 }  // namespace perch::cli

@@ -2,6 +2,56 @@
 
 namespace perch {
 
+const std::vector<std::string>& MethodAdditions() {
+  static const std::vector<std::string> names = {"presmoothing", "median", "speckle_removal", "uniqueness",
+                                                 "hole_edges", "hole_filling", "rise_guard", "kernel_margin"};
+  return names;
+}
+
+namespace {
+
+// Turns one addition on (to its built-in default) or off; false for an unknown name.
+bool SetAddition(const std::string& name, bool on, PipelineOptions* o) {
+  const PipelineOptions d;
+  BlockMatcherOptions& m = o->stereo.matcher;
+  LandingMapOptions& l = o->landing;
+  if (name == "presmoothing") m.presmooth_sigma_px = on ? d.stereo.matcher.presmooth_sigma_px : 0;
+  else if (name == "median") m.median_px = on ? d.stereo.matcher.median_px : 0;
+  else if (name == "speckle_removal") m.speckle_window_px = on ? d.stereo.matcher.speckle_window_px : 0;
+  else if (name == "uniqueness") m.uniqueness_percent = on ? d.stereo.matcher.uniqueness_percent : 0;
+  else if (name == "hole_edges") m.hole_edge_jump_px = on ? kHoleEdgeJumpPx : 0;  // off by default yet
+  else if (name == "hole_filling") l.max_hole_px = on ? d.landing.max_hole_px : 0;
+  else if (name == "rise_guard") l.max_rise_accuracies = on ? d.landing.max_rise_accuracies : 0;
+  else if (name == "kernel_margin") l.kernel_margin_px = on ? d.landing.kernel_margin_px : 0;
+  else return false;
+  return true;
+}
+
+}  // namespace
+
+bool ApplyMethod(const std::string& spec, PipelineOptions* options, std::string* error) {
+  const std::size_t first = spec.find_first_of("+-");
+  const std::string base = spec.substr(0, first);
+  if (base == "paper") {
+    for (const std::string& name : MethodAdditions()) SetAddition(name, false, options);
+  } else if (base != "default") {
+    *error = "method \"" + spec + "\": it starts with default or paper, not \"" + base + "\"";
+    return false;
+  }
+  for (std::size_t at = first; at != std::string::npos;) {
+    const std::size_t next = spec.find_first_of("+-", at + 1);
+    const std::string name = spec.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+    if (!SetAddition(name, spec[at] == '+', options)) {
+      std::string known;
+      for (const std::string& n : MethodAdditions()) known += (known.empty() ? "" : ", ") + n;
+      *error = "method \"" + spec + "\": no addition \"" + name + "\" (known: " + known + ")";
+      return false;
+    }
+    at = next;
+  }
+  return true;
+}
+
 void RunOptions::VisitFields(OptionsVisitor& v) {
   v.Field("threads", threads, {"", "Worker threads for the parallel stages; 0 uses every core", 0, 256});
   v.Field("log_level", log_level,

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "engine/core/options.h"
 #include "engine/field/confidence_field.h"
@@ -65,6 +66,19 @@ Status ReadPipelineOptionsFile(const std::string& path, PipelineOptions* options
 // keys, the vehicle's limits (not its size), the interest point, the first frame and the export
 // section — all the GUI re-plans for without running perception again.
 bool SamePerception(const PipelineOptions& a, const PipelineOptions& b);
+
+// What Perch adds to the paper's method (Sect. II-A/B), each of which a run can go without
+// (README, the ablation of Table II): "presmoothing" (matcher.presmooth_sigma_px), "median"
+// (matcher.median_px), "speckle_removal" (matcher.speckle_window_px), "uniqueness"
+// (matcher.uniqueness_percent), "hole_edges" (matcher.hole_edge_jump_px), "hole_filling" (landing.max_hole_px), "rise_guard"
+// (landing.max_rise_accuracies) and "kernel_margin" (landing.kernel_margin_px). Without any of
+// them the method is the paper's: SAD 5x5 on the x-Sobel prefilter with the left-right check,
+// the edge guard of half a window, the 98 % rule and Eq. 1's kernel.
+const std::vector<std::string>& MethodAdditions();
+// A method spec onto `options`: "default" (the options as they are) or "paper" (every addition
+// off), followed by any "+NAME" (an addition back on, at its built-in default) or "-NAME" (off):
+// "paper+presmoothing", "default-hole_filling". False, with the message, for an unknown name.
+bool ApplyMethod(const std::string& spec, PipelineOptions* options, std::string* error);
 
 // The built-in defaults with what `session` says applied: its vehicle (when it carries one) and
 // its mission suggestions.

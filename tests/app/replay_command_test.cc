@@ -164,6 +164,55 @@ TEST_F(ReplayCommandTest, CtrlCDuringAReplayLeavesNoOutputFolder) {
   EXPECT_EQ(HiddenEntries(out.path()), 0) << "the staging folder is left behind";
 }
 
+// One Table II row on a short flight (box at 1.47 m, 150 frames, seed 3, the estimator's noisy
+// poses) as a regression test of the whole chain: table2.json's layout, and the row's figures
+// within bounds around what it measured (paper: 42 frames visible, success 100 %, FP 0.022 %,
+// FN 35.9 %, best point 1.1 cm; strict: FN 38.9 %, none on the ground; depth error 0.6 cm).
+TEST_F(ReplayCommandTest, Table2RowOnAShortFlightKeepsItsFigures) {
+  testing::TempDir out;
+  const std::string table = out.File("table");
+  const testing::CommandResult r = Perch("table2 --out " + table + " --rows box-1.47 --seeds 1 --first-seed 3 --frames 150");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(table + "/sessions/box-1.47-s3-f150/session.json"));
+  EXPECT_TRUE(fs::exists(table + "/runs/box-1.47-s3-f150/report.json"));
+  const Json doc = Json::parse(testing::ReadAll(table + "/table2.json"));
+  EXPECT_EQ(doc["method"], "default");
+  ASSERT_EQ(doc["rows"].size(), 1u);
+  const Json& row = doc["rows"][0];
+  EXPECT_EQ(row["scenario"], "box");
+  EXPECT_DOUBLE_EQ(row["altitude_m"].get<double>(), 1.47);
+  EXPECT_EQ(row["seeds"], Json::array({3}));
+  auto mean = [&](const char* group, const char* key) {
+    const Json& figure = row[group][key];
+    EXPECT_DOUBLE_EQ(figure["sd"].get<double>(), 0.0) << group << "." << key << ": one seed";
+    return figure["mean"].get<double>();
+  };
+  EXPECT_NEAR(mean("paper", "frames_visible"), 42, 6);
+  EXPECT_GE(mean("paper", "success_rate"), 0.9);
+  EXPECT_LE(mean("paper", "fp_rate"), 0.0005);
+  EXPECT_NEAR(mean("paper", "fn_rate"), 0.359, 0.06);
+  EXPECT_LE(mean("paper", "best_point_height_error_m"), 0.03);
+  EXPECT_GE(mean("strict", "success_rate"), 0.9);
+  EXPECT_EQ(mean("strict", "fp_ground_rate"), 0.0);
+  EXPECT_NEAR(mean("strict", "fn_rate"), 0.389, 0.06);
+  EXPECT_LE(mean("stereo", "depth_error_median_m"), 0.015);
+  EXPECT_DOUBLE_EQ(row["published"]["fn_rate"].get<double>(), 0.3934);
+}
+
+TEST_F(ReplayCommandTest, Table2RefusesAnUnknownRowOrMethod) {
+  testing::TempDir out;
+  testing::CommandResult r = Perch("table2 --out " + out.File("t") + " --rows box-9.99");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("no row box-9.99 (the rows: box-1.47, box-2.19"));
+  r = Perch("table2 --out " + out.File("t") + " --method paper+tinting");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("no addition \"tinting\" (known: presmoothing"));
+  r = Perch("table2 --out " + out.File("t") + " --method fancy");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("it starts with default or paper"));
+  EXPECT_FALSE(fs::exists(out.File("t") + "/table2.json"));
+}
+
 TEST_F(ReplayCommandTest, CtrlCDuringTable2LeavesNoHalfWrittenSessionOrTable) {
   testing::TempDir out;
   const std::string table = out.File("table"), log = out.File("table2.log");

@@ -23,9 +23,6 @@ class ReplayTest : public ::testing::Test {
     SetLogLevel(LogLevel::kWarning);
     dir_ = new testing::TempDir;
     testing::SimulateBoxFlight(dir_->File("box"), /*exact_poses=*/false);
-    // The same flight with exact estimator poses: the landing maps judged apart from the scale,
-    // which 3 s of flight are too short to settle (the stereo test above holds it).
-    testing::SimulateBoxFlight(dir_->File("box-exact"), /*exact_poses=*/true);
   }
   static void TearDownTestSuite() { delete dir_; }
   static testing::TempDir* dir_;
@@ -51,11 +48,15 @@ TEST_F(ReplayTest, StereoFrontEndMeetsItsFiguresOnAShortBoxFlight) {
   EXPECT_LT(s.translation_direction_error_deg_median, s.session_translation_direction_error_deg_median);
   EXPECT_LT(s.reprojection_error_px_mean, 0.5);
   EXPECT_GT(s.valid_fraction, 0.6);
-  // The scale filter beats the estimator's own baselines. On 3 s of flight it has had little
-  // time to average them (the whole 10 s pass meets z_acc: see the README's figures), so the
-  // depth is held to twice the accuracy the pair selection aimed for.
-  EXPECT_LT(s.baseline_error_median_m, 0.6 * s.session_baseline_error_median_m);
-  EXPECT_LE(s.depth_error_median_m, 2 * s.expected_depth_accuracy_m);
+  // The scale filter beats the estimator's own baselines: their errors are correlated over a
+  // second, which 3 s of flight cannot average, but the ground measures the scale every pair.
+  // The depth then meets the accuracy the pair selection aimed for, and after one global scale
+  // fit it is no worse.
+  EXPECT_LT(s.baseline_error_median_m, 0.3 * s.session_baseline_error_median_m);
+  EXPECT_GT(s.ground_scaled_share, 0.9);
+  EXPECT_LE(s.depth_error_median_m, s.expected_depth_accuracy_m);
+  EXPECT_LE(s.scale_free_depth_error_median_m, s.depth_error_median_m + 1e-3);
+  EXPECT_NEAR(s.global_depth_scale, 1.0, 0.02);
   EXPECT_GT(report.cloud_points, 1000u);
 }
 
@@ -89,19 +90,25 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   EXPECT_TRUE(ReadOptionsFile(out + "/options.json", &again).ok());  // the run can be repeated
 }
 
-// The landing maps on the short box flight with exact poses, set up as Table II's box rows
-// (3 cm at ground level, the truth's 13 cm vehicle and 20 cm cut-off, a range that holds the
-// box top): every pair gets a map, the box is found in most frames and the ground never, and
-// the best point's height is the box's within the depth accuracy.
-TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
+// The landing maps on Table II's first row (1.47 m, 3 cm at ground level, the session's 13 cm
+// vehicle and 20 cm cut-off) over 5 s, by the paper's measure, with exact and with the
+// estimator's noisy poses: every pair gets a map, the box is found in nine frames of ten, the
+// ground is never labelled safe, the false rates stay near the paper's (seed 3 measured: FP
+// 0 and 0.022 %, FN 36.6 and 35.9 %; the paper: 0.028 and 39 %), and the best point's height
+// is the box's within the depth accuracy.
+class LandingReplayTest : public ReplayTest, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(LandingReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
+  const bool exact = GetParam();
+  const std::string folder = dir_->File(exact ? "box-1.47-exact" : "box-1.47");
+  testing::SimulateBoxFlight(folder, exact, /*altitude_m=*/1.47, /*frames=*/150);
   ValidationReport validation;
-  const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
+  const std::optional<Session> session = LoadSession(folder, &validation);
   ASSERT_TRUE(session.has_value());
   PipelineOptions options = OptionsForSession(*session);
   options.mission.depth_accuracy_m = 0.03;
-  options.stereo.matcher.num_disparities = 112;
-  options.vehicle.radius_m = 0.13;
-  options.mission.ground_cutoff_m = 0.20;
+  ASSERT_DOUBLE_EQ(options.vehicle.radius_m, 0.13);
+  ASSERT_DOUBLE_EQ(options.mission.ground_cutoff_m, 0.20);
   struct Maps : PipelineObserver {
     int stereo = 0, maps = 0;
     void OnFrame(const FrameResult& frame) override {
@@ -120,11 +127,15 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   EXPECT_EQ(report.landing.frames_mapped, report.stereo.pairs_used);
   const LandingEvaluation& e = report.evaluation;
   ASSERT_TRUE(e.has_ground_truth);
-  EXPECT_GT(e.frames_visible, 20);
-  EXPECT_GE(e.success_rate, 0.5);
-  EXPECT_LE(e.fp_rate, 0.0005);  // the bound
-  EXPECT_LT(e.fn_rate, 1.0);
+  ASSERT_TRUE(e.has_target);
+  EXPECT_GE(e.paper.frames_visible, 35);
+  EXPECT_GE(e.paper.success_rate, 0.9);
+  EXPECT_LE(e.paper.fp_rate, 0.0005);
+  EXPECT_LE(e.paper.fn_rate, 0.45);
+  EXPECT_EQ(e.strict.fp_ground_rate, 0.0) << "a safe label on the ground";
+  EXPECT_GE(e.strict.frames_visible, e.paper.frames_visible) << "the strict measure takes every frame that sees a safe zone";
   EXPECT_LE(e.best_point_height_error_m, 0.03);  // within the depth accuracy
+  EXPECT_LE(report.stereo.depth_error_median_m, 0.03);
   ASSERT_TRUE(report.landing.has_best);
   EXPECT_NEAR(report.landing.best_world_m.z(), 0.27, 0.05);  // on the box top
   EXPECT_LT(report.landing.best_world_m.head<2>().norm(), 0.285);
@@ -147,17 +158,19 @@ TEST_F(ReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   const Eigen::Vector3d east(1.0, 0.0, 0.27), west(-1.0, 0.0, 0.27);
   EXPECT_GT(ChooseSite(f.candidates, east, f.cell_m)->cell.position_m.x(), ChooseSite(f.candidates, west, f.cell_m)->cell.position_m.x());
   const auto doc = nlohmann::json::parse(RunReportToJson(report));
-  for (const char* key : {"frames_visible", "frames_successful", "success_rate", "fp_rate", "fn_rate",
-                          "best_point_height_error_m"}) {
-    EXPECT_TRUE(doc["evaluation"].contains(key)) << key;
+  for (const char* key : {"frames_visible", "frames_successful", "success_rate", "fp_rate", "fn_rate"}) {
+    EXPECT_TRUE(doc["evaluation"]["paper"].contains(key)) << key;
   }
-  // The false negatives' causes account for all of them.
-  double causes = 0;
-  for (const auto& [name, share] : doc["evaluation"]["fn_causes"].items()) causes += share.get<double>();
-  EXPECT_NEAR(causes, e.fn_rate, 1e-9);
-  EXPECT_FALSE(doc["evaluation"]["fn_causes"].contains("safe"));
+  for (const char* key : {"fp_border_rate", "fp_ground_rate", "fp_off_target_rate", "fn_rate"}) {
+    EXPECT_TRUE(doc["evaluation"]["strict"].contains(key)) << key;
+  }
+  EXPECT_TRUE(doc["evaluation"].contains("best_point_height_error_m"));
+  EXPECT_FALSE(doc["evaluation"]["paper"]["fn_causes"].contains("safe"));
   EXPECT_TRUE(doc["timing_ms"]["landing_map"]["median"].is_number());
 }
+
+INSTANTIATE_TEST_SUITE_P(Poses, LandingReplayTest, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Exact" : "Noisy"; });
 
 // The truth images both evaluators share: each file read once while its frame is kept, and an
 // unreadable or missing file an empty image (the evaluators then skip the pair), not a crash.
@@ -217,6 +230,7 @@ TEST_F(ReplayTest, RunThreadsSizesOpenCvsPoolForTheRunOnly) {
 // reported.
 TEST_F(ReplayTest, AReplayFromAFrameOnPairsItsFirstFrameAsTheWholeRunDoes) {
   ValidationReport validation;
+  testing::SimulateBoxFlight(dir_->File("box-exact"), /*exact_poses=*/true);
   const std::optional<Session> session = LoadSession(dir_->File("box-exact"), &validation);
   ASSERT_TRUE(session.has_value());
   struct Pairs : PipelineObserver {
