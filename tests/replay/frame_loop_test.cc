@@ -237,7 +237,10 @@ TEST_F(FrameLoopTest, SafeMasksAreMadeAgainForAnotherVehicle) {
   RunResult result;
   ASSERT_TRUE(Pipeline(options).Replay(session, nullptr, CancelToken(), &result).ok());
   ASSERT_TRUE(result.report.evaluation.has_ground_truth);
-  EXPECT_LE(result.report.evaluation.paper.fp_rate, 0.0005);
+  // Its safe zone is a 5 cm square on the 57 cm box: hardly a frame succeeds, so the strict
+  // measure (every frame that sees the safe zone) judges the border ring.
+  EXPECT_LE(result.report.evaluation.strict.fp_border_rate, 0.0005);
+  EXPECT_GT(result.report.evaluation.strict.frames_visible, 0);
   RunResult own;
   ASSERT_TRUE(Pipeline(BoxOptions(session)).Replay(session, nullptr, CancelToken(), &own).ok());
   EXPECT_LT(result.report.field.evaluation.safe_roof_area_m2, 0.8 * own.report.field.evaluation.safe_roof_area_m2);
