@@ -21,7 +21,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,8 +31,8 @@
 #include "app/commands.h"
 #include "engine/core/cancel.h"
 #include "engine/core/file_util.h"
-#include "engine/field/field_evaluation.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/session/image_io.h"
 #include "engine/sim/simulator.h"
 
 namespace perch::cli {
@@ -81,6 +80,15 @@ std::string FlightName(const Row& row, int seed, int frames) {
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+// Whether the scenario stored with the session's truth names its landing target (sessions
+// simulated before the evaluation block do not).
+bool TruthNamesTarget(const Session& session) {
+  std::string path;
+  sim::Scenario stored;
+  return session.ground_truth && ResolveInsideFolder(session.folder, session.ground_truth->scene, &path).ok() &&
+         sim::LoadScenario(path, &stored).ok() && stored.evaluation.has_value();
+}
+
 // A session in `folder` that loads, is of this build's schema and whose truth names its landing
 // target is reused; anything else there is simulated again.
 Status EnsureSession(const sim::Scenario& scenario, const Row& row, int seed, int frames, const std::string& folder,
@@ -88,12 +96,7 @@ Status EnsureSession(const sim::Scenario& scenario, const Row& row, int seed, in
   if (std::filesystem::exists(std::filesystem::path(folder) / "session.json")) {
     ValidationReport validation;
     const std::optional<Session> session = LoadSession(folder, &validation);
-    std::unique_ptr<FieldEvaluator> truth;
-    if (session && session->schema_version == kSessionSchemaVersion &&
-        FieldEvaluator::Create(*session, session->ground_truth ? session->ground_truth->vehicle_radius_m : 0, &truth).ok() &&
-        truth && truth->has_target()) {
-      return Status::Ok();
-    }
+    if (session && session->schema_version == kSessionSchemaVersion && TruthNamesTarget(*session)) return Status::Ok();
   }
   sim::SimulateOptions options;
   options.altitude_m = row.altitude_m;

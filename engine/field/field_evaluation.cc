@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <vector>
 
 #include "engine/session/image_io.h"
 #include "engine/sim/scene.h"
@@ -24,6 +25,7 @@ constexpr double kOnTopM = 0.02;
 struct FieldEvaluator::Impl {
   sim::Scenario scenario;
   std::unique_ptr<sim::SafeMap> safe;
+  std::vector<const sim::Shape*> target;  // the shapes the evaluation block names (none without)
   double tolerance_m = 0;
   bool differs_from_stored_masks = false;
 };
@@ -43,6 +45,11 @@ Status FieldEvaluator::Create(const Session& session, double vehicle_radius_m, s
   impl->safe = std::make_unique<sim::SafeMap>(impl->scenario.scene, vehicle_radius_m, gt.ground_cutoff_m,
                                               gt.planarity_tolerance_m);
   impl->tolerance_m = gt.planarity_tolerance_m;
+  if (const auto& evaluation = impl->scenario.evaluation) {
+    for (const sim::Shape& shape : impl->scenario.scene.shapes) {
+      if (shape.label == evaluation->target_label) impl->target.push_back(&shape);
+    }
+  }
   impl->differs_from_stored_masks = std::abs(vehicle_radius_m - gt.vehicle_radius_m) > 1e-9;
   out->reset(new FieldEvaluator(std::move(impl)));
   return Status::Ok();
@@ -54,14 +61,11 @@ bool FieldEvaluator::differs_from_stored_masks() const { return impl_->differs_f
 
 bool FieldEvaluator::has_target() const { return impl_->scenario.evaluation.has_value(); }
 
+// Per truth pixel of every frame the evaluators read: the target's shapes are found once.
 bool FieldEvaluator::OnTarget(const Eigen::Vector3d& point_m) const {
-  if (!impl_->scenario.evaluation) return false;
-  const std::string& label = impl_->scenario.evaluation->target_label;
-  for (const sim::Shape& shape : impl_->scenario.scene.shapes) {
+  for (const sim::Shape* shape : impl_->target) {
     double top = 0;
-    if (shape.label == label && shape.TopAt(point_m.x(), point_m.y(), &top) && std::abs(point_m.z() - top) <= kOnTopM) {
-      return true;
-    }
+    if (shape->TopAt(point_m.x(), point_m.y(), &top) && std::abs(point_m.z() - top) <= kOnTopM) return true;
   }
   return false;
 }

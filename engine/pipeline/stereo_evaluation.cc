@@ -74,7 +74,6 @@ void StereoEvaluator::Add(const StereoPair& pair) {
     const Eigen::Vector3d p = pair.points_reference[i].cast<double>();
     double z;
     if (!true_depth_at(p, &z)) continue;
-    depth_errors_m_.push_back(std::fabs(p.z() - z));
     depth_samples_m_.emplace_back(static_cast<float>(p.z()), static_cast<float>(z));
   }
   // Coverage: rectified-left pixels that are textured, whose true match lies in the right view
@@ -107,11 +106,14 @@ void StereoEvaluator::Add(const StereoPair& pair) {
 void StereoEvaluator::Summarise(StereoReport* report) const {
   report->has_ground_truth = session_.ground_truth.has_value();
   report->valid_fraction = textured_seen_ ? static_cast<double>(textured_valid_) / textured_seen_ : std::nan("");
-  report->depth_error_median_m = Median(depth_errors_m_);
-  // Shape apart from scale: every depth times one global scale (the median ratio of true to
-  // estimated depth), against the truth.
-  std::vector<double> ratios, scaled_errors;
-  for (const auto& [estimated, truth] : depth_samples_m_) ratios.push_back(truth / estimated);
+  // The depth error, and the shape's apart from the scale: every depth times one global scale
+  // (the median ratio of true to estimated depth), against the truth.
+  std::vector<double> errors, ratios, scaled_errors;
+  for (const auto& [estimated, truth] : depth_samples_m_) {
+    errors.push_back(std::fabs(static_cast<double>(estimated) - truth));
+    ratios.push_back(truth / estimated);
+  }
+  report->depth_error_median_m = Median(std::move(errors));
   const double scale = Median(ratios);
   for (const auto& [estimated, truth] : depth_samples_m_) scaled_errors.push_back(std::fabs(scale * estimated - truth));
   report->global_depth_scale = scale;

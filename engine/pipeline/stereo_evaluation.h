@@ -27,7 +27,7 @@ class StereoEvaluator {
  private:
   const Session& session_;
   GroundTruthImages* truth_;
-  std::vector<double> depth_errors_m_, accuracies_m_;
+  std::vector<double> accuracies_m_;
   std::vector<std::pair<float, float>> depth_samples_m_;  // (estimated, true) depth of each point
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;

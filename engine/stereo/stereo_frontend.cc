@@ -23,6 +23,15 @@ std::string Format(const char* format, double a, double b) {
   return text;
 }
 
+// The nearest surface the pair's sparse inlier tracks show: the third-nearest track's depth (m;
+// a small roof holds only a few per cent of them, and one stray track does not decide). The
+// caller makes sure there are at least three.
+double NearestTrackDepth(const StereoPair& pair) {
+  std::vector<double> depths = pair.track_depths_m;
+  std::nth_element(depths.begin(), depths.begin() + 2, depths.end());
+  return depths[2];
+}
+
 }  // namespace
 
 void StereoOptions::VisitFields(OptionsVisitor& v) {
@@ -260,16 +269,15 @@ int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
 
 // With the automatic z_acc the depth accuracy is sized to the search range (DepthAccuracyAt).
 // With a fixed one the range follows the scene instead: the nearest surface the pair's sparse
-// tracks show (the third-nearest inlier, as for the relief) must lie within
+// tracks show (NearestTrackDepth, as for the relief) must lie within
 // nearest_surface_range_fraction of it. The tracks are not limited by any range, and nothing of
 // the truth is read: an operator's stereo range, sized by what the camera sees.
 int StereoFrontEnd::SearchRange(const StereoPair& pair) const {
   const int configured = matcher_.options().num_disparities;
   if (mission_.depth_accuracy_m <= 0 || pair.track_depths_m.size() < 3) return configured;
-  std::vector<double> depths = pair.track_depths_m;
-  std::nth_element(depths.begin(), depths.begin() + 2, depths.end());
-  if (!(depths[2] > 0)) return configured;
-  const double nearest_px = pair.K_rect(0, 0) * pair.baseline_m / depths[2];
+  const double nearest_m = NearestTrackDepth(pair);
+  if (!(nearest_m > 0)) return configured;
+  const double nearest_px = pair.K_rect(0, 0) * pair.baseline_m / nearest_m;
   const int needed = 16 * static_cast<int>(std::ceil(nearest_px / options_.nearest_surface_range_fraction / 16));
   return std::clamp(needed, configured, kMaxSearchRange);
 }
@@ -301,20 +309,17 @@ void StereoFrontEnd::UpdateScale(const Pose& world_from_current, StereoPair* pai
   pair->motion.translation = unit_t * pair->baseline_m;
 }
 
-// The relief: the nearest surface (the third-nearest of the pair's sparse inlier tracks: a
-// small roof holds only a few per cent of them, and one stray track does not decide) as a share of the reference's altitude, capped at 0.8.
+// The relief: the nearest surface (NearestTrackDepth) as a share of the reference's altitude,
+// capped at 0.8.
 // The tracks, unlike the dense disparities, are not limited by the search range, so a roof
 // that has come too close to be matched still raises the relief. The largest relief measured
 // within the frame list's time window is kept: a roof that leaves the view for a moment is
 // still in range when it returns.
 void StereoFrontEnd::UpdateRelief(const StereoPair& pair) {
   if (pair.track_depths_m.size() < 20) return;
-  std::vector<double> depths = pair.track_depths_m;
-  const std::size_t k = 2;
-  std::nth_element(depths.begin(), depths.begin() + k, depths.end());
   const double altitude = pair.world_from_reference.translation.z() - mission_.ground_level_m;
   if (altitude <= 0) return;
-  reliefs_.emplace_back(pair.current, std::clamp(1.0 - depths[k] / altitude, 0.0, 0.8));
+  reliefs_.emplace_back(pair.current, std::clamp(1.0 - NearestTrackDepth(pair) / altitude, 0.0, 0.8));
   while (reliefs_.front().first <= pair.current - options_.frame_list_length) reliefs_.pop_front();
   relief_fraction_ = 0;
   for (const auto& [frame, relief] : reliefs_) relief_fraction_ = std::max(relief_fraction_, relief);
