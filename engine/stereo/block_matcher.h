@@ -13,7 +13,9 @@
 // removes no structure the 5 x 5 SAD resolves reliably — narrower ones are fattened anyway),
 // speckle removal, and
 // the paper's border-fattening guard: pixels within half a window of a disparity edge are
-// disabled. Invalid pixels are 0.
+// disabled. Invalid pixels are 0. With aggregation "semi_global" the search is OpenCV's SGBM
+// (smoothness penalties along three directions) on the same window, cap, uniqueness and
+// left-right tolerance, followed by the same filters: denser, at three times the cost.
 //
 //   BlockMatcher matcher(BlockMatcherOptions{});
 //   cv::Mat disparity;  // CV_32FC1
@@ -36,6 +38,7 @@ struct BlockMatcherOptions {
   int num_disparities = 64;    // searched disparities: 0 .. num_disparities - 1, pixels
   int window = 5;              // odd window width, pixels (the paper's SAD5)
   std::string prefilter = "xsobel";
+  std::string aggregation = "none";  // or "semi_global"
   int prefilter_cap = 63;      // clip of the prefiltered response (31 clips most of a fine texture)
   // Gaussian smoothing of both views before the prefilter, px (0: off). The two rectified views
   // are resampled at different sub-pixel phases, which blurs a fine texture differently in each;
@@ -68,10 +71,15 @@ class BlockMatcher {
   // beyond some depth skips the disparities below it); the start is rounded down so that the
   // span is a multiple of 16, and a winner at the span's lowest disparity is rejected.
   void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity = 0) const;
+  // Compute in two steps, for a caller that adds disparities between them (DisparityFusion):
+  // everything but the edge guard, then the guard alone.
+  void ComputeUnguarded(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity = 0) const;
+  void Guard(cv::Mat* disparity) const;
   const BlockMatcherOptions& options() const { return options_; }
 
  private:
   void MatchRows(const cv::Mat& left, const cv::Mat& right, int d0, cv::Mat* disparity) const;
+  void MatchSemiGlobal(const cv::Mat& left, const cv::Mat& right, int d0, int span, cv::Mat* disparity) const;
   void MatchBand(const cv::Mat& left, const cv::Mat& reversed, int y_first, int y_last, int d0,
                  cv::Mat* disparity) const;
   BlockMatcherOptions options_;

@@ -80,6 +80,21 @@ void BM_PerchSad5Full(benchmark::State& state) {
 }
 BENCHMARK(BM_PerchSad5Full)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
 
+// The matcher's other aggregation (matcher.aggregation = semi_global: OpenCV's SGBM, three
+// directions) on the same pair, configured as the StereoBM baseline.
+void BM_PerchSemiGlobal(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  BlockMatcherOptions o = LikeStereoBm();
+  o.aggregation = "semi_global";
+  const BlockMatcher matcher(o);
+  cv::Mat disparity;
+  for (auto _ : state) {
+    matcher.Compute(Pair().left, Pair().right, &disparity);
+    benchmark::DoNotOptimize(disparity.data);
+  }
+}
+BENCHMARK(BM_PerchSemiGlobal)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond);
+
 // Speckle removal on the pair's raw disparities (the matcher without its post-processing):
 // perch's run-length union-find on the float map against cv::filterSpeckles with the
 // conversions to and from 1/16 px it needs. Arg 0: perch, 1: OpenCV.

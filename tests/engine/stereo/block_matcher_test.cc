@@ -75,6 +75,27 @@ TEST(BlockMatcherTest, RecoversTheDisparityOfASimulatedBoxPair) {
   EXPECT_LT(s.bad_fraction, 0.01);
 }
 
+TEST(BlockMatcherTest, SemiGlobalAggregationRecoversTheBoxPairMoreDensely) {
+  // The same pair through matcher.aggregation = semi_global, with the same post-filters: the
+  // smoothness penalties carry matches into what SAD alone finds ambiguous.
+  const testing::RectifiedPair pair =
+      testing::RenderRectifiedPair(PERCH_SCENARIO_DIR, "box", 2.19, 0.3, 5.0);
+  ASSERT_FALSE(pair.left.empty());
+  BlockMatcherOptions options;
+  cv::Mat sad, semi_global;
+  BlockMatcher(options).Compute(pair.left, pair.right, &sad);
+  options.aggregation = "semi_global";
+  BlockMatcher(options).Compute(pair.left, pair.right, &semi_global);
+  const Score a = Evaluate(sad, pair.disparity, 64), b = Evaluate(semi_global, pair.disparity, 64);
+  EXPECT_GT(b.valid_fraction, a.valid_fraction);
+  EXPECT_LT(b.median_error_px, 0.25);
+  EXPECT_LT(b.bad_fraction, 0.01);
+  options.aggregation = "census";
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("aggregation"));
+}
+
 // The SAD winner by brute force: every window summed afresh, the first disparity of least cost,
 // the uniqueness test, the parabola's vertex; no left-right, speckle or edge filtering.
 cv::Mat BruteForceSad(const cv::Mat& left, const cv::Mat& right, int min_disparity, int num_disparities, int window,
