@@ -240,6 +240,7 @@ Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const 
     timings["rectify"].push_back(pair.timings.rectify_ms);
     timings["match"].push_back(pair.timings.match_ms);
     timings["triangulate"].push_back(pair.timings.triangulate_ms);
+    if (pair.timings.fuse_ms > 0) timings["fuse"].push_back(pair.timings.fuse_ms);
   } else {
     PERCH_LOG(kDebug, "stereo") << "frame " << index << ": no pair: " << pair.reject_reason;
   }

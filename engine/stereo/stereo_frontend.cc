@@ -47,6 +47,8 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Field("disparity_sigma_px", disparity_sigma_px, {"px", "Matching noise behind each point's depth sigma", 0.01, 10});
   v.Field("point_stride_px", point_stride_px, {"px", "Triangulate every n-th pixel in x and y", 1, 64});
   v.Field("cloud_voxel_m", cloud_voxel_m, {"m", "Voxel size of the accumulated point cloud", 0.001, 10});
+  v.Field("fused_pairs", fused_pairs,
+          {"", "Earlier pairs whose disparities fill the holes of the current pair (before the edge guard); 0: none", 0, 8});
   v.Section("tracker", "Feature tracking (Shi-Tomasi corners, pyramidal Lucas-Kanade)", VisitSection(tracker));
   v.Section("motion", "Image-based relative motion and its reprojection-error gate", VisitSection(motion));
   v.Section("scale", "The metric scale, filtered along the pair sequence", VisitSection(scale));
@@ -75,7 +77,7 @@ double StereoOptions::MinimumBaselineM(double altitude_m, double focal_px, doubl
 
 StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission)
     : camera_(camera), options_(options), mission_(mission), K_(camera.K()), tracker_(options.tracker),
-      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), relief_fraction_(options.initial_relief_fraction) {
+      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs), relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
     camera.UndistortMaps(&mx, &my);
@@ -140,6 +142,8 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
       UpdateRelief(pair);
     }
   }
+  // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.
+  if (!pair.valid) fusion_.Clear();
   Keep(std::move(entry));
   return pair;
 }
@@ -151,14 +155,28 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
   start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
   pair->num_disparities = SearchRange(*pair);
-  if (pair->num_disparities == matcher_.options().num_disparities) {
-    matcher_.Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
-  } else {
-    BlockMatcherOptions wider = matcher_.options();
-    wider.num_disparities = pair->num_disparities;
-    BlockMatcher(wider).Compute(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
-  }
+  BlockMatcherOptions wider = matcher_.options();
+  wider.num_disparities = pair->num_disparities;
+  const BlockMatcher matcher(wider);
+  matcher.ComputeUnguarded(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
   pair->timings.match_ms = MillisecondsSince(start);
+  if (options_.fused_pairs > 0) {
+    start = std::chrono::steady_clock::now();
+    RectifiedView view;
+    view.K_rect = pair->K_rect;
+    view.world_from_rect = pair->world_from_reference.rotation.toRotationMatrix() * pair->rect_from_reference.transpose();
+    view.centre_world = pair->world_from_reference.translation;
+    view.baseline_m = pair->baseline_m;
+    view.min_disparity_px = pair->min_disparity_px;
+    view.num_disparities = pair->num_disparities;
+    cv::Mat own = pair->disparity.clone();
+    pair->fused_px = fusion_.Fill(view, &pair->disparity);
+    fusion_.Keep(view, std::move(own));
+    pair->timings.fuse_ms = MillisecondsSince(start);
+  }
+  start = std::chrono::steady_clock::now();
+  matcher.Guard(&pair->disparity);
+  pair->timings.match_ms += MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   Triangulate(pair);
   pair->timings.triangulate_ms = MillisecondsSince(start);

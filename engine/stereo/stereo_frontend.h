@@ -26,6 +26,7 @@
 #include "engine/session/camera.h"
 #include "engine/session/mission_options.h"
 #include "engine/stereo/block_matcher.h"
+#include "engine/stereo/disparity_fusion.h"
 #include "engine/stereo/motion_estimator.h"
 #include "engine/stereo/scale_filter.h"
 #include "engine/stereo/tracker.h"
@@ -50,6 +51,8 @@ struct StereoOptions {
   double disparity_sigma_px = 0.25;       // matching noise behind each point's depth sigma
   int point_stride_px = 4;                // triangulate every n-th pixel in x and y
   double cloud_voxel_m = 0.02;            // voxel size of the accumulated point cloud
+  // Earlier pairs whose disparities fill the current pair's holes (DisparityFusion); 0: none.
+  int fused_pairs = 0;
   TrackerOptions tracker;
   MotionOptions motion;
   ScaleOptions scale;
@@ -67,9 +70,9 @@ struct StereoOptions {
 
 struct StereoTimings {
   double undistort_ms = 0, track_ms = 0, select_ms = 0, motion_ms = 0, rectify_ms = 0,
-         match_ms = 0, triangulate_ms = 0;
+         match_ms = 0, fuse_ms = 0, triangulate_ms = 0;
   double total_ms() const {
-    return undistort_ms + track_ms + select_ms + motion_ms + rectify_ms + match_ms + triangulate_ms;
+    return undistort_ms + track_ms + select_ms + motion_ms + rectify_ms + match_ms + fuse_ms + triangulate_ms;
   }
 };
 
@@ -91,6 +94,7 @@ struct StereoPair {
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   int min_disparity_px = 0;        // where the search started (below the ground's disparity)
   int num_disparities = 0;         // and below which it ended (SearchRange)
+  int fused_px = 0;                // holes filled from earlier pairs (StereoOptions::fused_pairs)
   double row_offset_px_median = 0;  // inlier tracks' vertical offset after rectification; NaN: none
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
@@ -148,6 +152,7 @@ class StereoFrontEnd {
   BlockMatcher matcher_;
   MotionEstimator motion_;
   ScaleFilter scale_;
+  DisparityFusion fusion_;
   std::deque<Entry> frames_;
   double relief_fraction_;
   std::deque<std::pair<int, double>> reliefs_;  // (frame, relief) within the frame list's window

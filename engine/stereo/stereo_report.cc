@@ -16,6 +16,8 @@ void StereoTally::Add(const StereoPair& pair) {
   ++pairs_;
   ground_scaled_ += pair.scale.ground_tracks > 0;
   num_disparities_max_ = std::max(num_disparities_max_, pair.num_disparities);
+  if (!pair.disparity.empty()) valid_px_ += cv::countNonZero(pair.disparity);
+  fused_px_ += pair.fused_px;
   baseline_sum_ += pair.baseline_m;
   reprojection_sum_ += pair.motion.reprojection_error_px;
   if (std::isfinite(pair.row_offset_px_median)) row_offsets_px_.push_back(pair.row_offset_px_median);
@@ -30,6 +32,7 @@ void StereoTally::Summarise(StereoReport* report) const {
   report->row_offset_px_median = Median(row_offsets_px_);
   report->ground_scaled_share = pairs_ ? static_cast<double>(ground_scaled_) / pairs_ : std::nan("");
   report->num_disparities_max = num_disparities_max_;
+  report->fused_share = valid_px_ ? static_cast<double>(fused_px_) / valid_px_ : std::nan("");
 }
 
 ReportJson StereoReportJson(const StereoReport& s) {
@@ -41,7 +44,8 @@ ReportJson StereoReportJson(const StereoReport& s) {
                     {"reprojection_error_px_mean", JsonNumber(s.reprojection_error_px_mean)},
                     {"row_offset_px_median", JsonNumber(s.row_offset_px_median)},
                     {"ground_scaled_share", JsonNumber(s.ground_scaled_share)},
-                    {"num_disparities_max", s.num_disparities_max}};
+                    {"num_disparities_max", s.num_disparities_max},
+                    {"fused_share", JsonNumber(s.fused_share)}};
   if (s.has_ground_truth) {
     stereo["depth_error_median_m"] = JsonNumber(s.depth_error_median_m);
     stereo["scale_free_depth_error_median_m"] = JsonNumber(s.scale_free_depth_error_median_m);

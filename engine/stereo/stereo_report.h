@@ -29,6 +29,7 @@ struct StereoReport {
   double row_offset_px_median = 0;  // the pairs' median vertical offset of inlier tracks after rectification
   double ground_scaled_share = 0;   // share of the pairs whose scale the ground measured too (ScaleFilter)
   int num_disparities_max = 0;      // the widest search range a pair used (StereoOptions)
+  double fused_share = 0;           // of the pairs' valid disparities, those earlier pairs filled (fused_pairs)
   bool has_ground_truth = false;
   double depth_error_median_m = 0;
   // The same after one global scale fit (every depth times global_depth_scale, the median ratio
@@ -53,6 +54,7 @@ class StereoTally {
 
  private:
   int frames_ = 0, pairs_ = 0, ground_scaled_ = 0, num_disparities_max_ = 0;
+  long long valid_px_ = 0, fused_px_ = 0;
   std::map<std::string, int> rejected_;
   double baseline_sum_ = 0, reprojection_sum_ = 0;
   std::vector<double> row_offsets_px_;

@@ -8,6 +8,7 @@ target_compile_definitions(perch_bench PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")
 perch_set_warnings(perch_bench)
 # A smoke run keeps the benchmarks compiling and working; it measures nothing (the 10,000-frame
-# field stream is left to the measurements: its 1,000-frame run exercises the same code).
-add_test(NAME bench.smoke COMMAND perch_bench --benchmark_min_time=0.001 --benchmark_filter=-FieldStream/10000)
+# field stream is left to the measurements: its 1,000-frame run exercises the same code; so are
+# the front end's fused and all-core variants: its 150 frames on one thread exercise the flight).
+add_test(NAME bench.smoke COMMAND perch_bench --benchmark_min_time=0.001 --benchmark_filter=-FieldStream/10000|StereoFrontEnd/1/2|StereoFrontEnd/2/0)
 set_tests_properties(bench.smoke PROPERTIES LABELS "bench")

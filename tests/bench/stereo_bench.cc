@@ -128,9 +128,12 @@ namespace {
 
 // The whole per-frame front end (undistort, track, select, motion, rectify, match,
 // triangulate) on the box flight at 2.19 m: 150 frames rendered once, replayed through one
-// StereoFrontEnd so the frame list is warm; one iteration is one frame.
+// StereoFrontEnd so the frame list is warm; one iteration is one frame. Args: threads, and the
+// earlier pairs fused into each (StereoOptions::fused_pairs).
 void BM_StereoFrontEnd(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(0)));
+  StereoOptions options;
+  options.fused_pairs = static_cast<int>(state.range(1));
   std::string path;
   sim::Scenario box;
   if (!sim::FindScenarioFile("box", {PERCH_SCENARIO_DIR}, &path).ok() || !sim::LoadScenario(path, &box).ok()) {
@@ -152,7 +155,7 @@ void BM_StereoFrontEnd(benchmark::State& state) {
       poses.push_back(pose);
     }
   }
-  StereoFrontEnd front(camera, StereoOptions{}, MissionOptions{});
+  StereoFrontEnd front(camera, options, MissionOptions{});
   std::size_t i = 0;
   int pairs = 0;
   std::vector<double> frame_ms, pair_ms;  // per frame, and per frame that made a pair
@@ -168,11 +171,12 @@ void BM_StereoFrontEnd(benchmark::State& state) {
       stage_ms["motion_ms"].push_back(pair.timings.motion_ms);
       stage_ms["rectify_ms"].push_back(pair.timings.rectify_ms);
       stage_ms["match_ms"].push_back(pair.timings.match_ms);
+      stage_ms["fuse_ms"].push_back(pair.timings.fuse_ms);
       stage_ms["triangulate_ms"].push_back(pair.timings.triangulate_ms);
       stage_ms["min_disparity"].push_back(pair.min_disparity_px);
     }
     pairs += pair.valid;
-    if (++i % frames.size() == 0) front = StereoFrontEnd(camera, StereoOptions{}, MissionOptions{});
+    if (++i % frames.size() == 0) front = StereoFrontEnd(camera, options, MissionOptions{});
   }
   auto median = [](std::vector<double> v) {
     if (v.empty()) return 0.0;
@@ -184,7 +188,12 @@ void BM_StereoFrontEnd(benchmark::State& state) {
   state.counters["pair_median_ms"] = median(pair_ms);
   for (const auto& [stage, samples] : stage_ms) state.counters[stage] = median(samples);
 }
-BENCHMARK(BM_StereoFrontEnd)->Arg(1)->Arg(cv::getNumberOfCPUs())->Unit(benchmark::kMillisecond)->Iterations(150);
+BENCHMARK(BM_StereoFrontEnd)
+    ->Args({1, 0})
+    ->Args({1, 2})
+    ->Args({cv::getNumberOfCPUs(), 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(150);
 
 }  // namespace
 }  // namespace perch

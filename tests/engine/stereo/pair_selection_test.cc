@@ -106,5 +106,40 @@ TEST_F(PairSelectionTest, AReferenceSharingTooFewTracksIsRefused) {
   EXPECT_NE(pair.reject_reason.find("fewer than 100000"), std::string::npos) << pair.reject_reason;
 }
 
+TEST_F(PairSelectionTest, FusedPairsFillHolesWithTheFloorsOwnDisparity) {
+  // The same flight with and without stereo.fused_pairs: the fused pair keeps every match of
+  // its own and adds the earlier pairs' where it has none, each at the floor's true disparity
+  // f b / h (the estimator's poses are exact here).
+  MissionOptions mission;
+  mission.depth_accuracy_m = 0.03;
+  StereoOptions plain, fused;
+  fused.fused_pairs = 2;
+  StereoFrontEnd a(camera_, plain, mission), b(camera_, fused, mission);
+  StereoPair alone, with_fusion;
+  for (int k = 0; k < 52; ++k) {
+    alone = a.Process(k, ImageAt(k), PoseAt(k));
+    with_fusion = b.Process(k, ImageAt(k), PoseAt(k));
+  }
+  ASSERT_TRUE(alone.valid && with_fusion.valid);
+  EXPECT_EQ(alone.fused_px, 0);
+  EXPECT_GT(with_fusion.fused_px, 0);
+  const double truth = with_fusion.K_rect(0, 0) * with_fusion.baseline_m / kAltitudeM;
+  int kept = 0, added = 0, added_right = 0;
+  for (int v = 0; v < alone.disparity.rows; ++v) {
+    for (int u = 0; u < alone.disparity.cols; ++u) {
+      const float own = alone.disparity.at<float>(v, u), d = with_fusion.disparity.at<float>(v, u);
+      if (own > 0) {
+        kept += d == own;
+      } else if (d > 0) {
+        ++added;
+        added_right += std::fabs(d - truth) < 0.5;
+      }
+    }
+  }
+  EXPECT_GT(kept, 0.99 * cv::countNonZero(alone.disparity));  // the guard may clear a few beside a fill
+  EXPECT_GT(added, 0);
+  EXPECT_GT(added_right, 0.95 * added);
+}
+
 }  // namespace
 }  // namespace perch
