@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 #include "engine/core/json_number.h"
 #include "engine/core/statistics.h"
 
@@ -175,6 +177,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
     safe_matchable_ += safe_matchable;
     safe_matchable_with_disparity_ += safe_with_disparity;
   }
+  if (paper_visible && has_target && successful) AddEdgeProfile(pair, map, t);
   if (paper_visible) {
     ++paper_visible_;
     if (successful) {
@@ -201,6 +204,12 @@ std::vector<std::pair<const char*, double>> NamedFnCauses(const FnCauses& causes
 
 namespace {
 
+ReportJson NumberArray(const std::vector<double>& values) {
+  ReportJson out = ReportJson::array();
+  for (double x : values) out.push_back(JsonNumber(x));
+  return out;
+}
+
 ReportJson CausesJson(const FnCauses& causes) {
   ReportJson out = ReportJson::object();
   for (const auto& [name, share] : NamedFnCauses(causes)) out[name] = JsonNumber(share);
@@ -208,6 +217,32 @@ ReportJson CausesJson(const FnCauses& causes) {
 }
 
 }  // namespace
+
+// Distances are the chamfer (3 x 3) distance to the nearest pixel outside the region, so a pixel
+// on the region's edge is 1 px in.
+void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t) {
+  cv::Mat to_edge, to_border;
+  cv::distanceTransform(t.target == 1, to_edge, cv::DIST_L2, 3);
+  cv::distanceTransform((t.safe == 1) & (t.target == 1), to_border, cv::DIST_L2, 3);
+  auto bin = [](float distance) { return std::clamp(static_cast<int>(distance), 1, kEdgeProfilePx) - 1; };
+  for (int v = 0; v < to_edge.rows; ++v) {
+    for (int u = 0; u < to_edge.cols; ++u) {
+      const float edge = to_edge.at<float>(v, u);
+      if (edge <= 0) continue;
+      const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
+      const bool seen = pair.left.at<uint8_t>(v, u) != 0 && ur >= 0 && ur < pair.right.cols && pair.right.at<uint8_t>(v, ur) != 0;
+      if (seen) {
+        ++edge_target_[bin(edge)];
+        edge_target_with_disparity_[bin(edge)] += pair.disparity.at<float>(v, u) > 0;
+      }
+      const float depth = to_border.at<float>(v, u);
+      const auto label = static_cast<LandingLabel>(map.labels.at<uint8_t>(v, u));
+      if (depth <= 0 || label == LandingLabel::kNone) continue;
+      ++depth_zone_[bin(depth)];
+      depth_zone_not_safe_[bin(depth)] += label != LandingLabel::kSafe;
+    }
+  }
+}
 
 ReportJson LandingEvaluationJson(const LandingEvaluation& e) {
   const PaperLandingMeasure& p = e.paper;
@@ -231,7 +266,9 @@ ReportJson LandingEvaluationJson(const LandingEvaluation& e) {
                     {"best_point_height_error_m", JsonNumber(e.best_point_height_error_m)},
                     {"best_point_height_error_p90_m", JsonNumber(e.best_point_height_error_p90_m)},
                     {"depth_accuracy_m", JsonNumber(e.depth_accuracy_m)},
-                    {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)}};
+                    {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)},
+                    {"target_coverage_by_edge_px", NumberArray(e.target_coverage_by_edge_px)},
+                    {"fn_rate_by_zone_depth_px", NumberArray(e.fn_rate_by_zone_depth_px)}};
 }
 
 LandingEvaluation LandingEvaluator::Summarise() const {
@@ -266,6 +303,12 @@ LandingEvaluation LandingEvaluator::Summarise() const {
   e.best_point_height_error_p90_m = Percentile(best_errors_m_, 0.9);
   e.depth_accuracy_m = Percentile(accuracies_m_, 0.5);
   e.safe_zone_disparity_coverage = Ratio(safe_matchable_with_disparity_, safe_matchable_);
+  if (e.has_target) {
+    for (int i = 0; i < kEdgeProfilePx; ++i) {
+      e.target_coverage_by_edge_px.push_back(Ratio(edge_target_with_disparity_[i], edge_target_[i]));
+      e.fn_rate_by_zone_depth_px.push_back(Ratio(depth_zone_not_safe_[i], depth_zone_[i]));
+    }
+  }
   return e;
 }
 

@@ -82,7 +82,13 @@ struct LandingEvaluation {
   // Diagnosis of the FN rates: the share of the truly safe pixels the current view also sees
   // that have a disparity at all (missing data is never safe), over the strict measure's frames.
   double safe_zone_disparity_coverage = 0;
+  // Where the paper's FN sit, over its successful frames (where it counts them): the share of
+  // the target's top (in view of both cameras) with a disparity at 1, 2, ... kEdgeProfilePx px
+  // from the top's edge (the last entry: that far or farther), and the FN rate of the safe zone
+  // at 1, 2, ... px inside the zone's own border. Empty without a target.
+  std::vector<double> target_coverage_by_edge_px, fn_rate_by_zone_depth_px;
 };
+inline constexpr int kEdgeProfilePx = 8;
 
 // fn_causes named as the reports write them (ReasonName), every reason but kSafe.
 std::vector<std::pair<const char*, double>> NamedFnCauses(const FnCauses& causes);
@@ -120,6 +126,7 @@ class LandingEvaluator {
     void operator+=(const Tally& t);
   };
   Truth TruthInRectified(const StereoPair& pair);
+  void AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t);
 
   const Session& session_;
   GroundTruthImages* truth_;
@@ -129,6 +136,10 @@ class LandingEvaluator {
   int paper_visible_ = 0, paper_successful_ = 0, strict_visible_ = 0, strict_successful_ = 0;
   Tally paper_, strict_;
   long long safe_matchable_ = 0, safe_matchable_with_disparity_ = 0;
+  // By distance (px, 1 .. kEdgeProfilePx): target pixels and those with a disparity; safe-zone
+  // pixels with a valid disparity and those not labelled safe.
+  std::array<long long, kEdgeProfilePx> edge_target_{}, edge_target_with_disparity_{};
+  std::array<long long, kEdgeProfilePx> depth_zone_{}, depth_zone_not_safe_{};
   std::vector<double> best_errors_m_, accuracies_m_;
 };
 

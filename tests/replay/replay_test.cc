@@ -135,6 +135,14 @@ TEST_P(LandingReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   EXPECT_EQ(e.strict.fp_ground_rate, 0.0) << "a safe label on the ground";
   EXPECT_GE(e.strict.frames_visible, e.paper.frames_visible) << "the strict measure takes every frame that sees a safe zone";
   EXPECT_LE(e.best_point_height_error_m, 0.03);  // within the depth accuracy
+  // Where the FN sit: the top is matched inside, thinly at its edge, and the FN fall from the
+  // safe zone's border inwards (README, "Where the box rows' FN sit").
+  ASSERT_EQ(e.target_coverage_by_edge_px.size(), static_cast<std::size_t>(kEdgeProfilePx));
+  ASSERT_EQ(e.fn_rate_by_zone_depth_px.size(), static_cast<std::size_t>(kEdgeProfilePx));
+  EXPECT_GT(e.target_coverage_by_edge_px.back(), 0.9);
+  EXPECT_LT(e.target_coverage_by_edge_px.front(), 0.6);
+  EXPECT_GT(e.fn_rate_by_zone_depth_px.front(), 0.8);
+  EXPECT_LT(e.fn_rate_by_zone_depth_px.back(), 0.3);
   EXPECT_LE(report.stereo.depth_error_median_m, 0.03);
   ASSERT_TRUE(report.landing.has_best);
   EXPECT_NEAR(report.landing.best_world_m.z(), 0.27, 0.05);  // on the box top
