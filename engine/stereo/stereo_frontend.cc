@@ -77,7 +77,8 @@ double StereoOptions::MinimumBaselineM(double altitude_m, double focal_px, doubl
 
 StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission)
     : camera_(camera), options_(options), mission_(mission), K_(camera.K()), tracker_(options.tracker),
-      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs), relief_fraction_(options.initial_relief_fraction) {
+      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs),
+      relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
     camera.UndistortMaps(&mx, &my);

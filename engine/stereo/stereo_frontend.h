@@ -94,7 +94,7 @@ struct StereoPair {
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   int min_disparity_px = 0;        // where the search started (below the ground's disparity)
   int num_disparities = 0;         // and below which it ended (SearchRange)
-  int fused_px = 0;                // holes filled from earlier pairs (StereoOptions::fused_pairs)
+  int fused_px = 0;                // holes filled from earlier pairs before the edge guard (fused_pairs)
   double row_offset_px_median = 0;  // inlier tracks' vertical offset after rectification; NaN: none
   Eigen::Matrix3d K_rect = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d rect_from_reference = Eigen::Matrix3d::Identity();
