@@ -23,6 +23,8 @@ void LandingMapOptions::VisitFields(OptionsVisitor& v) {
   v.Field("rise_margin_px", rise_margin_px, {"px", "The rise guard looks this much beyond Eq. 1's footprint (the matcher's edge guard hides half a correlation window)", 0, 100});
   v.Field("max_hole_px", max_hole_px, {"px", "Holes in the disparity of at most this area, enclosed by one surface, count as that surface's support; 0: every hole is missing data", 0, 10000});
   v.Field("max_hole_border_range_px", max_hole_border_range_px, {"px", "A filled hole's bordering disparities must agree within this", 0, 64});
+  v.Field("fill_heights_in_statistics", fill_heights_in_statistics,
+          {"", "A filled hole's interpolated heights enter the footprint's mean, sigma and rise guard; false: the hole counts only as support"});
 }
 
 bool LandingMapOptions::Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
@@ -97,9 +99,11 @@ void KernelStatistics::Stream(const cv::Mat& heights, const cv::Mat& valid, doub
   sum_.create(allocated, cols + 1, CV_64FC1);
   sum_sq_.create(allocated, cols + 1, CV_64FC1);
   counts_.create(allocated, cols + 1, CV_64FC1);  // 64-bit words, read as uint64_t
+  filled_.create(allocated, cols + 1, CV_32SC1);
   sum_.row(0).setTo(0);
   sum_sq_.row(0).setTo(0);
   counts_.row(0).setTo(0);
+  filled_.row(0).setTo(0);
   row_sum_.resize(cols);
   row_sum_sq_.resize(cols);
   row_counts_.resize(cols);
@@ -125,7 +129,7 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
   const uint8_t* __restrict ok = valid_->ptr<uint8_t>(v);
   // Running sums from the row's start (left half) and from its middle (right half).
   auto counts_of = [&](int u) {
-    const bool known = ok[u] == 1;
+    const bool known = ok[u] == 1 || ok[u] == kFilled;
     return static_cast<uint64_t>(known) | static_cast<uint64_t>(known && h[u] < cutoff) << kBelowShift |
            static_cast<uint64_t>(ok[u] == kUnobserved) << kOutsideShift;
   };
@@ -165,6 +169,15 @@ PERCH_VECTOR_CLONES void KernelStatistics::BuildRow(int t) {
   for (int u = 0; u < cols; ++u) s[u + 1] = s_up[u + 1] + (rs[u] + (u >= half ? sum_0 : 0.0));
   for (int u = 0; u < cols; ++u) q[u + 1] = q_up[u + 1] + (rq[u] + (u >= half ? sq_0 : 0.0));
   for (int u = 0; u < cols; ++u) c[u + 1] = c_up[u + 1] + (rc[u] + (u >= half ? counts_0 : 0));
+  // The filled count's integral row, in a pass of its own (one element width per loop).
+  const int32_t* __restrict f_up = filled_.ptr<int32_t>(up);
+  int32_t* __restrict f = filled_.ptr<int32_t>(here);
+  int32_t running = 0;
+  f[0] = 0;
+  for (int u = 0; u < cols; ++u) {
+    running += ok[u] == kFilled;
+    f[u + 1] = f_up[u + 1] + running;
+  }
 }
 
 PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u_end, const RowSums& out) const {
@@ -190,6 +203,7 @@ PERCH_VECTOR_CLONES void KernelStatistics::Sums(int v, int n, int u_begin, int u
   for (int i = 0; i < count; ++i) outside[i] = static_cast<int>(packed[i] >> kOutsideShift);
   window_sums(sum_, out.sum);
   window_sums(sum_sq_, out.sum_sq);
+  window_sums(filled_, out.filled);
 }
 
 KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) const {
@@ -198,6 +212,7 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   const double *s_top = sum_.ptr<double>(top), *s_bottom = sum_.ptr<double>(bottom);
   const double *q_top = sum_sq_.ptr<double>(top), *q_bottom = sum_sq_.ptr<double>(bottom);
   const uint64_t *c_top = counts_.ptr<uint64_t>(top), *c_bottom = counts_.ptr<uint64_t>(bottom);
+  const int32_t *f_top = filled_.ptr<int32_t>(top), *f_bottom = filled_.ptr<int32_t>(bottom);
   Window w;
   const int side = 2 * half_width + 1;
   w.pixels = side * side;
@@ -205,10 +220,12 @@ KernelStatistics::Window KernelStatistics::At(int u, int v, int half_width) cons
   w.valid = static_cast<int>(counts & kCountMask);
   w.below_cutoff = static_cast<int>(counts >> kBelowShift & kCountMask);
   w.outside = static_cast<int>(counts >> kOutsideShift);
-  if (w.valid > 0) {
-    w.mean_m = (s_bottom[right] - s_top[right] - s_bottom[left] + s_top[left]) / w.valid;
+  w.filled = f_bottom[right] - f_top[right] - f_bottom[left] + f_top[left];
+  const int measured = w.valid - w.filled;
+  if (measured > 0) {
+    w.mean_m = (s_bottom[right] - s_top[right] - s_bottom[left] + s_top[left]) / measured;
     const double sq = q_bottom[right] - q_top[right] - q_bottom[left] + q_top[left];
-    w.sigma_m = std::sqrt(std::max(0.0, sq / w.valid - w.mean_m * w.mean_m));
+    w.sigma_m = std::sqrt(std::max(0.0, sq / measured - w.mean_m * w.mean_m));
   }
   return w;
 }
@@ -468,8 +485,8 @@ PERCH_VECTOR_CLONES void WorldPoints(const RectifiedRays& rays, const cv::Mat& m
 
 // The heights of the filled holes' pixels at their fill disparity, made valid (their world
 // points stay NaN: nothing was measured there).
-void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills, double ground_level_m, cv::Mat* heights,
-                   cv::Mat* valid) {
+void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills, double ground_level_m, uint8_t mark,
+                   cv::Mat* heights, cv::Mat* valid) {
   const float ground = static_cast<float>(ground_level_m);
   for (const HoleFill& fill : fills) {
     const Eigen::Vector3f row_start = rays.RowStart(fill.y);
@@ -478,7 +495,7 @@ void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills
     uint8_t* ok = valid->ptr<uint8_t>(fill.y);
     for (int u = fill.x_begin; u < fill.x_end; ++u) {
       h[u] = rays.origin.z() + depth * (row_start.z() + static_cast<float>(u) * rays.step.z()) - ground;
-      ok[u] = 1;
+      ok[u] = mark;
     }
   }
 }
@@ -525,7 +542,8 @@ void LandingMapper::Compute(const StereoPair& pair, LandingMap* out) {
   const RectifiedRays rays(pair);
   WorldPoints(rays, disparity, ground_level_m, &map.world, &heights_, &valid_);
   FindSmallHoles(disparity, options_.max_hole_px, options_.max_hole_border_range_px, &fills_, &edge_runs_);
-  FilledHeights(rays, fills_, ground_level_m, &heights_, &valid_);
+  FilledHeights(rays, fills_, ground_level_m, options_.fill_heights_in_statistics ? 1 : KernelStatistics::kFilled,
+                &heights_, &valid_);
   for (const PixelRun& r : edge_runs_) {
     std::fill(valid_.ptr<uint8_t>(r.y) + r.x_begin, valid_.ptr<uint8_t>(r.y) + r.x_end, KernelStatistics::kUnobserved);
   }
@@ -557,6 +575,7 @@ void LandingMapper::Compute(const StereoPair& pair, LandingMap* out) {
   valid_count_.assign(width, 0);
   below_count_.assign(width, 0);
   outside_count_.assign(width, 0);
+  filled_count_.assign(width, 0);
   packed_counts_.assign(width, 0);
   sum_.assign(width, 0.0);
   sum_sq_.assign(width, 0.0);
@@ -609,6 +628,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   int* __restrict valid_count = valid_count_.data();
   int* __restrict below_count = below_count_.data();
   int* __restrict outside_count = outside_count_.data();
+  int* __restrict filled_count = filled_count_.data();
   double* __restrict window_sum = sum_.data();
   double* __restrict window_sum_sq = sum_sq_.data();
   float* __restrict window = has_window_.data();
@@ -618,7 +638,8 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   int* __restrict supported = supported_.data();
   int* __restrict first_reason = first_reason_.data();
   uint8_t* __restrict run_ends = run_ends_.data();
-  const KernelStatistics::RowSums sums{valid_count, below_count, outside_count, window_sum, window_sum_sq, packed_counts_.data()};
+  const KernelStatistics::RowSums sums{valid_count, below_count, outside_count, filled_count,
+                                       window_sum, window_sum_sq, packed_counts_.data()};
   // Without the rise guard its extremes are read from a row of zeros and scaled by 0.
   const float* __restrict highest = k.rise_guard ? highest_.ptr<float>(v) : zeros_.data();
   const float* __restrict lowest = k.rise_guard ? lowest_.ptr<float>(v) : zeros_.data();
@@ -665,7 +686,7 @@ PERCH_VECTOR_CLONES void LandingMapper::LabelRow(const cv::Mat& disparity, int v
   //     float the confidence exponent, the rise guard and the support. Loops of one element
   //     width each: the vectoriser takes them one at a time.
   for (int u = 0; u < width; ++u) {
-    const double inverse_count = 1.0 / std::max(valid_count[u], 1);
+    const double inverse_count = 1.0 / std::max(valid_count[u] - filled_count[u], 1);  // measured heights
     const double m = window_sum[u] * inverse_count;
     mean[u] = static_cast<float>(m);
     variance[u] = static_cast<float>(std::max(0.0, window_sum_sq[u] * inverse_count - m * m));

@@ -91,6 +91,9 @@ struct LandingMapOptions {
   // and holes at an edge stay missing data. 0: every hole is missing data (the paper).
   int max_hole_px = 64;
   double max_hole_border_range_px = 1.0;
+  // Whether a filled hole's heights (interpolated, not measured) enter the footprint's mean, its
+  // sigma and the rise guard (true), or the hole counts only towards the 98 % support (false).
+  bool fill_heights_in_statistics = true;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
@@ -187,12 +190,16 @@ class KernelStatistics {
   void Stream(const cv::Mat& heights, const cv::Mat& valid, double ground_cutoff_m, int max_half_width);
   void PrepareRow(int v);
   static constexpr uint8_t kUnobserved = 2;
+  // A filled hole's pixel whose height counts towards the support (valid, below the cut-off)
+  // but not the mean and sigma: nothing was measured there.
+  static constexpr uint8_t kFilled = 3;
   struct Window {
     int pixels = 0;        // in the window
-    int valid = 0;         // with a height
+    int valid = 0;         // with a height (measured or filled)
+    int filled = 0;        // of them kFilled: not in mean_m and sigma_m
     int below_cutoff = 0;  // valid and below the ground cut-off
     int outside = 0;       // outside the observed view
-    double mean_m = 0, sigma_m = 0;  // of the valid heights
+    double mean_m = 0, sigma_m = 0;  // of the measured heights
   };
   // The square of side 2 half_width + 1 centred on (u, v); it must lie inside the image.
   Window At(int u, int v, int half_width) const;
@@ -200,7 +207,7 @@ class KernelStatistics {
   // that vectorise), written at [u] of each row array: valid, below-cut-off and outside counts,
   // sum and sum of squares of the heights.
   struct RowSums {
-    int *valid, *below, *outside;
+    int *valid, *below, *outside, *filled;
     double *sum, *sum_sq;
     uint64_t* counts;  // scratch: the three counts packed (see counts_)
   };
@@ -225,6 +232,7 @@ class KernelStatistics {
   static constexpr int kBelowShift = 21, kOutsideShift = 42;
   static constexpr uint64_t kCountMask = (uint64_t{1} << kBelowShift) - 1;
   cv::Mat sum_, sum_sq_, counts_;
+  cv::Mat filled_;  // the kFilled count's integral (int32: the packed word has no room left)
   std::vector<double> row_sum_, row_sum_sq_;  // BuildRow's running sums along one row
   std::vector<uint64_t> row_counts_;
 };
@@ -269,7 +277,7 @@ class LandingMapper {
   std::vector<float> exponent_;    // one row's confidence exponents
   std::vector<float> has_window_;  // 1 where the row's pixel has a rooftop window, else 0
   std::vector<float> zeros_;       // the rise guard's extremes when it is off
-  std::vector<int> half_width_, valid_count_, below_count_, outside_count_;  // one row's windows
+  std::vector<int> half_width_, valid_count_, below_count_, outside_count_, filled_count_;  // one row's windows
   std::vector<uint64_t> packed_counts_;
   std::vector<double> sum_, sum_sq_;
   std::vector<float> mean_, variance_;

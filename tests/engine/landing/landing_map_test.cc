@@ -45,28 +45,34 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   cv::RNG random(9);
   cv::Mat heights(37, 53, CV_32FC1), valid(37, 53, CV_8UC1);
   random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
-  random.fill(valid, cv::RNG::UNIFORM, 0, 3);  // unknown, known, outside the view
+  random.fill(valid, cv::RNG::UNIFORM, 0, 4);  // unknown, known, outside the view, filled
   const double cutoff = 0.2;
   const KernelStatistics stats(heights, valid, cutoff);
   for (int trial = 0; trial < 300; ++trial) {
     const int n = random.uniform(0, 12);
     const int u = random.uniform(n, heights.cols - n), v = random.uniform(n, heights.rows - n);
     double sum = 0, sum_sq = 0;
-    int count = 0, below = 0, outside = 0;
+    int count = 0, below = 0, outside = 0, filled = 0;  // count: the measured heights
     for (int y = v - n; y <= v + n; ++y) {
       for (int x = u - n; x <= u + n; ++x) {
-        outside += valid.at<uint8_t>(y, x) == KernelStatistics::kUnobserved;
-        if (valid.at<uint8_t>(y, x) != 1) continue;
+        const uint8_t state = valid.at<uint8_t>(y, x);
+        outside += state == KernelStatistics::kUnobserved;
+        if (state != 1 && state != KernelStatistics::kFilled) continue;
         const double z = heights.at<float>(y, x);
+        below += z < cutoff;  // a filled pixel supports, or not, as a measured one
+        if (state == KernelStatistics::kFilled) {
+          ++filled;
+          continue;
+        }
         sum += z;
         sum_sq += z * z;
         ++count;
-        below += z < cutoff;
       }
     }
     const KernelStatistics::Window w = stats.At(u, v, n);
     EXPECT_EQ(w.pixels, (2 * n + 1) * (2 * n + 1));
-    ASSERT_EQ(w.valid, count);
+    ASSERT_EQ(w.valid, count + filled);
+    EXPECT_EQ(w.filled, filled);
     EXPECT_EQ(w.below_cutoff, below);
     EXPECT_EQ(w.outside, outside);
     if (count == 0) continue;
@@ -80,18 +86,21 @@ TEST(LandingMapTest, KernelStatisticsEqualBruteForce) {
   }
   // The row form the mapper uses gives the same sums along a run of one half-width.
   const int n = 5, v = 20;
-  std::vector<int> valid_count(heights.cols), below_count(heights.cols), outside_count(heights.cols);
+  std::vector<int> valid_count(heights.cols), below_count(heights.cols), outside_count(heights.cols),
+      filled_count(heights.cols);
   std::vector<double> sum(heights.cols), sum_sq(heights.cols);
   std::vector<uint64_t> scratch(heights.cols);
   stats.Sums(v, n, n, heights.cols - n,
-             {valid_count.data(), below_count.data(), outside_count.data(), sum.data(), sum_sq.data(), scratch.data()});
+             {valid_count.data(), below_count.data(), outside_count.data(), filled_count.data(), sum.data(),
+              sum_sq.data(), scratch.data()});
   for (int u = n; u < heights.cols - n; ++u) {
     const KernelStatistics::Window w = stats.At(u, v, n);
     EXPECT_EQ(valid_count[u], w.valid) << u;
     EXPECT_EQ(below_count[u], w.below_cutoff) << u;
     EXPECT_EQ(outside_count[u], w.outside) << u;
-    if (w.valid > 0) {
-      EXPECT_NEAR(sum[u] / w.valid, w.mean_m, 1e-9) << u;
+    EXPECT_EQ(filled_count[u], w.filled) << u;
+    if (w.valid > w.filled) {
+      EXPECT_NEAR(sum[u] / (w.valid - w.filled), w.mean_m, 1e-9) << u;
     }
   }
 }
@@ -102,7 +111,7 @@ TEST(LandingMapTest, StreamedKernelStatisticsEqualTheWholeFrames) {
   cv::RNG random(11);
   cv::Mat heights(61, 47, CV_32FC1), valid(61, 47, CV_8UC1);
   random.fill(heights, cv::RNG::UNIFORM, -0.5, 4.0);
-  random.fill(valid, cv::RNG::UNIFORM, 0, 3);
+  random.fill(valid, cv::RNG::UNIFORM, 0, 4);
   const double cutoff = 0.2;
   const KernelStatistics whole(heights, valid, cutoff);
   for (const int n_max : {0, 3, 9, 40}) {  // 40: the ring would exceed the frame, which it then holds whole
@@ -117,6 +126,7 @@ TEST(LandingMapTest, StreamedKernelStatisticsEqualTheWholeFrames) {
           ASSERT_EQ(a.valid, b.valid) << n_max << " " << u << "," << v << " n " << n;
           ASSERT_EQ(a.below_cutoff, b.below_cutoff);
           ASSERT_EQ(a.outside, b.outside);
+          ASSERT_EQ(a.filled, b.filled);
           ASSERT_EQ(a.mean_m, b.mean_m);
           ASSERT_EQ(a.sigma_m, b.sigma_m);
         }
@@ -344,6 +354,50 @@ TEST_F(ConstructedRoof, ConfidenceFallsWithRoughness) {
   }
   // 1.5 px of disparity noise at d = 167 px is 2.7 cm of height noise, against sigma0 = 5 cm.
   EXPECT_LT(previous, 0.9);
+}
+
+// A small hole in the open roof (a 3 x 3 patch the matcher missed) is filled: it counts towards
+// the footprint's 98 % either way, and with fill_heights_in_statistics off its interpolated
+// heights stay out of the spread, so a footprint over it has the spread of the measured heights
+// alone (the level roof's: 0).
+TEST_F(ConstructedRoof, AFilledHoleSupportsWithOrWithoutItsHeightsInTheSpread) {
+  const cv::Point centre = Pixel(0.0, 0.2);
+  pair_.disparity(cv::Rect(centre.x - 1, centre.y - 1, 3, 3)).setTo(0);
+  const cv::Point beside = Pixel(0.0, 0.0);
+  for (const bool in_statistics : {true, false}) {
+    LandingMapOptions options = options_;
+    options.fill_heights_in_statistics = in_statistics;
+    const LandingMap map = LandingMapper(options, vehicle_, mission_).Compute(pair_);
+    EXPECT_EQ(static_cast<LandingReason>(map.reasons.at<uint8_t>(beside)), LandingReason::kSafe) << in_statistics;
+    EXPECT_NEAR(map.height_sigma_m.at<float>(beside), 0.0, 1e-4) << in_statistics;
+  }
+  LandingMapOptions unfilled = options_;
+  unfilled.max_hole_px = 0;  // the paper's rule: the hole is missing data
+  unfilled.min_valid_fraction = 1.0;
+  const LandingMap map = LandingMapper(unfilled, vehicle_, mission_).Compute(pair_);
+  EXPECT_EQ(static_cast<LandingReason>(map.reasons.at<uint8_t>(beside)), LandingReason::kMissingData);
+}
+
+// The interpolated heights are a hole's mean, not the surface: on a tilted roof they pull the
+// footprint's spread down when they count, and leave it as the measured heights say when not.
+TEST_F(ConstructedRoof, AFilledHolesHeightsStayOutOfTheSpreadWhenAsked) {
+  const cv::Point centre = Pixel(0.0, 0.2);
+  for (int v = 0; v < pair_.disparity.rows; ++v) {
+    for (int u = 0; u < pair_.disparity.cols; ++u) {
+      float& d = pair_.disparity.at<float>(v, u);
+      if (d > 0) d += 0.01f * static_cast<float>(v - centre.y);  // a tilt along the rows
+    }
+  }
+  pair_.disparity(cv::Rect(centre.x - 4, centre.y - 4, 8, 8)).setTo(0);  // 64 px: filled
+  double sigma[2];
+  for (const bool in_statistics : {true, false}) {
+    LandingMapOptions options = options_;
+    options.fill_heights_in_statistics = in_statistics;
+    const LandingMap map = LandingMapper(options, vehicle_, mission_).Compute(pair_);
+    EXPECT_NE(static_cast<LandingReason>(map.reasons.at<uint8_t>(centre + cv::Point(0, 6))), LandingReason::kMissingData);
+    sigma[in_statistics] = map.height_sigma_m.at<float>(centre + cv::Point(0, 6));
+  }
+  EXPECT_GT(sigma[false], 1.003 * sigma[true]);  // 0.7 % apart here
 }
 
 TEST(LandingMapTest, SquareExtremesEqualOpenCvMorphology) {
