@@ -93,7 +93,7 @@ struct LandingMapOptions {
   double max_hole_border_range_px = 1.0;
   // Whether a filled hole's heights (interpolated, not measured) enter the footprint's mean, its
   // sigma and the rise guard (true), or the hole counts only towards the 98 % support (false).
-  bool fill_heights_in_statistics = true;
+  bool fill_heights_in_statistics = false;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
