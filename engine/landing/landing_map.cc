@@ -483,8 +483,9 @@ PERCH_VECTOR_CLONES void WorldPoints(const RectifiedRays& rays, const cv::Mat& m
   }
 }
 
-// The heights of the filled holes' pixels at their fill disparity, made valid (their world
-// points stay NaN: nothing was measured there).
+// The heights of the filled holes' pixels at their fill disparity, marked `mark`: 1 (valid, as
+// measured) or KernelStatistics::kFilled (support only). Their world points stay NaN: nothing
+// was measured there.
 void FilledHeights(const RectifiedRays& rays, const std::vector<HoleFill>& fills, double ground_level_m, uint8_t mark,
                    cv::Mat* heights, cv::Mat* valid) {
   const float ground = static_cast<float>(ground_level_m);
