@@ -221,9 +221,11 @@ ReportJson CausesJson(const FnCauses& causes) {
 // Distances are the chamfer (3 x 3) distance to the nearest pixel outside the region, so a pixel
 // on the region's edge is 1 px in.
 void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t) {
-  cv::Mat to_edge, to_border;
+  cv::Mat to_edge, to_border, to_zone;
+  const cv::Mat zone = (t.safe == 1) & (t.target == 1);
   cv::distanceTransform(t.target == 1, to_edge, cv::DIST_L2, 3);
-  cv::distanceTransform((t.safe == 1) & (t.target == 1), to_border, cv::DIST_L2, 3);
+  cv::distanceTransform(zone, to_border, cv::DIST_L2, 3);
+  cv::distanceTransform(zone == 0, to_zone, cv::DIST_L2, 3);  // outside it: the distance to the zone
   auto bin = [](float distance) { return std::clamp(static_cast<int>(distance), 1, kEdgeProfilePx) - 1; };
   for (int v = 0; v < to_edge.rows; ++v) {
     for (int u = 0; u < to_edge.cols; ++u) {
@@ -235,11 +237,17 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
         ++edge_target_[bin(edge)];
         edge_target_with_disparity_[bin(edge)] += pair.disparity.at<float>(v, u) > 0;
       }
-      const float depth = to_border.at<float>(v, u);
       const auto label = static_cast<LandingLabel>(map.labels.at<uint8_t>(v, u));
-      if (depth <= 0 || label == LandingLabel::kNone) continue;
-      ++depth_zone_[bin(depth)];
-      depth_zone_not_safe_[bin(depth)] += label != LandingLabel::kSafe;
+      if (label == LandingLabel::kNone) continue;
+      const float depth = to_border.at<float>(v, u);
+      if (depth > 0) {
+        ++depth_zone_[bin(depth)];
+        depth_zone_not_safe_[bin(depth)] += label != LandingLabel::kSafe;
+      } else if (t.safe.at<uint8_t>(v, u) == 0) {  // the border ring (known truth, not safe)
+        const float distance = to_zone.at<float>(v, u);
+        ++ring_[bin(distance)];
+        ring_safe_[bin(distance)] += label == LandingLabel::kSafe;
+      }
     }
   }
 }
@@ -268,7 +276,8 @@ ReportJson LandingEvaluationJson(const LandingEvaluation& e) {
                     {"depth_accuracy_m", JsonNumber(e.depth_accuracy_m)},
                     {"safe_zone_disparity_coverage", JsonNumber(e.safe_zone_disparity_coverage)},
                     {"target_coverage_by_edge_px", NumberArray(e.target_coverage_by_edge_px)},
-                    {"fn_rate_by_zone_depth_px", NumberArray(e.fn_rate_by_zone_depth_px)}};
+                    {"fn_rate_by_zone_depth_px", NumberArray(e.fn_rate_by_zone_depth_px)},
+                    {"fp_rate_by_zone_distance_px", NumberArray(e.fp_rate_by_zone_distance_px)}};
 }
 
 LandingEvaluation LandingEvaluator::Summarise() const {
@@ -307,6 +316,7 @@ LandingEvaluation LandingEvaluator::Summarise() const {
     for (int i = 0; i < kEdgeProfilePx; ++i) {
       e.target_coverage_by_edge_px.push_back(Ratio(edge_target_with_disparity_[i], edge_target_[i]));
       e.fn_rate_by_zone_depth_px.push_back(Ratio(depth_zone_not_safe_[i], depth_zone_[i]));
+      e.fp_rate_by_zone_distance_px.push_back(Ratio(ring_safe_[i], ring_[i]));
     }
   }
   return e;

@@ -85,8 +85,10 @@ struct LandingEvaluation {
   // Where the paper's FN sit, over its successful frames (where it counts them): the share of
   // the target's top (in view of both cameras) with a disparity at 1, 2, ... kEdgeProfilePx px
   // from the top's edge (the last entry: that far or farther), and the FN rate of the safe zone
-  // at 1, 2, ... px inside the zone's own border. Empty without a target.
-  std::vector<double> target_coverage_by_edge_px, fn_rate_by_zone_depth_px;
+  // at 1, 2, ... px inside the zone's own border; and the paper's FP rate of the border ring at
+  // 1, 2, ... px outside the safe zone (a footprint rounded a pixel large, or fattening at the
+  // top's edge). Empty without a target.
+  std::vector<double> target_coverage_by_edge_px, fn_rate_by_zone_depth_px, fp_rate_by_zone_distance_px;
 };
 inline constexpr int kEdgeProfilePx = 8;
 
@@ -140,6 +142,7 @@ class LandingEvaluator {
   // pixels with a valid disparity and those not labelled safe.
   std::array<long long, kEdgeProfilePx> edge_target_{}, edge_target_with_disparity_{};
   std::array<long long, kEdgeProfilePx> depth_zone_{}, depth_zone_not_safe_{};
+  std::array<long long, kEdgeProfilePx> ring_{}, ring_safe_{};  // border ring pixels by distance to the zone
   std::vector<double> best_errors_m_, accuracies_m_;
 };
 

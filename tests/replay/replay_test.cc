@@ -143,6 +143,9 @@ TEST_P(LandingReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
   EXPECT_LT(e.target_coverage_by_edge_px.front(), 0.6);
   EXPECT_GT(e.fn_rate_by_zone_depth_px.front(), 0.8);
   EXPECT_LT(e.fn_rate_by_zone_depth_px.back(), 0.3);
+  // The border ring's few safe labels sit next to the safe zone, none far out by the top's edge.
+  ASSERT_EQ(e.fp_rate_by_zone_distance_px.size(), static_cast<std::size_t>(kEdgeProfilePx));
+  for (int px = 5; px <= kEdgeProfilePx; ++px) EXPECT_LE(e.fp_rate_by_zone_distance_px[px - 1], 0.0005) << px << " px out";
   EXPECT_LE(report.stereo.depth_error_median_m, 0.03);
   ASSERT_TRUE(report.landing.has_best);
   EXPECT_NEAR(report.landing.best_world_m.z(), 0.27, 0.05);  // on the box top
