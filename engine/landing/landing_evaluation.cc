@@ -35,6 +35,13 @@ LandingEvaluator::LandingEvaluator(const Session& session, GroundTruthImages* tr
     : session_(session), truth_(truth), ground_cutoff_m_(ground_cutoff_m), visibility_(visibility),
       large_target_view_fraction_(large_target_view_fraction) {}
 
+// Whether the current (right) view sees the true point of reference pixel (u, v): at x - d, the
+// true disparity, inside the warped current image.
+bool LandingEvaluator::RightViewSees(const StereoPair& pair, const Truth& t, int u, int v) {
+  const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
+  return ur >= 0 && ur < pair.right.cols && pair.right.at<uint8_t>(v, ur) != 0;
+}
+
 LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pair) {
   Truth t;
   const GroundTruth& gt = *session_.ground_truth;
@@ -104,8 +111,7 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
       const bool on_target = has_target && t.target.at<uint8_t>(v, u);
       safe_in_view += safe;
       target_in_view += on_target;
-      const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
-      if (ur < 0 || ur >= pair.right.cols || pair.right.at<uint8_t>(v, ur) == 0) continue;
+      if (!RightViewSees(pair, t, u, v)) continue;
       ++matchable;
       safe_matchable += safe;
       target_matchable += on_target;
@@ -231,9 +237,7 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
     for (int u = 0; u < to_edge.cols; ++u) {
       const float edge = to_edge.at<float>(v, u);
       if (edge <= 0) continue;
-      const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
-      const bool seen = pair.left.at<uint8_t>(v, u) != 0 && ur >= 0 && ur < pair.right.cols && pair.right.at<uint8_t>(v, ur) != 0;
-      if (seen) {
+      if (pair.left.at<uint8_t>(v, u) != 0 && RightViewSees(pair, t, u, v)) {
         ++edge_target_[bin(edge)];
         edge_target_with_disparity_[bin(edge)] += pair.disparity.at<float>(v, u) > 0;
       }

@@ -129,6 +129,7 @@ class LandingEvaluator {
   };
   Truth TruthInRectified(const StereoPair& pair);
   void AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t);
+  static bool RightViewSees(const StereoPair& pair, const Truth& t, int u, int v);
 
   const Session& session_;
   GroundTruthImages* truth_;

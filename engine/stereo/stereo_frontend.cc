@@ -77,7 +77,7 @@ double StereoOptions::MinimumBaselineM(double altitude_m, double focal_px, doubl
 
 StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission)
     : camera_(camera), options_(options), mission_(mission), K_(camera.K()), tracker_(options.tracker),
-      matcher_(options.matcher), motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs),
+      motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs),
       relief_fraction_(options.initial_relief_fraction) {
   if (camera.HasDistortion()) {
     std::vector<float> mx, my;
@@ -156,7 +156,7 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
   start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
   pair->num_disparities = SearchRange(*pair);
-  BlockMatcherOptions wider = matcher_.options();
+  BlockMatcherOptions wider = options_.matcher;
   wider.num_disparities = pair->num_disparities;
   const BlockMatcher matcher(wider);
   matcher.ComputeUnguarded(pair->left, pair->right, &pair->disparity, pair->min_disparity_px);
@@ -292,7 +292,7 @@ int StereoFrontEnd::GroundMinDisparity(const StereoPair& pair) const {
 // nearest_surface_range_fraction of it. The tracks are not limited by any range, and nothing of
 // the truth is read: an operator's stereo range, sized by what the camera sees.
 int StereoFrontEnd::SearchRange(const StereoPair& pair) const {
-  const int configured = matcher_.options().num_disparities;
+  const int configured = options_.matcher.num_disparities;
   if (mission_.depth_accuracy_m <= 0 || pair.track_depths_m.size() < 3) return configured;
   const double nearest_m = NearestTrackDepth(pair);
   if (!(nearest_m > 0)) return configured;

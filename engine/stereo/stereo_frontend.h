@@ -149,7 +149,6 @@ class StereoFrontEnd {
   Eigen::Matrix3d K_;
   cv::Mat map_x_, map_y_;  // undistortion, empty without distortion
   FeatureTracker tracker_;
-  BlockMatcher matcher_;
   MotionEstimator motion_;
   ScaleFilter scale_;
   DisparityFusion fusion_;

@@ -16,8 +16,10 @@ void StereoTally::Add(const StereoPair& pair) {
   ++pairs_;
   ground_scaled_ += pair.scale.ground_tracks > 0;
   num_disparities_max_ = std::max(num_disparities_max_, pair.num_disparities);
-  if (!pair.disparity.empty()) valid_px_ += cv::countNonZero(pair.disparity);
-  fused_px_ += pair.fused_px;
+  if (pair.timings.fuse_ms > 0) {  // fusion ran: its share of the pair's disparities
+    valid_px_ += cv::countNonZero(pair.disparity);
+    fused_px_ += pair.fused_px;
+  }
   baseline_sum_ += pair.baseline_m;
   reprojection_sum_ += pair.motion.reprojection_error_px;
   if (std::isfinite(pair.row_offset_px_median)) row_offsets_px_.push_back(pair.row_offset_px_median);
@@ -32,7 +34,7 @@ void StereoTally::Summarise(StereoReport* report) const {
   report->row_offset_px_median = Median(row_offsets_px_);
   report->ground_scaled_share = pairs_ ? static_cast<double>(ground_scaled_) / pairs_ : std::nan("");
   report->num_disparities_max = num_disparities_max_;
-  report->fused_share = valid_px_ ? static_cast<double>(fused_px_) / valid_px_ : std::nan("");
+  report->fused_share = valid_px_ ? static_cast<double>(fused_px_) / valid_px_ : pairs_ ? 0.0 : std::nan("");
 }
 
 ReportJson StereoReportJson(const StereoReport& s) {

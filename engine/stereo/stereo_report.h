@@ -29,7 +29,7 @@ struct StereoReport {
   double row_offset_px_median = 0;  // the pairs' median vertical offset of inlier tracks after rectification
   double ground_scaled_share = 0;   // share of the pairs whose scale the ground measured too (ScaleFilter)
   int num_disparities_max = 0;      // the widest search range a pair used (StereoOptions)
-  double fused_share = 0;           // of the pairs' valid disparities, those earlier pairs filled (fused_pairs)
+  double fused_share = 0;           // of fused pairs' valid disparities, those earlier pairs filled (0 without)
   bool has_ground_truth = false;
   double depth_error_median_m = 0;
   // The same after one global scale fit (every depth times global_depth_scale, the median ratio
