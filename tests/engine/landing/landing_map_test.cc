@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/options.h"
+#include "engine/landing/square_extremes.h"
 
 namespace perch {
 namespace {
