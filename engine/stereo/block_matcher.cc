@@ -59,6 +59,7 @@ void BlockMatcher::ComputeUnguarded(const cv::Mat& left, const cv::Mat& right, c
   } else {
     MatchRows(PrefilterForMatching(l, options_), PrefilterForMatching(r, options_), d0, disparity);
   }
+  if (min_disparity > d0) disparity->setTo(0, *disparity < static_cast<float>(min_disparity));
   // An isolated wrong disparity in a smooth surface would otherwise survive speckle removal
   // (it is connected to its neighbours) and then cost the edge guard a whole window around it.
   if (options_.median_px > 0) MedianOfValid(options_.median_px, disparity);

@@ -69,7 +69,8 @@ class BlockMatcher {
   // left, right: CV_8UC1 of one size. disparity: CV_32FC1, 0 where invalid. Disparities
   // min_disparity .. num_disparities - 1 are searched (a caller that knows no surface lies
   // beyond some depth skips the disparities below it); the start is rounded down so that the
-  // span is a multiple of 16, and a winner at the span's lowest disparity is rejected.
+  // span is a multiple of 16, and a winner at the span's lowest disparity is rejected, as is
+  // one below min_disparity that the rounding let in (the caller ruled those depths out).
   void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity, int min_disparity = 0) const;
   // Compute in two steps, for a caller that adds disparities between them (DisparityFusion):
   // everything but the edge guard, then the guard alone.

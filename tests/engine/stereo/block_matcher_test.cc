@@ -205,6 +205,30 @@ TEST_P(BlockMatcherKernelTest, EqualsBruteForceOverEverySpan) {
 INSTANTIATE_TEST_SUITE_P(Kernels, BlockMatcherKernelTest, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Simd" : "Generic"; });
 
+// The search's start is rounded down to a whole vector span; what the rounding lets in below
+// min_disparity is a depth the caller ruled out, and stays invalid.
+TEST(BlockMatcherTest, NoDisparityBelowTheRequestedStart) {
+  cv::Mat left, unused;
+  RandomViews(40, 160, 12, &left, &unused);
+  constexpr int kShift = 6;  // the scene's disparity everywhere
+  cv::Mat right(left.size(), CV_8UC1, cv::Scalar(0));
+  left(cv::Rect(kShift, 0, left.cols - kShift, left.rows)).copyTo(right(cv::Rect(0, 0, left.cols - kShift, left.rows)));
+  const BlockMatcher matcher(BareSadOptions(32));
+  auto count_at_shift = [&](int min_disparity) {
+    cv::Mat disparity;
+    matcher.Compute(left, right, &disparity, min_disparity);
+    double lowest = 0;
+    const cv::Mat valid = disparity > 0;
+    if (cv::countNonZero(valid) > 0) cv::minMaxLoc(disparity, &lowest, nullptr, nullptr, nullptr, valid);
+    EXPECT_TRUE(cv::countNonZero(valid) == 0 || lowest >= min_disparity) << "from d = " << min_disparity;
+    return cv::countNonZero(cv::abs(disparity - kShift) < 0.5);
+  };
+  const int interior = (left.rows - 4) * (left.cols - 32 - 4);
+  EXPECT_GT(count_at_shift(0), interior * 9 / 10);
+  EXPECT_GT(count_at_shift(4), interior * 9 / 10);  // searched from 0 all the same: found
+  EXPECT_EQ(count_at_shift(10), 0);                 // searched from 0 too, but ruled out
+}
+
 TEST(BlockMatcherTest, PresmoothingBlursBothViewsBeforeMatching) {
   cv::Mat left, right;
   RandomViews(40, 120, 8, &left, &right);
