@@ -158,6 +158,8 @@ void MotionOptions::VisitFields(OptionsVisitor& v) {
   v.Field("min_inliers", min_inliers, {"", "Fewest inlier correspondences for a valid pair (the paper: 40)", 8, 100000});
   v.Field("max_reprojection_error_px", max_reprojection_error_px, {"px", "Pairs with a larger mean reprojection error are discarded", 0.01, 20});
   v.Field("refinement_iterations", refinement_iterations, {"", "Gauss-Newton iterations on the Sampson error", 0, 100});
+  v.Field("max_prior_angle_deg", max_prior_angle_deg,
+          {"deg", "Pairs whose translation is further than this from the pose prior's direction are discarded; 0: any", 0, 180});
 }
 
 double MeanReprojectionError(const std::vector<cv::Point2f>& ref, const std::vector<cv::Point2f>& cur,

@@ -32,6 +32,15 @@ double NearestTrackDepth(const StereoPair& pair) {
   return depths[2];
 }
 
+// The angle between the image-based translation (cur_from_ref) and the pose prior's, degrees.
+double PriorTranslationAngleDeg(const Pose& world_from_reference, const Pose& world_from_current,
+                                const Eigen::Vector3d& image_translation) {
+  const Eigen::Vector3d prior = (world_from_current.Inverse() * world_from_reference).translation;
+  const double norms = prior.norm() * image_translation.norm();
+  if (!(norms > 0)) return 0;
+  return std::acos(std::clamp(prior.dot(image_translation) / norms, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
 }  // namespace
 
 void StereoOptions::VisitFields(OptionsVisitor& v) {
@@ -127,8 +136,17 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
     start = std::chrono::steady_clock::now();
     auto motion = motion_.Estimate(pair.reference_points, pair.current_points, K_, pair.baseline_m);
     pair.timings.motion_ms = MillisecondsSince(start);
+    // A nearly planar scene lets the five-point solution trade rotation for translation: a
+    // motion with the translation swung towards the optical axis can fit the tracks as well as
+    // the true one. The pose prior, however rough, tells them apart.
+    const double prior_angle_deg =
+        motion.ok() ? PriorTranslationAngleDeg(reference->world_from_camera, world_from_camera, motion->translation) : 0;
     if (!motion.ok()) {
       pair.reject_reason = motion.status().message();
+      pair.reject_stage = "motion";
+    } else if (options_.motion.max_prior_angle_deg > 0 && prior_angle_deg > options_.motion.max_prior_angle_deg) {
+      pair.reject_reason = Format("translation %.0f deg from the pose prior's direction (at most %.0f deg)",
+                                  prior_angle_deg, options_.motion.max_prior_angle_deg);
       pair.reject_stage = "motion";
     } else {
       pair.motion = *motion;

@@ -106,6 +106,30 @@ TEST_F(PairSelectionTest, AReferenceSharingTooFewTracksIsRefused) {
   EXPECT_NE(pair.reject_reason.find("fewer than 100000"), std::string::npos) << pair.reject_reason;
 }
 
+TEST_F(PairSelectionTest, AMotionAcrossThePosePriorsDirectionIsRefused) {
+  // The images move along x; a prior that says the vehicle flew along y contradicts them by
+  // 90 degrees. With the gate off the pair is formed from the images' own motion.
+  auto prior_along_y = [this](int k) {
+    Pose pose = PoseAt(k);
+    pose.translation = Eigen::Vector3d(0, k * kStepM, kAltitudeM);
+    return pose;
+  };
+  MissionOptions mission;
+  mission.depth_accuracy_m = 0.03;
+  StereoOptions gated, open;
+  open.motion.max_prior_angle_deg = 0;
+  StereoFrontEnd a(camera_, gated, mission), b(camera_, open, mission);
+  StereoPair refused, formed;
+  for (int k = 0; k < 45; ++k) {
+    refused = a.Process(k, ImageAt(k), prior_along_y(k));
+    formed = b.Process(k, ImageAt(k), prior_along_y(k));
+  }
+  EXPECT_FALSE(refused.valid);
+  EXPECT_EQ(refused.reject_stage, "motion");
+  EXPECT_NE(refused.reject_reason.find("90 deg from the pose prior"), std::string::npos) << refused.reject_reason;
+  EXPECT_TRUE(formed.valid) << formed.reject_reason;
+}
+
 TEST_F(PairSelectionTest, FusedPairsFillHolesWithTheFloorsOwnDisparity) {
   // The same flight with and without stereo.fused_pairs: the fused pair keeps every match of
   // its own and adds the earlier pairs' where it has none, each at the floor's true disparity
