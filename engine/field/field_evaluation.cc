@@ -76,29 +76,33 @@ TargetVisibility FieldEvaluator::target_visibility() const {
                                                                         : TargetVisibility::kWholeTarget;
 }
 
-FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const {
+// The candidate's square sampled at the truth's own spacing, edges included.
+bool FieldEvaluator::CellTrulySafe(const Eigen::Vector3d& position_m, double cell) const {
+  const sim::SafeMap& safe = *impl_->safe;
+  const int samples = static_cast<int>(std::ceil(cell / safe.cell_m())) + 1;
+  for (int j = 0; j < samples; ++j) {
+    for (int i = 0; i < samples; ++i) {
+      const double x = position_m.x() + (i / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
+      const double y = position_m.y() + (j / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
+      // On the surface the candidate stands for (its height is the reconstruction's, a
+      // centimetre or two off the truth), and safe there.
+      const double top = impl_->scenario.scene.TopAt(x, y);
+      if (std::abs(position_m.z() - top) > kSameSurfaceM || !safe.IsSafe(Eigen::Vector3d(x, y, top))) return false;
+    }
+  }
+  return true;
+}
+
+FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates,
+                                         const LandingSite* site) const {
   FieldEvaluation e;
   e.has_ground_truth = true;
   e.candidates = static_cast<int>(candidates.size());
   const sim::SafeMap& safe = *impl_->safe;
-  const double cell = field.cell_m(), truth_cell = safe.cell_m();
-  // Precision: the candidate's square sampled at the truth's own spacing, edges included.
-  const int samples = static_cast<int>(std::ceil(cell / truth_cell)) + 1;
+  const double cell = field.cell_m();
   int precise = 0;
-  for (const LandingCandidate& c : candidates) {
-    bool all_safe = true;
-    for (int j = 0; j < samples && all_safe; ++j) {
-      for (int i = 0; i < samples && all_safe; ++i) {
-        const double x = c.position_m.x() + (i / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
-        const double y = c.position_m.y() + (j / (samples - 1.0) - 0.5) * cell * (1 - 1e-6);
-        // On the surface the candidate stands for (its height is the reconstruction's, a
-        // centimetre or two off the truth), and safe there.
-        const double top = impl_->scenario.scene.TopAt(x, y);
-        all_safe = std::abs(c.position_m.z() - top) <= kSameSurfaceM && safe.IsSafe(Eigen::Vector3d(x, y, top));
-      }
-    }
-    precise += all_safe;
-  }
+  for (const LandingCandidate& c : candidates) precise += CellTrulySafe(c.position_m, cell);
+  if (site != nullptr) e.site_truly_safe = CellTrulySafe(site->cell.position_m, cell);
   e.candidate_precision = candidates.empty() ? std::nan("") : static_cast<double>(precise) / candidates.size();
   // Coverage: each truly safe truth cell inside a candidate cell on its surface.
   std::map<std::pair<int, int>, double> candidate_z;
@@ -111,7 +115,7 @@ FieldEvaluation FieldEvaluator::Evaluate(const ConfidenceField& field, const std
     covered += it != candidate_z.end() && std::abs(it->second - top_z) <= kSameSurfaceM;
     observed += field.AtPoint(Eigen::Vector3d(x, y, top_z)).support > 0;
   });
-  e.safe_roof_area_m2 = total * truth_cell * truth_cell;
+  e.safe_roof_area_m2 = total * safe.cell_m() * safe.cell_m();
   e.safe_roof_coverage = total ? static_cast<double>(covered) / total : std::nan("");
   e.safe_roof_observed = total ? static_cast<double>(observed) / total : std::nan("");
   e.safe_roof_coverage_of_observed = observed ? static_cast<double>(covered) / observed : std::nan("");

@@ -7,6 +7,8 @@
 //   safe_roof_observed       the share of that area with any field weight at all: what the flight
 //                            saw, the bound on the coverage
 //   safe_roof_coverage_of_observed   coverage / observed: how much of what was seen is found
+//   site_truly_safe          the chosen site's cell (the planner's terminal box) passes the
+//                            candidate precision's test: what the vehicle would land on
 #pragma once
 
 #include <memory>
@@ -29,6 +31,7 @@ struct FieldEvaluation {
   double safe_roof_coverage_of_observed = 0;
   int candidates = 0;
   double safe_roof_area_m2 = 0;
+  std::optional<bool> site_truly_safe;  // unset without a site
 };
 
 // Loads the session's scene and builds its safe map once, for the run's vehicle (the truth's own
@@ -37,7 +40,9 @@ class FieldEvaluator {
  public:
   static Status Create(const Session& session, double vehicle_radius_m, std::unique_ptr<FieldEvaluator>* out);
   ~FieldEvaluator();
-  FieldEvaluation Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates) const;
+  // `site`: the one chosen among the candidates (null: none).
+  FieldEvaluation Evaluate(const ConfidenceField& field, const std::vector<LandingCandidate>& candidates,
+                           const LandingSite* site) const;
   // Whether a surface point is truly safe for the evaluator's vehicle.
   bool IsSafe(const Eigen::Vector3d& point_m) const;
   // The vehicle radius the truth's stored masks were made for differs from this evaluator's.
@@ -51,6 +56,8 @@ class FieldEvaluator {
  private:
   struct Impl;
   explicit FieldEvaluator(std::unique_ptr<Impl> impl);
+  // Whether a candidate's whole square of side cell_m is truly safe, on its surface.
+  bool CellTrulySafe(const Eigen::Vector3d& position_m, double cell_m) const;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -40,7 +40,7 @@ ReportJson FieldReportJson(const FieldReport& f) {
   if (f.kernel_fitted) {
     ReportJson errors = ReportJson::array();
     for (double e : f.fit.errors) errors.push_back(JsonNumber(e));
-    field["fit"] = {{"sigma_candidates_m", f.fit.candidates_m}, {"leave_one_frame_out_mse", errors}};
+    field["fit"] = {{"sigma_candidates_m", f.fit.candidates_m}, {"leave_one_frame_out_error", errors}};
   }
   if (f.evaluation.has_ground_truth) {
     field["candidate_precision"] = JsonNumber(f.evaluation.candidate_precision);
@@ -55,12 +55,14 @@ ReportJson FieldReportJson(const FieldReport& f) {
 ReportJson SiteJson(const FieldReport& f) {
   if (!f.site) return nullptr;
   const LandingSite& s = *f.site;
-  return ReportJson{{"position_m", JsonPoint(s.cell.position_m)},
-                    {"confidence", s.cell.confidence},
-                    {"support", s.cell.support},
-                    {"distance_to_interest_m", JsonNumber(s.distance_to_interest_m)},
-                    {"terminal_bounds_m", {{"lower", JsonPoint(s.lower_m)}, {"upper", JsonPoint(s.upper_m)}}},
-                    {"interest_point_m", f.interest_point_m ? JsonPoint(*f.interest_point_m) : ReportJson(nullptr)}};
+  ReportJson site{{"position_m", JsonPoint(s.cell.position_m)},
+                  {"confidence", s.cell.confidence},
+                  {"support", s.cell.support},
+                  {"distance_to_interest_m", JsonNumber(s.distance_to_interest_m)},
+                  {"terminal_bounds_m", {{"lower", JsonPoint(s.lower_m)}, {"upper", JsonPoint(s.upper_m)}}},
+                  {"interest_point_m", f.interest_point_m ? JsonPoint(*f.interest_point_m) : ReportJson(nullptr)}};
+  if (f.evaluation.site_truly_safe) site["truly_safe"] = *f.evaluation.site_truly_safe;
+  return site;
 }
 
 ReportJson SceneJson(const FieldReport& f) { return ReportJson{{"occupied_voxels", f.scene_voxels}}; }

@@ -65,7 +65,7 @@ struct Pipeline::Run {
         truth(*session),
         stereo_evaluator(*session, &truth),
         mapper(o.landing, o.vehicle, o.mission),
-        field_builder(o.field),
+        field_builder(o.field, o.mission.ground_level_m + o.mission.ground_cutoff_m),
         explore(FieldOptions{}, o.planning.sigma_explore_m),
         scene(std::make_shared<SceneModel>(o.scene)),
         cloud(std::make_shared<PointCloudAccumulator>(o.stereo.cloud_voxel_m)) {
@@ -399,7 +399,10 @@ Status Pipeline::Finish(RunResult* result) {
   }
   report.field = SummariseField(field.get(), run.field_builder, std::move(candidates), std::move(site),
                                 options_.mission.interest_point_m);
-  if (run.field_truth && field) report.field.evaluation = run.field_truth->Evaluate(*field, report.field.candidates);
+  if (run.field_truth && field) {
+    const LandingSite* site = report.field.site ? &*report.field.site : nullptr;
+    report.field.evaluation = run.field_truth->Evaluate(*field, report.field.candidates, site);
+  }
   report.field.scene_voxels = run.scene->occupied_voxels();
   report.cloud_points = run.cloud->size();
   if (field && !run.session->frames.empty()) PlanLanding(*field, result);

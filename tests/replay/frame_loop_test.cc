@@ -203,9 +203,27 @@ TEST_F(FrameLoopTest, TheTruthJudgesTheRunsVehicle) {
   ASSERT_TRUE(FieldEvaluator::Create(session, 0.20, &large).ok());
   ASSERT_TRUE(small && large);
   const ConfidenceField empty(FieldOptions{}, 0.1);
-  const double small_area = small->Evaluate(empty, {}).safe_roof_area_m2;
-  const double large_area = large->Evaluate(empty, {}).safe_roof_area_m2;
+  const double small_area = small->Evaluate(empty, {}, nullptr).safe_roof_area_m2;
+  const double large_area = large->Evaluate(empty, {}, nullptr).safe_roof_area_m2;
   EXPECT_LT(large_area, 0.8 * small_area) << small_area << " / " << large_area;
+}
+
+// The chosen site is judged as the candidates are: its whole cell (the terminal box) on the
+// surface its height is on, truly safe.
+TEST_F(FrameLoopTest, TheSiteIsJudgedByItsWholeCell) {
+  const Session session = LoadBox();
+  std::unique_ptr<FieldEvaluator> truth;
+  ASSERT_TRUE(FieldEvaluator::Create(session, 0.10, &truth).ok());
+  const ConfidenceField field(FieldOptions{}, 0.1);  // cells of 5 cm
+  auto judged = [&](const Eigen::Vector3d& p) {
+    LandingSite site;
+    site.cell.position_m = p;
+    return truth->Evaluate(field, {site.cell}, &site).site_truly_safe;
+  };
+  EXPECT_FALSE(truth->Evaluate(field, {}, nullptr).site_truly_safe.has_value());
+  EXPECT_EQ(judged(Eigen::Vector3d(0, 0, 0.27)), std::optional<bool>(true));      // the box top's middle
+  EXPECT_EQ(judged(Eigen::Vector3d(0.2, 0, 0.27)), std::optional<bool>(false));   // 10 cm from its edge
+  EXPECT_EQ(judged(Eigen::Vector3d(0.33, 0, 0.0)), std::optional<bool>(false));   // the floor at its foot
 }
 
 // The truth's stored masks are made for its own vehicle; a run for another makes them again from

@@ -83,7 +83,7 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   for (const char* key : {"kernel_sigma_m", "candidates", "candidate_precision", "safe_roof_coverage"}) {
     EXPECT_TRUE(doc["field"].contains(key)) << key;
   }
-  for (const char* key : {"position_m", "confidence", "interest_point_m", "distance_to_interest_m"}) {
+  for (const char* key : {"position_m", "confidence", "interest_point_m", "distance_to_interest_m", "truly_safe"}) {
     EXPECT_TRUE(doc["site"].contains(key)) << key;
   }
   PipelineOptions again;
@@ -163,6 +163,7 @@ TEST_P(LandingReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
     EXPECT_LT(c.position_m.head<2>().lpNorm<Eigen::Infinity>(), 0.285);
   }
   ASSERT_TRUE(f.site.has_value() && f.interest_point_m.has_value());
+  EXPECT_EQ(f.evaluation.site_truly_safe, std::optional<bool>(true));
   for (const LandingCandidate& c : f.candidates) {
     EXPECT_GE((c.position_m - *f.interest_point_m).norm() + 1e-12, f.site->distance_to_interest_m);
   }
