@@ -294,21 +294,24 @@ FieldSample BruteForceField(const std::vector<FieldObservation>& observations, c
   return s;
 }
 
-KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, const FieldOptions& options, int max_tests) {
+KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, const FieldOptions& options,
+                         double rooftop_z_m, int max_tests) {
   KernelFit fit;
   const int steps = options.fit_sigma_steps;
   const double ratio = std::pow(options.fit_sigma_max_m / options.fit_sigma_min_m, 1.0 / (steps - 1));
   for (int i = 0; i < steps; ++i) fit.candidates_m.push_back(options.fit_sigma_min_m * std::pow(ratio, i));
-  // The training side thinned to at most 40,000 points and the tests to max_tests, both by a
-  // fixed stride (deterministic, spread over every frame).
-  std::vector<const FieldObservation*> train, tests;
+  // The training side thinned to at most 40,000 points and the tests, the rooftop's, to
+  // max_tests, both by a fixed stride (deterministic, spread over every frame).
+  std::vector<const FieldObservation*> train, rooftop, tests;
   const std::size_t train_stride = std::max<std::size_t>(1, observations.size() / 40000);
-  const std::size_t test_stride = std::max<std::size_t>(1, observations.size() / std::max(1, max_tests));
   for (std::size_t i = 0; i < observations.size(); ++i) {
-    if (!observations[i].position_m.allFinite()) continue;
-    if (i % train_stride == 0) train.push_back(&observations[i]);
-    if (i % test_stride == 0) tests.push_back(&observations[i]);
+    const FieldObservation& o = observations[i];
+    if (!o.position_m.allFinite()) continue;
+    if (i % train_stride == 0) train.push_back(&o);
+    if (o.position_m.z() >= rooftop_z_m) rooftop.push_back(&o);
   }
+  const std::size_t test_stride = std::max<std::size_t>(1, rooftop.size() / std::max(1, max_tests));
+  for (std::size_t i = 0; i < rooftop.size(); i += test_stride) tests.push_back(rooftop[i]);
   double best_error = std::numeric_limits<double>::infinity();
   for (double sigma : fit.candidates_m) {
     // Hash the training points into cubes of the truncation's reach: a test's neighbours are in
@@ -324,7 +327,8 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
       cubes[BlockKey(c.x(), c.y(), c.z())].push_back(o);
     }
     const double inv = 1.0 / (2 * sigma * sigma);
-    double error = 0;
+    double squared[2] = {0, 0};  // per class: unsafe (l = 0), safe (l > 0)
+    int count[2] = {0, 0};
     for (const FieldObservation* t : tests) {
       const Eigen::Vector3i c = cube_of(t->position_m);
       double k_sum = 0, kl_sum = 0;
@@ -343,9 +347,17 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
             }
           }
       const double e = k_sum > 0 ? kl_sum / k_sum - t->confidence : 1.0;
-      error += e * e;
+      const int safe = t->confidence > 0;
+      squared[safe] += e * e;
+      ++count[safe];
     }
-    error = tests.empty() ? std::numeric_limits<double>::quiet_NaN() : error / tests.size();
+    // The two classes' mean squared errors, averaged (one alone where the other has no test).
+    double error = std::numeric_limits<double>::quiet_NaN();
+    if (count[0] > 0 && count[1] > 0) {
+      error = 0.5 * (squared[0] / count[0] + squared[1] / count[1]);
+    } else if (count[0] + count[1] > 0) {
+      error = (squared[0] + squared[1]) / (count[0] + count[1]);
+    }
     fit.errors.push_back(error);
     if (error < best_error) {
       best_error = error;

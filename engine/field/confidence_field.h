@@ -145,17 +145,22 @@ class ConfidenceField {
 FieldSample BruteForceField(const std::vector<FieldObservation>& observations, const Eigen::Vector3d& test_point_m,
                             double kernel_sigma_m);
 
-// sigma_k by leave-one-frame-out cross-validation: each observation (a subsample of at most
-// max_tests) is predicted by the smoother from the other frames' observations only; the
-// candidate with the least mean squared error wins (a prediction without any weight counts as
-// the worst error, 1). Neighbouring frames see the same surface from other viewpoints, which is
-// what the field must generalise across; leaving single observations out would reward the
-// narrowest kernel, their repeated neighbours from the next frame standing in for them.
+// sigma_k by leave-one-frame-out cross-validation on the rooftop: each observation at or above
+// rooftop_z_m (a subsample of at most max_tests) is predicted by the smoother from the other
+// frames' observations only, and the candidate with the least error wins. Neighbouring frames see
+// the same surface from other viewpoints, which is what the field must generalise across;
+// leaving single observations out would reward the narrowest kernel, their repeated neighbours
+// from the next frame standing in for them. Below the rooftop every confidence is 0 and any
+// kernel predicts it: those observations train, they do not test. The error is the mean of the
+// safe tests' (l > 0) and the unsafe tests' mean squared errors: the first frames of an approach
+// often see a roof's cluttered edge, a few sites among many obstacles, and the plain mean would
+// then reward a kernel wide enough to smooth the sites away. A prediction without any weight
+// counts as the worst error, 1.
 struct KernelFit {
   double sigma_m = 0;
-  std::vector<double> candidates_m, errors;  // the ladder and each one's mean squared error
+  std::vector<double> candidates_m, errors;  // the ladder and each one's error
 };
 KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, const FieldOptions& options,
-                         int max_tests = 3000);
+                         double rooftop_z_m, int max_tests = 3000);
 
 }  // namespace perch

@@ -34,7 +34,7 @@ void FieldBuilder::CreateField() {
   for (const auto& [site, observations] : buffered_) all.insert(all.end(), observations.begin(), observations.end());
   double sigma = options_.kernel_sigma_m;
   if (sigma <= 0) {
-    fit_ = FitKernelSigma(all, options_);
+    fit_ = FitKernelSigma(all, options_, rooftop_z_m_);
     kernel_fitted_ = true;
     sigma = fit_.sigma_m;
     PERCH_LOG(kInfo, "field") << "kernel sigma " << sigma << " m fitted on " << all.size() << " observations of "

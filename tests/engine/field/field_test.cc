@@ -124,7 +124,7 @@ TEST(ConfidenceFieldTest, KernelFitFollowsTheScaleOfTheData) {
       }
     }
     FieldOptions options;
-    return FitKernelSigma(data, options);
+    return FitKernelSigma(data, options, /*rooftop_z_m=*/1.0);
   };
   const KernelFit fast = fitted(0.8), slow = fitted(4.0);
   EXPECT_GT(slow.sigma_m, fast.sigma_m);
@@ -134,13 +134,40 @@ TEST(ConfidenceFieldTest, KernelFitFollowsTheScaleOfTheData) {
   EXPECT_EQ(fast.candidates_m[best - fast.errors.begin()], fast.sigma_m);
 }
 
+// The first frames of an approach over a roof's cluttered edge: open ground all around (l = 0,
+// any kernel predicts it), and on the roof 3 m up small sites (l = 1, 0.3 m squares) among
+// obstacles. The fit tests on the roof and weighs the sites as much as the obstacles, so it
+// keeps a kernel narrow enough to tell them apart instead of smoothing the few sites away.
+TEST(ConfidenceFieldTest, KernelFitKeepsFewSitesAmongObstacles) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ground_xy(-10, 10), roof_xy(-2, 2), unit(0, 1);
+  std::vector<FieldObservation> data;
+  for (int frame = 0; frame < 8; ++frame) {
+    for (int i = 0; i < 3000; ++i) data.push_back({Eigen::Vector3d(ground_xy(rng), ground_xy(rng), 0.0), 0.0, frame});
+    for (int i = 0; i < 300; ++i) {  // 23 cm apart, as a landing map's every 8th pixel from 16 m
+      const Eigen::Vector3d p(roof_xy(rng), roof_xy(rng), 3.0);
+      // A site in every 1.2 m square's corner: 6 % of the roof. As a landing map sees them: a
+      // site's confidence 0.6-1 and missing from one frame in five; now and then a false site.
+      const bool site = std::fmod(p.x() + 2, 1.2) < 0.3 && std::fmod(p.y() + 2, 1.2) < 0.3;
+      const bool seen_safe = site ? unit(rng) > 0.2 : unit(rng) < 0.03;
+      data.push_back({p, seen_safe ? 0.6 + 0.4 * unit(rng) : 0.0, frame});
+    }
+  }
+  const KernelFit fit = FitKernelSigma(data, FieldOptions{}, /*rooftop_z_m=*/1.0);
+  // The least error inside the ladder, at the sites' scale.
+  EXPECT_GT(fit.sigma_m, fit.candidates_m.front());
+  EXPECT_LT(fit.sigma_m, 0.3);
+  // The wide end smooths the sites into their surroundings.
+  EXPECT_GT(fit.errors.back(), 1.5 * *std::min_element(fit.errors.begin(), fit.errors.end()));
+}
+
 // A long approach over open ground, then the roof: the fit waits for the frames that saw a site
 // and keeps only the latest 2 fit_frames of the others.
 TEST(FieldBuilderTest, TheFitWaitsForSitesAndTheBufferStaysBounded) {
   std::mt19937 rng(6);
   FieldOptions options;
   options.fit_frames = 3;
-  FieldBuilder builder(options);
+  FieldBuilder builder(options, /*rooftop_z_m=*/1.0);
   auto frame = [&](int index, bool site) {
     std::vector<FieldObservation> f = RandomObservations(200, index, &rng);
     for (FieldObservation& o : f) o.confidence = site ? o.confidence : 0.0;
@@ -159,12 +186,12 @@ TEST(FieldBuilderTest, TheFitWaitsForSitesAndTheBufferStaysBounded) {
   // With the kernel given, the first frame makes the field; a run too short for the fit makes
   // it at the end from what there is.
   options.kernel_sigma_m = 0.3;
-  FieldBuilder given(options);
+  FieldBuilder given(options, 1.0);
   given.AddFrame(frame(0, false));
   ASSERT_NE(given.field(), nullptr);
   EXPECT_FALSE(given.kernel_fitted());
   options.kernel_sigma_m = 0;
-  FieldBuilder short_run(options);
+  FieldBuilder short_run(options, 1.0);
   short_run.AddFrame(frame(0, true));
   EXPECT_EQ(short_run.field(), nullptr);
   short_run.Finish();
