@@ -33,9 +33,9 @@ struct MotionOptions {
   double max_reprojection_error_px = 0.5;  // mean over the inliers, both views
   int refinement_iterations = 10;
   // The image-based translation may differ from the pose prior's direction by at most this
-  // (0: any). The prior's own error is a degree or so on the simulated flights' baselines and
-  // a few on a survey's GPS; the ambiguous solutions of a near-planar scene are tens of
-  // degrees off (the translation swung towards the optical axis).
+  // (0: any). The simulated estimator's own direction error is 1-4 degrees at the median, up
+  // to 12 at the 99th percentile on the short indoor baselines; the ambiguous solutions of a
+  // near-planar scene are tens of degrees off (the translation swung towards the optical axis).
   double max_prior_angle_deg = 30.0;
 
   void VisitFields(OptionsVisitor& v);
