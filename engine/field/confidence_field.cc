@@ -38,13 +38,24 @@ bool FieldOptions::Check(std::string* error) const {
 namespace {
 
 constexpr double kTruncationSigmas = 3.0;
-// Nodes per block: x and y 64, z 4 (with the building's sigma of 0.14 m, cells of 7 cm, a block
-// is 4.6 m across: a frame's observations touch one to four). Blocks of 32 save a fifth of the
-// memory and cost 40 % more time per update (more of them per observation's sphere).
-constexpr int kBlockXy = 64, kBlockZ = 4;
-constexpr int kBlockNodes = kBlockXy * kBlockXy * kBlockZ;
+// Nodes per block: 32 in x, 8 in y, one level in z. The field's data lie on surfaces and its
+// observations' spheres cover them in patches: on the rooftop flight (sigma 0.1 m, cells of 5 cm)
+// 5.9 M nodes hold weight, and blocks of 64 x 64 x 4 nodes were a fifth full (845 MB at 32 bytes
+// a node), of 32 x 8 x 1 three-fifths (239 MB at 24 bytes). Narrower blocks waste less (8 x 8 x 1:
+// three-quarters full) but split more of an observation's rows, which run along x, into pieces.
+constexpr int kBlockX = 32, kBlockY = 8, kBlockZ = 1;
+constexpr int kBlockNodes = kBlockX * kBlockY * kBlockZ;
+// What a block costs beside its nodes: its hash-map node (key, pointer, next) and the shared
+// pointer's control block, as libstdc++ lays them out (an estimate for memory_bytes).
+constexpr std::size_t kBlockOverheadBytes = 64;
 
-int FloorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+// floor(a / b) for a block size b that is a power of two: an arithmetic shift (C++20), no branch.
+constexpr int Log2(int b) { return b > 1 ? 1 + Log2(b / 2) : 0; }
+template <int b>
+int FloorDiv(int a) {
+  static_assert((b & (b - 1)) == 0, "block sizes are powers of two");
+  return a >> Log2(b);
+}
 
 uint64_t BlockKey(int bx, int by, int bz) {
   // 21 bits per axis, offset to be non-negative: +-1M blocks, far past any flight.
@@ -70,13 +81,11 @@ void SampledGaussian(double a, double c, double s, double c2, double q, int coun
 }  // namespace
 
 struct ConfidenceField::Block {
-  // Per node, side by side (one four-lane multiply-add updates a node): sum k, sum k l, sum k z
-  // (z for the surface's height under the node), and a pad.
-  struct alignas(32) Node {
-    double k = 0, kl = 0, kz = 0, pad = 0;
-  };
-  Node nodes[kBlockNodes];
-  static int Index(int x, int y, int z) { return (z * kBlockXy + y) * kBlockXy + x; }
+  // Per node the three sums, each in its own array (24 bytes a node; a layout of four lanes a
+  // node, one multiply-add each, was 10 % faster and a third larger): sum k, sum k l, sum k z
+  // (z for the surface's height under the node).
+  double k[kBlockNodes] = {}, kl[kBlockNodes] = {}, kz[kBlockNodes] = {};
+  static int Index(int x, int y, int z) { return (z * kBlockY + y) * kBlockX + x; }
 };
 
 ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigma_m)
@@ -128,14 +137,14 @@ Eigen::Vector3d ConfidenceField::NodePosition(int ix, int iy, int iz) const {
 __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(const std::vector<FieldObservation>& observations) {
   const double reach_m = kTruncationSigmas * sigma_m_;
   const double inv_cell = 1.0 / cell_m_, inv_z_cell = 1.0 / z_cell_m_;
-  // The blocks last written, direct-mapped by their low index bits: a frame's observations are
-  // neighbours, and a 3-sigma sphere touches at most eight blocks.
+  // The blocks last written, direct-mapped by their two low index bits per axis: a frame's
+  // observations are neighbours, and a 3-sigma sphere touches at most 2 x 2 x 3 blocks.
   struct CacheEntry {
     int bx = 0, by = 0, bz = 0;
     Block* block = nullptr;
-  } cache[8];
+  } cache[64];
   auto block_at = [&](int bx, int by, int bz) -> Block* {
-    CacheEntry& e = cache[(bx & 1) | (by & 1) << 1 | (bz & 1) << 2];
+    CacheEntry& e = cache[(bx & 3) | (by & 3) << 2 | (bz & 3) << 4];
     if (!e.block || e.bx != bx || e.by != by || e.bz != bz) e = {bx, by, bz, &BlockAt(bx, by, bz)};
     return e.block;
   };
@@ -169,26 +178,40 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
     }
     for (int r = 0; r < rows; ++r) row_rest_[r] = std::sqrt(std::max(row_rest2_[r], 0.0));
     for (int iz = z0, r = 0; iz <= z1; ++iz) {
-      const int bz = FloorDiv(iz, kBlockZ), lz = iz - bz * kBlockZ;
+      const int bz = FloorDiv<kBlockZ>(iz), lz = iz - bz * kBlockZ;
       for (int iy = y0; iy <= y1; ++iy, ++r) {
         if (row_rest2_[r] < 0) continue;
         const double rest = row_rest_[r];
         const int row_x0 = std::max(x0, static_cast<int>(std::ceil((p.x() - rest) * inv_cell)));
         const int row_x1 = std::min(x1, static_cast<int>(std::floor((p.x() + rest) * inv_cell)));
-        const int by = FloorDiv(iy, kBlockXy), ly = iy - by * kBlockXy;
+        const int by = FloorDiv<kBlockY>(iy), ly = iy - by * kBlockY;
         const double w_yz = wy_[iy - y0] * wz_[iz - z0];
-        // The node's three sums take w_x (w_yz, w_yz l, w_yz z) in one four-lane step.
-        const Block::Node step{w_yz, w_yz * l, w_yz * z, 0.0};
+        // The node's three sums take w_x times (w_yz, w_yz l, w_yz z), four nodes to a step
+        // (GCC's vector extension; unaligned, as a run starts anywhere in a block's row).
+        using Lanes = double __attribute__((vector_size(32), aligned(8)));
+        const Lanes add_k = {w_yz, w_yz, w_yz, w_yz}, add_kl = add_k * l, add_kz = add_k * z;
         // The row's run of x in each block it crosses.
         for (int xs = row_x0; xs <= row_x1;) {
-          const int bx = FloorDiv(xs, kBlockXy), lx = xs - bx * kBlockXy;
-          const int xe = std::min(row_x1, bx * kBlockXy + kBlockXy - 1);
-          // A node as one four-lane vector (GCC's vector extension: one multiply-add per node).
-          using Lanes = double __attribute__((vector_size(32)));
-          Lanes* __restrict node = reinterpret_cast<Lanes*>(block_at(bx, by, bz)->nodes + Block::Index(lx, ly, lz));
-          const Lanes lanes = {step.k, step.kl, step.kz, 0.0};
+          const int bx = FloorDiv<kBlockX>(xs), lx = xs - bx * kBlockX;
+          const int xe = std::min(row_x1, bx * kBlockX + kBlockX - 1);
+          Block* block = block_at(bx, by, bz);
+          const int at = Block::Index(lx, ly, lz), n = xe - xs + 1;
+          double* __restrict k = block->k + at;
+          double* __restrict kl = block->kl + at;
+          double* __restrict kz = block->kz + at;
           const double* __restrict w = wx_.data() + (xs - x0);
-          for (int j = 0; j <= xe - xs; ++j) node[j] += w[j] * lanes;
+          int j = 0;
+          for (; j + 4 <= n; j += 4) {
+            const Lanes wj = *reinterpret_cast<const Lanes*>(w + j);
+            *reinterpret_cast<Lanes*>(k + j) += wj * add_k;
+            *reinterpret_cast<Lanes*>(kl + j) += wj * add_kl;
+            *reinterpret_cast<Lanes*>(kz + j) += wj * add_kz;
+          }
+          for (; j < n; ++j) {
+            k[j] += w[j] * add_k[0];
+            kl[j] += w[j] * add_kl[0];
+            kz[j] += w[j] * add_kz[0];
+          }
           xs = xe + 1;
         }
       }
@@ -197,14 +220,14 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
 }
 
 FieldSample ConfidenceField::At(int ix, int iy, int iz) const {
-  const int bx = FloorDiv(ix, kBlockXy), by = FloorDiv(iy, kBlockXy), bz = FloorDiv(iz, kBlockZ);
+  const int bx = FloorDiv<kBlockX>(ix), by = FloorDiv<kBlockY>(iy), bz = FloorDiv<kBlockZ>(iz);
   FieldSample s;
   s.mean = std::numeric_limits<double>::quiet_NaN();
   const Block* b = FindBlock(bx, by, bz);
   if (!b) return s;
-  const int i = Block::Index(ix - bx * kBlockXy, iy - by * kBlockXy, iz - bz * kBlockZ);
-  s.support = b->nodes[i].k;
-  if (s.support > 0) s.mean = b->nodes[i].kl / s.support;
+  const int i = Block::Index(ix - bx * kBlockX, iy - by * kBlockY, iz - bz * kBlockZ);
+  s.support = b->k[i];
+  if (s.support > 0) s.mean = b->kl[i] / s.support;
   return s;
 }
 
@@ -218,15 +241,15 @@ std::vector<TopCell> ConfidenceField::TopSurface(double min_support) const {
   std::vector<TopCell> out;
   for (auto& [bxy, stack] : columns) {
     std::sort(stack.begin(), stack.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (int ly = 0; ly < kBlockXy; ++ly) {
-      for (int lx = 0; lx < kBlockXy; ++lx) {
+    for (int ly = 0; ly < kBlockY; ++ly) {
+      for (int lx = 0; lx < kBlockX; ++lx) {
         // Down from the top to the first node with enough weight — min_support, and half the
         // column's most: beside a roof's edge the roof's kernels reach out over the ground
         // below, but with less weight than the ground's own data — then on down while the
         // weight still grows: the level nearest the surface the data lie on.
         double column_max = 0;
         for (const auto& [bz, block] : stack) {
-          for (int lz = 0; lz < kBlockZ; ++lz) column_max = std::max(column_max, block->nodes[Block::Index(lx, ly, lz)].k);
+          for (int lz = 0; lz < kBlockZ; ++lz) column_max = std::max(column_max, block->k[Block::Index(lx, ly, lz)]);
         }
         const double enough = std::max(min_support, column_max / 2);
         const Block* best_block = nullptr;
@@ -235,7 +258,7 @@ std::vector<TopCell> ConfidenceField::TopSurface(double min_support) const {
         bool climbing = false, done = false;
         for (const auto& [bz, block] : stack) {
           for (int lz = kBlockZ - 1; lz >= 0 && !done; --lz) {
-            const double k = block->nodes[Block::Index(lx, ly, lz)].k;
+            const double k = block->k[Block::Index(lx, ly, lz)];
             if (!climbing) {
               if (k >= enough && k > 0) climbing = true;
               else continue;
@@ -253,13 +276,12 @@ std::vector<TopCell> ConfidenceField::TopSurface(double min_support) const {
         if (!best_block) continue;
         const int i = Block::Index(lx, ly, best_z);
         TopCell c;
-        c.ix = bxy.first * kBlockXy + lx;
-        c.iy = bxy.second * kBlockXy + ly;
+        c.ix = bxy.first * kBlockX + lx;
+        c.iy = bxy.second * kBlockY + ly;
         c.iz = best_bz * kBlockZ + best_z;
-        const Block::Node& node = best_block->nodes[i];
-        c.support = node.k;
-        c.mean = node.kl / c.support;
-        c.position_m = Eigen::Vector3d(c.ix * cell_m_, c.iy * cell_m_, node.kz / c.support);
+        c.support = best_block->k[i];
+        c.mean = best_block->kl[i] / c.support;
+        c.position_m = Eigen::Vector3d(c.ix * cell_m_, c.iy * cell_m_, best_block->kz[i] / c.support);
         out.push_back(c);
       }
     }
@@ -270,12 +292,14 @@ std::vector<TopCell> ConfidenceField::TopSurface(double min_support) const {
 std::size_t ConfidenceField::node_count() const {
   std::size_t n = 0;
   for (const auto& [key, block] : blocks_) {
-    n += static_cast<std::size_t>(std::count_if(block->nodes, block->nodes + kBlockNodes, [](const Block::Node& node) { return node.k > 0; }));
+    n += static_cast<std::size_t>(std::count_if(block->k, block->k + kBlockNodes, [](double k) { return k > 0; }));
   }
   return n;
 }
 
-std::size_t ConfidenceField::memory_bytes() const { return blocks_.size() * sizeof(Block); }
+std::size_t ConfidenceField::memory_bytes() const {
+  return blocks_.size() * (sizeof(Block) + kBlockOverheadBytes) + blocks_.bucket_count() * sizeof(void*);
+}
 
 FieldSample BruteForceField(const std::vector<FieldObservation>& observations, const Eigen::Vector3d& t,
                             double kernel_sigma_m) {
@@ -374,7 +398,8 @@ namespace {
 // per block its key and its nodes with weight (index and the three sums), little-endian as the
 // machines Perch runs on.
 constexpr char kFieldMagic[8] = {'P', 'E', 'R', 'C', 'H', 'F', 'L', 'D'};
-constexpr uint32_t kFieldFormatVersion = 1;
+// Version 2: blocks of 16 x 16 x 1 nodes (version 1's were 64 x 64 x 4).
+constexpr uint32_t kFieldFormatVersion = 2;
 
 template <typename T>
 void Put(std::string* out, const T& value) {
@@ -416,16 +441,15 @@ std::string ConfidenceField::Serialise() const {
   for (uint64_t key : keys) {
     const Block& block = *blocks_.at(key);
     uint32_t used = 0;
-    for (const Block::Node& n : block.nodes) used += n.k > 0;
+    for (double k : block.k) used += k > 0;
     Put(&out, key);
     Put(&out, used);
     for (uint32_t i = 0; i < static_cast<uint32_t>(kBlockNodes); ++i) {
-      const Block::Node& n = block.nodes[i];
-      if (!(n.k > 0)) continue;
+      if (!(block.k[i] > 0)) continue;
       Put(&out, static_cast<uint16_t>(i));
-      Put(&out, n.k);
-      Put(&out, n.kl);
-      Put(&out, n.kz);
+      Put(&out, block.k[i]);
+      Put(&out, block.kl[i]);
+      Put(&out, block.kz[i]);
     }
   }
   return out;
@@ -469,14 +493,16 @@ StatusOr<ConfidenceField> ConfidenceField::Deserialise(const std::string& bytes,
     auto block = std::make_shared<Block>();
     for (uint32_t i = 0; i < used; ++i) {
       uint16_t index = 0;
-      Block::Node n;
-      if (!in.Get(&index) || !in.Get(&n.k) || !in.Get(&n.kl) || !in.Get(&n.kz)) {
+      double k = 0, kl = 0, kz = 0;
+      if (!in.Get(&index) || !in.Get(&k) || !in.Get(&kl) || !in.Get(&kz)) {
         return bad("truncated in block " + std::to_string(b));
       }
-      if (index >= kBlockNodes || !(n.k > 0) || !std::isfinite(n.kl) || !std::isfinite(n.kz)) {
+      if (index >= kBlockNodes || !(k > 0) || !std::isfinite(kl) || !std::isfinite(kz)) {
         return bad("node " + std::to_string(i) + " of block " + std::to_string(b) + " is inconsistent");
       }
-      block->nodes[index] = n;
+      block->k[index] = k;
+      block->kl[index] = kl;
+      block->kz[index] = kz;
     }
     field.blocks_.emplace(key, std::move(block));
   }

@@ -104,8 +104,9 @@ TEST(ConfidenceFieldTest, MemoryIsBoundedByTheExtent) {
   field.Add(RandomObservations(2000, 0, &rng));
   const std::size_t memory = field.memory_bytes(), nodes = field.node_count();
   for (int frame = 1; frame < 50; ++frame) field.Add(RandomObservations(2000, frame, &rng));
-  EXPECT_EQ(field.memory_bytes(), memory);
-  EXPECT_LE(field.node_count(), nodes + nodes / 10);  // only the box's fringe fills in
+  // Only the box's fringe fills in (fifty times the data, a tenth more nodes and memory).
+  EXPECT_LE(field.memory_bytes(), memory + memory / 10);
+  EXPECT_LE(field.node_count(), nodes + nodes / 10);
 }
 
 // Confidence that varies slowly across the roof wants a wider kernel than one that varies fast:
