@@ -45,9 +45,10 @@ constexpr double kTruncationSigmas = 3.0;
 // three-quarters full) but split more of an observation's rows, which run along x, into pieces.
 constexpr int kBlockX = 32, kBlockY = 8, kBlockZ = 1;
 constexpr int kBlockNodes = kBlockX * kBlockY * kBlockZ;
-// What a block costs beside its nodes: its hash-map node (key, pointer, next) and the shared
-// pointer's control block, as libstdc++ lays them out (an estimate for memory_bytes).
-constexpr std::size_t kBlockOverheadBytes = 64;
+// What a block costs beside its nodes (an estimate for memory_bytes): its hash-map node (next,
+// key, shared pointer: 32 bytes), the shared pointer's control block (16) and the two heap
+// allocations' headers (16 each).
+constexpr std::size_t kBlockOverheadBytes = 80;
 
 // floor(a / b) for a block size b that is a power of two: an arithmetic shift (C++20), no branch.
 constexpr int Log2(int b) { return b > 1 ? 1 + Log2(b / 2) : 0; }
