@@ -83,8 +83,9 @@ void SampledGaussian(double a, double c, double s, double c2, double q, int coun
 
 struct ConfidenceField::Block {
   // Per node the three sums, each in its own array (24 bytes a node; a layout of four lanes a
-  // node, one multiply-add each, was 10 % faster and a third larger): sum k, sum k l, sum k z
-  // (z for the surface's height under the node).
+  // node, one multiply-add each, was a third larger and faster: by 10 % in BM_FieldUpdate, by
+  // 20 % in a replay of the building at 6.51 m): sum k, sum k l, sum k z (z for the surface's
+  // height under the node).
   double k[kBlockNodes] = {}, kl[kBlockNodes] = {}, kz[kBlockNodes] = {};
   static int Index(int x, int y, int z) { return (z * kBlockY + y) * kBlockX + x; }
 };
@@ -399,7 +400,7 @@ namespace {
 // per block its key and its nodes with weight (index and the three sums), little-endian as the
 // machines Perch runs on.
 constexpr char kFieldMagic[8] = {'P', 'E', 'R', 'C', 'H', 'F', 'L', 'D'};
-// Version 2: blocks of 16 x 16 x 1 nodes (version 1's were 64 x 64 x 4).
+// Version 2: blocks of 32 x 8 x 1 nodes (version 1's were 64 x 64 x 4).
 constexpr uint32_t kFieldFormatVersion = 2;
 
 template <typename T>
