@@ -33,7 +33,7 @@ struct MotionOptions {
   double max_reprojection_error_px = 0.5;  // mean over the inliers, both views
   int refinement_iterations = 10;
   // The image-based translation may differ from the pose prior's direction by at most this
-  // (0: any). The simulated estimator's own direction error is 1-4 degrees at the median, up
+  // (0: any). The simulated estimator's own direction error is 0.8-3.5 degrees at the median, up
   // to 12 at the 99th percentile on the short indoor baselines; the ambiguous solutions of a
   // near-planar scene are tens of degrees off (the translation swung towards the optical axis).
   double max_prior_angle_deg = 30.0;

@@ -135,21 +135,24 @@ TEST(ConfidenceFieldTest, KernelFitFollowsTheScaleOfTheData) {
   EXPECT_EQ(fast.candidates_m[best - fast.errors.begin()], fast.sigma_m);
 }
 
-// The first frames of an approach over a roof's cluttered edge: open ground all around (l = 0,
-// any kernel predicts it), and on the roof 3 m up small sites (l = 1, 0.3 m squares) among
-// obstacles. The fit tests on the roof and weighs the sites as much as the obstacles, so it
-// keeps a kernel narrow enough to tell them apart instead of smoothing the few sites away.
+// The first frames of an approach over a roof's cluttered edge: open ground all around (l = 0),
+// seen sparsely, about a point per square metre a frame, so a narrow kernel finds no weight at
+// much of it; and on the roof 3 m up small sites (l = 1, 0.5 m squares) among obstacles. Tested
+// on every observation, the ground's gaps would reward a wide kernel, and a plain mean over the
+// roof would let the many obstacles outvote the few sites. The fit tests on the roof and weighs
+// the sites as much as the obstacles, so it keeps a kernel narrow enough to tell them apart.
+// (Each of the two halves alone, or neither, fails the last expectation.)
 TEST(ConfidenceFieldTest, KernelFitKeepsFewSitesAmongObstacles) {
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> ground_xy(-10, 10), roof_xy(-2, 2), unit(0, 1);
+  std::uniform_real_distribution<double> ground_xy(-30, 30), roof_xy(-3, 3), unit(0, 1);
   std::vector<FieldObservation> data;
   for (int frame = 0; frame < 8; ++frame) {
     for (int i = 0; i < 3000; ++i) data.push_back({Eigen::Vector3d(ground_xy(rng), ground_xy(rng), 0.0), 0.0, frame});
-    for (int i = 0; i < 300; ++i) {  // 23 cm apart, as a landing map's every 8th pixel from 16 m
+    for (int i = 0; i < 500; ++i) {  // 27 cm apart: a landing map's every 8th pixel from 11 m
       const Eigen::Vector3d p(roof_xy(rng), roof_xy(rng), 3.0);
-      // A site in every 1.2 m square's corner: 6 % of the roof. As a landing map sees them: a
+      // A site in every 2 m square's corner: 6 % of the roof. As a landing map sees them: a
       // site's confidence 0.6-1 and missing from one frame in five; now and then a false site.
-      const bool site = std::fmod(p.x() + 2, 1.2) < 0.3 && std::fmod(p.y() + 2, 1.2) < 0.3;
+      const bool site = std::fmod(p.x() + 3, 2.0) < 0.5 && std::fmod(p.y() + 3, 2.0) < 0.5;
       const bool seen_safe = site ? unit(rng) > 0.2 : unit(rng) < 0.03;
       data.push_back({p, seen_safe ? 0.6 + 0.4 * unit(rng) : 0.0, frame});
     }
