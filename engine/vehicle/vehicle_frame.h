@@ -6,7 +6,7 @@
 //
 //   VehicleFrame frame(options.export_options);
 //   Eigen::Vector3d p = frame.Position(enu);          // in the vehicle's local frame
-//   GeodeticFrame geo(origin);
+//   GeodeticFrame geo(origin);                        // engine/session/geodetic_frame.h
 //   Geodetic g = geo.ToGeodetic(enu);                 // lat, lon, altitude above the origin
 #pragma once
 
@@ -17,6 +17,7 @@
 
 #include "engine/core/status.h"
 #include "engine/session/export_options.h"
+#include "engine/session/geodetic_frame.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -41,27 +42,6 @@ class VehicleFrame {
  private:
   bool ned_ = false;
   Eigen::Vector3d offset_m_ = Eigen::Vector3d::Zero();
-};
-
-struct Geodetic {
-  double latitude_deg = 0, longitude_deg = 0;
-  double altitude_m = 0;  // above the origin's altitude (relative to home)
-};
-
-class GeodeticFrame {
- public:
-  explicit GeodeticFrame(const GeodeticOrigin& origin);
-  ~GeodeticFrame();
-  GeodeticFrame(const GeodeticFrame&) = delete;
-  GeodeticFrame& operator=(const GeodeticFrame&) = delete;
-  const GeodeticOrigin& origin() const { return origin_; }
-  Geodetic ToGeodetic(const Eigen::Vector3d& enu) const;
-  Eigen::Vector3d ToLocal(double latitude_deg, double longitude_deg, double relative_altitude_m) const;
-
- private:
-  struct Plane;
-  GeodeticOrigin origin_;
-  std::unique_ptr<Plane> plane_;
 };
 
 // "LAT,LON,ALT" (degrees, degrees, metres above mean sea level), as --origin takes it.
