@@ -61,7 +61,8 @@ struct Pipeline::Run {
         observer(obs),
         cancel(c),
         threads(o.run.threads),
-        front(session->camera, o.stereo, o.mission),
+        front_end(ChooseFrontEnd(o.stereo.front_end, o.stereo.photo_set, *session, o.mission.ground_level_m)),
+        front(session->camera, o.stereo, o.mission, front_end.kind),
         truth(*session),
         stereo_evaluator(*session, &truth),
         mapper(o.landing, o.vehicle, o.mission),
@@ -95,6 +96,7 @@ struct Pipeline::Run {
   PipelineObserver* observer;
   CancelToken cancel;
   ScopedThreadCount threads;
+  FrontEndChoice front_end;
   StereoFrontEnd front;
   GroundTruthImages truth;
   std::unique_ptr<FieldEvaluator> field_truth;  // the scene's safe map for the run's vehicle; null without
@@ -388,6 +390,8 @@ Status Pipeline::Finish(RunResult* result) {
   PublishField(last);
   PublishScene(last);  // the final cloud, also when the run built no field
   run.stereo.Summarise(&report.stereo);
+  report.stereo.front_end = FrontEndName(run.front_end.kind);
+  report.stereo.front_end_reason = run.front_end.reason;
   run.stereo_evaluator.Summarise(&report.stereo);
   if (run.landing_evaluator) report.evaluation = run.landing_evaluator->Summarise();
   std::unique_ptr<ConfidenceField> field = run.field_builder.TakeField();

@@ -44,6 +44,9 @@ double PriorTranslationAngleDeg(const Pose& world_from_reference, const Pose& wo
 }  // namespace
 
 void StereoOptions::VisitFields(OptionsVisitor& v) {
+  v.Field("front_end", front_end,
+          FieldSpec::OneOf("video (tracked corners, frame to frame), photo_set (matched photos the pose prior pairs) or auto (by the frames' spacing)",
+                           {"auto", "video", "photo_set"}));
   v.Field("frame_list_length", frame_list_length, {"", "Frames kept in the frame list (the time window)", 2, 10000});
   v.Field("initial_relief_fraction", initial_relief_fraction,
           {"", "Nearest surface's height over the altitude assumed before the first pair (automatic z_acc)", 0, 0.9});
@@ -62,6 +65,7 @@ void StereoOptions::VisitFields(OptionsVisitor& v) {
   v.Section("motion", "Image-based relative motion and its reprojection-error gate", VisitSection(motion));
   v.Section("scale", "The metric scale, filtered along the pair sequence", VisitSection(scale));
   v.Section("matcher", "SAD block matching on the rectified pair", VisitSection(matcher));
+  v.Section("photo_set", "The front end for survey photos metres apart", VisitSection(photo_set));
 }
 
 bool StereoOptions::Check(std::string* error) const {
@@ -69,6 +73,10 @@ bool StereoOptions::Check(std::string* error) const {
   std::string e;
   if (!matcher.Check(&e)) {
     *error = "matcher." + e;
+    return false;
+  }
+  if (!photo_set.Check(&e)) {
+    *error = "photo_set." + e;
     return false;
   }
   return true;
@@ -84,22 +92,46 @@ double StereoOptions::MinimumBaselineM(double altitude_m, double focal_px, doubl
   return altitude_m * altitude_m * disparity_resolution_px / (focal_px * depth_accuracy_m);
 }
 
-StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission)
-    : camera_(camera), options_(options), mission_(mission), K_(camera.K()), tracker_(options.tracker),
-      motion_(options.motion), scale_(options.scale), fusion_(options.fused_pairs),
+namespace {
+
+// The camera a front end of `kind` works with: a photo set's at its working width.
+CameraModel WorkingCamera(const CameraModel& camera, FrontEndKind kind, const PhotoSetOptions& photo_set) {
+  if (kind != FrontEndKind::kPhotoSet || camera.width <= photo_set.working_width_px) return camera;
+  const int width = photo_set.working_width_px;
+  const int height = std::max(1, static_cast<int>(std::lround(static_cast<double>(camera.height) * width / camera.width)));
+  return ResizedCamera(camera, width, height);
+}
+
+MotionOptions PhotoMotionOptions(const StereoOptions& options) {
+  MotionOptions motion = options.motion;
+  motion.max_reprojection_error_px = options.photo_set.max_reprojection_error_px;
+  return motion;
+}
+
+}  // namespace
+
+StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission,
+                               FrontEndKind kind)
+    : kind_(kind), camera_(WorkingCamera(camera, kind, options.photo_set)), options_(options), mission_(mission),
+      K_(camera_.K()), tracker_(options.tracker), motion_(options.motion),
+      photo_motion_(PhotoMotionOptions(options)), scale_(options.scale), fusion_(options.fused_pairs),
       relief_fraction_(options.initial_relief_fraction) {
-  if (camera.HasDistortion()) {
+  if (camera_.HasDistortion()) {
     std::vector<float> mx, my;
-    camera.UndistortMaps(&mx, &my);
-    map_x_ = cv::Mat(camera.height, camera.width, CV_32FC1, mx.data()).clone();
-    map_y_ = cv::Mat(camera.height, camera.width, CV_32FC1, my.data()).clone();
+    camera_.UndistortMaps(&mx, &my);
+    map_x_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, mx.data()).clone();
+    map_y_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, my.data()).clone();
   }
 }
 
 StereoFrontEnd::Entry StereoFrontEnd::Prepare(int index, const cv::Mat& image, const Pose& world_from_camera,
                                               StereoTimings* timings) {
   auto start = std::chrono::steady_clock::now();
-  Entry entry{index, world_from_camera, {}, {}};
+  Entry entry{index, world_from_camera, {}, {}, {}};
+  if (kind_ == FrontEndKind::kPhotoSet) {
+    PreparePhoto(image, &entry, timings);
+    return entry;
+  }
   // The frame list outlives the caller's buffer, which a camera (or the simulator's renderer)
   // fills again with the next frame: keep a copy, never a view of it.
   if (map_x_.empty()) entry.undistorted = image.clone();
@@ -130,26 +162,24 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
   Entry entry = Prepare(index, image, world_from_camera, &pair.timings);
   auto start = std::chrono::steady_clock::now();
   const Entry* reference = nullptr;
-  const bool selected = SelectReference(entry, &pair, &reference);
-  pair.timings.select_ms = MillisecondsSince(start);
-  if (selected) {
+  if (kind_ == FrontEndKind::kPhotoSet) {
+    // Selection and motion in one (their timings its own): a candidate whose motion fails gives way to the next.
+    if (SelectPhotoReference(entry, &pair, &reference)) {
+      // The photo's attitude from now on is the images': its reference's, turned by the pair's
+      // rotation (R_world_current = R_world_reference R_current_reference^T). Its position
+      // stays the prior's.
+      entry.world_from_camera.rotation = (reference->world_from_camera.rotation * pair.motion.rotation.conjugate()).normalized();
+      UpdateScale(entry.world_from_camera, &pair);
+      if (dense) Densify(*reference, entry, &pair);
+      else pair.world_from_reference = reference->world_from_camera;
+      UpdateRelief(pair);
+    }
+  } else if (SelectReference(entry, &pair, &reference)) {
+    pair.timings.select_ms = MillisecondsSince(start);
     start = std::chrono::steady_clock::now();
     auto motion = motion_.Estimate(pair.reference_points, pair.current_points, K_, pair.baseline_m);
     pair.timings.motion_ms = MillisecondsSince(start);
-    // A nearly planar scene lets the five-point solution trade rotation for translation: a
-    // motion with the translation swung towards the optical axis can fit the tracks as well as
-    // the true one. The pose prior, however rough, tells them apart.
-    const double prior_angle_deg =
-        motion.ok() ? PriorTranslationAngleDeg(reference->world_from_camera, world_from_camera, motion->translation) : 0;
-    if (!motion.ok()) {
-      pair.reject_reason = motion.status().message();
-      pair.reject_stage = "motion";
-    } else if (options_.motion.max_prior_angle_deg > 0 && prior_angle_deg > options_.motion.max_prior_angle_deg) {
-      pair.reject_reason = Format("translation %.0f deg from the pose prior's direction (at most %.0f deg)",
-                                  prior_angle_deg, options_.motion.max_prior_angle_deg);
-      pair.reject_stage = "motion";
-    } else {
-      pair.motion = *motion;
+    if (AcceptMotion(motion, reference->world_from_camera, world_from_camera, &pair)) {
       UpdateScale(world_from_camera, &pair);
       if (dense) {
         Densify(*reference, entry, &pair);
@@ -160,11 +190,34 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
       // in a whole run, and later frames select their references with them.
       UpdateRelief(pair);
     }
+  } else {
+    pair.timings.select_ms = MillisecondsSince(start);
   }
   // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.
   if (!pair.valid) fusion_.Clear();
   Keep(std::move(entry));
   return pair;
+}
+
+bool StereoFrontEnd::AcceptMotion(const StatusOr<RelativeMotion>& motion, const Pose& world_from_reference,
+                                  const Pose& world_from_current, StereoPair* pair) const {
+  if (!motion.ok()) {
+    pair->reject_reason = motion.status().message();
+    pair->reject_stage = "motion";
+    return false;
+  }
+  // A nearly planar scene lets the five-point solution trade rotation for translation: a
+  // motion with the translation swung towards the optical axis can fit the tracks as well as
+  // the true one. The pose prior, however rough, tells them apart.
+  const double prior_angle_deg = PriorTranslationAngleDeg(world_from_reference, world_from_current, motion->translation);
+  if (options_.motion.max_prior_angle_deg > 0 && prior_angle_deg > options_.motion.max_prior_angle_deg) {
+    pair->reject_reason = Format("translation %.0f deg from the pose prior's direction (at most %.0f deg)",
+                                 prior_angle_deg, options_.motion.max_prior_angle_deg);
+    pair->reject_stage = "motion";
+    return false;
+  }
+  pair->motion = *motion;
+  return true;
 }
 
 void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, StereoPair* pair) {
@@ -173,7 +226,8 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
   pair->timings.rectify_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
-  pair->num_disparities = SearchRange(*pair);
+  if (kind_ == FrontEndKind::kPhotoSet) PhotoSearchRange(pair);
+  else pair->num_disparities = SearchRange(*pair);
   BlockMatcherOptions wider = options_.matcher;
   wider.num_disparities = pair->num_disparities;
   const BlockMatcher matcher(wider);
@@ -259,12 +313,15 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   const Eigen::Vector3d centre_ray = rect_from_reference * K_.inverse() * Eigen::Vector3d(K_(0, 2), K_(1, 2), 1);
   K_rect(0, 2) = K_(0, 2) - K_(0, 0) * centre_ray.x() / centre_ray.z();
   K_rect(1, 2) = K_(1, 2) - K_(1, 1) * centre_ray.y() / centre_ray.z();
+  cv::Size size(camera_.width, camera_.height);
+  // A survey's baseline may run along the image's short side: rotated to the rows, the view
+  // would not fit the camera's own frame.
+  if (kind_ == FrontEndKind::kPhotoSet) FitRectifiedCanvas(K_, rect_from_reference, &K_rect, &size);
   const Eigen::Matrix3d H_ref = K_rect * rect_from_reference * K_.inverse();
   const Eigen::Matrix3d H_cur = K_rect * rect_from_current * K_.inverse();
   cv::Mat h_ref, h_cur;
   cv::eigen2cv(H_ref, h_ref);
   cv::eigen2cv(H_cur, h_cur);
-  const cv::Size size(camera_.width, camera_.height);
   cv::warpPerspective(reference.undistorted, pair->left, h_ref, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   cv::warpPerspective(current.undistorted, pair->right, h_cur, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   pair->K_rect = K_rect;
@@ -322,6 +379,17 @@ int StereoFrontEnd::SearchRange(const StereoPair& pair) const {
 // The pair's inlier tracks (triangulated at unit baseline by the motion estimator), moved into
 // the current camera, go to the scale filter; its baseline replaces the estimator's.
 void StereoFrontEnd::UpdateScale(const Pose& world_from_current, StereoPair* pair) {
+  if (kind_ == FrontEndKind::kPhotoSet) {
+    // Photos share no track ids, and each pair stands alone: the prior's baseline as it is.
+    const Eigen::Vector3d unit_t = pair->motion.translation.normalized();
+    pair->baseline_m = pair->estimator_baseline_m;
+    pair->motion.translation = unit_t * pair->baseline_m;
+    pair->track_depths_m.clear();
+    for (const Eigen::Vector3d& X : pair->motion.unit_points) {
+      if (std::isfinite(X.z())) pair->track_depths_m.push_back(X.z() * pair->baseline_m);
+    }
+    return;
+  }
   const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();
   const Eigen::Vector3d unit_t = pair->motion.translation.normalized();
   std::vector<long long> ids;

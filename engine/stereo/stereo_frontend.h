@@ -28,12 +28,16 @@
 #include "engine/stereo/block_matcher.h"
 #include "engine/stereo/disparity_fusion.h"
 #include "engine/stereo/motion_estimator.h"
+#include "engine/stereo/photo_set.h"
 #include "engine/stereo/scale_filter.h"
 #include "engine/stereo/tracker.h"
 
 namespace perch {
 
 struct StereoOptions {
+  // "video" tracks corners frame to frame; "photo_set" matches descriptors between photos the
+  // pose prior pairs (PhotoSetOptions); "auto" decides by the session's frame spacing.
+  std::string front_end = "auto";
   int frame_list_length = 120;            // frames kept: 4 s at 30 Hz
   // The depth accuracy wanted at ground level is the mission's (MissionOptions::depth_accuracy_m).
   // Automatic (0) — the finest the search range allows: the nearest surface (a roof) must stay
@@ -57,6 +61,7 @@ struct StereoOptions {
   MotionOptions motion;
   ScaleOptions scale;
   BlockMatcherOptions matcher;
+  PhotoSetOptions photo_set;
 
   void VisitFields(OptionsVisitor& v);
   bool Check(std::string* error) const;
@@ -90,6 +95,9 @@ struct StereoPair {
   RelativeMotion motion;  // current_from_reference (metric)
   std::vector<long long> track_ids;  // the shared tracks: ids and undistorted pixels
   std::vector<cv::Point2f> reference_points, current_points;
+  // Photo sets: the matches' keypoint indices in each photo (a photo's keypoints keep theirs in
+  // every pair it is in, so pairs sharing a photo can be chained through them).
+  std::vector<int> reference_features, current_features;
   std::vector<double> track_depths_m;  // the inlier tracks' depths in the reference camera
   cv::Mat left, right, disparity;  // rectified reference and current; disparity CV_32FC1
   int min_disparity_px = 0;        // where the search started (below the ground's disparity)
@@ -108,7 +116,10 @@ struct StereoPair {
 class StereoFrontEnd {
  public:
   // `mission`: the ground level (altitudes are measured from it) and the depth accuracy wanted.
-  StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission);
+  // `kind`: which front end (ChooseFrontEnd); a photo set works on the photos resized to
+  // photo_set.working_width_px, so K() and the pairs' images are at that size.
+  StereoFrontEnd(const CameraModel& camera, const StereoOptions& options, const MissionOptions& mission,
+                 FrontEndKind kind = FrontEndKind::kVideo);
   // `image`: the raw 8-bit grey frame; `world_from_camera`: the estimator's pose.
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
   // Process without the dense part: undistorts and tracks the frame, selects its reference and
@@ -121,20 +132,33 @@ class StereoFrontEnd {
   const Eigen::Matrix3d& K() const { return K_; }
   // The scene's relief as last measured (see StereoOptions::initial_relief_fraction).
   double relief_fraction() const { return relief_fraction_; }
+  FrontEndKind kind() const { return kind_; }
 
  private:
   struct Entry {
     int index;
     Pose world_from_camera;
     cv::Mat undistorted;
-    TrackedFrame tracks;
+    TrackedFrame tracks;      // video
+    PhotoFeatures features;   // photo set
   };
   StereoPair Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense);
+  // Sets pair->motion, or says why the motion is refused (failed, or against the pose prior).
+  bool AcceptMotion(const StatusOr<RelativeMotion>& motion, const Pose& world_from_reference,
+                    const Pose& world_from_current, StereoPair* pair) const;
   // Rectifies, matches and triangulates a pair whose motion is known; it is then valid.
   void Densify(const Entry& reference, const Entry& current, StereoPair* pair);
   Entry Prepare(int index, const cv::Mat& image, const Pose& world_from_camera, StereoTimings* timings);
   void Keep(Entry entry);  // at the end of the frame list, dropping what falls off its start
   bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
+  // The photo set's reference and motion in one (stereo_frontend_photo.cc): the pose prior's
+  // candidates, most overlapping first, matched and verified until one passes.
+  bool SelectPhotoReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
+  bool AcceptPhotoMotion(const StatusOr<RelativeMotion>& motion, const Entry& reference,
+                         const Pose& world_from_current, StereoPair* pair) const;
+  void PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimings* timings) const;
+  // Where a photo pair's search starts and ends: the ground's and the matches' disparities.
+  void PhotoSearchRange(StereoPair* pair) const;
   void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;
   void UpdateRelief(const StereoPair& pair);
@@ -143,13 +167,15 @@ class StereoFrontEnd {
   int SearchRange(const StereoPair& pair) const;
   static constexpr int kMaxSearchRange = 512;  // the matcher's own limit
 
-  CameraModel camera_;
+  FrontEndKind kind_;
+  CameraModel camera_;  // as the front end sees it (a photo set's resized)
   StereoOptions options_;
   MissionOptions mission_;
   Eigen::Matrix3d K_;
   cv::Mat map_x_, map_y_;  // undistortion, empty without distortion
   FeatureTracker tracker_;
   MotionEstimator motion_;
+  MotionEstimator photo_motion_;  // the photo set's, with its own reprojection gate
   ScaleFilter scale_;
   DisparityFusion fusion_;
   std::deque<Entry> frames_;

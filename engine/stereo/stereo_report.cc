@@ -38,7 +38,8 @@ void StereoTally::Summarise(StereoReport* report) const {
 }
 
 ReportJson StereoReportJson(const StereoReport& s) {
-  ReportJson stereo{{"frames", s.frames},
+  ReportJson stereo{{"front_end", {{"name", s.front_end}, {"reason", s.front_end_reason}}},
+                    {"frames", s.frames},
                     {"pairs_used", s.pairs_used},
                     {"pairs_rejected", ReportJson(s.rejected)},
                     {"valid_fraction", JsonNumber(s.has_ground_truth ? s.valid_fraction : std::nan(""))},

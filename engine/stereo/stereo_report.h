@@ -20,6 +20,8 @@ namespace perch {
 
 // Medians and counts of a run; NaN where there is nothing to measure (no ground truth, no pair).
 struct StereoReport {
+  std::string front_end;         // which ran: "video" or "photo_set" (FrontEndName)
+  std::string front_end_reason;  // and why (ChooseFrontEnd)
   int frames = 0;
   int pairs_used = 0;
   std::map<std::string, int> rejected;  // by stage: baseline, tracks, motion
