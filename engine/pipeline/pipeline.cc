@@ -65,6 +65,7 @@ struct Pipeline::Run {
         front(session->camera, o.stereo, o.mission, front_end.kind),
         truth(*session),
         stereo_evaluator(*session, &truth),
+        real_checks(*session),
         mapper(o.landing, o.vehicle, o.mission),
         field_builder(o.field, o.mission.ground_level_m + o.mission.ground_cutoff_m),
         explore(FieldOptions{}, o.planning.sigma_explore_m),
@@ -101,6 +102,7 @@ struct Pipeline::Run {
   GroundTruthImages truth;
   std::unique_ptr<FieldEvaluator> field_truth;  // the scene's safe map for the run's vehicle; null without
   StereoEvaluator stereo_evaluator;
+  RealChecker real_checks;
   std::optional<LandingEvaluator> landing_evaluator;
   LandingMapper mapper;
   LandingMap map;  // one per run: its buffers are reused frame after frame
@@ -237,6 +239,7 @@ Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const 
     run.cloud->Add(pair.points_world, pair.depth_sigma_m);
     if (run.display) run.display->Add(pair);
     run.stereo_evaluator.Add(pair);
+    run.real_checks.Add(pair);
     timings["track"].push_back(pair.timings.track_ms);
     timings["motion"].push_back(pair.timings.motion_ms);
     timings["rectify"].push_back(pair.timings.rectify_ms);
@@ -392,6 +395,8 @@ Status Pipeline::Finish(RunResult* result) {
   run.stereo.Summarise(&report.stereo);
   report.stereo.front_end = FrontEndName(run.front_end.kind);
   report.stereo.front_end_reason = run.front_end.reason;
+  report.real_checks = run.real_checks.Summarise();
+  report.geodetic_origin = run.session->geodetic_origin;
   run.stereo_evaluator.Summarise(&report.stereo);
   if (run.landing_evaluator) report.evaluation = run.landing_evaluator->Summarise();
   std::unique_ptr<ConfidenceField> field = run.field_builder.TakeField();

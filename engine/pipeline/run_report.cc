@@ -2,8 +2,35 @@
 
 #include "engine/core/json_number.h"
 #include "engine/core/statistics.h"
+#include "engine/session/geodetic_frame.h"
 
 namespace perch {
+namespace {
+
+// WGS84 latitude and longitude, the altitude in the origin's reference, and the height above it.
+ReportJson GeodeticJson(const GeodeticFrame& frame, const Eigen::Vector3d& enu) {
+  const Geodetic g = frame.ToGeodetic(enu);
+  return {{"latitude_deg", g.latitude_deg}, {"longitude_deg", g.longitude_deg},
+          {"altitude_m", frame.origin().altitude_m + g.altitude_m},
+          {"altitude_reference", frame.origin().altitude_reference}, {"above_origin_m", g.altitude_m}};
+}
+
+// The site and every candidate in the geodetic frame: the site as an object, the candidates as
+// [latitude, longitude, altitude] in the order of field.candidates.
+void AddGeodetic(const RunReport& r, ReportJson* doc) {
+  if (!r.geodetic_origin) return;
+  const GeodeticFrame frame(*r.geodetic_origin);
+  if (r.field.site) (*doc)["site"]["geodetic"] = GeodeticJson(frame, r.field.site->cell.position_m);
+  if (!r.field.has_field) return;
+  ReportJson candidates = ReportJson::array();
+  for (const LandingCandidate& c : r.field.candidates) {
+    const Geodetic g = frame.ToGeodetic(c.position_m);
+    candidates.push_back({g.latitude_deg, g.longitude_deg, frame.origin().altitude_m + g.altitude_m});
+  }
+  (*doc)["field"]["candidates_geodetic"] = candidates;
+}
+
+}  // namespace
 
 std::string RunReportToJson(const RunReport& r) {
   ReportJson doc{{"session", r.session}, {"session_name", r.session_name}, {"first_frame", r.first_frame},
@@ -18,6 +45,8 @@ std::string RunReportToJson(const RunReport& r) {
   if (r.evaluation.has_ground_truth) doc["evaluation"] = LandingEvaluationJson(r.evaluation);
   if (r.field.has_field) doc["field"] = FieldReportJson(r.field);
   if (r.field.site) doc["site"] = SiteJson(r.field);
+  AddGeodetic(r, &doc);
+  if (r.real_checks.applicable) doc["real_checks"] = RealChecksJson(r.real_checks);
   doc["scene"] = SceneJson(r.field);
   doc["cloud_points"] = r.cloud_points;
   if (r.plan.made) {

@@ -6,12 +6,15 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/field/field_report.h"
 #include "engine/landing/landing_evaluation.h"
 #include "engine/landing/landing_report.h"
+#include "engine/pipeline/real_checks.h"
+#include "engine/session/session.h"
 #include "engine/stereo/stereo_report.h"
 
 namespace perch {
@@ -44,6 +47,10 @@ struct RunReport {
   std::map<std::string, std::vector<double>> timings_ms;  // per stage, one sample per frame
   std::size_t cloud_points = 0;
   PlanSummary plan;
+  RealChecks real_checks;  // a real flight against the drone's own measurements (when applicable)
+  // The session's: the site and the candidates are also reported in latitude, longitude and
+  // altitude when it has one.
+  std::optional<GeodeticOrigin> geodetic_origin;
 
   static constexpr std::size_t kMaxSkippedListed = 100;
 };
