@@ -150,6 +150,7 @@ Status Pipeline::Begin(std::shared_ptr<const Session> session, PipelineObserver*
   run.report.session = run.session->folder;
   run.report.session_name = run.session->name;
   run.report.first_frame = first;
+  if (run.front.kind() == FrontEndKind::kPhotoSet && options_.stereo.photo_set.adjust) return Survey();
   // Before the first frame: the frame list only.
   for (int i = std::max(0, first - options_.stereo.frame_list_length); i < first; ++i) {
     if (cancel.cancelled()) {
@@ -164,6 +165,38 @@ Status Pipeline::Begin(std::shared_ptr<const Session> session, PipelineObserver*
     }
     run.front.Remember(i, image, run.session->frames[i].world_from_camera);
     if (observer) observer->OnProgress(0, "track");
+  }
+  return Status::Ok();
+}
+
+// A photo set's survey: every photo prepared and paired, then one bundle adjustment; the dense
+// pass then densifies each photo's pair with what it found (StereoFrontEnd::SurveyPhoto). A
+// failed adjustment leaves the photos to be paired one by one, with a warning.
+Status Pipeline::Survey() {
+  Run& run = *run_;
+  const int frames = static_cast<int>(run.session->frames.size());
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i) {
+    if (run.cancel.cancelled()) {
+      run_.reset();
+      return Cancelled("survey cancelled at photo " + std::to_string(i));
+    }
+    cv::Mat image;
+    const Status s = DecodeFrame(*run.session, i, &image);
+    if (!s.ok()) continue;  // ProcessFrame reports it
+    run.front.SurveyPhoto(i, image, run.session->frames[i].world_from_camera);
+    if (run.observer) run.observer->OnProgress(0, "survey");
+  }
+  const Status adjusted = run.front.AdjustSurvey(!run.session->intrinsics_calibrated, options_.stereo.photo_set.adjustment);
+  run.report.timings_ms["survey"].push_back(MillisecondsSince(start));
+  if (!adjusted.ok()) {
+    PERCH_LOG(kWarning, "stereo") << "no survey adjustment, the photos are paired one by one: " << adjusted.message();
+  } else if (const auto& survey = run.front.survey()) {
+    PERCH_LOG(kInfo, "stereo") << "survey adjusted: " << survey->photos << " photos, " << survey->tracks << " tracks, "
+                               << survey->result.rms_px << " px rms; focal " << survey->free_focal_px << " +- "
+                               << survey->free_focal_sigma_px << " px, used " << survey->focal_px << " ("
+                               << survey->focal_why << "); k1 " << survey->free_k1 << " +- " << survey->free_k1_sigma
+                               << ", used " << survey->k1 << " (" << survey->k1_why << ")";
   }
   return Status::Ok();
 }
@@ -189,6 +222,8 @@ Status Pipeline::ProcessFrame(int index) {
   Progress(index, kDecode);
   const auto start = std::chrono::steady_clock::now();
   cv::Mat image;
+  // A surveyed photo is kept by the front end: nothing to decode again.
+  if (run.front.surveyed(index)) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
   const Status decoded = DecodeFrame(*run.session, index, &image);
   run.report.timings_ms["decode"].push_back(MillisecondsSince(start));
   if (decoded.ok()) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
@@ -395,6 +430,7 @@ Status Pipeline::Finish(RunResult* result) {
   run.stereo.Summarise(&report.stereo);
   report.stereo.front_end = FrontEndName(run.front_end.kind);
   report.stereo.front_end_reason = run.front_end.reason;
+  if (const auto& survey = run.front.survey()) report.stereo.survey = SurveyReportOf(*survey);
   report.real_checks = run.real_checks.Summarise();
   report.geodetic_origin = run.session->geodetic_origin;
   run.stereo_evaluator.Summarise(&report.stereo);

@@ -82,6 +82,7 @@ class Pipeline {
 
  private:
   struct Run;
+  Status Survey();
   Status Step(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera);
   // A mapped frame's observations (run_->observations) and points into the field, the
   // exploration accumulator and the scene model.

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
 
 #include "engine/core/statistics.h"
 #include "engine/session/session.h"
@@ -23,6 +24,19 @@ void PhotoSetOptions::VisitFields(OptionsVisitor& v) {
           {"px", "Mean reprojection error a pair's inliers may have, at the working width", 0.05, 10});
   v.Field("auto_image_motion_fraction", auto_image_motion_fraction,
           {"", "front_end auto: frames further apart than this share of the image width (median, on the ground) are a photo set", 0.001, 10});
+  v.Field("adjust", adjust,
+          {"", "Bundle-adjust every photo of a replay before the dense pass (poses; an uncalibrated camera's focal length and k1)"});
+  v.Section("adjustment", "The survey's bundle adjustment", VisitSection(adjustment));
+}
+
+bool PhotoSetOptions::Check(std::string* error) const {
+  if (!CheckFieldSpecs(*this, error)) return false;
+  std::string e;
+  if (!adjustment.Check(&e)) {
+    *error = "adjustment." + e;
+    return false;
+  }
+  return true;
 }
 
 const char* FrontEndName(FrontEndKind kind) { return kind == FrontEndKind::kPhotoSet ? "photo_set" : "video"; }
@@ -88,6 +102,12 @@ PhotoFeatures DetectPhotoFeatures(const cv::Mat& grey, int max_features) {
   cv::SIFT::create(max_features)->detectAndCompute(grey, cv::noArray(), keypoints, features.descriptors);
   features.points.reserve(keypoints.size());
   for (const cv::KeyPoint& k : keypoints) features.points.push_back(k.pt);
+  if (features.descriptors.rows >= 2) {
+    features.index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::KDTreeIndexParams>(4),
+                                                        cv::makePtr<cv::flann::SearchParams>(32));
+    features.index->add(std::vector<cv::Mat>{features.descriptors});
+    features.index->train();
+  }
   return features;
 }
 
@@ -98,11 +118,12 @@ void MatchPhotoFeatures(const PhotoFeatures& a, const PhotoFeatures& b, double r
   points_b->clear();
   indices_a->clear();
   indices_b->clear();
-  if (a.descriptors.rows < 2 || b.descriptors.rows < 2) return;
-  cv::BFMatcher matcher(cv::NORM_L2);
+  if (!a.index || !b.index) return;
+  // Approximate nearest neighbours (each photo's own index): a fraction of brute force's time on
+  // 4,000 keypoints a photo; the ratio test and the mutual check discard what it gets wrong.
   std::vector<std::vector<cv::DMatch>> forward, backward;
-  matcher.knnMatch(a.descriptors, b.descriptors, forward, 2);
-  matcher.knnMatch(b.descriptors, a.descriptors, backward, 1);
+  b.index->knnMatch(a.descriptors, forward, 2);
+  a.index->knnMatch(b.descriptors, backward, 1);
   for (const auto& m : forward) {
     if (m.size() < 2 || m[0].distance > ratio * m[1].distance) continue;
     const int j = m[0].trainIdx;

@@ -19,10 +19,12 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 
 #include "engine/core/geometry.h"
 #include "engine/core/options.h"
 #include "engine/session/camera.h"
+#include "engine/stereo/survey_adjustment.h"
 
 namespace perch {
 
@@ -45,9 +47,13 @@ struct PhotoSetOptions {
   // "auto" picks this front end when consecutive frames lie more than this share of the image
   // width apart on the ground (by the pose prior, median), beyond what the tracker follows.
   double auto_image_motion_fraction = 0.1;
+  // A replay has every photo before the dense pass: bundle-adjust them all first (the poses,
+  // and for an uncalibrated camera the focal length and k1), then densify with what it found.
+  bool adjust = true;
+  SurveyAdjustmentOptions adjustment;
 
   void VisitFields(OptionsVisitor& v);
-  bool Check(std::string* error) const { return CheckFieldSpecs(*this, error); }
+  bool Check(std::string* error) const;
 };
 
 enum class FrontEndKind { kVideo, kPhotoSet };
@@ -69,6 +75,9 @@ CameraModel ResizedCamera(const CameraModel& camera, int width, int height);
 struct PhotoFeatures {
   std::vector<cv::Point2f> points;  // keypoint positions, pixels
   cv::Mat descriptors;              // one row a keypoint, CV_32F
+  // An approximate nearest-neighbour index of the descriptors (FLANN's randomised k-d trees),
+  // built once: a photo is matched with several others.
+  cv::Ptr<cv::DescriptorMatcher> index;
 };
 
 PhotoFeatures DetectPhotoFeatures(const cv::Mat& grey, int max_features);

@@ -115,7 +115,7 @@ StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& o
     : kind_(kind), camera_(WorkingCamera(camera, kind, options.photo_set)), options_(options), mission_(mission),
       K_(camera_.K()), tracker_(options.tracker), motion_(options.motion),
       photo_motion_(PhotoMotionOptions(options)), scale_(options.scale), fusion_(options.fused_pairs),
-      relief_fraction_(options.initial_relief_fraction) {
+      relief_fraction_(options.initial_relief_fraction), full_width_(camera.width) {
   if (camera_.HasDistortion()) {
     std::vector<float> mx, my;
     camera_.UndistortMaps(&mx, &my);
@@ -127,7 +127,7 @@ StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& o
 StereoFrontEnd::Entry StereoFrontEnd::Prepare(int index, const cv::Mat& image, const Pose& world_from_camera,
                                               StereoTimings* timings) {
   auto start = std::chrono::steady_clock::now();
-  Entry entry{index, world_from_camera, {}, {}, {}};
+  Entry entry{index, world_from_camera, {}, {}, {}, {}, world_from_camera};
   if (kind_ == FrontEndKind::kPhotoSet) {
     PreparePhoto(image, &entry, timings);
     return entry;
@@ -157,6 +157,7 @@ void StereoFrontEnd::Remember(int index, const cv::Mat& image, const Pose& world
 }
 
 StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense) {
+  if (surveyed(index)) return SurveyedPair(index, dense);
   StereoPair pair;
   pair.current = index;
   Entry entry = Prepare(index, image, world_from_camera, &pair.timings);

@@ -15,6 +15,8 @@
 #pragma once
 
 #include <deque>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,7 @@
 #include "engine/stereo/motion_estimator.h"
 #include "engine/stereo/photo_set.h"
 #include "engine/stereo/scale_filter.h"
+#include "engine/stereo/survey_adjustment.h"
 #include "engine/stereo/tracker.h"
 
 namespace perch {
@@ -134,6 +137,32 @@ class StereoFrontEnd {
   double relief_fraction() const { return relief_fraction_; }
   FrontEndKind kind() const { return kind_; }
 
+  // Photo sets whose photos are all at hand before the dense pass (a replay): each photo is
+  // prepared, matched with and verified against its candidates, and given its images' attitude
+  // as Process would, but nothing is densified; AdjustSurvey then bundle-adjusts them all
+  // (survey_adjustment.h), and Process densifies each surveyed photo's pair with the adjusted
+  // poses and lens (its image argument is then not needed: the photo is kept).
+  void SurveyPhoto(int index, const cv::Mat& image, const Pose& world_from_camera);
+  // `estimate_lens`: the focal length and k1 too (an uncalibrated camera). When it fails the
+  // survey is dropped and Process pairs the photos one by one as without it.
+  Status AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOptions& options);
+  bool surveyed(int index) const { return adjusted_ && survey_reference_.count(index) > 0; }
+  // What the adjustment found (null before it ran); the lens in the session camera's pixels.
+  struct SurveySummary {
+    int photos = 0, tracks = 0;
+    SurveyResult result;  // the solve whose poses are used; its lens at the working width
+    bool lens_estimated = false;  // false: a calibrated lens, kept as it is
+    // The lens with both free (at the session camera's width), and what is used: a parameter
+    // the survey cannot determine keeps its prior, and `*_why` says so.
+    double free_focal_px = 0, free_focal_sigma_px = 0, free_k1 = 0, free_k1_sigma = 0;
+    double exif_focal_px = 0, focal_px = 0, k1 = 0;
+    std::string focal_why, k1_why;
+    // How far the adjustment moved the prior's camera centres (m): the GPS's error as the
+    // images see it.
+    double moved_median_m = 0, moved_max_m = 0;
+  };
+  const std::optional<SurveySummary>& survey() const { return survey_; }
+
  private:
   struct Entry {
     int index;
@@ -141,6 +170,13 @@ class StereoFrontEnd {
     cv::Mat undistorted;
     TrackedFrame tracks;      // video
     PhotoFeatures features;   // photo set
+    cv::Mat working;          // photo set: as resized, before undistortion (the survey undistorts it again)
+    Pose prior;               // photo set: the pose prior as given
+  };
+  // A verified photo pair of the survey: its inlier keypoints, index for index.
+  struct SurveyPair {
+    int reference = -1, current = -1;
+    std::vector<int> reference_features, current_features;
   };
   StereoPair Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense);
   // Sets pair->motion, or says why the motion is refused (failed, or against the pose prior).
@@ -154,6 +190,14 @@ class StereoFrontEnd {
   // The photo set's reference and motion in one (stereo_frontend_photo.cc): the pose prior's
   // candidates, most overlapping first, matched and verified until one passes.
   bool SelectPhotoReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
+  // The pose prior's candidates, most overlapping first (at most photo_set.max_candidates); when
+  // there is none, pair says why.
+  std::vector<const Entry*> PhotoCandidates(const Entry& current, StereoPair* pair) const;
+  // Matches `current` with `earlier` and verifies the motion: pair holds them when true.
+  bool VerifyPhotoPair(const Entry& earlier, const Entry& current, StereoPair* pair) const;
+  // A surveyed photo's pair with the adjusted poses (stereo_frontend_survey.cc).
+  StereoPair SurveyedPair(int index, bool dense);
+  const Entry* FindEntry(int index) const;
   bool AcceptPhotoMotion(const StatusOr<RelativeMotion>& motion, const Entry& reference,
                          const Pose& world_from_current, StereoPair* pair) const;
   void PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimings* timings) const;
@@ -166,6 +210,10 @@ class StereoFrontEnd {
   int GroundMinDisparity(const StereoPair& pair) const;
   int SearchRange(const StereoPair& pair) const;
   static constexpr int kMaxSearchRange = 512;  // the matcher's own limit
+  // A survey determines its focal length when its photos' altitudes span this share of the
+  // altitude, or one looks this far from straight down (AdjustSurvey).
+  static constexpr double kFocalAltitudeSpread = 0.1;
+  static constexpr double kFocalObliqueDeg = 10.0;
 
   FrontEndKind kind_;
   CameraModel camera_;  // as the front end sees it (a photo set's resized)
@@ -181,6 +229,12 @@ class StereoFrontEnd {
   std::deque<Entry> frames_;
   double relief_fraction_;
   std::deque<std::pair<int, double>> reliefs_;  // (frame, relief) within the frame list's window
+  int full_width_;  // the session camera's width (a photo set's lens is reported at it)
+  // The survey (photo sets): verified pairs, each photo's best reference, the adjustment.
+  std::vector<SurveyPair> survey_pairs_;
+  std::map<int, int> survey_reference_;
+  bool adjusted_ = false;
+  std::optional<SurveySummary> survey_;
 };
 
 }  // namespace perch

@@ -26,6 +26,7 @@ void StereoFrontEnd::PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimi
   } else {
     working = image.clone();  // the frame list outlives the caller's buffer
   }
+  entry->working = working;
   if (map_x_.empty()) entry->undistorted = working;
   else cv::remap(working, entry->undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   timings->undistort_ms = MillisecondsSince(start);
@@ -62,7 +63,8 @@ bool StereoFrontEnd::AcceptPhotoMotion(const StatusOr<RelativeMotion>& motion, c
   return true;
 }
 
-bool StereoFrontEnd::SelectPhotoReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
+std::vector<const StereoFrontEnd::Entry*> StereoFrontEnd::PhotoCandidates(const Entry& current,
+                                                                           StereoPair* pair) const {
   const PhotoSetOptions& o = options_.photo_set;
   const Pose& world_from_current = current.world_from_camera;
   pair->altitude_m = world_from_current.translation.z() - mission_.ground_level_m;
@@ -72,6 +74,7 @@ bool StereoFrontEnd::SelectPhotoReference(const Entry& current, StereoPair* pair
   std::vector<std::pair<double, const Entry*>> candidates;
   double longest = 0, widest = 0;
   for (const Entry& earlier : frames_) {
+    if (earlier.index == current.index) continue;
     const double baseline = (earlier.world_from_camera.translation - world_from_current.translation).norm();
     const double overlap = FootprintOverlap(world_from_current, earlier.world_from_camera, K_, camera_.width,
                                             camera_.height, mission_.ground_level_m);
@@ -86,33 +89,43 @@ bool StereoFrontEnd::SelectPhotoReference(const Entry& current, StereoPair* pair
                   pair->required_baseline_m, longest, 100 * o.min_overlap, 100 * widest);
     pair->reject_reason = text;
     pair->reject_stage = longest < pair->required_baseline_m ? "baseline" : "overlap";
-    return false;
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   if (static_cast<int>(candidates.size()) > o.max_candidates) candidates.resize(o.max_candidates);
-  for (const auto& [overlap, earlier] : candidates) {
-    auto start = std::chrono::steady_clock::now();
-    pair->reference = earlier->index;
-    pair->estimator_baseline_m = pair->baseline_m =
-        (earlier->world_from_camera.translation - world_from_current.translation).norm();
-    MatchPhotoFeatures(earlier->features, current.features, o.ratio_test, &pair->reference_points,
-                       &pair->current_points, &pair->reference_features, &pair->current_features);
-    pair->shared_tracks = static_cast<int>(pair->current_points.size());
-    pair->track_ids.assign(pair->reference_features.begin(), pair->reference_features.end());
-    pair->timings.select_ms += MillisecondsSince(start);
-    if (pair->shared_tracks < options_.min_shared_tracks) {
-      pair->reject_reason = std::to_string(pair->shared_tracks) + " matches with photo " +
-                            std::to_string(earlier->index) + ", fewer than " + std::to_string(options_.min_shared_tracks);
-      pair->reject_stage = "tracks";
-      continue;
-    }
-    start = std::chrono::steady_clock::now();
-    auto motion = photo_motion_.Estimate(pair->reference_points, pair->current_points, K_, pair->baseline_m);
-    pair->timings.motion_ms += MillisecondsSince(start);
-    if (!AcceptPhotoMotion(motion, *earlier, world_from_current, pair)) continue;
-    pair->reject_reason.clear();
-    pair->reject_stage.clear();
+  std::vector<const Entry*> out;
+  for (const auto& c : candidates) out.push_back(c.second);
+  return out;
+}
+
+bool StereoFrontEnd::VerifyPhotoPair(const Entry& earlier, const Entry& current, StereoPair* pair) const {
+  auto start = std::chrono::steady_clock::now();
+  pair->reference = earlier.index;
+  pair->estimator_baseline_m = pair->baseline_m =
+      (earlier.world_from_camera.translation - current.world_from_camera.translation).norm();
+  MatchPhotoFeatures(earlier.features, current.features, options_.photo_set.ratio_test, &pair->reference_points,
+                     &pair->current_points, &pair->reference_features, &pair->current_features);
+  pair->shared_tracks = static_cast<int>(pair->current_points.size());
+  pair->track_ids.assign(pair->reference_features.begin(), pair->reference_features.end());
+  pair->timings.select_ms += MillisecondsSince(start);
+  if (pair->shared_tracks < options_.min_shared_tracks) {
+    pair->reject_reason = std::to_string(pair->shared_tracks) + " matches with photo " + std::to_string(earlier.index) +
+                          ", fewer than " + std::to_string(options_.min_shared_tracks);
+    pair->reject_stage = "tracks";
+    return false;
+  }
+  start = std::chrono::steady_clock::now();
+  auto motion = photo_motion_.Estimate(pair->reference_points, pair->current_points, K_, pair->baseline_m);
+  pair->timings.motion_ms += MillisecondsSince(start);
+  if (!AcceptPhotoMotion(motion, earlier, current.world_from_camera, pair)) return false;
+  pair->reject_reason.clear();
+  pair->reject_stage.clear();
+  return true;
+}
+
+bool StereoFrontEnd::SelectPhotoReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
+  for (const Entry* earlier : PhotoCandidates(current, pair)) {
+    if (!VerifyPhotoPair(*earlier, current, pair)) continue;
     *reference = earlier;
     return true;
   }

@@ -37,6 +37,28 @@ void StereoTally::Summarise(StereoReport* report) const {
   report->fused_share = valid_px_ ? static_cast<double>(fused_px_) / valid_px_ : pairs_ ? 0.0 : std::nan("");
 }
 
+SurveyReport SurveyReportOf(const StereoFrontEnd::SurveySummary& survey) {
+  SurveyReport r;
+  r.photos = survey.photos;
+  r.tracks = survey.tracks;
+  r.observations_used = survey.result.observations_used;
+  r.observations_dropped = survey.result.observations_dropped;
+  r.rms_px = survey.result.rms_px;
+  r.lens_estimated = survey.lens_estimated;
+  r.free_focal_px = survey.free_focal_px;
+  r.free_focal_sigma_px = survey.free_focal_sigma_px;
+  r.free_k1 = survey.free_k1;
+  r.free_k1_sigma = survey.free_k1_sigma;
+  r.exif_focal_px = survey.exif_focal_px;
+  r.focal_px = survey.focal_px;
+  r.k1 = survey.k1;
+  r.focal_why = survey.focal_why;
+  r.k1_why = survey.k1_why;
+  r.moved_median_m = survey.moved_median_m;
+  r.moved_max_m = survey.moved_max_m;
+  return r;
+}
+
 ReportJson StereoReportJson(const StereoReport& s) {
   ReportJson stereo{{"front_end", {{"name", s.front_end}, {"reason", s.front_end_reason}}},
                     {"frames", s.frames},
@@ -49,6 +71,19 @@ ReportJson StereoReportJson(const StereoReport& s) {
                     {"ground_scaled_share", JsonNumber(s.ground_scaled_share)},
                     {"num_disparities_max", s.num_disparities_max},
                     {"fused_share", JsonNumber(s.fused_share)}};
+  if (s.survey) {
+    const SurveyReport& a = *s.survey;
+    stereo["survey_adjustment"] = {
+        {"photos", a.photos}, {"tracks", a.tracks}, {"observations_used", a.observations_used},
+        {"observations_dropped", a.observations_dropped}, {"rms_px", JsonNumber(a.rms_px)},
+        {"camera_moved_m", {{"median", JsonNumber(a.moved_median_m)}, {"max", JsonNumber(a.moved_max_m)}}},
+        {"lens_estimated", a.lens_estimated},
+        {"focal", {{"exif_px", JsonNumber(a.exif_focal_px)}, {"estimate_px", JsonNumber(a.free_focal_px)},
+                   {"sigma_px", JsonNumber(a.free_focal_sigma_px)}, {"used_px", JsonNumber(a.focal_px)},
+                   {"why", a.focal_why}}},
+        {"k1", {{"estimate", JsonNumber(a.free_k1)}, {"sigma", JsonNumber(a.free_k1_sigma)},
+                {"used", JsonNumber(a.k1)}, {"why", a.k1_why}}}};
+  }
   if (s.has_ground_truth) {
     stereo["depth_error_median_m"] = JsonNumber(s.depth_error_median_m);
     stereo["scale_free_depth_error_median_m"] = JsonNumber(s.scale_free_depth_error_median_m);

@@ -89,10 +89,11 @@ TEST(RealChecksTest, ASimulatedFlightIsJudgedByItsTruthInstead) {
   EXPECT_FALSE(RealChecker(Session{}).applicable()) << "no geodetic origin: the heights are not the drone's";
 }
 
-// The survey replayed: the bars where they are met (photos paired, the median ground
-// distance), the measured figures as regression bounds where they are not yet (every photo within
-// 5 %: 0.86 at worst, frame 6 after the turn between lines), and the site in latitude and
-// longitude where the local frame puts it.
+// The survey replayed, its photos bundle-adjusted before the dense pass: the bars (14
+// photos paired or more, the ground within 5 % of RelativeAltitude below every paired photo),
+// the chain's baselines within bounds that hold today (2 and 6 % off at the median and the
+// worst), EXIF's focal length kept with the reason (one altitude, straight down) and the site
+// in latitude and longitude where the local frame puts it.
 TEST(RealFlightTest, BrightonBeachPairsItsPhotosAndMatchesTheDronesAltitude) {
   const fs::path images = fs::path(PERCH_SHARED_DATA_DIR) / "brighton_beach/images";
   if (!fs::is_directory(images)) GTEST_SKIP() << "skipped: ../shared/data not found";
@@ -113,11 +114,18 @@ TEST(RealFlightTest, BrightonBeachPairsItsPhotosAndMatchesTheDronesAltitude) {
   ASSERT_TRUE(checks.applicable);
   EXPECT_GE(checks.photos_paired, 14);
   EXPECT_NEAR(checks.ground_distance_ratio.median, 1.0, 0.05);
-  EXPECT_NEAR(checks.ground_distance_ratio.worst, 1.0, 0.2);
+  EXPECT_NEAR(checks.ground_distance_ratio.worst, 1.0, 0.05);
   EXPECT_GE(checks.ground_distance_ratio.count, 14);
   EXPECT_NEAR(checks.baseline_ratio.median, 1.0, 0.05);
-  EXPECT_NEAR(checks.baseline_ratio.worst, 1.0, 0.2);
+  EXPECT_NEAR(checks.baseline_ratio.worst, 1.0, 0.1);
   EXPECT_GE(checks.baseline_ratio.count, 8);
+  ASSERT_TRUE(report.stereo.survey.has_value());
+  const SurveyReport& survey = *report.stereo.survey;
+  EXPECT_EQ(survey.photos, 18);
+  EXPECT_LT(survey.rms_px, 0.5);
+  EXPECT_EQ(survey.focal_px, survey.exif_focal_px);
+  EXPECT_NE(survey.focal_why.find("trades with the ground's distance"), std::string::npos) << survey.focal_why;
+  EXPECT_LT(survey.moved_max_m, 5.0) << "the GPS is a few metres off at most";
   ASSERT_TRUE(report.field.site.has_value());
   const nlohmann::json json = nlohmann::json::parse(RunReportToJson(report));
   ASSERT_TRUE(json.contains("real_checks"));

@@ -4,6 +4,7 @@
 // lies 40 m below every camera.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -166,6 +167,58 @@ TEST_F(PhotoSetTest, ASurveyPairsEveryPhotoAndFindsTheGroundDespiteATurnedAttitu
     EXPECT_GT(pair.disparity.cols * pair.disparity.rows, 0);
   }
   EXPECT_EQ(pairs, 7);
+}
+
+// The same survey with every photo at hand: paired as they come, bundle-adjusted, then
+// densified. The GPS positions are a metre off and the second line's attitude prior is turned;
+// the adjustment brings the baselines back (the photos' relative positions come from the
+// images), keeps EXIF's focal length (one altitude, straight down: f cannot be told from the
+// ground's distance) and finds no distortion in images that have none.
+TEST_F(PhotoSetTest, ASurveyIsAdjustedThenDensified) {
+  StereoOptions options;
+  MissionOptions mission;
+  StereoFrontEnd front(camera_, options, mission, FrontEndKind::kPhotoSet);
+  std::vector<Pose> truth;
+  for (int i = 0; i < 4; ++i) truth.push_back(NadirPose(13.0 * i, 0, 0));
+  for (int i = 3; i >= 0; --i) truth.push_back(NadirPose(13.0 * i, 25, 0));
+  cv::RNG noise(11);
+  for (int k = 0; k < static_cast<int>(truth.size()); ++k) {
+    Pose prior = truth[k];
+    if (k >= 4) prior = NadirPose(prior.translation.x(), prior.translation.y(), M_PI);
+    prior.translation += Eigen::Vector3d(noise.gaussian(1.0), noise.gaussian(1.0), noise.gaussian(0.1));
+    front.SurveyPhoto(k, Photo(truth[k]), prior);
+  }
+  const Status s = front.AdjustSurvey(true, options.photo_set.adjustment);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_TRUE(front.survey().has_value());
+  const auto& survey = *front.survey();
+  EXPECT_EQ(survey.photos, 8);
+  EXPECT_GT(survey.tracks, 1000);
+  EXPECT_LT(survey.result.rms_px, 0.5);
+  EXPECT_EQ(survey.focal_px, kFocalPx);
+  EXPECT_NE(survey.focal_why.find("trades with the ground's distance"), std::string::npos) << survey.focal_why;
+  EXPECT_EQ(survey.k1, 0.0);
+  EXPECT_LT(std::fabs(survey.free_k1), 3 * survey.free_k1_sigma + 1e-3);
+  EXPECT_GT(survey.moved_median_m, 0.3) << "the GPS's metre of noise, taken out";
+  std::vector<double> grounds;
+  for (int k = 0; k < static_cast<int>(truth.size()); ++k) {
+    ASSERT_TRUE(front.surveyed(k)) << k;
+    const StereoPair pair = front.Process(k, cv::Mat(), truth[k]);
+    ASSERT_TRUE(pair.valid) << k << ": " << pair.reject_reason;
+    const double true_baseline = (truth[pair.current].translation - truth[pair.reference].translation).norm();
+    EXPECT_NEAR(pair.baseline_m / true_baseline, 1.0, 0.03) << k;
+    EXPECT_LT(RotationAngleDeg(pair.world_from_reference.rotation, truth[pair.reference].rotation), 1.0) << k;
+    std::vector<double> heights;
+    for (const Eigen::Vector3f& p : pair.points_world) heights.push_back(p.z());
+    ASSERT_GT(heights.size(), 10000u) << k;
+    grounds.push_back(Median(heights));
+    EXPECT_LT(Percentile(heights, 0.9) - Percentile(heights, 0.1), 0.6) << k << ": the ground is flat";
+  }
+  // One ground for every pair: the adjusted baselines agree with one another. Where it lies is
+  // the block's scale, which only the noisy GPS positions fix (about 2 % here).
+  const auto [low, high] = std::minmax_element(grounds.begin(), grounds.end());
+  EXPECT_LT(*high - *low, 0.3);
+  EXPECT_LT(std::fabs(Median(grounds)), 0.05 * kAltitudeM);
 }
 
 }  // namespace

@@ -1,0 +1,302 @@
+// StereoFrontEnd's survey (photo sets with every photo at hand): the photos paired as they come,
+// then one bundle adjustment of all of them (survey_adjustment.h), then each photo's pair
+// densified with the adjusted poses and lens.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/disjoint_sets.h"
+#include "engine/core/statistics.h"
+#include "engine/stereo/stereo_frontend.h"
+
+namespace perch {
+namespace {
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The pixel an ideal pinhole (K) sees where the radial lens (K, k1) shows `raw`: x_d = x (1 +
+// k1 r^2) inverted by fixed-point iteration (k1 r^2 is a few per cent at most).
+cv::Point2f Undistorted(const cv::Point2f& raw, const Eigen::Matrix3d& K, double k1) {
+  const double xd = (raw.x - K(0, 2)) / K(0, 0), yd = (raw.y - K(1, 2)) / K(1, 1);
+  double x = xd, y = yd;
+  for (int i = 0; i < 10; ++i) {
+    const double scale = 1 + k1 * (x * x + y * y);
+    x = xd / scale;
+    y = yd / scale;
+  }
+  return cv::Point2f(static_cast<float>(K(0, 0) * x + K(0, 2)), static_cast<float>(K(1, 1) * y + K(1, 2)));
+}
+
+// Midpoint of the closest approach of two rays (origins a, b; directions u, v); false when they
+// are parallel or the point lies behind either.
+bool Midpoint(const Eigen::Vector3d& a, const Eigen::Vector3d& u, const Eigen::Vector3d& b, const Eigen::Vector3d& v,
+              Eigen::Vector3d* point) {
+  const Eigen::Vector3d w = a - b;
+  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v), uw = u.dot(w), vw = v.dot(w);
+  const double d = uu * vv - uv * uv;
+  if (d < 1e-12 * uu * vv) return false;
+  const double s = (uv * vw - vv * uw) / d, t = (uu * vw - uv * uw) / d;
+  if (s <= 0 || t <= 0) return false;
+  *point = 0.5 * (a + s * u + b + t * v);
+  return true;
+}
+
+}  // namespace
+
+const StereoFrontEnd::Entry* StereoFrontEnd::FindEntry(int index) const {
+  for (const Entry& e : frames_) {
+    if (e.index == index) return &e;
+  }
+  return nullptr;
+}
+
+void StereoFrontEnd::SurveyPhoto(int index, const cv::Mat& image, const Pose& world_from_camera) {
+  StereoPair pair;
+  pair.current = index;
+  Entry entry = Prepare(index, image, world_from_camera, &pair.timings);
+  // Every verified candidate constrains the adjustment; the most overlapping one is the pair
+  // that gets densified, and gives the photo its attitude.
+  bool first = true;
+  for (const Entry* earlier : PhotoCandidates(entry, &pair)) {
+    StereoPair trial = pair;
+    if (!VerifyPhotoPair(*earlier, entry, &trial)) continue;
+    SurveyPair verified{earlier->index, index, {}, {}};
+    for (std::size_t i = 0; i < trial.reference_features.size(); ++i) {
+      if (i < trial.motion.inlier_mask.size() && !trial.motion.inlier_mask[i]) continue;
+      verified.reference_features.push_back(trial.reference_features[i]);
+      verified.current_features.push_back(trial.current_features[i]);
+    }
+    survey_pairs_.push_back(std::move(verified));
+    if (first) {
+      entry.world_from_camera.rotation = (earlier->world_from_camera.rotation * trial.motion.rotation.conjugate()).normalized();
+      survey_reference_[index] = earlier->index;
+      first = false;
+    }
+  }
+  Keep(std::move(entry));
+}
+
+Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOptions& options) {
+  std::vector<const Entry*> photos;
+  std::unordered_map<int, int> camera_of;  // session frame -> camera in the problem
+  for (const Entry& e : frames_) {
+    camera_of[e.index] = static_cast<int>(photos.size());
+    photos.push_back(&e);
+  }
+  // Tracks: keypoints joined through the verified pairs' inliers.
+  DisjointSets sets;
+  std::unordered_map<long long, int> node_of;  // (camera << 32 | keypoint) -> node
+  std::vector<std::pair<int, int>> node_key;   // node -> (camera, keypoint)
+  auto node = [&](int camera, int keypoint) {
+    const long long key = (static_cast<long long>(camera) << 32) | static_cast<unsigned>(keypoint);
+    auto [it, added] = node_of.emplace(key, sets.count());
+    if (added) {
+      sets.Add(1);
+      node_key.emplace_back(camera, keypoint);
+    }
+    return it->second;
+  };
+  for (const SurveyPair& p : survey_pairs_) {
+    const int a = camera_of.at(p.reference), b = camera_of.at(p.current);
+    for (std::size_t i = 0; i < p.reference_features.size(); ++i) {
+      sets.Unite(node(a, p.reference_features[i]), node(b, p.current_features[i]));
+    }
+  }
+  std::unordered_map<int, std::vector<int>> members;
+  for (int n = 0; n < sets.count(); ++n) members[sets.Find(n)].push_back(n);
+  SurveyProblem problem;
+  for (const Entry* e : photos) {
+    problem.prior.push_back(e->prior);
+    problem.initial.push_back(e->world_from_camera);
+  }
+  problem.focal_px = K_(0, 0);
+  problem.aspect = K_(1, 1) / K_(0, 0);
+  problem.cx = K_(0, 2);
+  problem.cy = K_(1, 2);
+  const Eigen::Matrix3d k_inv = K_.inverse();
+  for (const auto& [root, nodes] : members) {
+    std::vector<int> cameras;
+    for (int n : nodes) cameras.push_back(node_key[n].first);
+    std::sort(cameras.begin(), cameras.end());
+    // A track that meets one photo twice joined two keypoints by a mismatch: left out.
+    if (nodes.size() < 2 || std::adjacent_find(cameras.begin(), cameras.end()) != cameras.end()) continue;
+    auto ray = [&](int n) {
+      const auto [camera, keypoint] = node_key[n];
+      const cv::Point2f& px = photos[camera]->features.points[keypoint];
+      return Eigen::Vector3d(photos[camera]->world_from_camera.rotation * (k_inv * Eigen::Vector3d(px.x, px.y, 1)));
+    };
+    const auto [c0, k0] = node_key[nodes[0]];
+    const auto [c1, k1] = node_key[nodes[1]];
+    Eigen::Vector3d point;
+    if (!Midpoint(photos[c0]->world_from_camera.translation, ray(nodes[0]), photos[c1]->world_from_camera.translation,
+                  ray(nodes[1]), &point)) {
+      continue;
+    }
+    const int id = static_cast<int>(problem.points.size());
+    problem.points.push_back(point);
+    for (int n : nodes) {
+      const auto [camera, keypoint] = node_key[n];
+      const cv::Point2f& px = photos[camera]->features.points[keypoint];
+      problem.observations.push_back({camera, id, Eigen::Vector2d(px.x, px.y)});
+    }
+  }
+  SurveySummary summary;
+  summary.photos = static_cast<int>(photos.size());
+  summary.tracks = static_cast<int>(problem.points.size());
+  summary.lens_estimated = estimate_lens && !camera_.HasDistortion();  // else keypoints on undistorted photos
+  const double to_session = static_cast<double>(full_width_) / camera_.width;
+  summary.exif_focal_px = problem.focal_px * to_session;
+  auto fail = [this](const Status& status) {
+    frames_.clear();
+    survey_pairs_.clear();
+    survey_reference_.clear();
+    return status;
+  };
+  SurveyAdjustmentOptions o = options;
+  if (!summary.lens_estimated) {
+    o.focal_prior_fraction = 1e-9;
+    o.k1_prior_sigma = 1e-12;
+  }
+  StatusOr<SurveyResult> result = perch::AdjustSurvey(problem, o);
+  if (!result.ok()) return fail(result.status());
+  summary.free_focal_px = result->focal_px * to_session;
+  summary.free_focal_sigma_px = result->focal_sigma_px * to_session;
+  summary.free_k1 = result->k1;
+  summary.free_k1_sigma = result->k1_sigma;
+  if (summary.lens_estimated) {
+    // Which of the two the survey determines. The focal length only when the photos differ in
+    // altitude or look obliquely: a nadir block at one altitude images alike when f and every
+    // depth are scaled together, and a free f then drifts with the model's small errors (the
+    // photogrammetrists' doming). k1 when it stands out of its own noise.
+    double lowest = 1e300, highest = -1e300, tilt_deg = 0;
+    for (const Pose& p : result->poses) {
+      lowest = std::min(lowest, p.translation.z());
+      highest = std::max(highest, p.translation.z());
+      const double down = -(p.rotation * Eigen::Vector3d::UnitZ()).z();
+      tilt_deg = std::max(tilt_deg, std::acos(std::clamp(down, -1.0, 1.0)) * 180 / M_PI);
+    }
+    const double altitude = 0.5 * (lowest + highest) - mission_.ground_level_m;
+    const double spread = altitude > 0 ? (highest - lowest) / altitude : 0;
+    char text[200];
+    const bool focal_determined = spread >= kFocalAltitudeSpread || tilt_deg >= kFocalObliqueDeg;
+    if (!focal_determined) {
+      std::snprintf(text, sizeof text,
+                    "EXIF's: the photos span %.1f %% of their altitude and look within %.1f deg of straight down, so "
+                    "f trades with the ground's distance",
+                    100 * spread, tilt_deg);
+      summary.focal_why = text;
+      o.focal_prior_fraction = 1e-9;
+    } else {
+      summary.focal_why = "estimated from the matches";
+    }
+    const bool k1_significant = std::fabs(result->k1) > 3 * result->k1_sigma;
+    if (!k1_significant) {
+      std::snprintf(text, sizeof text, "0: the estimate %.4f is within 3 sigma (%.4f) of no distortion", result->k1,
+                    result->k1_sigma);
+      summary.k1_why = text;
+      o.k1_prior_sigma = 1e-12;
+    } else {
+      summary.k1_why = "estimated from the matches";
+    }
+    if (!focal_determined || !k1_significant) {
+      result = perch::AdjustSurvey(problem, o);  // again, with what is not determined held at its prior
+      if (!result.ok()) return fail(result.status());
+      if (!focal_determined) result->focal_px = problem.focal_px;  // what the solve held to 1e-9
+      if (!k1_significant) result->k1 = 0;
+    }
+  } else {
+    summary.focal_why = summary.k1_why = "the session's calibration";
+  }
+  summary.focal_px = result->focal_px * to_session;
+  summary.k1 = result->k1;
+  // The adjusted poses, and the lens.
+  std::vector<double> moved;
+  for (Entry& e : frames_) {
+    e.world_from_camera = result->poses[camera_of.at(e.index)];
+    moved.push_back((e.world_from_camera.translation - e.prior.translation).norm());
+  }
+  summary.moved_max_m = *std::max_element(moved.begin(), moved.end());
+  summary.moved_median_m = Median(std::move(moved));
+  if (summary.lens_estimated) {
+    camera_.fx = result->focal_px;
+    camera_.fy = result->focal_px * problem.aspect;
+    camera_.distortion = {result->k1, 0, 0, 0, 0};
+    K_ = camera_.K();
+  }
+  if (camera_.HasDistortion()) {  // the photos are undistorted again with the lens found
+    std::vector<float> mx, my;
+    camera_.UndistortMaps(&mx, &my);
+    map_x_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, mx.data()).clone();
+    map_y_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, my.data()).clone();
+    for (Entry& e : frames_) cv::remap(e.working, e.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  }
+  // A photo that paired with no earlier one (the first) is densified with the later photo it
+  // verified best against, itself the reference.
+  for (const SurveyPair& p : survey_pairs_) {
+    if (!survey_reference_.count(p.reference)) survey_reference_[p.reference] = p.current;
+  }
+  summary.result = std::move(*result);
+  survey_ = std::move(summary);
+  adjusted_ = true;
+  return Status::Ok();
+}
+
+StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
+  StereoPair pair;
+  pair.current = index;
+  const Entry* current = FindEntry(index);
+  const Entry* reference = FindEntry(survey_reference_.at(index));
+  if (!current || !reference) {
+    pair.reject_reason = "the survey's photo left the frame list";
+    pair.reject_stage = "baseline";
+    return pair;
+  }
+  auto start = std::chrono::steady_clock::now();
+  PhotoCandidates(*current, &pair);  // the altitude, z_acc and b_min, as a pair one by one reports them
+  pair.reject_reason.clear();
+  pair.reject_stage.clear();
+  pair.reference = reference->index;
+  // The motion from the adjusted poses: X_cur = R_cw R_wr X_ref + R_cw (c_ref - c_cur).
+  const Pose& wr = reference->world_from_camera;
+  const Pose& wc = current->world_from_camera;
+  pair.motion.rotation = (wc.rotation.conjugate() * wr.rotation).normalized();
+  pair.motion.translation = wc.rotation.conjugate() * (wr.translation - wc.translation);
+  pair.baseline_m = pair.motion.translation.norm();
+  pair.estimator_baseline_m = (current->prior.translation - reference->prior.translation).norm();
+  // The pair's inlier keypoints, through the adjusted lens.
+  const double k1 = camera_.distortion[0];
+  for (const SurveyPair& p : survey_pairs_) {
+    const bool forward = p.reference == reference->index && p.current == index;
+    if (!forward && !(p.reference == index && p.current == reference->index)) continue;
+    pair.reference_features = forward ? p.reference_features : p.current_features;
+    pair.current_features = forward ? p.current_features : p.reference_features;
+    for (std::size_t i = 0; i < pair.reference_features.size(); ++i) {
+      pair.reference_points.push_back(Undistorted(reference->features.points[pair.reference_features[i]], K_, k1));
+      pair.current_points.push_back(Undistorted(current->features.points[pair.current_features[i]], K_, k1));
+    }
+    break;
+  }
+  pair.shared_tracks = static_cast<int>(pair.current_points.size());
+  pair.track_ids.assign(pair.reference_features.begin(), pair.reference_features.end());
+  pair.motion.inlier_mask.assign(pair.current_points.size(), 1);
+  pair.motion.inliers = pair.shared_tracks;
+  std::vector<Eigen::Vector3d> points;
+  pair.motion.reprojection_error_px = MeanReprojectionError(pair.reference_points, pair.current_points, K_,
+                                                            pair.motion.rotation, pair.motion.translation, {}, &points);
+  for (const Eigen::Vector3d& X : points) {
+    pair.motion.unit_points.push_back(X / pair.baseline_m);
+    if (std::isfinite(X.z())) pair.track_depths_m.push_back(X.z());
+  }
+  pair.timings.motion_ms = MillisecondsSince(start);
+  if (dense) Densify(*reference, *current, &pair);
+  else pair.world_from_reference = wr;
+  UpdateRelief(pair);
+  return pair;
+}
+
+}  // namespace perch
