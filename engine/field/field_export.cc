@@ -111,4 +111,64 @@ cv::Mat RenderFieldTopView(const std::vector<TopCell>& top, const std::vector<La
   return out;
 }
 
+cv::Mat RenderFieldOverOrthophoto(const Orthophoto& ortho, const std::vector<TopCell>& top,
+                                  const std::vector<LandingCandidate>& candidates,
+                                  const std::optional<LandingSite>& site, double cell_m) {
+  cv::Mat out;
+  cv::cvtColor(ortho.grey, out, cv::COLOR_GRAY2BGR);
+  if (top.empty()) return out;
+  // The field's cells on a dense grid: the mean (-1: no data) and whether a candidate.
+  int x0 = top[0].ix, x1 = x0, y0 = top[0].iy, y1 = y0;
+  for (const TopCell& c : top) {
+    x0 = std::min(x0, c.ix);
+    x1 = std::max(x1, c.ix);
+    y0 = std::min(y0, c.iy);
+    y1 = std::max(y1, c.iy);
+  }
+  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  cv::Mat mean(ny, nx, CV_32FC1, cv::Scalar(-1)), candidate(ny, nx, CV_8UC1, cv::Scalar(0));
+  for (const TopCell& c : top) mean.at<float>(c.iy - y0, c.ix - x0) = static_cast<float>(c.mean);
+  for (const LandingCandidate& c : candidates) {
+    if (c.ix >= x0 && c.ix <= x1 && c.iy >= y0 && c.iy <= y1) candidate.at<uint8_t>(c.iy - y0, c.ix - x0) = 1;
+  }
+  cv::Mat levels(1, 256, CV_8UC1), palette;
+  for (int i = 0; i < 256; ++i) levels.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+  cv::applyColorMap(levels, palette, cv::COLORMAP_VIRIDIS);
+  auto cell_of = [&](int row, int col, int* cx, int* cy) {
+    const double x = ortho.x_min + (col + 0.5) * ortho.pixel_m, y = ortho.y_max - (row + 0.5) * ortho.pixel_m;
+    *cx = static_cast<int>(std::floor(x / cell_m + 0.5)) - x0;
+    *cy = static_cast<int>(std::floor(y / cell_m + 0.5)) - y0;
+    return *cx >= 0 && *cy >= 0 && *cx < nx && *cy < ny;
+  };
+  constexpr double kAlpha = 0.45;  // the field's share of a pixel: the photo stays readable
+  for (int row = 0; row < out.rows; ++row) {
+    for (int col = 0; col < out.cols; ++col) {
+      int cx, cy;
+      if (!cell_of(row, col, &cx, &cy)) continue;
+      const float m = mean.at<float>(cy, cx);
+      if (m < 0) continue;
+      const cv::Vec3b colour = palette.at<cv::Vec3b>(0, cv::saturate_cast<uint8_t>(255 * m));
+      cv::Vec3b& p = out.at<cv::Vec3b>(row, col);
+      for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uint8_t>((1 - kAlpha) * p[k] + kAlpha * colour[k]);
+    }
+  }
+  // The candidates' outline: a candidate pixel with a neighbour outside the candidates.
+  cv::Mat is_candidate(out.rows, out.cols, CV_8UC1, cv::Scalar(0));
+  for (int row = 0; row < out.rows; ++row) {
+    for (int col = 0; col < out.cols; ++col) {
+      int cx, cy;
+      if (cell_of(row, col, &cx, &cy) && candidate.at<uint8_t>(cy, cx)) is_candidate.at<uint8_t>(row, col) = 255;
+    }
+  }
+  cv::Mat eroded;
+  cv::erode(is_candidate, eroded, cv::Mat());
+  out.setTo(cv::Scalar(255, 255, 255), is_candidate & ~eroded);
+  if (site) {
+    const cv::Point centre(static_cast<int>((site->cell.position_m.x() - ortho.x_min) / ortho.pixel_m),
+                           static_cast<int>((ortho.y_max - site->cell.position_m.y()) / ortho.pixel_m));
+    cv::circle(out, centre, std::max(6, out.cols / 150), cv::Scalar(0, 0, 255), 2);
+  }
+  return out;
+}
+
 }  // namespace perch

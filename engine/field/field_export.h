@@ -26,4 +26,17 @@ cv::Mat RenderFieldTopView(const std::vector<TopCell>& top, const std::vector<La
                            const std::optional<LandingSite>& site, const std::optional<Eigen::Vector3d>& interest_point_m,
                            double cell_m, int pixels_per_cell = 4);
 
+// A grey orthophoto (north up) of the ground the field covers: pixel (0, 0)'s corner at world
+// (x_min, y_max), pixel_m metres a pixel.
+struct Orthophoto {
+  cv::Mat grey;  // CV_8UC1; 0 where no photo saw the ground
+  double x_min = 0, y_max = 0, pixel_m = 0;
+};
+
+// The field over an orthophoto: the mean in viridis blended over the photo where the field has
+// data, the candidate cells' outline in white, the site in red. BGR, the orthophoto's size.
+cv::Mat RenderFieldOverOrthophoto(const Orthophoto& ortho, const std::vector<TopCell>& top,
+                                  const std::vector<LandingCandidate>& candidates,
+                                  const std::optional<LandingSite>& site, double cell_m);
+
 }  // namespace perch

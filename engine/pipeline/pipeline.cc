@@ -14,6 +14,7 @@
 #include "engine/field/field_sampling.h"
 #include "engine/landing/landing_evaluation.h"
 #include "engine/landing/landing_map.h"
+#include "engine/pipeline/orthophoto.h"
 #include "engine/pipeline/stereo_evaluation.h"
 #include "engine/session/ground_truth_images.h"
 #include "engine/session/image_io.h"
@@ -451,6 +452,7 @@ Status Pipeline::Finish(RunResult* result) {
   report.field.scene_voxels = run.scene->occupied_voxels();
   report.cloud_points = run.cloud->size();
   if (field && !run.session->frames.empty()) PlanLanding(*field, result);
+  if (field) result->ortho = MakeOrthophoto(run.front, *run.scene, field->TopSurface(0.0), options_.mission.ground_level_m);
   result->report = std::move(report);
   result->options = options_;
   result->cloud = std::move(run.cloud);

@@ -29,6 +29,11 @@ Status WriteRunOutputs(const RunResult& result, const std::string& dir) {
     const FieldReport& f = result.report.field;
     const cv::Mat view = RenderFieldTopView(top, f.candidates, f.site, f.interest_point_m, field->cell_m());
     if (!(s = WritePng((out / "field.png").string(), view)).ok()) return s;
+    if (result.ortho) {
+      if (!(s = WritePng((out / "ortho.png").string(), result.ortho->grey)).ok()) return s;
+      const cv::Mat over = RenderFieldOverOrthophoto(*result.ortho, top, f.candidates, f.site, field->cell_m());
+      if (!(s = WritePng((out / "field_ortho.png").string(), over)).ok()) return s;
+    }
   }
   if (result.field && !(s = WriteFileAtomically((out / "field.bin").string(), result.field->Serialise())).ok()) return s;
   if (result.explore && !(s = WriteFileAtomically((out / "explore.bin").string(), result.explore->Serialise())).ok()) {

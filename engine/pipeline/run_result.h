@@ -16,6 +16,7 @@
 #include "engine/core/status.h"
 #include "engine/field/confidence_field.h"
 #include "engine/field/field_evaluation.h"
+#include "engine/field/field_export.h"
 #include "engine/field/scene_model.h"
 #include "engine/pipeline/pipeline_options.h"
 #include "engine/pipeline/run_planning.h"
@@ -38,10 +39,12 @@ struct RunResult {
   // field; RunReport::plan summarises it) and where it started.
   std::optional<PlanStart> plan_start;
   std::optional<RunPlan> plan;
+  // A surveyed photo set's orthophoto (orthophoto.h), over the field's ground.
+  std::optional<Orthophoto> ortho;
 };
 
 // DIR/options.json, DIR/cloud.ply, with a field DIR/field.csv, DIR/field.vtk, DIR/field.png (a
-// top view), DIR/field.bin and DIR/explore.bin (the field and the exploration accumulator, for
+// top view), with an orthophoto DIR/ortho.png and DIR/field_ortho.png (the field over it), DIR/field.bin and DIR/explore.bin (the field and the exploration accumulator, for
 // perch plan), DIR/scene.bt (the OctoMap), DIR/plan_start.json and with a plan
 // DIR/trajectory.json, and DIR/report.json last (its presence says the outputs are complete).
 // Files go straight into DIR (created if missing).

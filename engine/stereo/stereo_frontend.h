@@ -162,6 +162,10 @@ class StereoFrontEnd {
     double moved_median_m = 0, moved_max_m = 0;
   };
   const std::optional<SurveySummary>& survey() const { return survey_; }
+  // The grey level (0-255) a surveyed photo shows at world point `p`: the photo that sees it
+  // nearest its image centre, sampled bilinearly in its undistorted image with the adjusted
+  // pose. False when no photo sees it. What an orthophoto is made of.
+  bool SurveyIntensity(const Eigen::Vector3d& p, float* grey) const;
 
  private:
   struct Entry {

@@ -246,6 +246,33 @@ Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOp
   return Status::Ok();
 }
 
+bool StereoFrontEnd::SurveyIntensity(const Eigen::Vector3d& p, float* grey) const {
+  if (!adjusted_) return false;
+  const Entry* best = nullptr;
+  Eigen::Vector2d best_pixel;
+  double best_offset = 1e300;
+  for (const Entry& e : frames_) {
+    const Eigen::Vector3d in_camera = e.world_from_camera.Inverse() * p;
+    if (in_camera.z() <= 0) continue;
+    const Eigen::Vector3d h = K_ * in_camera;
+    const Eigen::Vector2d pixel(h.x() / h.z(), h.y() / h.z());
+    if (pixel.x() < 0 || pixel.y() < 0 || pixel.x() > camera_.width - 2 || pixel.y() > camera_.height - 2) continue;
+    const double offset = (pixel - Eigen::Vector2d(K_(0, 2), K_(1, 2))).squaredNorm();
+    if (offset < best_offset) {
+      best_offset = offset;
+      best = &e;
+      best_pixel = pixel;
+    }
+  }
+  if (!best) return false;
+  const int u = static_cast<int>(best_pixel.x()), v = static_cast<int>(best_pixel.y());
+  const double fu = best_pixel.x() - u, fv = best_pixel.y() - v;
+  const cv::Mat& image = best->undistorted;
+  auto at = [&](int du, int dv) { return static_cast<double>(image.at<uint8_t>(v + dv, u + du)); };
+  *grey = static_cast<float>((1 - fv) * ((1 - fu) * at(0, 0) + fu * at(1, 0)) + fv * ((1 - fu) * at(0, 1) + fu * at(1, 1)));
+  return true;
+}
+
 StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
   StereoPair pair;
   pair.current = index;

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "engine/field/confidence_field.h"
+#include "engine/field/field_export.h"
 #include "engine/field/scene_model.h"
 
 namespace perch {
@@ -98,6 +99,45 @@ TEST(FieldIoTest, ASceneModelComesBackFromItsOctoMap) {
   ASSERT_FALSE(not_tree.ok());
   EXPECT_NE(not_tree.status().message().find(junk), std::string::npos);
   EXPECT_FALSE(SceneModel::ReadOctoMap(junk + ".missing", options).ok());
+}
+
+// The field over an orthophoto: blended where the field has data, the photo alone elsewhere,
+// the candidates outlined in white and the site circled in red.
+TEST(FieldIoTest, TheFieldIsDrawnOverTheOrthophotoWhereItHasData) {
+  Orthophoto ortho;
+  ortho.grey = cv::Mat(100, 100, CV_8UC1, cv::Scalar(128));
+  ortho.x_min = 0;
+  ortho.y_max = 10;
+  ortho.pixel_m = 0.1;  // 10 m square
+  std::vector<TopCell> top;
+  std::vector<LandingCandidate> candidates;
+  for (int ix = 0; ix <= 4; ++ix) {  // 1 m cells over x in [0, 4.5) m, y in [0, 4.5) m
+    for (int iy = 0; iy <= 4; ++iy) {
+      TopCell c;
+      c.ix = ix;
+      c.iy = iy;
+      c.position_m = Eigen::Vector3d(ix, iy, 0);
+      c.mean = 1.0;
+      top.push_back(c);
+      if (ix >= 1 && ix <= 3 && iy >= 1 && iy <= 3) candidates.push_back({c.position_m, 1.0, 1.0, ix, iy});
+    }
+  }
+  LandingSite site;
+  site.cell = candidates.front();
+  const cv::Mat out = RenderFieldOverOrthophoto(ortho, top, candidates, site, 1.0);
+  ASSERT_EQ(out.size(), ortho.grey.size());
+  const cv::Vec3b outside = out.at<cv::Vec3b>(10, 90);  // (9.05, 8.95) m: no field
+  EXPECT_EQ(outside, cv::Vec3b(128, 128, 128));
+  const cv::Vec3b inside = out.at<cv::Vec3b>(96, 2);  // (0.25, 0.35) m: mean 1, viridis' yellow blended
+  EXPECT_GT(inside[2], inside[0]) << "more red than blue: yellow over grey";
+  EXPECT_NE(inside, outside);
+  // The candidates' square (0.5 to 3.5 m) has a white outline.
+  int white = 0;
+  for (int row = 0; row < out.rows; ++row) {
+    for (int col = 0; col < out.cols; ++col) white += out.at<cv::Vec3b>(row, col) == cv::Vec3b(255, 255, 255);
+  }
+  EXPECT_GT(white, 4 * 20);  // 30 px a side, less what the site's circle covers
+  EXPECT_LT(white, 4 * 40);
 }
 
 }  // namespace

@@ -135,6 +135,11 @@ TEST(RealFlightTest, BrightonBeachPairsItsPhotosAndMatchesTheDronesAltitude) {
   const Eigen::Vector3d back = frame.ToLocal(geodetic["latitude_deg"], geodetic["longitude_deg"], geodetic["above_origin_m"]);
   EXPECT_LT((back - report.field.site->cell.position_m).norm(), 0.01);
   EXPECT_EQ(json["field"]["candidates_geodetic"].size(), report.field.candidates.size());
+  // The orthophoto covers the field's ground (its bounding box holds the turned survey: the
+  // corners are unseen).
+  ASSERT_TRUE(result.ortho.has_value());
+  EXPECT_GT(result.ortho->grey.cols, 1000);
+  EXPECT_GT(cv::countNonZero(result.ortho->grey), 0.6 * result.ortho->grey.total());
 }
 
 }  // namespace
