@@ -18,6 +18,7 @@ struct ImportArgs {
   std::string out;
   std::string camera = "cam0";
   std::string poses;
+  std::string calibration;
   bool force = false;
 };
 
@@ -38,6 +39,7 @@ int RunImport(const ImportArgs& args) {
     ImageImportOptions options;
     options.overwrite = args.force;
     options.control = control;
+    options.calibration_file = args.calibration;
     s = ImportGeotaggedImages(args.source, args.out, options, &summary);
   }
   if (s.code() == StatusCode::kCancelled && interrupt.interrupted()) {
@@ -70,6 +72,9 @@ Command AddImportCommand(CLI::App& app) {
   cmd->add_flag("--force", args->force, "Replace the session folder if it exists");
   cmd->add_option("--camera", args->camera, "euroc: camera folder")->capture_default_str();
   cmd->add_option("--poses", args->poses, "euroc: pose CSV relative to SOURCE (default: ground truth, else vicon0)");
+  cmd->add_option("--calibration", args->calibration,
+                  "images: an OpenCV calibration file (YAML or XML: camera_matrix, distortion_coefficients) "
+                  "instead of the EXIF focal length");
   return {cmd, [args]() { return RunImport(*args); }};
 }
 

@@ -6,6 +6,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <exiv2/exiv2.hpp>
 
+#include "engine/session/calibration_file.h"
 #include "engine/session/image_io.h"
 #include "engine/session/importers.h"
 #include "engine/session/session.h"
@@ -179,6 +180,11 @@ Status ImportGeotaggedImages(const std::string& source, const std::string& out,
     }
   }
 
+  CameraModel calibrated;
+  if (!options.calibration_file.empty()) {
+    const Status s = ReadOpenCvCalibration(options.calibration_file, first.width, first.height, &calibrated);
+    if (!s.ok()) return s;
+  }
   auto writer = SessionFolderWriter::Begin(out, options.overwrite);
   if (!writer.ok()) return writer.status();
   Session session;
@@ -186,7 +192,8 @@ Status ImportGeotaggedImages(const std::string& source, const std::string& out,
   session.source = "perch import images " + source;
   session.camera = CameraModel::Pinhole(first.width, first.height, first.focal_px, first.focal_px,
                                         0.5 * (first.width - 1), 0.5 * (first.height - 1));
-  session.intrinsics_calibrated = false;
+  session.intrinsics_calibrated = !options.calibration_file.empty();
+  if (session.intrinsics_calibrated) session.camera = calibrated;
   // The local frame: ENU on the first photo's ground position at the take-off altitude.
   const double takeoff_altitude = first.absolute_altitude_m - first.relative_altitude_m;
   session.geodetic_origin = GeodeticOrigin{first.latitude_deg, first.longitude_deg, takeoff_altitude, "msl"};
@@ -215,8 +222,10 @@ Status ImportGeotaggedImages(const std::string& source, const std::string& out,
     session.frames.push_back(frame);
   }
   summary->frames = static_cast<int>(session.frames.size());
-  summary->warnings.push_back("focal length " + std::to_string(first.focal_px) +
-                              " px from EXIF: uncalibrated, no lens distortion known");
+  if (!session.intrinsics_calibrated) {
+    summary->warnings.push_back("focal length " + std::to_string(first.focal_px) +
+                                " px from EXIF: uncalibrated, no lens distortion known");
+  }
   return (*writer)->Commit(session);
 }
 

@@ -51,6 +51,9 @@ Status ImportEuroc(const std::string& source, const std::string& out,
 
 struct ImageImportOptions {
   bool overwrite = false;
+  // An OpenCV calibration file (calibration_file.h) for the photos' camera: it replaces the
+  // EXIF focal length, and the session is marked calibrated. Empty: EXIF's.
+  std::string calibration_file;
   ImportControl control;
 };
 
