@@ -1,6 +1,6 @@
 # Google Benchmark programs: run by hand or by the evaluation scripts, never as timed asserts.
 #   build/bin/perch_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
-add_executable(perch_bench core_bench.cc feature_bench.cc field_bench.cc landing_bench.cc planning_bench.cc sim_bench.cc stereo_bench.cc)
+add_executable(perch_bench core_bench.cc feature_bench.cc field_bench.cc photo_set_bench.cc landing_bench.cc planning_bench.cc sim_bench.cc stereo_bench.cc)
 target_include_directories(perch_bench PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(perch_bench PRIVATE perch::pipeline perch::planning perch::field perch::landing perch::sim perch::stereo opencv_imgcodecs opencv_calib3d opencv_features2d
   benchmark::benchmark benchmark::benchmark_main)

@@ -1,79 +1,30 @@
 // The photo-set front end (photo_set.h): a nadir camera at 40 m photographs a flat textured
-// ground every 13 m, as a survey does, in two lines flown in opposite directions. Each photo is
-// the ground texture seen through the camera's homography, so every depth is known: the ground
-// lies 40 m below every camera.
+// ground every 13 m, as a survey does, in two lines flown in opposite directions
+// (tests/support/survey_photos.h: every depth known, the ground 40 m below every camera).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
-
 #include "engine/core/statistics.h"
 #include "engine/session/session.h"
 #include "engine/stereo/photo_set.h"
 #include "engine/stereo/stereo_frontend.h"
+#include "tests/support/survey_photos.h"
 
 namespace perch {
 namespace {
 
-constexpr double kAltitudeM = 40.0, kFocalPx = 578.0;
-constexpr double kTextureM = 0.05;  // metres per texel
-constexpr int kWidth = 1000, kHeight = 562;
-
-// World from camera for a nadir camera at (x, y, h) whose image x points along world
-// (cos yaw, sin yaw).
-Pose NadirPose(double x, double y, double yaw_rad) {
-  Pose pose;
-  pose.translation = Eigen::Vector3d(x, y, kAltitudeM);
-  Eigen::Matrix3d R;
-  const Eigen::Vector3d image_x(std::cos(yaw_rad), std::sin(yaw_rad), 0), down(0, 0, -1);
-  R.col(0) = image_x;
-  R.col(2) = down;
-  R.col(1) = down.cross(image_x);
-  pose.rotation = Eigen::Quaterniond(R);
-  return pose;
-}
+constexpr double kAltitudeM = testing::kSurveyAltitudeM, kFocalPx = testing::kSurveyFocalPx;
+constexpr int kWidth = testing::kSurveyWidth, kHeight = testing::kSurveyHeight;
+using testing::NadirPose;
 
 class PhotoSetTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    camera_ = CameraModel::Pinhole(kWidth, kHeight, kFocalPx, kFocalPx, 499.5, 280.5);
-    // 150 m of ground in texels, with blobs at several scales for the keypoints.
-    cv::RNG random(7);
-    cv::Mat fine(3000, 3000, CV_32FC1), coarse(300, 300, CV_32FC1);
-    random.fill(fine, cv::RNG::UNIFORM, 0, 1);
-    random.fill(coarse, cv::RNG::UNIFORM, 0, 1);
-    cv::GaussianBlur(fine, fine, cv::Size(0, 0), 2.0);
-    cv::resize(coarse, coarse, fine.size(), 0, 0, cv::INTER_CUBIC);
-    cv::normalize(fine + 0.5 * coarse, texture_, 0, 255, cv::NORM_MINMAX, CV_8UC1);
-  }
-  // The photo from `pose`: for each pixel, the texel its ray meets on z = 0 (texel (0, 0) at
-  // world (-75, -75)).
-  cv::Mat Photo(const Pose& pose) const {
-    const Eigen::Matrix3d R = pose.rotation.toRotationMatrix();
-    // ground = c + t R K^-1 p with t = -c_z / (R K^-1 p)_z: a homography from pixel to ground.
-    Eigen::Matrix3d ground_from_pixel;
-    const Eigen::Matrix3d M = R * camera_.K().inverse();
-    const Eigen::Vector3d& c = pose.translation;
-    for (int j = 0; j < 3; ++j) {
-      const Eigen::Vector3d m = M.col(j);
-      ground_from_pixel.col(j) = Eigen::Vector3d(c.x() * m.z() - c.z() * m.x(), c.y() * m.z() - c.z() * m.y(), m.z());
-    }
-    Eigen::Matrix3d texel_from_ground;
-    texel_from_ground << 1 / kTextureM, 0, 75 / kTextureM, 0, 1 / kTextureM, 75 / kTextureM, 0, 0, 1;
-    const Eigen::Matrix3d H = texel_from_ground * ground_from_pixel;
-    cv::Mat h(3, 3, CV_64FC1);
-    for (int r = 0; r < 3; ++r) {
-      for (int k = 0; k < 3; ++k) h.at<double>(r, k) = H(r, k);
-    }
-    cv::Mat photo;
-    cv::warpPerspective(texture_, photo, h, cv::Size(kWidth, kHeight), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
-    return photo;
-  }
-  CameraModel camera_;
-  cv::Mat texture_;
+  cv::Mat Photo(const Pose& pose) const { return ground_.Photo(pose); }
+  testing::SurveyGround ground_;
+  const CameraModel& camera_ = ground_.camera();
 };
 
 TEST_F(PhotoSetTest, AResizedCameraKeepsPixelCentres) {
