@@ -1,6 +1,7 @@
 #include "engine/field/field_export.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -66,17 +67,27 @@ std::string FieldVtkImage(const std::vector<TopCell>& top, double cell_m) {
   return out.str();
 }
 
+namespace {
+
+// The cells' index range: x0, x1, y0, y1 (inclusive). `top` is not empty.
+std::array<int, 4> CellExtent(const std::vector<TopCell>& top) {
+  std::array<int, 4> e{top[0].ix, top[0].ix, top[0].iy, top[0].iy};
+  for (const TopCell& c : top) {
+    e[0] = std::min(e[0], c.ix);
+    e[1] = std::max(e[1], c.ix);
+    e[2] = std::min(e[2], c.iy);
+    e[3] = std::max(e[3], c.iy);
+  }
+  return e;
+}
+
+}  // namespace
+
 cv::Mat RenderFieldTopView(const std::vector<TopCell>& top, const std::vector<LandingCandidate>& candidates,
                            const std::optional<LandingSite>& site, const std::optional<Eigen::Vector3d>& interest_point_m,
                            double cell_m, int pixels_per_cell) {
   if (top.empty()) return cv::Mat(1, 1, CV_8UC3, cv::Scalar(0, 0, 0));
-  int x0 = top[0].ix, x1 = x0, y0 = top[0].iy, y1 = y0;
-  for (const TopCell& c : top) {
-    x0 = std::min(x0, c.ix);
-    x1 = std::max(x1, c.ix);
-    y0 = std::min(y0, c.iy);
-    y1 = std::max(y1, c.iy);
-  }
+  const auto [x0, x1, y0, y1] = CellExtent(top);
   const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
   const int k = std::max(1, std::min(pixels_per_cell, 2000 / std::max(nx, ny)));
   // North up: image row 0 is the largest y.
@@ -118,13 +129,7 @@ cv::Mat RenderFieldOverOrthophoto(const Orthophoto& ortho, const std::vector<Top
   cv::cvtColor(ortho.grey, out, cv::COLOR_GRAY2BGR);
   if (top.empty()) return out;
   // The field's cells on a dense grid: the mean (-1: no data) and whether a candidate.
-  int x0 = top[0].ix, x1 = x0, y0 = top[0].iy, y1 = y0;
-  for (const TopCell& c : top) {
-    x0 = std::min(x0, c.ix);
-    x1 = std::max(x1, c.ix);
-    y0 = std::min(y0, c.iy);
-    y1 = std::max(y1, c.iy);
-  }
+  const auto [x0, x1, y0, y1] = CellExtent(top);
   const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
   cv::Mat mean(ny, nx, CV_32FC1, cv::Scalar(-1)), candidate(ny, nx, CV_8UC1, cv::Scalar(0));
   for (const TopCell& c : top) mean.at<float>(c.iy - y0, c.ix - x0) = static_cast<float>(c.mean);

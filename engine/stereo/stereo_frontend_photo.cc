@@ -41,11 +41,7 @@ void StereoFrontEnd::PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimi
 // by 180 degrees, the images show it kept its heading), and only the GPS baseline is trusted.
 bool StereoFrontEnd::AcceptPhotoMotion(const StatusOr<RelativeMotion>& motion, const Entry& reference,
                                        const Pose& world_from_current, StereoPair* pair) const {
-  if (!motion.ok()) {
-    pair->reject_reason = motion.status().message();
-    pair->reject_stage = "motion";
-    return false;
-  }
+  if (!motion.ok()) return AcceptMotion(motion, reference.world_from_camera, world_from_current, pair);  // says why
   const Eigen::Vector3d prior =
       reference.world_from_camera.rotation.inverse() * (world_from_current.translation - reference.world_from_camera.translation);
   const Eigen::Vector3d image = -(motion->rotation.inverse() * motion->translation);  // current's centre, reference frame
