@@ -7,6 +7,7 @@
 // this frame" runs). The options: the defaults, then the session's suggestions, then FILE, then
 // the flags (PipelineOptions). DIR is written as a whole (staged, then renamed into place):
 // Ctrl-C or a failure leaves what was there before.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -154,8 +155,11 @@ int RunReplay(const ReplayArgs& args) {
   std::cout << ")\n";
   if (report.field.site) {
     const Eigen::Vector3d& p = report.field.site->cell.position_m;
-    std::printf("landing site: (%.2f, %.2f, %.2f) m, confidence %.2f, %.2f m from the interest point\n", p.x(), p.y(),
-                p.z(), report.field.site->cell.confidence, report.field.site->distance_to_interest_m);
+    const double distance = report.field.site->distance_to_interest_m;
+    std::printf("landing site: (%.2f, %.2f, %.2f) m, confidence %.2f, ", p.x(), p.y(), p.z(),
+                report.field.site->cell.confidence);
+    if (std::isfinite(distance)) std::printf("%.2f m from the interest point\n", distance);
+    else std::printf("no interest point: the most confident candidate\n");
   }
   return kExitOk;
 }

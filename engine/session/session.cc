@@ -242,7 +242,8 @@ void ReadFrames(JsonReader& r, const Json& doc, const LoadOptions& options, Sess
                                                       : "goes backwards from the previous frame");
       }
       const double jump = (frame.world_from_camera.translation - prev.world_from_camera.translation).norm();
-      if (jump > kPoseJumpWarningM) {
+      const double dt = frame.timestamp_s - prev.timestamp_s;
+      if (jump > kPoseJumpWarningM && jump > kPoseJumpWarningSpeedMps * dt) {
         if (jumps == 0) first_jump = path;
         ++jumps;
         largest_jump = std::max(largest_jump, jump);
@@ -253,8 +254,9 @@ void ReadFrames(JsonReader& r, const Json& doc, const LoadOptions& options, Sess
   }
   if (jumps > 0) {
     char text[160];
-    std::snprintf(text, sizeof text, "the pose jumps more than %.0f m from the previous frame %d time%s (largest %.1f m)",
-                  kPoseJumpWarningM, jumps, jumps == 1 ? "" : "s", largest_jump);
+    std::snprintf(text, sizeof text,
+                  "the pose jumps more than %.0f m (faster than %.0f m/s) from the previous frame %d time%s (largest %.1f m)",
+                  kPoseJumpWarningM, kPoseJumpWarningSpeedMps, jumps, jumps == 1 ? "" : "s", largest_jump);
     r.Warning(Join(first_jump, "world_from_camera"), text);
   }
 }

@@ -134,6 +134,9 @@ std::string GroundTruthToJson(const GroundTruth& truth);
 inline constexpr long long kMaxImagePixels = 1LL << 28;
 inline constexpr long long kMaxFrames = 1000000;
 inline constexpr double kQuaternionNormTolerance = 1e-4;
+// A pose that moves more than this from the previous frame, and faster than the second, is
+// warned of: a glitch in video, not a survey's photos seconds and metres apart.
 inline constexpr double kPoseJumpWarningM = 10.0;
+inline constexpr double kPoseJumpWarningSpeedMps = 30.0;
 
 }  // namespace perch

@@ -289,8 +289,16 @@ TEST_F(SessionTest, PoseJumpIsAWarningNotAnError) {
   ASSERT_TRUE(LoadSession(folder_, &report).has_value());
   ASSERT_EQ(report.warnings(), 1);
   EXPECT_THAT(report.problems[0].ToString(),
-              HasSubstr("frames[2].world_from_camera: warning: the pose jumps more than 10 m from the "
-                        "previous frame 1 time (largest 39.5 m)"));
+              HasSubstr("frames[2].world_from_camera: warning: the pose jumps more than 10 m (faster than 30 m/s) "
+                        "from the previous frame 1 time (largest 39.5 m)"));
+  // The same jump over two seconds is a survey's next photo (20 m/s), not a glitch.
+  EditJson([](Json& j) {
+    const double t1 = j["frames"][1]["timestamp_s"];
+    for (std::size_t i = 2; i < j["frames"].size(); ++i) j["frames"][i]["timestamp_s"] = t1 + 2.0 * static_cast<double>(i - 1);
+  });
+  ValidationReport spaced;
+  ASSERT_TRUE(LoadSession(folder_, &spaced).has_value());
+  EXPECT_EQ(spaced.warnings(), 0) << spaced.problems.at(0).ToString();
 }
 
 TEST_F(SessionTest, EveryProblemIsListedInOnePass) {
