@@ -3,18 +3,11 @@
 #include <chrono>
 #include <exception>
 
+#include "engine/core/clock.h"
 #include "engine/core/log.h"
 #include "engine/planning/sensor_model.h"
 
 namespace perch::ui {
-namespace {
-
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
-
 PlanningWorker::PlanningWorker(std::shared_ptr<const std::atomic<int>> latest, QObject* parent)
     : QObject(parent), latest_(std::move(latest)) {
   qRegisterMetaType<std::shared_ptr<const RunResult>>();

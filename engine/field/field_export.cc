@@ -146,10 +146,12 @@ cv::Mat RenderFieldOverOrthophoto(const Orthophoto& ortho, const std::vector<Top
     return *cx >= 0 && *cy >= 0 && *cx < nx && *cy < ny;
   };
   constexpr double kAlpha = 0.45;  // the field's share of a pixel: the photo stays readable
+  cv::Mat is_candidate(out.rows, out.cols, CV_8UC1, cv::Scalar(0));
   for (int row = 0; row < out.rows; ++row) {
     for (int col = 0; col < out.cols; ++col) {
       int cx, cy;
       if (!cell_of(row, col, &cx, &cy)) continue;
+      if (candidate.at<uint8_t>(cy, cx)) is_candidate.at<uint8_t>(row, col) = 255;
       const float m = mean.at<float>(cy, cx);
       if (m < 0) continue;
       const cv::Vec3b colour = palette.at<cv::Vec3b>(0, cv::saturate_cast<uint8_t>(255 * m));
@@ -158,13 +160,6 @@ cv::Mat RenderFieldOverOrthophoto(const Orthophoto& ortho, const std::vector<Top
     }
   }
   // The candidates' outline: a candidate pixel with a neighbour outside the candidates.
-  cv::Mat is_candidate(out.rows, out.cols, CV_8UC1, cv::Scalar(0));
-  for (int row = 0; row < out.rows; ++row) {
-    for (int col = 0; col < out.cols; ++col) {
-      int cx, cy;
-      if (cell_of(row, col, &cx, &cy) && candidate.at<uint8_t>(cy, cx)) is_candidate.at<uint8_t>(row, col) = 255;
-    }
-  }
   cv::Mat eroded;
   cv::erode(is_candidate, eroded, cv::Mat());
   out.setTo(cv::Scalar(255, 255, 255), is_candidate & ~eroded);

@@ -9,6 +9,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "engine/core/clock.h"
 #include "engine/core/log.h"
 #include "engine/field/field_builder.h"
 #include "engine/field/field_sampling.h"
@@ -39,10 +40,6 @@ class ScopedThreadCount {
  private:
   int previous_;
 };
-
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Session frame `index`'s image, grey.
 Status DecodeFrame(const Session& session, int index, cv::Mat* grey) {
@@ -192,12 +189,12 @@ Status Pipeline::Survey() {
   run.report.timings_ms["survey"].push_back(MillisecondsSince(start));
   if (!adjusted.ok()) {
     PERCH_LOG(kWarning, "stereo") << "no survey adjustment, the photos are paired one by one: " << adjusted.message();
-  } else if (const auto& survey = run.front.survey()) {
-    PERCH_LOG(kInfo, "stereo") << "survey adjusted: " << survey->photos << " photos, " << survey->tracks << " tracks, "
-                               << survey->result.rms_px << " px rms; focal " << survey->free_focal_px << " +- "
-                               << survey->free_focal_sigma_px << " px, used " << survey->focal_px << " ("
-                               << survey->focal_why << "); k1 " << survey->free_k1 << " +- " << survey->free_k1_sigma
-                               << ", used " << survey->k1 << " (" << survey->k1_why << ")";
+  } else if (run.front.survey()) {
+    const SurveyReport& a = run.front.survey()->report;
+    PERCH_LOG(kInfo, "stereo") << "survey adjusted: " << a.photos << " photos, " << a.tracks << " tracks, " << a.rms_px
+                               << " px rms; focal " << a.free_focal_px << " +- " << a.free_focal_sigma_px
+                               << " px, used " << a.focal_px << " (" << a.focal_why << "); k1 " << a.free_k1 << " +- "
+                               << a.free_k1_sigma << ", used " << a.k1 << " (" << a.k1_why << ")";
   }
   return Status::Ok();
 }
@@ -431,7 +428,7 @@ Status Pipeline::Finish(RunResult* result) {
   run.stereo.Summarise(&report.stereo);
   report.stereo.front_end = FrontEndName(run.front_end.kind);
   report.stereo.front_end_reason = run.front_end.reason;
-  if (const auto& survey = run.front.survey()) report.stereo.survey = SurveyReportOf(*survey);
+  if (run.front.survey()) report.stereo.survey = run.front.survey()->report;
   report.real_checks = run.real_checks.Summarise();
   report.geodetic_origin = run.session->geodetic_origin;
   run.stereo_evaluator.Summarise(&report.stereo);

@@ -8,14 +8,11 @@
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/clock.h"
 #include "engine/core/statistics.h"
 
 namespace perch {
 namespace {
-
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string Format(const char* format, double a, double b) {
   char text[128];
@@ -116,12 +113,23 @@ StereoFrontEnd::StereoFrontEnd(const CameraModel& camera, const StereoOptions& o
       K_(camera_.K()), tracker_(options.tracker), motion_(options.motion),
       photo_motion_(PhotoMotionOptions(options)), scale_(options.scale), fusion_(options.fused_pairs),
       relief_fraction_(options.initial_relief_fraction), full_width_(camera.width) {
-  if (camera_.HasDistortion()) {
-    std::vector<float> mx, my;
-    camera_.UndistortMaps(&mx, &my);
-    map_x_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, mx.data()).clone();
-    map_y_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, my.data()).clone();
-  }
+  MakeUndistortMaps();
+}
+
+void StereoFrontEnd::MakeUndistortMaps() {
+  map_x_.release();
+  map_y_.release();
+  if (!camera_.HasDistortion()) return;
+  std::vector<float> mx, my;
+  camera_.UndistortMaps(&mx, &my);
+  map_x_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, mx.data()).clone();
+  map_y_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, my.data()).clone();
+}
+
+void StereoFrontEnd::SetPairTargets(const Pose& world_from_current, StereoPair* pair) const {
+  pair->altitude_m = world_from_current.translation.z() - mission_.ground_level_m;
+  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(mission_.depth_accuracy_m, pair->altitude_m, relief_fraction_);
+  pair->required_baseline_m = options_.MinimumBaselineM(pair->altitude_m, K_(0, 0), pair->expected_depth_accuracy_m);
 }
 
 StereoFrontEnd::Entry StereoFrontEnd::Prepare(int index, const cv::Mat& image, const Pose& world_from_camera,
@@ -259,9 +267,7 @@ void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, Stere
 
 bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const {
   const Eigen::Vector3d& c = current.world_from_camera.translation;
-  pair->altitude_m = c.z() - mission_.ground_level_m;
-  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(mission_.depth_accuracy_m, pair->altitude_m, relief_fraction_);
-  pair->required_baseline_m = options_.MinimumBaselineM(pair->altitude_m, K_(0, 0), pair->expected_depth_accuracy_m);
+  SetPairTargets(current.world_from_camera, pair);
   double longest = 0;
   for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
     const double baseline = (it->world_from_camera.translation - c).norm();

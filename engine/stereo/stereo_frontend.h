@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -116,6 +117,22 @@ struct StereoPair {
   StereoTimings timings;
 };
 
+// A photo set's bundle adjustment (StereoFrontEnd::AdjustSurvey) as the report gives it; the
+// lens in the session camera's pixels.
+struct SurveyReport {
+  int photos = 0, tracks = 0, observations_used = 0, observations_dropped = 0;
+  double rms_px = 0;  // at the working width
+  bool lens_estimated = false;  // false: a calibrated lens, kept as it is
+  // The lens with both free, and what is used: a parameter the survey cannot determine keeps
+  // its prior, and `*_why` says so.
+  double free_focal_px = 0, free_focal_sigma_px = 0, free_k1 = 0, free_k1_sigma = 0;
+  double exif_focal_px = 0, focal_px = 0, k1 = 0;
+  std::string focal_why, k1_why;
+  // How far the adjustment moved the prior's camera centres (m): the GPS's error as the images
+  // see it.
+  double moved_median_m = 0, moved_max_m = 0;
+};
+
 class StereoFrontEnd {
  public:
   // `mission`: the ground level (altitudes are measured from it) and the depth accuracy wanted.
@@ -147,19 +164,10 @@ class StereoFrontEnd {
   // survey is dropped and Process pairs the photos one by one as without it.
   Status AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOptions& options);
   bool surveyed(int index) const { return adjusted_ && survey_reference_.count(index) > 0; }
-  // What the adjustment found (null before it ran); the lens in the session camera's pixels.
+  // What the adjustment found (null before it ran).
   struct SurveySummary {
-    int photos = 0, tracks = 0;
+    SurveyReport report;
     SurveyResult result;  // the solve whose poses are used; its lens at the working width
-    bool lens_estimated = false;  // false: a calibrated lens, kept as it is
-    // The lens with both free (at the session camera's width), and what is used: a parameter
-    // the survey cannot determine keeps its prior, and `*_why` says so.
-    double free_focal_px = 0, free_focal_sigma_px = 0, free_k1 = 0, free_k1_sigma = 0;
-    double exif_focal_px = 0, focal_px = 0, k1 = 0;
-    std::string focal_why, k1_why;
-    // How far the adjustment moved the prior's camera centres (m): the GPS's error as the
-    // images see it.
-    double moved_median_m = 0, moved_max_m = 0;
   };
   const std::optional<SurveySummary>& survey() const { return survey_; }
   // The grey level (0-255) a surveyed photo shows at world point `p`: the photo that sees it
@@ -201,6 +209,14 @@ class StereoFrontEnd {
   bool VerifyPhotoPair(const Entry& earlier, const Entry& current, StereoPair* pair) const;
   // A surveyed photo's pair with the adjusted poses (stereo_frontend_survey.cc).
   StereoPair SurveyedPair(int index, bool dense);
+  // The tracks through the verified pairs' inliers, each photo a camera (`photos`, in the
+  // frame list's order), initial points triangulated with the photos' attitudes.
+  SurveyProblem MakeSurveyProblem(const std::vector<const Entry*>& photos,
+                                  const std::unordered_map<int, int>& camera_of) const;
+  // The altitude, z_acc and b_min of a pair whose current camera is at `world_from_current`.
+  void SetPairTargets(const Pose& world_from_current, StereoPair* pair) const;
+  // The undistortion maps of camera_ (empty without distortion).
+  void MakeUndistortMaps();
   const Entry* FindEntry(int index) const;
   bool AcceptPhotoMotion(const StatusOr<RelativeMotion>& motion, const Entry& reference,
                          const Pose& world_from_current, StereoPair* pair) const;
@@ -214,8 +230,8 @@ class StereoFrontEnd {
   int GroundMinDisparity(const StereoPair& pair) const;
   int SearchRange(const StereoPair& pair) const;
   static constexpr int kMaxSearchRange = 512;  // the matcher's own limit
-  // A survey determines its focal length when its photos' altitudes span this share of the
-  // altitude, or one looks this far from straight down (AdjustSurvey).
+  // A survey determines its focal length and k1 when its photos' altitudes span this share of
+  // the altitude, or one looks this far from straight down (AdjustSurvey).
   static constexpr double kFocalAltitudeSpread = 0.1;
   static constexpr double kFocalObliqueDeg = 10.0;
 

@@ -7,17 +7,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/clock.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch {
-namespace {
-
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
-
 void StereoFrontEnd::PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimings* timings) const {
   auto start = std::chrono::steady_clock::now();
   cv::Mat working = image;
@@ -63,9 +56,7 @@ std::vector<const StereoFrontEnd::Entry*> StereoFrontEnd::PhotoCandidates(const 
                                                                            StereoPair* pair) const {
   const PhotoSetOptions& o = options_.photo_set;
   const Pose& world_from_current = current.world_from_camera;
-  pair->altitude_m = world_from_current.translation.z() - mission_.ground_level_m;
-  pair->expected_depth_accuracy_m = options_.DepthAccuracyAt(mission_.depth_accuracy_m, pair->altitude_m, relief_fraction_);
-  pair->required_baseline_m = options_.MinimumBaselineM(pair->altitude_m, K_(0, 0), pair->expected_depth_accuracy_m);
+  SetPairTargets(world_from_current, pair);
   // The pose prior's candidates: far enough apart for z_acc, seeing enough of the same ground.
   std::vector<std::pair<double, const Entry*>> candidates;
   double longest = 0, widest = 0;

@@ -4,33 +4,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <unordered_map>
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/clock.h"
 #include "engine/core/disjoint_sets.h"
 #include "engine/core/statistics.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch {
 namespace {
-
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-// The pixel an ideal pinhole (K) sees where the radial lens (K, k1) shows `raw`: x_d = x (1 +
-// k1 r^2) inverted by fixed-point iteration (k1 r^2 is a few per cent at most).
-cv::Point2f Undistorted(const cv::Point2f& raw, const Eigen::Matrix3d& K, double k1) {
-  const double xd = (raw.x - K(0, 2)) / K(0, 0), yd = (raw.y - K(1, 2)) / K(1, 1);
-  double x = xd, y = yd;
-  for (int i = 0; i < 10; ++i) {
-    const double scale = 1 + k1 * (x * x + y * y);
-    x = xd / scale;
-    y = yd / scale;
-  }
-  return cv::Point2f(static_cast<float>(K(0, 0) * x + K(0, 2)), static_cast<float>(K(1, 1) * y + K(1, 2)));
-}
 
 // Midpoint of the closest approach of two rays (origins a, b; directions u, v); false when they
 // are parallel or the point lies behind either.
@@ -81,13 +66,8 @@ void StereoFrontEnd::SurveyPhoto(int index, const cv::Mat& image, const Pose& wo
   Keep(std::move(entry));
 }
 
-Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOptions& options) {
-  std::vector<const Entry*> photos;
-  std::unordered_map<int, int> camera_of;  // session frame -> camera in the problem
-  for (const Entry& e : frames_) {
-    camera_of[e.index] = static_cast<int>(photos.size());
-    photos.push_back(&e);
-  }
+SurveyProblem StereoFrontEnd::MakeSurveyProblem(const std::vector<const Entry*>& photos,
+                                                const std::unordered_map<int, int>& camera_of) const {
   // Tracks: keypoints joined through the verified pairs' inliers.
   DisjointSets sets;
   std::unordered_map<long long, int> node_of;  // (camera << 32 | keypoint) -> node
@@ -119,38 +99,88 @@ Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOp
   problem.cx = K_(0, 2);
   problem.cy = K_(1, 2);
   const Eigen::Matrix3d k_inv = K_.inverse();
+  auto pixel = [&](int n) { return photos[node_key[n].first]->features.points[node_key[n].second]; };
+  auto ray = [&](int n) {
+    const cv::Point2f px = pixel(n);
+    return Eigen::Vector3d(photos[node_key[n].first]->world_from_camera.rotation * (k_inv * Eigen::Vector3d(px.x, px.y, 1)));
+  };
   for (const auto& [root, nodes] : members) {
     std::vector<int> cameras;
     for (int n : nodes) cameras.push_back(node_key[n].first);
     std::sort(cameras.begin(), cameras.end());
     // A track that meets one photo twice joined two keypoints by a mismatch: left out.
     if (nodes.size() < 2 || std::adjacent_find(cameras.begin(), cameras.end()) != cameras.end()) continue;
-    auto ray = [&](int n) {
-      const auto [camera, keypoint] = node_key[n];
-      const cv::Point2f& px = photos[camera]->features.points[keypoint];
-      return Eigen::Vector3d(photos[camera]->world_from_camera.rotation * (k_inv * Eigen::Vector3d(px.x, px.y, 1)));
-    };
-    const auto [c0, k0] = node_key[nodes[0]];
-    const auto [c1, k1] = node_key[nodes[1]];
     Eigen::Vector3d point;
-    if (!Midpoint(photos[c0]->world_from_camera.translation, ray(nodes[0]), photos[c1]->world_from_camera.translation,
-                  ray(nodes[1]), &point)) {
+    if (!Midpoint(photos[node_key[nodes[0]].first]->world_from_camera.translation, ray(nodes[0]),
+                  photos[node_key[nodes[1]].first]->world_from_camera.translation, ray(nodes[1]), &point)) {
       continue;
     }
     const int id = static_cast<int>(problem.points.size());
     problem.points.push_back(point);
-    for (int n : nodes) {
-      const auto [camera, keypoint] = node_key[n];
-      const cv::Point2f& px = photos[camera]->features.points[keypoint];
-      problem.observations.push_back({camera, id, Eigen::Vector2d(px.x, px.y)});
-    }
+    for (int n : nodes) problem.observations.push_back({node_key[n].first, id, Eigen::Vector2d(pixel(n).x, pixel(n).y)});
   }
-  SurveySummary summary;
-  summary.photos = static_cast<int>(photos.size());
-  summary.tracks = static_cast<int>(problem.points.size());
-  summary.lens_estimated = estimate_lens && !camera_.HasDistortion();  // else keypoints on undistorted photos
+  return problem;
+}
+
+namespace {
+
+// Which lens parameters a survey determines (SurveyReport's *_why), judged on the flight as the
+// pose prior has it. A nadir block at one altitude images alike when f and every depth are
+// scaled together, and when k1 and a curvature of the whole block trade (the photogrammetrists'
+// doming: made-up photos through k1 = -0.05 gave -0.042 and a ground domed by a metre,
+// PhotoSetTest), so both keep their priors unless the photos differ in altitude or look
+// obliquely; k1 then also has to stand out of its own noise.
+struct LensVerdict {
+  bool focal_determined = true, k1_significant = true;
+  std::string focal_why = "estimated from the matches", k1_why = "estimated from the matches";
+};
+
+LensVerdict JudgeLens(const SurveyProblem& problem, const SurveyResult& free, double ground_level_m,
+                      double min_altitude_spread, double min_oblique_deg) {
+  double lowest = 1e300, highest = -1e300, tilt_deg = 0;
+  for (const Pose& p : problem.prior) {
+    lowest = std::min(lowest, p.translation.z());
+    highest = std::max(highest, p.translation.z());
+    const double down = -(p.rotation * Eigen::Vector3d::UnitZ()).z();
+    tilt_deg = std::max(tilt_deg, std::acos(std::clamp(down, -1.0, 1.0)) * 180 / M_PI);
+  }
+  const double altitude = 0.5 * (lowest + highest) - ground_level_m;
+  const double spread = altitude > 0 ? (highest - lowest) / altitude : 0;
+  LensVerdict v;
+  char text[240];
+  const bool geometry = spread >= min_altitude_spread || tilt_deg >= min_oblique_deg;
+  std::snprintf(text, sizeof text, "the photos span %.1f %% of their altitude and look within %.1f deg of straight down",
+                100 * spread, tilt_deg);
+  const std::string flight = text;
+  v.focal_determined = geometry;
+  if (!v.focal_determined) v.focal_why = "EXIF's: " + flight + ", so f trades with the ground's distance";
+  v.k1_significant = geometry && std::fabs(free.k1) > 3 * free.k1_sigma;
+  if (!geometry) {
+    v.k1_why = "0: " + flight + ", so k1 trades with a doming of the whole block";
+  } else if (!v.k1_significant) {
+    std::snprintf(text, sizeof text, "0: the estimate %.4f is within 3 sigma (%.4f) of no distortion", free.k1,
+                  free.k1_sigma);
+    v.k1_why = text;
+  }
+  return v;
+}
+
+}  // namespace
+
+Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOptions& options) {
+  std::vector<const Entry*> photos;
+  std::unordered_map<int, int> camera_of;  // session frame -> camera in the problem
+  for (const Entry& e : frames_) {
+    camera_of[e.index] = static_cast<int>(photos.size());
+    photos.push_back(&e);
+  }
+  const SurveyProblem problem = MakeSurveyProblem(photos, camera_of);
+  SurveyReport report;
+  report.photos = static_cast<int>(photos.size());
+  report.tracks = static_cast<int>(problem.points.size());
+  report.lens_estimated = estimate_lens && !camera_.HasDistortion();  // else keypoints on undistorted photos
   const double to_session = static_cast<double>(full_width_) / camera_.width;
-  summary.exif_focal_px = problem.focal_px * to_session;
+  report.exif_focal_px = problem.focal_px * to_session;
   auto fail = [this](const Status& status) {
     frames_.clear();
     survey_pairs_.clear();
@@ -158,90 +188,60 @@ Status StereoFrontEnd::AdjustSurvey(bool estimate_lens, const SurveyAdjustmentOp
     return status;
   };
   SurveyAdjustmentOptions o = options;
-  if (!summary.lens_estimated) {
+  if (!report.lens_estimated) {
     o.focal_prior_fraction = 1e-9;
     o.k1_prior_sigma = 1e-12;
   }
   StatusOr<SurveyResult> result = perch::AdjustSurvey(problem, o);
   if (!result.ok()) return fail(result.status());
-  summary.free_focal_px = result->focal_px * to_session;
-  summary.free_focal_sigma_px = result->focal_sigma_px * to_session;
-  summary.free_k1 = result->k1;
-  summary.free_k1_sigma = result->k1_sigma;
-  if (summary.lens_estimated) {
-    // Which of the two the survey determines. The focal length only when the photos differ in
-    // altitude or look obliquely: a nadir block at one altitude images alike when f and every
-    // depth are scaled together, and a free f then drifts with the model's small errors (the
-    // photogrammetrists' doming). k1 when it stands out of its own noise.
-    double lowest = 1e300, highest = -1e300, tilt_deg = 0;
-    for (const Pose& p : result->poses) {
-      lowest = std::min(lowest, p.translation.z());
-      highest = std::max(highest, p.translation.z());
-      const double down = -(p.rotation * Eigen::Vector3d::UnitZ()).z();
-      tilt_deg = std::max(tilt_deg, std::acos(std::clamp(down, -1.0, 1.0)) * 180 / M_PI);
-    }
-    const double altitude = 0.5 * (lowest + highest) - mission_.ground_level_m;
-    const double spread = altitude > 0 ? (highest - lowest) / altitude : 0;
-    char text[200];
-    const bool focal_determined = spread >= kFocalAltitudeSpread || tilt_deg >= kFocalObliqueDeg;
-    if (!focal_determined) {
-      std::snprintf(text, sizeof text,
-                    "EXIF's: the photos span %.1f %% of their altitude and look within %.1f deg of straight down, so "
-                    "f trades with the ground's distance",
-                    100 * spread, tilt_deg);
-      summary.focal_why = text;
-      o.focal_prior_fraction = 1e-9;
-    } else {
-      summary.focal_why = "estimated from the matches";
-    }
-    const bool k1_significant = std::fabs(result->k1) > 3 * result->k1_sigma;
-    if (!k1_significant) {
-      std::snprintf(text, sizeof text, "0: the estimate %.4f is within 3 sigma (%.4f) of no distortion", result->k1,
-                    result->k1_sigma);
-      summary.k1_why = text;
-      o.k1_prior_sigma = 1e-12;
-    } else {
-      summary.k1_why = "estimated from the matches";
-    }
-    if (!focal_determined || !k1_significant) {
+  report.free_focal_px = result->focal_px * to_session;
+  report.free_focal_sigma_px = result->focal_sigma_px * to_session;
+  report.free_k1 = result->k1;
+  report.free_k1_sigma = result->k1_sigma;
+  if (report.lens_estimated) {
+    const LensVerdict verdict = JudgeLens(problem, *result, mission_.ground_level_m, kFocalAltitudeSpread, kFocalObliqueDeg);
+    report.focal_why = verdict.focal_why;
+    report.k1_why = verdict.k1_why;
+    if (!verdict.focal_determined) o.focal_prior_fraction = 1e-9;
+    if (!verdict.k1_significant) o.k1_prior_sigma = 1e-12;
+    if (!verdict.focal_determined || !verdict.k1_significant) {
       result = perch::AdjustSurvey(problem, o);  // again, with what is not determined held at its prior
       if (!result.ok()) return fail(result.status());
-      if (!focal_determined) result->focal_px = problem.focal_px;  // what the solve held to 1e-9
-      if (!k1_significant) result->k1 = 0;
+      if (!verdict.focal_determined) result->focal_px = problem.focal_px;  // what the solve held to 1e-9
+      if (!verdict.k1_significant) result->k1 = 0;
     }
   } else {
-    summary.focal_why = summary.k1_why = "the session's calibration";
+    report.focal_why = report.k1_why = "the session's calibration";
   }
-  summary.focal_px = result->focal_px * to_session;
-  summary.k1 = result->k1;
+  report.focal_px = result->focal_px * to_session;
+  report.k1 = result->k1;
+  report.rms_px = result->rms_px;
+  report.observations_used = result->observations_used;
+  report.observations_dropped = result->observations_dropped;
   // The adjusted poses, and the lens.
   std::vector<double> moved;
   for (Entry& e : frames_) {
     e.world_from_camera = result->poses[camera_of.at(e.index)];
     moved.push_back((e.world_from_camera.translation - e.prior.translation).norm());
   }
-  summary.moved_max_m = *std::max_element(moved.begin(), moved.end());
-  summary.moved_median_m = Median(std::move(moved));
-  if (summary.lens_estimated) {
+  report.moved_max_m = *std::max_element(moved.begin(), moved.end());
+  report.moved_median_m = Median(std::move(moved));
+  if (report.lens_estimated) {
     camera_.fx = result->focal_px;
     camera_.fy = result->focal_px * problem.aspect;
     camera_.distortion = {result->k1, 0, 0, 0, 0};
     K_ = camera_.K();
-  }
-  if (camera_.HasDistortion()) {  // the photos are undistorted again with the lens found
-    std::vector<float> mx, my;
-    camera_.UndistortMaps(&mx, &my);
-    map_x_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, mx.data()).clone();
-    map_y_ = cv::Mat(camera_.height, camera_.width, CV_32FC1, my.data()).clone();
-    for (Entry& e : frames_) cv::remap(e.working, e.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+    if (result->k1 != 0) {  // the photos are undistorted again with the lens found
+      MakeUndistortMaps();
+      for (Entry& e : frames_) cv::remap(e.working, e.undistorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+    }
   }
   // A photo that paired with no earlier one (the first) is densified with the later photo it
   // verified best against, itself the reference.
   for (const SurveyPair& p : survey_pairs_) {
     if (!survey_reference_.count(p.reference)) survey_reference_[p.reference] = p.current;
   }
-  summary.result = std::move(*result);
-  survey_ = std::move(summary);
+  survey_ = SurveySummary{std::move(report), std::move(*result)};
   adjusted_ = true;
   return Status::Ok();
 }
@@ -284,9 +284,7 @@ StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
     return pair;
   }
   auto start = std::chrono::steady_clock::now();
-  PhotoCandidates(*current, &pair);  // the altitude, z_acc and b_min, as a pair one by one reports them
-  pair.reject_reason.clear();
-  pair.reject_stage.clear();
+  SetPairTargets(current->world_from_camera, &pair);
   pair.reference = reference->index;
   // The motion from the adjusted poses: X_cur = R_cw R_wr X_ref + R_cw (c_ref - c_cur).
   const Pose& wr = reference->world_from_camera;
@@ -295,16 +293,23 @@ StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
   pair.motion.translation = wc.rotation.conjugate() * (wr.translation - wc.translation);
   pair.baseline_m = pair.motion.translation.norm();
   pair.estimator_baseline_m = (current->prior.translation - reference->prior.translation).norm();
-  // The pair's inlier keypoints, through the adjusted lens.
-  const double k1 = camera_.distortion[0];
+  // The pair's inlier keypoints, through the lens the adjustment found (camera_ now holds it). A
+  // calibrated lens's keypoints were found on photos already undistorted: nothing to undo.
+  const bool through_lens = survey_->report.lens_estimated && survey_->report.k1 != 0;
+  auto ideal = [&](const cv::Point2f& seen) {
+    if (!through_lens) return seen;
+    const Eigen::Vector3d ray = camera_.Unproject(Eigen::Vector2d(seen.x, seen.y));
+    const Eigen::Vector3d p = K_ * (ray / ray.z());
+    return cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  };
   for (const SurveyPair& p : survey_pairs_) {
     const bool forward = p.reference == reference->index && p.current == index;
     if (!forward && !(p.reference == index && p.current == reference->index)) continue;
     pair.reference_features = forward ? p.reference_features : p.current_features;
     pair.current_features = forward ? p.current_features : p.reference_features;
     for (std::size_t i = 0; i < pair.reference_features.size(); ++i) {
-      pair.reference_points.push_back(Undistorted(reference->features.points[pair.reference_features[i]], K_, k1));
-      pair.current_points.push_back(Undistorted(current->features.points[pair.current_features[i]], K_, k1));
+      pair.reference_points.push_back(ideal(reference->features.points[pair.reference_features[i]]));
+      pair.current_points.push_back(ideal(current->features.points[pair.current_features[i]]));
     }
     break;
   }

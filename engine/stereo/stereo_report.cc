@@ -37,28 +37,6 @@ void StereoTally::Summarise(StereoReport* report) const {
   report->fused_share = valid_px_ ? static_cast<double>(fused_px_) / valid_px_ : pairs_ ? 0.0 : std::nan("");
 }
 
-SurveyReport SurveyReportOf(const StereoFrontEnd::SurveySummary& survey) {
-  SurveyReport r;
-  r.photos = survey.photos;
-  r.tracks = survey.tracks;
-  r.observations_used = survey.result.observations_used;
-  r.observations_dropped = survey.result.observations_dropped;
-  r.rms_px = survey.result.rms_px;
-  r.lens_estimated = survey.lens_estimated;
-  r.free_focal_px = survey.free_focal_px;
-  r.free_focal_sigma_px = survey.free_focal_sigma_px;
-  r.free_k1 = survey.free_k1;
-  r.free_k1_sigma = survey.free_k1_sigma;
-  r.exif_focal_px = survey.exif_focal_px;
-  r.focal_px = survey.focal_px;
-  r.k1 = survey.k1;
-  r.focal_why = survey.focal_why;
-  r.k1_why = survey.k1_why;
-  r.moved_median_m = survey.moved_median_m;
-  r.moved_max_m = survey.moved_max_m;
-  return r;
-}
-
 ReportJson StereoReportJson(const StereoReport& s) {
   ReportJson stereo{{"front_end", {{"name", s.front_end}, {"reason", s.front_end_reason}}},
                     {"frames", s.frames},

@@ -19,18 +19,6 @@
 
 namespace perch {
 
-// A photo set's bundle adjustment (StereoFrontEnd::AdjustSurvey), for the report.
-struct SurveyReport {
-  int photos = 0, tracks = 0, observations_used = 0, observations_dropped = 0;
-  double rms_px = 0;  // at the working width
-  bool lens_estimated = false;  // false: a calibrated lens, kept
-  // With both free (the session camera's pixels), and what was used and why.
-  double free_focal_px = 0, free_focal_sigma_px = 0, free_k1 = 0, free_k1_sigma = 0;
-  double exif_focal_px = 0, focal_px = 0, k1 = 0;
-  std::string focal_why, k1_why;
-  double moved_median_m = 0, moved_max_m = 0;  // the camera centres, from the prior's
-};
-
 // Medians and counts of a run; NaN where there is nothing to measure (no ground truth, no pair).
 struct StereoReport {
   std::string front_end;         // which ran: "video" or "photo_set" (FrontEndName)
@@ -77,6 +65,5 @@ class StereoTally {
 };
 
 nlohmann::ordered_json StereoReportJson(const StereoReport& report);
-SurveyReport SurveyReportOf(const StereoFrontEnd::SurveySummary& survey);
 
 }  // namespace perch

@@ -67,6 +67,24 @@ class SurveyGround {
     cv::warpPerspective(texture_, photo, h, cv::Size(kSurveyWidth, kSurveyHeight), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
     return photo;
   }
+  // The same photo through a radial lens k1 (OpenCV's model, the same K): each pixel takes the
+  // ideal photo's at the pinhole pixel its ray has.
+  cv::Mat DistortedPhoto(const Pose& pose, double k1) const {
+    const cv::Mat ideal = Photo(pose);
+    CameraModel lens = camera_;
+    lens.distortion = {k1, 0, 0, 0, 0};
+    cv::Mat map_x(kSurveyHeight, kSurveyWidth, CV_32FC1), map_y(kSurveyHeight, kSurveyWidth, CV_32FC1);
+    for (int v = 0; v < kSurveyHeight; ++v) {
+      for (int u = 0; u < kSurveyWidth; ++u) {
+        const Eigen::Vector2d pinhole = lens.ProjectIdeal(lens.Unproject(Eigen::Vector2d(u, v)));
+        map_x.at<float>(v, u) = static_cast<float>(pinhole.x());
+        map_y.at<float>(v, u) = static_cast<float>(pinhole.y());
+      }
+    }
+    cv::Mat photo;
+    cv::remap(ideal, photo, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+    return photo;
+  }
 
  private:
   CameraModel camera_;

@@ -142,10 +142,10 @@ TEST_F(PhotoSetTest, ASurveyIsAdjustedThenDensified) {
   const Status s = front.AdjustSurvey(true, options.photo_set.adjustment);
   ASSERT_TRUE(s.ok()) << s.message();
   ASSERT_TRUE(front.survey().has_value());
-  const auto& survey = *front.survey();
+  const SurveyReport& survey = front.survey()->report;
   EXPECT_EQ(survey.photos, 8);
   EXPECT_GT(survey.tracks, 1000);
-  EXPECT_LT(survey.result.rms_px, 0.5);
+  EXPECT_LT(survey.rms_px, 0.5);
   EXPECT_EQ(survey.focal_px, kFocalPx);
   EXPECT_NE(survey.focal_why.find("trades with the ground's distance"), std::string::npos) << survey.focal_why;
   EXPECT_EQ(survey.k1, 0.0);
@@ -170,6 +170,30 @@ TEST_F(PhotoSetTest, ASurveyIsAdjustedThenDensified) {
   const auto [low, high] = std::minmax_element(grounds.begin(), grounds.end());
   EXPECT_LT(*high - *low, 0.3);
   EXPECT_LT(std::fabs(Median(grounds)), 0.05 * kAltitudeM);
+}
+
+// Photos through a lens with radial distortion (k1 = -0.05, 25 px at the corners), taken at one
+// altitude looking straight down: the adjustment's free k1 comes out near it, but such a survey
+// cannot tell k1 from a doming of the whole block (used, -0.042 domed the ground by a metre), so
+// the lens is kept and the report says why.
+TEST_F(PhotoSetTest, ANadirSurveyKeepsItsLensAndSaysWhy) {
+  constexpr double kK1 = -0.05;
+  StereoOptions options;
+  MissionOptions mission;
+  StereoFrontEnd front(camera_, options, mission, FrontEndKind::kPhotoSet);
+  std::vector<Pose> truth;
+  for (int i = 0; i < 4; ++i) truth.push_back(NadirPose(13.0 * i, 0, 0));
+  for (int i = 3; i >= 0; --i) truth.push_back(NadirPose(13.0 * i, 25, 0));
+  for (int k = 0; k < static_cast<int>(truth.size()); ++k) front.SurveyPhoto(k, ground_.DistortedPhoto(truth[k], kK1), truth[k]);
+  ASSERT_TRUE(front.AdjustSurvey(true, options.photo_set.adjustment).ok());
+  const SurveyReport& survey = front.survey()->report;
+  EXPECT_LT(std::fabs(survey.free_k1 - kK1), 3 * survey.free_k1_sigma) << "the free estimate within its sigma";
+  EXPECT_GT(std::fabs(survey.free_k1), 3 * survey.free_k1_sigma) << "and clearly not 0";
+  EXPECT_EQ(survey.k1, 0.0);
+  EXPECT_NE(survey.k1_why.find("doming"), std::string::npos) << survey.k1_why;
+  EXPECT_NE(survey.k1_why.find("span 0.0 % of their altitude and look within 0.0 deg"), std::string::npos)
+      << "judged on the flight as flown: " << survey.k1_why;
+  EXPECT_EQ(survey.focal_px, kFocalPx);
 }
 
 }  // namespace
