@@ -157,16 +157,28 @@ void StereoFrontEnd::Keep(Entry entry) {
 }
 
 StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& world_from_camera) {
-  return Step(index, image, world_from_camera, /*dense=*/true);
+  PendingPair pending = Track(index, image, world_from_camera);
+  Densify(&pending);
+  return std::move(pending.pair);
 }
 
 void StereoFrontEnd::Remember(int index, const cv::Mat& image, const Pose& world_from_camera) {
-  Step(index, image, world_from_camera, /*dense=*/false);
+  PendingPair pending = Track(index, image, world_from_camera);
+  pending.densify = false;
+  Densify(&pending);
 }
 
-StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense) {
-  if (surveyed(index)) return SurveyedPair(index, dense);
-  StereoPair pair;
+void StereoFrontEnd::Defer(const Entry& reference, const Entry& current, PendingPair* pending) {
+  pending->densify = true;
+  pending->reference_image = reference.undistorted;
+  pending->current_image = current.undistorted;
+  pending->pair.world_from_reference = reference.world_from_camera;
+}
+
+StereoFrontEnd::PendingPair StereoFrontEnd::Track(int index, const cv::Mat& image, const Pose& world_from_camera) {
+  if (surveyed(index)) return SurveyedPair(index);
+  PendingPair pending;
+  StereoPair& pair = pending.pair;
   pair.current = index;
   Entry entry = Prepare(index, image, world_from_camera, &pair.timings);
   auto start = std::chrono::steady_clock::now();
@@ -179,8 +191,7 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
       // stays the prior's.
       entry.world_from_camera.rotation = (reference->world_from_camera.rotation * pair.motion.rotation.conjugate()).normalized();
       UpdateScale(entry.world_from_camera, &pair);
-      if (dense) Densify(*reference, entry, &pair);
-      else pair.world_from_reference = reference->world_from_camera;
+      Defer(*reference, entry, &pending);
       UpdateRelief(pair);
     }
   } else if (SelectReference(entry, &pair, &reference)) {
@@ -190,22 +201,25 @@ StereoPair StereoFrontEnd::Step(int index, const cv::Mat& image, const Pose& wor
     pair.timings.motion_ms = MillisecondsSince(start);
     if (AcceptMotion(motion, reference->world_from_camera, world_from_camera, &pair)) {
       UpdateScale(world_from_camera, &pair);
-      if (dense) {
-        Densify(*reference, entry, &pair);
-      } else {
-        pair.world_from_reference = reference->world_from_camera;  // what Rectify would set
-      }
-      // Without the dense part too: the relief and the scale filter learn from the tracks as
-      // in a whole run, and later frames select their references with them.
+      Defer(*reference, entry, &pending);
+      // Also when the dense part is not wanted (Remember): the relief and the scale filter
+      // learn from the tracks as in a whole run, and later frames select their references with
+      // them.
       UpdateRelief(pair);
     }
   } else {
     pair.timings.select_ms = MillisecondsSince(start);
   }
-  // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.
-  if (!pair.valid) fusion_.Clear();
   Keep(std::move(entry));
-  return pair;
+  return pending;
+}
+
+void StereoFrontEnd::Densify(PendingPair* pending) {
+  if (pending->densify) DensifyPair(pending->reference_image, pending->current_image, &pending->pair);
+  // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.
+  if (!pending->pair.valid) fusion_.Clear();
+  pending->reference_image.release();
+  pending->current_image.release();
 }
 
 bool StereoFrontEnd::AcceptMotion(const StatusOr<RelativeMotion>& motion, const Pose& world_from_reference,
@@ -229,9 +243,9 @@ bool StereoFrontEnd::AcceptMotion(const StatusOr<RelativeMotion>& motion, const 
   return true;
 }
 
-void StereoFrontEnd::Densify(const Entry& reference, const Entry& current, StereoPair* pair) {
+void StereoFrontEnd::DensifyPair(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair) {
   auto start = std::chrono::steady_clock::now();
-  Rectify(reference, current, pair);
+  Rectify(reference_image, current_image, pair);
   pair->timings.rectify_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
@@ -302,7 +316,7 @@ bool StereoFrontEnd::SelectReference(const Entry& current, StereoPair* pair, con
 
 // Rectification (Fusiello, Trucco and Verri 2000): both views are turned to one orientation whose
 // x axis is the baseline, so epipolar lines are image rows and the reference is the left view.
-void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const {
+void StereoFrontEnd::Rectify(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair) const {
   const Eigen::Matrix3d R = pair->motion.rotation.toRotationMatrix();  // current_from_reference
   const Eigen::Vector3d centre_current = -R.transpose() * pair->motion.translation;  // in the reference frame
   const Eigen::Vector3d x = centre_current.normalized();
@@ -329,11 +343,10 @@ void StereoFrontEnd::Rectify(const Entry& reference, const Entry& current, Stere
   cv::Mat h_ref, h_cur;
   cv::eigen2cv(H_ref, h_ref);
   cv::eigen2cv(H_cur, h_cur);
-  cv::warpPerspective(reference.undistorted, pair->left, h_ref, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  cv::warpPerspective(current.undistorted, pair->right, h_cur, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpPerspective(reference_image, pair->left, h_ref, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpPerspective(current_image, pair->right, h_cur, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   pair->K_rect = K_rect;
   pair->rect_from_reference = rect_from_reference;
-  pair->world_from_reference = reference.world_from_camera;
   // How well the rows line up: the median vertical offset of the inlier tracks after
   // rectification. SAD over a 5 x 5 window degrades visibly from a few tenths of a pixel.
   std::vector<double> offsets;

@@ -142,6 +142,19 @@ class StereoFrontEnd {
                  FrontEndKind kind = FrontEndKind::kVideo);
   // `image`: the raw 8-bit grey frame; `world_from_camera`: the estimator's pose.
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
+
+  // Process in two parts, for a pipeline that tracks frame k+1 while frame k is matched: Track
+  // does everything but the dense part (the frame list, the reference, the motion, the scale,
+  // the relief) and Densify the dense part (rectify, match, fuse, triangulate). Track(k+1) may run
+  // on one thread while Densify(k) runs on another: they share no state. Densify takes the
+  // frames in their order (the fusion of earlier pairs), one at a time.
+  struct PendingPair {
+    StereoPair pair;        // the frame's pair once Densify has run
+    bool densify = false;   // the motion was accepted: Densify makes the pair valid
+    cv::Mat reference_image, current_image;  // undistorted; shared, never written again
+  };
+  PendingPair Track(int index, const cv::Mat& image, const Pose& world_from_camera);
+  void Densify(PendingPair* pending);
   // Process without the dense part: undistorts and tracks the frame, selects its reference and
   // estimates the relative motion (so the scale filter and the relief learn as in a whole run),
   // keeps it in the frame list, but rectifies, matches and triangulates nothing. For starting a
@@ -190,12 +203,13 @@ class StereoFrontEnd {
     int reference = -1, current = -1;
     std::vector<int> reference_features, current_features;
   };
-  StereoPair Step(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense);
   // Sets pair->motion, or says why the motion is refused (failed, or against the pose prior).
   bool AcceptMotion(const StatusOr<RelativeMotion>& motion, const Pose& world_from_reference,
                     const Pose& world_from_current, StereoPair* pair) const;
+  // Hands a pair whose motion is known to Densify: its views and the reference's pose.
+  static void Defer(const Entry& reference, const Entry& current, PendingPair* pending);
   // Rectifies, matches and triangulates a pair whose motion is known; it is then valid.
-  void Densify(const Entry& reference, const Entry& current, StereoPair* pair);
+  void DensifyPair(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair);
   Entry Prepare(int index, const cv::Mat& image, const Pose& world_from_camera, StereoTimings* timings);
   void Keep(Entry entry);  // at the end of the frame list, dropping what falls off its start
   bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
@@ -208,7 +222,7 @@ class StereoFrontEnd {
   // Matches `current` with `earlier` and verifies the motion: pair holds them when true.
   bool VerifyPhotoPair(const Entry& earlier, const Entry& current, StereoPair* pair) const;
   // A surveyed photo's pair with the adjusted poses (stereo_frontend_survey.cc).
-  StereoPair SurveyedPair(int index, bool dense);
+  PendingPair SurveyedPair(int index);
   // The tracks through the verified pairs' inliers, each photo a camera (`photos`, in the
   // frame list's order), initial points triangulated with the photos' attitudes.
   SurveyProblem MakeSurveyProblem(const std::vector<const Entry*>& photos,
@@ -223,7 +237,8 @@ class StereoFrontEnd {
   void PreparePhoto(const cv::Mat& image, Entry* entry, StereoTimings* timings) const;
   // Where a photo pair's search starts and ends: the ground's and the matches' disparities.
   void PhotoSearchRange(StereoPair* pair) const;
-  void Rectify(const Entry& reference, const Entry& current, StereoPair* pair) const;
+  // `pair->world_from_reference` set: the views warped, K_rect and rect_from_reference set.
+  void Rectify(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair) const;
   void Triangulate(StereoPair* pair) const;
   void UpdateRelief(const StereoPair& pair);
   void UpdateScale(const Pose& world_from_current, StereoPair* pair);

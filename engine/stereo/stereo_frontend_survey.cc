@@ -273,15 +273,16 @@ bool StereoFrontEnd::SurveyIntensity(const Eigen::Vector3d& p, float* grey) cons
   return true;
 }
 
-StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
-  StereoPair pair;
+StereoFrontEnd::PendingPair StereoFrontEnd::SurveyedPair(int index) {
+  PendingPair pending;
+  StereoPair& pair = pending.pair;
   pair.current = index;
   const Entry* current = FindEntry(index);
   const Entry* reference = FindEntry(survey_reference_.at(index));
   if (!current || !reference) {
     pair.reject_reason = "the survey's photo left the frame list";
     pair.reject_stage = "baseline";
-    return pair;
+    return pending;
   }
   auto start = std::chrono::steady_clock::now();
   SetPairTargets(current->world_from_camera, &pair);
@@ -325,10 +326,9 @@ StereoPair StereoFrontEnd::SurveyedPair(int index, bool dense) {
     if (std::isfinite(X.z())) pair.track_depths_m.push_back(X.z());
   }
   pair.timings.motion_ms = MillisecondsSince(start);
-  if (dense) Densify(*reference, *current, &pair);
-  else pair.world_from_reference = wr;
+  Defer(*reference, *current, &pending);
   UpdateRelief(pair);
-  return pair;
+  return pending;
 }
 
 }  // namespace perch
