@@ -7,39 +7,13 @@
 #include <optional>
 #include <utility>
 
-#include <opencv2/core/utility.hpp>
-
 #include "engine/core/clock.h"
-#include "engine/core/log.h"
-#include "engine/field/field_builder.h"
 #include "engine/field/field_sampling.h"
-#include "engine/landing/landing_evaluation.h"
-#include "engine/landing/landing_map.h"
 #include "engine/pipeline/orthophoto.h"
-#include "engine/pipeline/stereo_evaluation.h"
-#include "engine/session/ground_truth_images.h"
-#include "engine/session/image_io.h"
-#include "engine/stereo/display_cloud.h"
-#include "engine/stereo/stereo_frontend.h"
-#include "engine/stereo/stereo_report.h"
+#include "engine/pipeline/pipeline_run.h"
 
 namespace perch {
 namespace {
-
-// OpenCV's worker pool is process-wide (the matcher's bands, the warps): sized for the run from
-// run.threads (0: every core) and restored when the run ends.
-class ScopedThreadCount {
- public:
-  explicit ScopedThreadCount(int threads) : previous_(cv::getNumThreads()) {
-    cv::setNumThreads(threads > 0 ? threads : cv::getNumberOfCPUs());
-  }
-  ~ScopedThreadCount() { cv::setNumThreads(previous_); }
-  ScopedThreadCount(const ScopedThreadCount&) = delete;
-  ScopedThreadCount& operator=(const ScopedThreadCount&) = delete;
-
- private:
-  int previous_;
-};
 
 // Session frame `index`'s image, grey.
 Status DecodeFrame(const Session& session, int index, cv::Mat* grey) {
@@ -50,79 +24,23 @@ Status DecodeFrame(const Session& session, int index, cv::Mat* grey) {
 enum Stage { kDecode, kStereo, kLanding, kField, kScene, kStageCount };
 const char* const kStageNames[kStageCount] = {"decode", "stereo", "landing", "field", "scene"};
 
+// What the evaluation reads of a landing map (LandingEvaluator::Add): its labels and reasons,
+// copied, and its scalars.
+LandingMap LabelsOf(const LandingMap& map) {
+  LandingMap labels;
+  labels.labels = map.labels.clone();
+  labels.reasons = map.reasons.clone();
+  labels.depth_accuracy_m = map.depth_accuracy_m;
+  labels.has_best = map.has_best;
+  labels.best_px = map.best_px;
+  labels.best_confidence = map.best_confidence;
+  labels.best_world_m = map.best_world_m;
+  labels.best_height_m = map.best_height_m;
+  labels.safe_pixels = map.safe_pixels;
+  return labels;
+}
+
 }  // namespace
-
-// Everything one run holds between Begin and Finish.
-struct Pipeline::Run {
-  Run(std::shared_ptr<const Session> s, const PipelineOptions& o, PipelineObserver* obs, const CancelToken& c)
-      : session(std::move(s)),
-        observer(obs),
-        cancel(c),
-        threads(o.run.threads),
-        front_end(ChooseFrontEnd(o.stereo.front_end, o.stereo.photo_set, *session, o.mission.ground_level_m)),
-        front(session->camera, o.stereo, o.mission, front_end.kind),
-        truth(*session),
-        stereo_evaluator(*session, &truth),
-        real_checks(*session),
-        mapper(o.landing, o.vehicle, o.mission),
-        field_builder(o.field, o.mission.ground_level_m + o.mission.ground_cutoff_m),
-        explore(FieldOptions{}, o.planning.sigma_explore_m),
-        scene(std::make_shared<SceneModel>(o.scene)),
-        cloud(std::make_shared<PointCloudAccumulator>(o.stereo.cloud_voxel_m)) {
-    // The truth judges the run's vehicle: made for another radius, its stored masks are made
-    // again from the scene for this one.
-    const Status truth_status = FieldEvaluator::Create(*session, o.vehicle.radius_m, &field_truth);
-    if (!truth_status.ok()) {
-      PERCH_LOG(kWarning, "pipeline") << "no evaluation against the scene: " << truth_status.message();
-    } else if (field_truth && field_truth->differs_from_stored_masks()) {
-      const FieldEvaluator* judge = field_truth.get();
-      truth.SetSafeTest([judge](const Eigen::Vector3d& p) { return judge->IsSafe(p); });
-    }
-    TargetVisibility visibility = TargetVisibility::kWholeTarget;
-    if (field_truth && field_truth->has_target()) {
-      const FieldEvaluator* judge = field_truth.get();
-      truth.SetTargetTest([judge](const Eigen::Vector3d& p) { return judge->OnTarget(p); });
-      visibility = judge->target_visibility();
-    }
-    // The truth's own cut-off separates rooftop from ground when judging the maps.
-    if (session->ground_truth) {
-      landing_evaluator.emplace(*session, &truth, session->ground_truth->ground_cutoff_m, visibility);
-    }
-    if (observer && observer->wants_scene()) display.emplace();
-  }
-
-  std::shared_ptr<const Session> session;
-  PipelineObserver* observer;
-  CancelToken cancel;
-  ScopedThreadCount threads;
-  FrontEndChoice front_end;
-  StereoFrontEnd front;
-  GroundTruthImages truth;
-  std::unique_ptr<FieldEvaluator> field_truth;  // the scene's safe map for the run's vehicle; null without
-  StereoEvaluator stereo_evaluator;
-  RealChecker real_checks;
-  std::optional<LandingEvaluator> landing_evaluator;
-  LandingMapper mapper;
-  LandingMap map;  // one per run: its buffers are reused frame after frame
-  FieldBuilder field_builder;
-  // J3's accumulator (Eq. 5): the same observations at sigma_explore, from the first frame on.
-  ConfidenceField explore;
-  std::shared_ptr<SceneModel> scene;
-  std::shared_ptr<PointCloudAccumulator> cloud;
-  std::optional<DisplayCloud> display;
-  StereoTally stereo;
-  RunReport report;
-  std::vector<FieldObservation> observations;  // one frame's, reused
-  int first = 0, last = -1, mapped = 0;
-  // The snapshots handed out since the last processed frame (made again after the next one).
-  int version = 0;
-  mutable std::shared_ptr<const ConfidenceField> field_copy, explore_copy;
-  mutable std::shared_ptr<const SceneModel> scene_copy;
-  mutable std::shared_ptr<const HeightGrid> heights_copy;
-  mutable int heights_copy_version = -1;
-  mutable std::shared_ptr<const PointCloudAccumulator> cloud_copy;
-  mutable int field_copy_version = -1, explore_copy_version = -1, scene_copy_version = -1, cloud_copy_version = -1;
-};
 
 Pipeline::Pipeline(PipelineOptions options) : options_(std::move(options)) {}
 Pipeline::~Pipeline() = default;
@@ -148,11 +66,15 @@ Status Pipeline::Begin(std::shared_ptr<const Session> session, PipelineObserver*
   run.report.session = run.session->folder;
   run.report.session_name = run.session->name;
   run.report.first_frame = first;
+  if (options_.run.threads != 1) {
+    run.evaluation_worker = std::make_unique<SerialWorker>();
+    run.worker = std::make_unique<SerialWorker>();
+  }
   if (run.front.kind() == FrontEndKind::kPhotoSet && options_.stereo.photo_set.adjust) return Survey();
   // Before the first frame: the frame list only.
   for (int i = std::max(0, first - options_.stereo.frame_list_length); i < first; ++i) {
     if (cancel.cancelled()) {
-      run_.reset();
+      EndRun();
       return Cancelled("replay cancelled at frame " + std::to_string(i));
     }
     cv::Mat image;
@@ -176,7 +98,7 @@ Status Pipeline::Survey() {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i) {
     if (run.cancel.cancelled()) {
-      run_.reset();
+      EndRun();
       return Cancelled("survey cancelled at photo " + std::to_string(i));
     }
     cv::Mat image;
@@ -199,8 +121,7 @@ Status Pipeline::Survey() {
   return Status::Ok();
 }
 
-void Pipeline::Progress(int index, int stage, bool frame_done) const {
-  const Run& run = *run_;
+void Pipeline::Progress(const Run& run, int index, int stage, bool frame_done) const {
   if (!run.observer) return;
   const int frames = static_cast<int>(run.session->frames.size()) - run.first;
   const double within = frame_done ? 1.0 : static_cast<double>(stage) / kStageCount;
@@ -217,29 +138,20 @@ Status Pipeline::ProcessFrame(int index) {
   }
   if (run.cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(index));
   const Frame& frame = run.session->frames[index];
-  Progress(index, kDecode);
-  const auto start = std::chrono::steady_clock::now();
+  auto work = std::make_shared<FrameWork>(index, frame.timestamp_s);
   cv::Mat image;
   // A surveyed photo is kept by the front end: nothing to decode again.
-  if (run.front.surveyed(index)) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
-  const Status decoded = DecodeFrame(*run.session, index, &image);
-  run.report.timings_ms["decode"].push_back(MillisecondsSince(start));
-  if (decoded.ok()) return Step(index, frame.timestamp_s, image, frame.world_from_camera);
-  // A damaged image mid-flight costs that frame, not the run.
-  PERCH_LOG(kWarning, "pipeline") << "frame " << index << " skipped: " << decoded.message();
-  ++run.report.frames_skipped;
-  if (run.report.skipped.size() < RunReport::kMaxSkippedListed) run.report.skipped.push_back({index, decoded.message()});
-  run.last = index;
-  ++run.version;
-  if (run.observer) {
-    FrameResult result;
-    result.index = index;
-    result.timestamp_s = frame.timestamp_s;
-    result.skipped = decoded.message();
-    run.observer->OnFrame(result);
+  if (!run.front.surveyed(index)) {
+    const Status decoded = DecodeFrame(*run.session, index, &image);
+    work->decode_ms = MillisecondsSince(work->started);
+    if (!decoded.ok()) {
+      // A damaged image mid-flight costs that frame, not the run.
+      work->skipped = decoded.message();
+      Dispatch(std::move(work));
+      return Status::Ok();
+    }
   }
-  Progress(index, kDecode, true);
-  return Status::Ok();
+  return Step(std::move(work), image, frame.world_from_camera);
 }
 
 Status Pipeline::ProcessImage(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera) {
@@ -247,184 +159,210 @@ Status Pipeline::ProcessImage(int index, double timestamp_s, const cv::Mat& grey
   if (index <= run_->last) return InvalidArgument("ProcessImage: frame " + std::to_string(index) + " out of order");
   if (run_->cancel.cancelled()) return Cancelled("replay cancelled at frame " + std::to_string(index));
   if (grey.empty() || grey.type() != CV_8UC1) return InvalidArgument("ProcessImage: expected an 8-bit grey image");
-  return Step(index, timestamp_s, grey, world_from_camera);
+  return Step(std::make_shared<FrameWork>(index, timestamp_s), grey, world_from_camera);
 }
 
-Status Pipeline::Step(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera) {
+// The frame's first stage, on the caller's thread: the front end's sparse part.
+Status Pipeline::Step(std::shared_ptr<FrameWork> work, const cv::Mat& grey, const Pose& world_from_camera) {
   Run& run = *run_;
-  RunReport& report = run.report;
-  auto& timings = report.timings_ms;
-  Progress(index, kStereo);
-  const StereoPair pair = run.front.Process(index, grey, world_from_camera);
-  run.stereo.Add(pair);
-  timings["stereo_front_end"].push_back(pair.timings.total_ms());
-  if (pair.valid) {
-    Progress(index, kLanding);
-    auto start = std::chrono::steady_clock::now();
-    run.mapper.Compute(pair, &run.map);
-    timings["landing_map"].push_back(MillisecondsSince(start));
-    AddLandingMap(index, run.map, &report.landing);
-    if (run.landing_evaluator) run.landing_evaluator->Add(pair, run.map);
-    Progress(index, kField);
-    run.observations.clear();
-    SampleLandingMap(run.map, index, options_.field.sample_stride_px, &run.observations);
-    Absorb(index, pair.points_world);
-    run.cloud->Add(pair.points_world, pair.depth_sigma_m);
-    if (run.display) run.display->Add(pair);
-    run.stereo_evaluator.Add(pair);
-    run.real_checks.Add(pair);
-    timings["track"].push_back(pair.timings.track_ms);
-    timings["motion"].push_back(pair.timings.motion_ms);
-    timings["rectify"].push_back(pair.timings.rectify_ms);
-    timings["match"].push_back(pair.timings.match_ms);
-    timings["triangulate"].push_back(pair.timings.triangulate_ms);
-    if (pair.timings.fuse_ms > 0) timings["fuse"].push_back(pair.timings.fuse_ms);
-  } else {
-    PERCH_LOG(kDebug, "stereo") << "frame " << index << ": no pair: " << pair.reject_reason;
-  }
-  run.last = index;
-  ++run.version;
-  if (pair.valid && ++run.mapped % kSnapshotFrames == 0) {
-    PublishField(index);
-    PublishScene(index);
-  }
-  if (run.observer) {
-    FrameResult result;
-    result.index = index;
-    result.timestamp_s = timestamp_s;
-    result.stereo = &pair;
-    result.landing = pair.valid ? &run.map : nullptr;
-    run.observer->OnFrame(result);
-  }
-  Progress(index, pair.valid ? kScene : kStereo, true);
+  work->pending = run.front.Track(work->index, grey, world_from_camera);
+  Dispatch(std::move(work));
   return Status::Ok();
 }
 
-void Pipeline::Absorb(int index, const std::vector<Eigen::Vector3f>& points_world) {
+void Pipeline::Dispatch(std::shared_ptr<FrameWork> work) {
   Run& run = *run_;
-  auto& timings = run.report.timings_ms;
-  auto start = std::chrono::steady_clock::now();
-  if (run.field_builder.AddFrame(run.observations)) {  // timed once the field exists
-    timings["field_update"].push_back(MillisecondsSince(start));
+  run.last = work->index;
+  if (!run.worker) {
+    Complete(&run, work);
+    return;
   }
-  start = std::chrono::steady_clock::now();
-  run.explore.Add(run.observations);
-  timings["explore_update"].push_back(MillisecondsSince(start));
-  Progress(index, kScene);
-  start = std::chrono::steady_clock::now();
-  run.scene->Add(points_world);
-  timings["scene_update"].push_back(MillisecondsSince(start));
+  run.worker->Submit([this, &run, work] { Complete(&run, work); });
+}
+
+void Pipeline::Drain() const {
+  if (!run_ || !run_->worker) return;
+  run_->worker->Wait();  // first: it gives the evaluation its jobs
+  run_->evaluation_worker->Wait();
+}
+
+// The evaluation against the truth: it reads the frame's pair and its map's labels, and writes
+// only the evaluators' state, so pipelined it runs on its own thread with a copy of the labels
+// (the map's buffers are the next frame's).
+void Pipeline::Evaluate(Run* run_ptr, const std::shared_ptr<FrameWork>& work, FrameTimer* timer) {
+  Run& run = *run_ptr;
+  auto evaluate = [&run, work](const LandingMap& map) {
+    const StereoPair& pair = work->pending.pair;
+    if (run.landing_evaluator) run.landing_evaluator->Add(pair, map);
+    run.stereo_evaluator.Add(pair);
+    run.real_checks.Add(pair);
+  };
+  if (!run.evaluation_worker) {
+    timer->Time("evaluation", [&] { evaluate(run.map); });
+    return;
+  }
+  auto labels = std::make_shared<LandingMap>(LabelsOf(run.map));
+  run.evaluation_worker->Submit([&run, evaluate, labels] {
+    const auto start = std::chrono::steady_clock::now();
+    evaluate(*labels);
+    run.evaluation_timings["evaluation"].push_back(MillisecondsSince(start));
+  });
+}
+
+void Pipeline::EndRun() {
+  Drain();
+  run_.reset();
+}
+
+// The frame's second stage, in frame order (on the run's worker when the stages are pipelined):
+// the dense part, the landing map, the field, the scene, the evaluation, the observer.
+void Pipeline::Complete(Run* run_ptr, const std::shared_ptr<FrameWork>& work) {
+  Run& run = *run_ptr;
+  RunReport& report = run.report;
+  FrameTimer timer(&report.timings_ms);
+  const int index = work->index;
+  if (work->decode_ms >= 0) timer.Record("decode", work->decode_ms);
+  Progress(run, index, kDecode);
+  if (!work->skipped.empty()) {
+    PERCH_LOG(kWarning, "pipeline") << "frame " << index << " skipped: " << work->skipped;
+    ++report.frames_skipped;
+    if (report.skipped.size() < RunReport::kMaxSkippedListed) report.skipped.push_back({index, work->skipped});
+    ++run.version;
+    timer.Time("observer", [&] {
+      if (!run.observer) return;
+      FrameResult result;
+      result.index = index;
+      result.timestamp_s = work->timestamp_s;
+      result.skipped = work->skipped;
+      run.observer->OnFrame(result);
+      Progress(run, index, kDecode, true);
+    });
+    CloseFrame(&run, *work, &timer);
+    return;
+  }
+  Progress(run, index, kStereo);
+  run.front.Densify(&work->pending);
+  const StereoPair& pair = work->pending.pair;
+  RecordFrontEnd(pair, &timer);
+  run.stereo.Add(pair);
+  if (pair.valid) {
+    Progress(run, index, kLanding);
+    timer.Time("landing_map", [&] { run.mapper.Compute(pair, &run.map); });
+    timer.Time("landing_report", [&] {
+      AddLandingMap(index, run.map, &report.landing);
+      run.observations.clear();
+      SampleLandingMap(run.map, index, options_.field.sample_stride_px, &run.observations);
+    });
+    Evaluate(&run, work, &timer);
+    Progress(run, index, kField);
+    Absorb(&run, index, pair.points_world, &timer);
+    timer.Time("cloud", [&] { run.cloud->Add(pair.points_world, pair.depth_sigma_m); });
+    if (run.display) timer.Time("display", [&] { run.display->Add(pair); });
+  } else {
+    PERCH_LOG(kDebug, "stereo") << "frame " << index << ": no pair: " << pair.reject_reason;
+  }
+  ++run.version;
+  if (pair.valid && ++run.mapped % kSnapshotFrames == 0) {
+    timer.Time("snapshots", [&] {
+      PublishField(run, index);
+      PublishScene(run, index);
+    });
+  }
+  timer.Time("observer", [&] {
+    if (run.observer) {
+      FrameResult result;
+      result.index = index;
+      result.timestamp_s = work->timestamp_s;
+      result.stereo = &pair;
+      result.landing = pair.valid ? &run.map : nullptr;
+      run.observer->OnFrame(result);
+    }
+    Progress(run, index, pair.valid ? kScene : kStereo, true);
+  });
+  CloseFrame(&run, *work, &timer);
+}
+
+void Pipeline::RecordFrontEnd(const StereoPair& pair, FrameTimer* timer) {
+  timer->Record("stereo_front_end", pair.timings.total_ms());
+  if (!pair.valid) return;
+  timer->RecordPart("track", pair.timings.track_ms);
+  timer->RecordPart("motion", pair.timings.motion_ms);
+  timer->RecordPart("rectify", pair.timings.rectify_ms);
+  timer->RecordPart("match", pair.timings.match_ms);
+  timer->RecordPart("triangulate", pair.timings.triangulate_ms);
+  if (pair.timings.fuse_ms > 0) timer->RecordPart("fuse", pair.timings.fuse_ms);
+}
+
+// The frame's wall time: from when its first stage began, or when the frame before it was done
+// if that was later (pipelined, the frames overlap: the wall is then the interval between
+// frames, what the run's rate is made of).
+void Pipeline::CloseFrame(Run* run, const FrameWork& work, FrameTimer* timer) {
+  const auto now = std::chrono::steady_clock::now();
+  const auto from = std::max(work.started, run->last_frame_done);
+  run->last_frame_done = now;
+  timer->Close(std::chrono::duration<double, std::milli>(now - from).count(), /*sequential=*/!run->worker);
+}
+
+void Pipeline::Absorb(Run* run_ptr, int index, const std::vector<Eigen::Vector3f>& points_world, FrameTimer* timer) {
+  Run& run = *run_ptr;
+  const auto start = std::chrono::steady_clock::now();
+  // Timed as field_update once the field exists; before, the frames wait for the kernel and the
+  // one that completes the fit pays for it.
+  const bool updated = run.field_builder.AddFrame(run.observations);
+  timer->Record(updated ? "field_update" : "field_build", MillisecondsSince(start));
+  timer->Time("explore_update", [&] { run.explore.Add(run.observations); });
+  Progress(run, index, kScene);
+  timer->Time("scene_update", [&] { run.scene->Add(points_world); });
 }
 
 Status Pipeline::ProcessMeasurements(int index, double timestamp_s, const std::vector<FieldObservation>& observations,
                                      const std::vector<Eigen::Vector3f>& points_world) {
   if (!run_) return FailedPrecondition("ProcessMeasurements: no run begun (Pipeline::Begin)");
+  Drain();
   Run& run = *run_;
   if (index <= run.last) return InvalidArgument("ProcessMeasurements: frame " + std::to_string(index) + " out of order");
   if (run.cancel.cancelled()) return Cancelled("run cancelled at frame " + std::to_string(index));
-  Progress(index, kField);
+  const auto started = std::chrono::steady_clock::now();
+  FrameTimer timer(&run.report.timings_ms);
+  Progress(run, index, kField);
   run.observations = observations;
   for (FieldObservation& o : run.observations) o.frame = index;
-  Absorb(index, points_world);
+  Absorb(&run, index, points_world, &timer);
   run.last = index;
   ++run.version;
   if (++run.mapped % kSnapshotFrames == 0) {
-    PublishField(index);
-    PublishScene(index);
+    timer.Time("snapshots", [&] {
+      PublishField(run, index);
+      PublishScene(run, index);
+    });
   }
-  if (run.observer) {
-    FrameResult result;
-    result.index = index;
-    result.timestamp_s = timestamp_s;
-    run.observer->OnFrame(result);
-  }
-  Progress(index, kScene, true);
+  timer.Time("observer", [&] {
+    if (run.observer) {
+      FrameResult result;
+      result.index = index;
+      result.timestamp_s = timestamp_s;
+      run.observer->OnFrame(result);
+    }
+    Progress(run, index, kScene, true);
+  });
+  CloseFrame(&run, FrameWork(index, timestamp_s, started), &timer);
   return Status::Ok();
-}
-
-void Pipeline::PublishField(int frame) {
-  Run& run = *run_;
-  const ConfidenceField* field = run.field_builder.field();
-  if (!run.observer || !field) return;
-  auto snapshot = std::make_shared<FieldSnapshot>();
-  snapshot->frame = frame;
-  snapshot->kernel_sigma_m = field->kernel_sigma_m();
-  snapshot->cell_m = field->cell_m();
-  snapshot->top = field->TopSurface(options_.field.site_min_support);
-  snapshot->surface_z_m.reserve(snapshot->top.size());
-  for (const TopCell& cell : snapshot->top) {
-    double z = cell.position_m.z();
-    run.scene->HeightAt(cell.position_m.x(), cell.position_m.y(), &z);
-    snapshot->surface_z_m.push_back(static_cast<float>(z));
-  }
-  snapshot->candidates = FindCandidates(snapshot->top, options_.field);
-  snapshot->site = SelectSite(snapshot->candidates, options_.mission.interest_point_m, field->cell_m());
-  run.observer->OnField(std::move(snapshot));
-}
-
-void Pipeline::PublishScene(int frame) {
-  Run& run = *run_;
-  if (!run.observer || !run.display) return;
-  auto snapshot = std::make_shared<SceneSnapshot>();
-  snapshot->frame = frame;
-  DisplayPoints added = run.display->TakeNew();
-  snapshot->first_point = added.first_point;
-  snapshot->points = std::move(added.points);
-  snapshot->intensity = std::move(added.intensity);
-  snapshot->voxels = run.scene->OccupiedCentres();
-  run.observer->OnScene(std::move(snapshot));
-}
-
-namespace {
-// A copy of `live` made after the processed frame `version`, kept until the next frame.
-template <typename T>
-std::shared_ptr<const T> CopyOnce(const T& live, int version, std::shared_ptr<const T>* copy, int* copy_version) {
-  if (*copy_version != version) {
-    *copy = std::make_shared<const T>(live);
-    *copy_version = version;
-  }
-  return *copy;
-}
-}  // namespace
-
-std::shared_ptr<const ConfidenceField> Pipeline::field() const {
-  if (!run_ || !run_->field_builder.field()) return nullptr;
-  return CopyOnce(*run_->field_builder.field(), run_->version, &run_->field_copy, &run_->field_copy_version);
-}
-
-std::shared_ptr<const ConfidenceField> Pipeline::explore_field() const {
-  if (!run_) return nullptr;
-  return CopyOnce(run_->explore, run_->version, &run_->explore_copy, &run_->explore_copy_version);
-}
-
-std::shared_ptr<const SceneModel> Pipeline::scene() const {
-  if (!run_) return nullptr;
-  return CopyOnce(*run_->scene, run_->version, &run_->scene_copy, &run_->scene_copy_version);
-}
-
-std::shared_ptr<const HeightGrid> Pipeline::height_grid() const {
-  if (!run_) return nullptr;
-  if (run_->heights_copy_version != run_->version) {
-    run_->heights_copy = std::make_shared<const HeightGrid>(run_->scene->MakeHeightGrid(options_.mission.ground_level_m));
-    run_->heights_copy_version = run_->version;
-  }
-  return run_->heights_copy;
-}
-
-std::shared_ptr<const PointCloudAccumulator> Pipeline::cloud() const {
-  if (!run_) return nullptr;
-  return CopyOnce(*run_->cloud, run_->version, &run_->cloud_copy, &run_->cloud_copy_version);
 }
 
 Status Pipeline::Finish(RunResult* result) {
   if (!run_) return FailedPrecondition("Finish: no run begun (Pipeline::Begin)");
+  Drain();
   Run& run = *run_;
   RunReport& report = run.report;
+  for (auto& [stage, samples] : run.evaluation_timings) {
+    auto& into = report.timings_ms[stage];
+    into.insert(into.end(), samples.begin(), samples.end());
+  }
   if (run.observer) run.observer->OnProgress(1.0, "finish");
   run.field_builder.Finish();  // a short run: fit on what there is
   const int last = std::max(run.last, run.first);
-  PublishField(last);
-  PublishScene(last);  // the final cloud, also when the run built no field
+  PublishField(run, last);
+  PublishScene(run, last);  // the final cloud, also when the run built no field
   run.stereo.Summarise(&report.stereo);
   report.stereo.front_end = FrontEndName(run.front_end.kind);
   report.stereo.front_end_reason = run.front_end.reason;
@@ -491,12 +429,17 @@ void Pipeline::PlanLanding(const ConfidenceField& field, RunResult* result) {
 
 Status Pipeline::Replay(const Session& session, PipelineObserver* observer, const CancelToken& cancel,
                         RunResult* result) {
-  Status s = Begin(session, observer, cancel);
-  const int frames = static_cast<int>(session.frames.size());
-  for (int i = first_frame(); s.ok() && i < frames; ++i) s = ProcessFrame(i);
-  if (s.ok()) return Finish(result);
-  run_.reset();
-  return s;
+  try {
+    Status s = Begin(session, observer, cancel);
+    const int frames = static_cast<int>(session.frames.size());
+    for (int i = first_frame(); s.ok() && i < frames; ++i) s = ProcessFrame(i);
+    if (s.ok()) return Finish(result);
+    EndRun();
+    return s;
+  } catch (...) {  // from the observer, or a bug: the run ends (its workers finish what they hold)
+    run_.reset();
+    throw;
+  }
 }
 
 }  // namespace perch

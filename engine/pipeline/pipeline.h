@@ -5,6 +5,13 @@
 // one), the cloud, the field and the scene model. Between frames the field, the scene model and
 // the cloud can be read as immutable snapshots (what a planner in the loop needs).
 //
+// With run.threads other than 1 the stages are pipelined across frames: ProcessFrame decodes
+// frame k+1 and runs the front end's sparse part (tracking, the reference, the motion) on the
+// caller's thread while a second thread densifies, maps and fuses frame k, and a third evaluates
+// it against the truth. The results are those of one thread; every reader of the run's state
+// (the snapshots, Finish) waits for the later stages first, and the observer is called on the
+// second thread, in frame order.
+//
 //   Pipeline pipeline(OptionsForSession(session));           // the precedence rule's first two steps
 //   Status s = pipeline.Begin(session, &observer, cancel);   // from options.mission.first_frame
 //   for (int i = pipeline.first_frame(); s.ok() && i < frames; ++i) s = pipeline.ProcessFrame(i);
@@ -82,17 +89,30 @@ class Pipeline {
 
  private:
   struct Run;
+  struct FrameWork;
+  class FrameTimer;
   Status Survey();
-  Status Step(int index, double timestamp_s, const cv::Mat& grey, const Pose& world_from_camera);
-  // A mapped frame's observations (run_->observations) and points into the field, the
+  // The frame's first stage (the front end's sparse part), on the caller's thread; Dispatch
+  // hands it to the second, Complete (the rest), on the run's worker when the stages are
+  // pipelined. Drain waits for the second stage to catch up: what every reader of the run's
+  // state calls first.
+  Status Step(std::shared_ptr<FrameWork> work, const cv::Mat& grey, const Pose& world_from_camera);
+  void Dispatch(std::shared_ptr<FrameWork> work);
+  void Complete(Run* run, const std::shared_ptr<FrameWork>& work);
+  void Evaluate(Run* run, const std::shared_ptr<FrameWork>& work, FrameTimer* timer);
+  void Drain() const;
+  void EndRun();  // Drain, then drop the run
+  void RecordFrontEnd(const StereoPair& pair, FrameTimer* timer);
+  void CloseFrame(Run* run, const FrameWork& work, FrameTimer* timer);
+  // A mapped frame's observations (run->observations) and points into the field, the
   // exploration accumulator and the scene model.
-  void Absorb(int index, const std::vector<Eigen::Vector3f>& points_world);
-  void PublishField(int frame);
+  void Absorb(Run* run, int index, const std::vector<Eigen::Vector3f>& points_world, FrameTimer* timer);
+  void PublishField(Run& run, int frame);
   // Finish's landing plan from the session's last pose to the site (RunResult::plan).
   void PlanLanding(const ConfidenceField& field, RunResult* result);
-  void PublishScene(int frame);
+  void PublishScene(Run& run, int frame);
   // Progress at `stage` of frame `index` (or, `frame_done`, with the frame done).
-  void Progress(int index, int stage, bool frame_done = false) const;
+  void Progress(const Run& run, int index, int stage, bool frame_done = false) const;
 
   PipelineOptions options_;
   std::unique_ptr<Run> run_;

@@ -1,7 +1,9 @@
 // What a run shows whoever drives it (the CLI's progress bar and map writer, the GUI's worker, a
 // test): each processed frame, the confidence field and the reconstruction as they grow, and
-// named progress. Called on the run's thread; everything handed over as a shared_ptr<const> is
-// immutable and may be kept and read on another thread.
+// named progress. Called in frame order and never two calls at once, but not always on the
+// caller's thread: with the stages pipelined (run.threads other than 1) on the run's second-stage
+// thread. Everything handed over as a shared_ptr<const> is immutable and may be kept and read on
+// another thread.
 #pragma once
 
 #include <cstddef>

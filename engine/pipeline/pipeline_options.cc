@@ -53,7 +53,8 @@ bool ApplyMethod(const std::string& spec, PipelineOptions* options, std::string*
 }
 
 void RunOptions::VisitFields(OptionsVisitor& v) {
-  v.Field("threads", threads, {"", "Worker threads for the parallel stages; 0 uses every core", 0, 256});
+  v.Field("threads", threads,
+          {"", "Worker threads for the parallel stages; 0 uses every core; 1 also runs the stages one after another", 0, 256});
   v.Field("log_level", log_level,
           FieldSpec::OneOf("Lowest level of log messages shown",
                            {"debug", "info", "warning", "error", "off"}));

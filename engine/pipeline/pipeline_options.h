@@ -31,7 +31,9 @@ namespace perch {
 
 // How the run itself behaves, independent of the method.
 struct RunOptions {
-  // Worker threads for the parallel stages; 0 uses every core. Benchmarks set 1.
+  // Worker threads for the parallel stages; 0 uses every core. 1 also runs a frame's stages one
+  // after another on the caller's thread; otherwise they are pipelined across frames (Pipeline).
+  // Benchmarks set 1.
   int threads = 0;
   // Threshold of the logging facade: debug, info, warning, error or off.
   std::string log_level = "info";
