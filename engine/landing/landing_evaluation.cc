@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/json_number.h"
@@ -73,25 +74,28 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
   t.height = cv::Mat(size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   t.disparity = cv::Mat(size, CV_32FC1, cv::Scalar(0));
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      Eigen::Vector3d ray = ray_from_rect * Eigen::Vector3d(u, v, 1);
-      if (ray.z() <= 0) continue;
-      ray /= ray.z();
-      Eigen::Vector2d raw;
-      if (!camera.Project(ray, &raw)) continue;
-      const int x = static_cast<int>(std::lround(raw.x())), y = static_cast<int>(std::lround(raw.y()));
-      if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-      const float z = depth.at<float>(y, x);
-      if (!(z > 0)) continue;
-      t.safe.at<uint8_t>(v, u) = mask.at<uint8_t>(y, x) > 0 ? 1 : 0;
-      if (!target.empty()) t.target.at<uint8_t>(v, u) = target.at<uint8_t>(y, x) > 0 ? 1 : 0;
-      const Eigen::Vector3d world = world_rotation * (z * ray) + world_origin;
-      t.height.at<float>(v, u) = static_cast<float>(world.z() - gt.ground_level_m);
-      const double z_rect = (pair.rect_from_reference * (z * ray)).z();
-      if (z_rect > 0) t.disparity.at<float>(v, u) = static_cast<float>(fb / z_rect);
+  // Pixels are independent: the rows on both cores when they are free.
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      for (int u = 0; u < size.width; ++u) {
+        Eigen::Vector3d ray = ray_from_rect * Eigen::Vector3d(u, v, 1);
+        if (ray.z() <= 0) continue;
+        ray /= ray.z();
+        Eigen::Vector2d raw;
+        if (!camera.Project(ray, &raw)) continue;
+        const int x = static_cast<int>(std::lround(raw.x())), y = static_cast<int>(std::lround(raw.y()));
+        if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
+        const float z = depth.at<float>(y, x);
+        if (!(z > 0)) continue;
+        t.safe.at<uint8_t>(v, u) = mask.at<uint8_t>(y, x) > 0 ? 1 : 0;
+        if (!target.empty()) t.target.at<uint8_t>(v, u) = target.at<uint8_t>(y, x) > 0 ? 1 : 0;
+        const Eigen::Vector3d world = world_rotation * (z * ray) + world_origin;
+        t.height.at<float>(v, u) = static_cast<float>(world.z() - gt.ground_level_m);
+        const double z_rect = (pair.rect_from_reference * (z * ray)).z();
+        if (z_rect > 0) t.disparity.at<float>(v, u) = static_cast<float>(fb / z_rect);
+      }
     }
-  }
+  });
   return t;
 }
 

@@ -1,8 +1,10 @@
 #include "engine/pipeline/stereo_evaluation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/statistics.h"
@@ -84,23 +86,34 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   cv::boxFilter(grey.mul(grey), mean_sq, CV_32F, cv::Size(5, 5));
   const Eigen::Matrix3d rect_to_ideal = camera.K() * pair.rect_from_reference.transpose() * pair.K_rect.inverse();
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
-  for (int v = 0; v < pair.left.rows; v += kSampleStridePx) {
-    for (int u = 0; u < pair.left.cols; u += kSampleStridePx) {
-      const double variance = mean_sq.at<float>(v, u) - std::pow(mean.at<float>(v, u), 2);
-      if (variance < kTexturedSigmaDn * kTexturedSigmaDn || pair.left.at<uint8_t>(v, u) == 0) continue;
-      const Eigen::Vector3d ideal = rect_to_ideal * Eigen::Vector3d(u, v, 1);
-      const Eigen::Vector3d ray = camera.K().inverse() * (ideal / ideal.z());  // z = 1
-      double z;
-      if (!true_depth_at(ray, &z)) continue;
-      const Eigen::Vector3d in_rect = pair.rect_from_reference * (z * ray);
-      const double d = fb / in_rect.z();
-      const int ur = static_cast<int>(std::lround(u - d));
-      if (d < 1 || d > pair.num_disparities - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
-      if (!seen_by_current(z * ray)) continue;
-      ++textured_seen_;
-      textured_valid_ += pair.disparity.at<float>(v, u) > 0;
+  const Eigen::Matrix3d K_inv = camera.K().inverse();
+  // The sampled rows are independent: both cores when they are free.
+  const int sampled_rows = (pair.left.rows + kSampleStridePx - 1) / kSampleStridePx;
+  std::atomic<long long> seen{0}, valid{0};
+  cv::parallel_for_(cv::Range(0, sampled_rows), [&](const cv::Range& rows) {
+    long long rows_seen = 0, rows_valid = 0;
+    for (int v = rows.start * kSampleStridePx; v < rows.end * kSampleStridePx && v < pair.left.rows; v += kSampleStridePx) {
+      for (int u = 0; u < pair.left.cols; u += kSampleStridePx) {
+        const double variance = mean_sq.at<float>(v, u) - std::pow(mean.at<float>(v, u), 2);
+        if (variance < kTexturedSigmaDn * kTexturedSigmaDn || pair.left.at<uint8_t>(v, u) == 0) continue;
+        const Eigen::Vector3d ideal = rect_to_ideal * Eigen::Vector3d(u, v, 1);
+        const Eigen::Vector3d ray = K_inv * (ideal / ideal.z());  // z = 1
+        double z;
+        if (!true_depth_at(ray, &z)) continue;
+        const Eigen::Vector3d in_rect = pair.rect_from_reference * (z * ray);
+        const double d = fb / in_rect.z();
+        const int ur = static_cast<int>(std::lround(u - d));
+        if (d < 1 || d > pair.num_disparities - 2 || ur < 0 || pair.right.at<uint8_t>(v, ur) == 0) continue;
+        if (!seen_by_current(z * ray)) continue;
+        ++rows_seen;
+        rows_valid += pair.disparity.at<float>(v, u) > 0;
+      }
     }
-  }
+    seen += rows_seen;
+    valid += rows_valid;
+  });
+  textured_seen_ += seen;
+  textured_valid_ += valid;
 }
 
 void StereoEvaluator::Summarise(StereoReport* report) const {

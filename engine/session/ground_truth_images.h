@@ -14,6 +14,7 @@
 #include <deque>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -56,13 +57,18 @@ class GroundTruthImages {
   };
   const Entry& Get(int frame);
 
-  // A mask of frame `frame` from its depth: each pixel's true world point through `test`.
-  cv::Mat MaskFromDepth(int frame, const cv::Mat& depth, const SafeTest& test) const;
+  // The masks of frame `frame` from its depth (those asked for: non-null): each pixel's true
+  // world point through the safe and the target test. The tests are called from several
+  // threads at once: they must only read.
+  void MasksFromDepth(int frame, const cv::Mat& depth, cv::Mat* safe, cv::Mat* target);
+  // Each pixel's ray (CameraModel::Unproject), row by row: made once, read by every frame.
+  const std::vector<Eigen::Vector3d>& Rays();
 
   const Session& session_;
   std::size_t capacity_;
   SafeTest safe_test_, target_test_;
   std::deque<Entry> entries_;
+  std::vector<Eigen::Vector3d> rays_;
 };
 
 }  // namespace perch
