@@ -8,9 +8,10 @@ find_package(CLI11 2.0 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Image I/O and processing only: never highgui (a Qt 5 build in Debian).
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs calib3d video)
-# Point clouds: voxel filtering and PLY output only (keep PCL headers in .cc files). Not
-# find_package(PCL): its config finds VTK with its Qt 5 modules, whose versionless Qt::Core
-# target then collides with Qt 6's. The three libraries themselves link no Qt.
+# PCL: the tests read Perch's PLY files with it (the engine writes them itself: a few lines, and
+# PCL's I/O would load VTK's libraries into every command). Not find_package(PCL): its config
+# finds VTK with its Qt 5 modules, whose versionless Qt::Core target then collides with Qt 6's.
+# The three libraries themselves link no Qt.
 find_path(PERCH_PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 REQUIRED)
 set(PERCH_PCL_LIBRARIES)
 foreach(component common filters io)

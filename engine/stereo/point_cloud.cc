@@ -3,39 +3,89 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 
-#include <pcl/io/ply_io.h>
-#include <pcl/PCLPointCloud2.h>
+#include "engine/core/file_util.h"
 
 namespace perch {
 namespace {
 
 // 21 bits per axis: +-1048576 cells, +-21 km at 2 cm. Points beyond are dropped.
 constexpr int64_t kHalfRange = 1 << 20;
+constexpr int kAxisBits = 21;
+constexpr uint64_t kAxisMask = (uint64_t{1} << kAxisBits) - 1;
 
 bool CellKey(const Eigen::Vector3f& p, double voxel, uint64_t* key) {
   uint64_t k = 0;
   for (int a = 0; a < 3; ++a) {
     const double c = std::floor(p[a] / voxel);
     if (!std::isfinite(c) || c < -kHalfRange || c >= kHalfRange) return false;
-    k = (k << 21) | static_cast<uint64_t>(static_cast<int64_t>(c) + kHalfRange);
+    k = (k << kAxisBits) | static_cast<uint64_t>(static_cast<int64_t>(c) + kHalfRange);
   }
   *key = k;
   return true;
 }
 
+// Fibonacci hashing: the key's bits spread over the slot index.
+std::size_t Slot(uint64_t key, std::size_t mask) {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+}
+
+template <typename T>
+void Append(std::string* out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // little-endian on every platform Perch builds for
+  out->append(bytes, sizeof(T));
+}
+
 }  // namespace
+
+Eigen::Vector3d PointCloudAccumulator::Corner(uint64_t key) const {
+  Eigen::Vector3d corner;
+  for (int a = 2; a >= 0; --a, key >>= kAxisBits) {
+    corner[a] = (static_cast<int64_t>(key & kAxisMask) - kHalfRange) * voxel_m_;
+  }
+  return corner;
+}
+
+PointCloudAccumulator::Cell& PointCloudAccumulator::Find(uint64_t key) {
+  if (2 * (size_ + 1) > keys_.size()) Grow();  // at most half full: short probes
+  const std::size_t mask = keys_.size() - 1;
+  for (std::size_t i = Slot(key, mask);; i = (i + 1) & mask) {
+    if (keys_[i] == key) return cells_[i];
+    if (keys_[i] == kEmpty) {
+      keys_[i] = key;
+      cells_[i] = Cell{{0, 0, 0}, 0, 0, 0};
+      ++size_;
+      return cells_[i];
+    }
+  }
+}
+
+void PointCloudAccumulator::Grow() {
+  std::vector<uint64_t> keys(std::max<std::size_t>(1024, 2 * keys_.size()), kEmpty);
+  std::vector<Cell> cells(keys.size());
+  const std::size_t mask = keys.size() - 1;
+  for (std::size_t j = 0; j < keys_.size(); ++j) {
+    if (keys_[j] == kEmpty) continue;
+    std::size_t i = Slot(keys_[j], mask);
+    while (keys[i] != kEmpty) i = (i + 1) & mask;
+    keys[i] = keys_[j];
+    cells[i] = cells_[j];
+  }
+  keys_ = std::move(keys);
+  cells_ = std::move(cells);
+}
 
 void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& depth_sigma_m) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     uint64_t key;
     const float sigma = depth_sigma_m[i];
     if (!(sigma > 0) || !CellKey(points[i], voxel_m_, &key)) continue;
-    Cell& cell = cells_[key];
+    Cell& cell = Find(key);
+    const Eigen::Vector3d offset = points[i].cast<double>() - Corner(key);
     const double weight = 1.0 / (static_cast<double>(sigma) * sigma);
-    cell.weighted_sum += weight * points[i].cast<double>();
-    cell.weight += weight;
+    for (int a = 0; a < 3; ++a) cell.weighted_offset[a] += static_cast<float>(weight * offset[a]);
+    cell.weight += static_cast<float>(weight);
     cell.min_sigma = cell.count ? std::min(cell.min_sigma, sigma) : sigma;
     ++cell.count;
   }
@@ -43,50 +93,34 @@ void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points, cons
 
 std::vector<PointCloudAccumulator::Point> PointCloudAccumulator::Points() const {
   std::vector<Point> out;
-  out.reserve(cells_.size());
-  for (const auto& [key, cell] : cells_) {
-    out.push_back(Point{(cell.weighted_sum / cell.weight).cast<float>(), cell.min_sigma, cell.count});
+  out.reserve(size_);
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    if (keys_[i] == kEmpty) continue;
+    const Cell& cell = cells_[i];
+    const Eigen::Vector3d offset(cell.weighted_offset[0], cell.weighted_offset[1], cell.weighted_offset[2]);
+    out.push_back(Point{(Corner(keys_[i]) + offset / cell.weight).cast<float>(), cell.min_sigma, cell.count});
   }
   return out;
 }
 
 Status PointCloudAccumulator::WritePly(const std::string& path) const {
-  if (cells_.empty()) return FailedPrecondition(path + ": no points to write");
-  // A generic PCL cloud with the fields spelled out: x, y, z, depth_sigma (float32) and
-  // observations (uint32), packed.
-  pcl::PCLPointCloud2 cloud;
-  uint32_t offset = 0;
-  for (const char* name : {"x", "y", "z", "depth_sigma", "observations"}) {
-    pcl::PCLPointField field;
-    field.name = name;
-    field.offset = offset;
-    field.datatype = std::string(name) == "observations" ? pcl::PCLPointField::UINT32 : pcl::PCLPointField::FLOAT32;
-    field.count = 1;
-    cloud.fields.push_back(field);
-    offset += 4;
-  }
+  if (size_ == 0) return FailedPrecondition(path + ": no points to write");
+  // PLY 1.0 (Turk's format, as PCL, ParaView and CloudCompare read it): the header, then each
+  // vertex as x, y, z, depth_sigma (float32) and observations (uint32), packed.
+  std::string ply = "ply\nformat binary_little_endian 1.0\ncomment Perch point cloud: one point per " +
+                    std::to_string(voxel_m_) + " m voxel\nelement vertex " + std::to_string(size_) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty float depth_sigma\n"
+                    "property uint observations\nend_header\n";
   const std::vector<Point> points = Points();
-  cloud.point_step = offset;
-  cloud.width = static_cast<uint32_t>(points.size());
-  cloud.height = 1;
-  cloud.row_step = cloud.point_step * cloud.width;
-  cloud.is_dense = true;
-  cloud.data.resize(cloud.row_step);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const float values[4] = {points[i].position.x(), points[i].position.y(), points[i].position.z(), points[i].depth_sigma_m};
-    std::memcpy(&cloud.data[i * cloud.point_step], values, sizeof values);
-    std::memcpy(&cloud.data[i * cloud.point_step + sizeof values], &points[i].observations, 4);
+  ply.reserve(ply.size() + points.size() * 20);
+  for (const Point& p : points) {
+    Append(&ply, p.position.x());
+    Append(&ply, p.position.y());
+    Append(&ply, p.position.z());
+    Append(&ply, p.depth_sigma_m);
+    Append(&ply, p.observations);
   }
-  const std::string partial = path + ".partial";
-  std::error_code ec;
-  pcl::PLYWriter writer;
-  if (writer.writeBinary(partial, cloud, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), false) != 0) {
-    std::filesystem::remove(partial, ec);
-    return IoError(path + ": cannot write the point cloud");
-  }
-  std::filesystem::rename(partial, path, ec);
-  if (ec) return IoError(path + ": " + ec.message());
-  return Status::Ok();
+  return WriteFileAtomically(path, ply);
 }
 
 }  // namespace perch

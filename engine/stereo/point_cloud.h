@@ -3,19 +3,19 @@
 // each observation's inverse depth variance, with the smallest depth sigma among them (not the
 // combined sigma: repeated views of a cell share their pair's scale error, so averaging them
 // would claim more than they know) and the number of observations. Memory is bounded by the
-// scene's extent over the voxel size, not by the number of frames; each Add costs the points
-// added. (PCL's VoxelGrid refuses clouds whose extent over the leaf size overflows 32-bit
-// indices — a 60 m scene at 2 cm does — so the grid is a hash of 64-bit cell keys here; PCL
-// writes the PLY, with the properties x, y, z, depth_sigma (m) and observations.)
+// scene's extent over the voxel size, not by the number of frames: 32 bytes a cell in an
+// open-addressing table (a cell's sums kept relative to its corner, so single precision loses
+// nothing at any distance from the origin), at most twice that with the table's free slots;
+// each Add costs the points added. The PLY is binary, with the properties x, y, z,
+// depth_sigma (m) and observations.
 //
-//   PointCloudAccumulator cloud(0.02);
+//   PointCloudAccumulator cloud(0.05);
 //   cloud.Add(pair.points_world, pair.depth_sigma_m);
 //   Status s = cloud.WritePly("cloud.ply");
 #pragma once
 
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,23 +32,32 @@ class PointCloudAccumulator {
     float depth_sigma_m = 0;
     uint32_t observations = 0;
   };
-  // `depth_sigma_m`: one per point, metres (> 0).
+  // `depth_sigma_m`: one per point, metres (> 0). Points more than 2^20 voxels from the origin
+  // along an axis (21 km at 2 cm) are dropped.
   void Add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& depth_sigma_m);
-  std::size_t size() const { return cells_.size(); }
+  std::size_t size() const { return size_; }
   double voxel_m() const { return voxel_m_; }
-  // One point per occupied voxel.
+  // One point per occupied voxel, in no particular order (the same for the same input).
   std::vector<Point> Points() const;
+  // Binary little-endian PLY, written to a partial file and renamed into place.
   Status WritePly(const std::string& path) const;
 
  private:
   struct Cell {
-    Eigen::Vector3d weighted_sum = Eigen::Vector3d::Zero();  // sum of p / sigma^2
-    double weight = 0;                                       // sum of 1 / sigma^2
-    float min_sigma = 0;
-    uint32_t count = 0;
+    float weighted_offset[3];  // sum of (p - the cell's corner) / sigma^2
+    float weight;              // sum of 1 / sigma^2
+    float min_sigma;
+    uint32_t count;
   };
+  static constexpr uint64_t kEmpty = ~uint64_t{0};  // no cell key has all 64 bits set
+  Cell& Find(uint64_t key);  // inserts an empty cell when missing
+  void Grow();
+  Eigen::Vector3d Corner(uint64_t key) const;
+
   double voxel_m_;
-  std::unordered_map<uint64_t, Cell> cells_;
+  std::vector<uint64_t> keys_;  // a power of two long, kEmpty where free
+  std::vector<Cell> cells_;     // index for index with keys_
+  std::size_t size_ = 0;
 };
 
 }  // namespace perch

@@ -58,7 +58,7 @@ struct StereoOptions {
   int min_shared_tracks = 40;             // the paper: more than 40 feature matches
   double disparity_sigma_px = 0.25;       // matching noise behind each point's depth sigma
   int point_stride_px = 4;                // triangulate every n-th pixel in x and y
-  double cloud_voxel_m = 0.02;            // voxel size of the accumulated point cloud
+  double cloud_voxel_m = 0.05;            // voxel size of the accumulated point cloud (cloud.ply), m
   // Earlier pairs whose disparities fill the current pair's holes (DisparityFusion); 0: none.
   int fused_pairs = 0;
   TrackerOptions tracker;
