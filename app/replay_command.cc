@@ -1,6 +1,7 @@
 // perch replay SESSION --out DIR [--options FILE]: perception over every frame of a session,
-// with a progress bar; writes DIR/report.json, DIR/options.json and DIR/cloud.ply (and the
-// field's files), and with --write-maps each stereo frame's landing map and confidence map as
+// with a progress bar; writes DIR/report.json, DIR/options.json and the outputs --write selects
+// (RunOutputs: by default the cloud, the field's files, the scene and the plan), with `maps`
+// (or --write-maps) each stereo frame's landing map and confidence map as
 // DIR/maps/landing_NNNNNN.png and DIR/maps/confidence_NNNNNN.png (NNNNNN: the frame number);
 // --interest X,Y,Z moves the point the landing site is chosen near; --first-frame N starts the
 // work at frame N (the frames before it tracked, nothing matched: what the GUI's "apply from
@@ -32,6 +33,7 @@ struct ReplayArgs {
   std::string out;
   std::string options_file;
   bool write_maps = false;
+  std::string write = "default";  // RunOutputs::Parse
   std::string interest;  // "X,Y,Z" in the world frame, m
   int first_frame = 0;   // MissionOptions::first_frame
   CLI::Option* first_frame_option = nullptr;  // given on the command line?
@@ -108,6 +110,13 @@ int RunReplay(const ReplayArgs& args) {
     std::cerr << "perch replay: " << args.session << ": not a valid session\n";
     return kExitFailure;
   }
+  RunOutputs outputs;
+  const Status selected = RunOutputs::Parse(args.write, &outputs);
+  if (!selected.ok()) {
+    std::cerr << "perch replay: --write " << args.write << ": " << selected.message() << "\n";
+    return kExitFailure;
+  }
+  outputs.maps = outputs.maps || args.write_maps;
   PipelineOptions options;
   if (!ResolveOptions(args, *session, &options)) return kExitFailure;
   auto out = BeginRunFolder(args.out);
@@ -116,7 +125,7 @@ int RunReplay(const ReplayArgs& args) {
     return kExitFailure;
   }
   std::optional<MapWriter> maps;
-  if (args.write_maps) {
+  if (outputs.maps) {
     maps.emplace((*out)->Path("maps"));
     const Status prepared = maps->Prepare();
     if (!prepared.ok()) {
@@ -143,7 +152,7 @@ int RunReplay(const ReplayArgs& args) {
     return kExitInterrupted;
   }
   if (s.ok() && maps) s = maps->status();
-  if (s.ok()) s = CommitRunFolder(result, out->get());
+  if (s.ok()) s = CommitRunFolder(result, out->get(), outputs);
   if (!s.ok()) {
     std::cerr << "perch replay: " << s.message() << "\n";
     return kExitFailure;
@@ -172,7 +181,11 @@ Command AddReplayCommand(CLI::App& app) {
   cmd->add_option("session", args->session, "Session folder")->required();
   cmd->add_option("--out", args->out, "Output folder (report.json, options.json, cloud.ply)")->required();
   cmd->add_option("--options", args->options_file, "Options JSON (see perch config --dump-defaults)");
-  cmd->add_flag("--write-maps", args->write_maps, "Write each stereo frame's landing and confidence maps as PNG into DIR/maps");
+  cmd->add_option("--write", args->write,
+                  std::string("The outputs to write besides report.json and options.json, comma-separated (") +
+                      RunOutputs::Names() + "); default: all but field_csv and maps")
+      ->capture_default_str();
+  cmd->add_flag("--write-maps", args->write_maps, "Also write each stereo frame's landing and confidence maps as PNG into DIR/maps (--write ...,maps)");
   cmd->add_option("--interest", args->interest,
                   "The point the vehicle must watch, X,Y,Z in metres (world frame); default: the session's suggested one");
   args->first_frame_option = cmd->add_option(

@@ -45,7 +45,7 @@ if(PERCH_BUILD_GUI)
   endif()
   # Rendering only: no GUISupportQt / RenderingQt (Qt 5 builds in Debian).
   find_package(VTK 9.1 REQUIRED COMPONENTS
-    CommonCore CommonDataModel FiltersSources InteractionStyle
+    CommonCore CommonDataModel FiltersSources InteractionStyle IOXML
     RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType)
 endif()
 

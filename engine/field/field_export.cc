@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 namespace perch {
 
@@ -22,6 +23,33 @@ std::string FieldCsv(const std::vector<TopCell>& top) {
   }
   return out.str();
 }
+
+namespace {
+
+// One VTK XML data array, as the appended section holds it when compressed with zlib: the
+// header (UInt64: the number of blocks, the block size, the last block's size when shorter, 0
+// when full, and each block's compressed size), then the blocks (VTK's XML file formats).
+std::string ZlibBlocks(const std::vector<float>& values) {
+  constexpr std::size_t kBlockBytes = 1 << 15;  // VTK's writers' default
+  const char* bytes = reinterpret_cast<const char*>(values.data());
+  const std::size_t size = values.size() * sizeof(float);
+  const std::size_t blocks = (size + kBlockBytes - 1) / kBlockBytes;
+  std::vector<uint64_t> header{blocks, kBlockBytes, size % kBlockBytes};
+  std::string data;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t n = std::min(kBlockBytes, size - b * kBlockBytes);
+    uLongf packed = compressBound(static_cast<uLong>(n));
+    std::string block(packed, '\0');
+    compress2(reinterpret_cast<Bytef*>(block.data()), &packed, reinterpret_cast<const Bytef*>(bytes + b * kBlockBytes),
+              static_cast<uLong>(n), Z_DEFAULT_COMPRESSION);
+    block.resize(packed);
+    header.push_back(packed);
+    data += block;
+  }
+  return std::string(reinterpret_cast<const char*>(header.data()), header.size() * sizeof(uint64_t)) + data;
+}
+
+}  // namespace
 
 std::string FieldVtkImage(const std::vector<TopCell>& top, double cell_m) {
   int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
@@ -45,25 +73,34 @@ std::string FieldVtkImage(const std::vector<TopCell>& top, double cell_m) {
     support[i] = static_cast<float>(c.support);
     height[i] = static_cast<float>(c.position_m.z());
   }
+  // Point data over the cells' extent (an empty extent for an empty field), appended raw.
+  char extent[96] = "0 -1 0 -1 0 0";
+  if (points) std::snprintf(extent, sizeof extent, "%d %d %d %d 0 0", x0, x1, y0, y1);
+  std::string appended, arrays;
+  for (const auto& [name, values] : {std::pair<const char*, const std::vector<float>*>{"mean", &mean},
+                                     {"support", &support},
+                                     {"height_m", &height}}) {
+    char line[160];
+    std::snprintf(line, sizeof line, "        <DataArray type=\"Float32\" Name=\"%s\" format=\"appended\" offset=\"%zu\"/>\n",
+                  name, appended.size());
+    arrays += line;
+    appended += ZlibBlocks(*values);
+  }
   std::ostringstream out;
-  out << "# vtk DataFile Version 3.0\n"
-      << "Perch landing-confidence field: top surface mean, support (K_T) and height\n"
-      << "ASCII\nDATASET STRUCTURED_POINTS\n"
-      << "DIMENSIONS " << std::max(nx, 0) << " " << std::max(ny, 0) << " 1\n"
-      << "ORIGIN " << x0 * cell_m << " " << y0 * cell_m << " 0\n"
-      << "SPACING " << cell_m << " " << cell_m << " 1\n"
-      << "POINT_DATA " << points << "\n";
-  auto scalars = [&](const char* name, const std::vector<float>& values) {
-    out << "SCALARS " << name << " float 1\nLOOKUP_TABLE default\n";
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      if (std::isnan(values[i])) out << "nan";
-      else out << values[i];
-      out << ((i + 1) % 16 == 0 || i + 1 == values.size() ? "\n" : " ");
-    }
-  };
-  scalars("mean", mean);
-  scalars("support", support);
-  scalars("height_m", height);
+  out.precision(17);
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<!-- Perch landing-confidence field: top surface mean, support (K_T) and height -->\n"
+      << "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+         "compressor=\"vtkZLibDataCompressor\">\n"
+      << "  <ImageData WholeExtent=\"" << extent << "\" Origin=\"0 0 0\" Spacing=\"" << cell_m << " " << cell_m
+      << " 1\">\n"
+      << "    <Piece Extent=\"" << extent << "\">\n"
+      << "      <PointData Scalars=\"mean\">\n"
+      << arrays << "      </PointData>\n"
+      << "    </Piece>\n"
+      << "  </ImageData>\n"
+      << "  <AppendedData encoding=\"raw\">\n   _" << appended << "\n  </AppendedData>\n"
+      << "</VTKFile>\n";
   return out.str();
 }
 

@@ -1,8 +1,8 @@
 // The confidence field's top surface as files an analyst can open elsewhere:
 //   CSV   one row per top cell: ix, iy, x_m, y_m, z_m, mean, support (K_T)
-//   VTK   a legacy-format image (STRUCTURED_POINTS) over the cells' bounding box in x and y,
-//         spacing cell_m, with point scalars mean (NaN without data), support and height_m
-//         (ParaView and VTK read it as vtkImageData)
+//   VTI   VTK XML image data (.vti, zlib-compressed, appended raw) over the cells' bounding box
+//         in x and y, spacing cell_m, with point scalars mean (NaN without data), support and
+//         height_m: what ParaView and VTK's vtkXMLImageDataReader open
 //   PNG   a top view (north up): the mean in viridis (black without data), candidate cells
 //         outlined in white, the site in red and the interest point as a cross
 #pragma once

@@ -43,12 +43,32 @@ struct RunResult {
   std::optional<Orthophoto> ortho;
 };
 
-// DIR/options.json, DIR/cloud.ply, with a field DIR/field.csv, DIR/field.vtk, DIR/field.png (a
-// top view), with an orthophoto DIR/ortho.png and DIR/field_ortho.png (the field over it), DIR/field.bin and DIR/explore.bin (the field and the exploration accumulator, for
-// perch plan), DIR/scene.bt (the OctoMap), DIR/plan_start.json and with a plan
-// DIR/trajectory.json, and DIR/report.json last (its presence says the outputs are complete).
-// Files go straight into DIR (created if missing).
-Status WriteRunOutputs(const RunResult& result, const std::string& dir);
+// Which of a run's files WriteRunOutputs writes; report.json and options.json always are.
+// `perch replay --write LIST` names them.
+struct RunOutputs {
+  bool cloud = true;       // cloud.ply: the reconstruction, binary, with each point's depth sigma
+  bool field_vti = true;   // field.vti: the field's top surface as VTK image data (ParaView)
+  bool field_csv = false;  // field.csv: the same as text, a row per cell (large: not by default)
+  bool field_png = true;   // field.png (a top view); with an orthophoto ortho.png and field_ortho.png
+  bool field_bin = true;   // field.bin and explore.bin: what perch plan reads
+  bool scene = true;       // scene.bt: the OctoMap
+  bool plan = true;        // plan_start.json and, with a plan, trajectory.json
+  bool maps = false;       // maps/: each stereo frame's landing and confidence maps (perch replay)
+
+  // A comma-separated list of the names above (field_vti, maps, ...), "default" (the defaults
+  // above), "all" or "none" (report.json and options.json only), combined: "default,field_csv".
+  // The error names the unknown entry and the known ones.
+  static Status Parse(const std::string& list, RunOutputs* outputs);
+  static const char* Names();  // for a command's help
+};
+
+// DIR/options.json and DIR/report.json, and what `outputs` selects of: DIR/cloud.ply; with a
+// field DIR/field.vti, DIR/field.csv, DIR/field.png, with an orthophoto DIR/ortho.png and
+// DIR/field_ortho.png (the field over it), DIR/field.bin and DIR/explore.bin (the field and the
+// exploration accumulator, for perch plan); DIR/scene.bt (the OctoMap); DIR/plan_start.json and
+// with a plan DIR/trajectory.json. DIR/report.json comes last (its presence says the outputs are
+// complete). Files go straight into DIR (created if missing); `outputs.maps` is the caller's.
+Status WriteRunOutputs(const RunResult& result, const std::string& dir, const RunOutputs& outputs = RunOutputs());
 
 // A run's output folder, written as a whole: it replaces an earlier run's folder (one holding a
 // report.json or an options.json, or an empty one) and refuses a folder that holds something
@@ -56,6 +76,6 @@ Status WriteRunOutputs(const RunResult& result, const std::string& dir);
 // --write-maps` writes the maps into it as the run goes), committed with the outputs after it.
 StatusOr<std::unique_ptr<StagedFolder>> BeginRunFolder(const std::string& dir);
 // WriteRunOutputs into the staged folder, then the rename into place.
-Status CommitRunFolder(const RunResult& result, StagedFolder* folder);
+Status CommitRunFolder(const RunResult& result, StagedFolder* folder, const RunOutputs& outputs = RunOutputs());
 
 }  // namespace perch

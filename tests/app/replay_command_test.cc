@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -123,6 +124,31 @@ TEST_F(ReplayCommandTest, AnOutputFolderIsReplacedWholeOrRefused) {
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_THAT(refused.output, HasSubstr(photos + ": exists and holds no run"));
   EXPECT_EQ(testing::ReadAll(photos + "/IMG_0001.JPG"), "not mine to delete");
+}
+
+// --write selects the outputs besides report.json and options.json; an unknown one is refused
+// before anything is written, naming it and the known ones.
+TEST_F(ReplayCommandTest, WriteSelectsTheOutputs) {
+  testing::TempDir out;
+  auto files = [](const std::string& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::string lean = out.File("lean");
+  ASSERT_EQ(Perch("replay " + Session() + " --out " + lean + " --first-frame 75 --write none").exit_code, 0);
+  EXPECT_EQ(files(lean), (std::set<std::string>{"options.json", "report.json"}));
+  const std::string chosen = out.File("chosen");
+  ASSERT_EQ(Perch("replay " + Session() + " --out " + chosen + " --first-frame 75 --write cloud,field_csv").exit_code, 0);
+  EXPECT_EQ(files(chosen), (std::set<std::string>{"cloud.ply", "field.csv", "options.json", "report.json"}));
+  const std::string defaults = out.File("defaults");
+  ASSERT_EQ(Perch("replay " + Session() + " --out " + defaults + " --first-frame 75").exit_code, 0);
+  EXPECT_TRUE(files(defaults).count("field.vti") && files(defaults).count("cloud.ply") && files(defaults).count("field.bin"));
+  EXPECT_FALSE(files(defaults).count("field.csv")) << "text, a row per cell: only when asked for";
+  const testing::CommandResult refused = Perch("replay " + Session() + " --out " + out.File("bad") + " --write cloud,fields");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.output, HasSubstr("--write cloud,fields: unknown output \"fields\" (known: cloud, field_vti"));
+  EXPECT_FALSE(fs::exists(out.File("bad")));
 }
 
 // Runs perch with `args` (no shell: the signal goes to perch itself), output to `log`.

@@ -69,9 +69,11 @@ TEST_F(ReplayTest, OutputsAreWrittenAndTheReportIsComplete) {
   ASSERT_TRUE(pipeline.Replay(*session, nullptr, CancelToken(), &result).ok());
   const std::string out = dir_->File("out");
   ASSERT_TRUE(WriteRunOutputs(result, out).ok());
-  for (const char* f : {"report.json", "options.json", "cloud.ply", "field.csv", "field.vtk", "field.png", "scene.bt"}) {
+  for (const char* f : {"report.json", "options.json", "cloud.ply", "field.vti", "field.png", "field.bin", "explore.bin",
+                        "scene.bt", "plan_start.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
+  EXPECT_FALSE(std::filesystem::exists(out + "/field.csv")) << "only when asked for";
   const auto doc = nlohmann::json::parse(testing::ReadAll(out + "/report.json"));
   for (const char* key : {"pairs_used", "valid_fraction", "row_offset_px_median", "depth_error_median_m", "expected_depth_accuracy_m",
                           "rotation_error_deg_median", "translation_direction_error_deg_median", "session_poses"}) {

@@ -84,7 +84,7 @@ TEST_F(RunAndJobsTest, SaveRunWritesWhatPerchReplayWrites) {
   EXPECT_EQ(Files(gui), Files(cli));
   EXPECT_TRUE(Files(gui).count("field.png") && Files(gui).count("scene.bt"));
   EXPECT_EQ(ReportWithoutTimes(gui), ReportWithoutTimes(cli));
-  for (const char* file : {"options.json", "field.csv", "field.vtk", "cloud.ply"}) {
+  for (const char* file : {"options.json", "field.vti", "cloud.ply"}) {
     EXPECT_EQ(testing::ReadAll(gui + "/" + file), testing::ReadAll(cli + "/" + file)) << file;
   }
 }

@@ -285,10 +285,12 @@ TEST_F(RoofField, ExportsNameEveryCell) {
   const std::string csv = FieldCsv(top);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(top.size()) + 1);
   EXPECT_EQ(csv.rfind("ix,iy,x_m,y_m,z_m,mean,support\n", 0), 0u);
-  const std::string vtk = FieldVtkImage(top, field_->cell_m());
-  EXPECT_THAT(vtk, ::testing::HasSubstr("DATASET STRUCTURED_POINTS"));
-  EXPECT_THAT(vtk, ::testing::HasSubstr("SCALARS mean float 1"));
-  EXPECT_THAT(vtk, ::testing::HasSubstr("SCALARS support float 1"));
+  const std::string vti = FieldVtkImage(top, field_->cell_m());
+  EXPECT_THAT(vti, ::testing::HasSubstr("<VTKFile type=\"ImageData\""));
+  EXPECT_THAT(vti, ::testing::HasSubstr("compressor=\"vtkZLibDataCompressor\""));
+  for (const char* name : {"mean", "support", "height_m"}) {
+    EXPECT_THAT(vti, ::testing::HasSubstr(std::string("Name=\"") + name + "\"")) << name;
+  }
 }
 
 TEST(FieldSamplingTest, SafePixelsKeepTheirConfidenceAndTheRestAreZero) {
