@@ -6,8 +6,12 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.0 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# Image I/O and processing only: never highgui (a Qt 5 build in Debian).
+# Image processing only: never highgui (a Qt 5 build in Debian). imgcodecs only for the tests and
+# benchmarks (its Debian build loads about a hundred libraries, GDAL's among them): the engine
+# reads and writes PNG and JPEG with libpng and libjpeg (engine/session/image_codecs.h).
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs calib3d video)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 # PCL: the tests read Perch's PLY files with it (the engine writes them itself: a few lines, and
 # PCL's I/O would load VTK's libraries into every command). Not find_package(PCL): its config
 # finds VTK with its Qt 5 modules, whose versionless Qt::Core target then collides with Qt 6's.

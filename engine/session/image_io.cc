@@ -7,9 +7,9 @@
 #include <fstream>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/file_util.h"
+#include "engine/session/image_codecs.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -193,14 +193,10 @@ Status DecodeImage(const std::string& path, bool grayscale, cv::Mat* image, Imag
   if (!s.ok()) return s;
   if (info_out) *info_out = info;
   if (info.format == "pfm") return DecodePfmBytes(path, bytes, image);
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());
   cv::Mat decoded;
-  try {
-    decoded = cv::imdecode(buffer, grayscale ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return Bad(path, std::string("cannot decode: ") + e.what());
-  }
-  if (decoded.empty()) return Bad(path, "cannot decode the " + info.format + " data");
+  s = info.format == "png" ? DecodePngBytes(path, bytes, grayscale, &decoded)
+                           : DecodeJpegBytes(path, bytes, grayscale, &decoded);
+  if (!s.ok()) return s;
   if (decoded.cols != info.width || decoded.rows != info.height) {
     return Bad(path, "decoded size differs from the header");
   }
@@ -248,15 +244,10 @@ Status DecodePfmBytes(const std::string& path, const std::string& bytes, cv::Mat
 }  // namespace
 
 Status WritePng(const std::string& path, const cv::Mat& image) {
-  std::vector<unsigned char> encoded;
-  // Huffman coding only: camera frames carry sensor noise that defeats LZ77's matches anyway,
-  // so this is three times faster than level 1 for a few percent of size.
-  if (!cv::imencode(".png", image, encoded,
-                    {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
-    return IoError(path + ": cannot encode PNG");
-  }
-  return WriteFileDirect(
-      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  std::string encoded;
+  const Status s = EncodePng(image, &encoded);
+  if (!s.ok()) return IoError(path + ": " + s.message());
+  return WriteFileDirect(path, encoded);
 }
 
 Status ResolveInsideFolder(const std::string& folder, const std::string& relative,
