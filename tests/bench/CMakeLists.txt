@@ -12,3 +12,7 @@ perch_set_warnings(perch_bench)
 # the front end's fused and all-core variants: its 150 frames on one thread exercise the flight).
 add_test(NAME bench.smoke COMMAND perch_bench --benchmark_min_time=0.001 --benchmark_filter=-FieldStream/10000|StereoFrontEnd/1/2|StereoFrontEnd/2/0)
 set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
+# The whole-process baseline of perch stereo (tests/bench/stereo_process_timing.sh).
+add_executable(perch_stereobm_program stereobm_program.cc)
+target_link_libraries(perch_stereobm_program PRIVATE opencv_core opencv_imgcodecs opencv_calib3d)
+perch_set_warnings(perch_stereobm_program)
