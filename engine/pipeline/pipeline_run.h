@@ -101,7 +101,7 @@ struct Pipeline::Run {
         front(session->camera, o.stereo, o.mission, front_end.kind),
         truth(*session),
         stereo_evaluator(*session, &truth),
-        real_checks(*session),
+        real_checks(*session, front_end.kind == FrontEndKind::kPhotoSet),
         mapper(o.landing, o.vehicle, o.mission),
         field_builder(o.field, o.mission.ground_level_m + o.mission.ground_cutoff_m),
         explore(FieldOptions{}, o.planning.sigma_explore_m),

@@ -38,8 +38,8 @@ std::vector<std::pair<double, double>> Common(const std::map<int, double>& a, co
 
 }  // namespace
 
-RealChecker::RealChecker(const Session& session)
-    : applicable_(session.geodetic_origin.has_value() && !session.ground_truth.has_value()) {
+RealChecker::RealChecker(const Session& session, bool photo_set)
+    : applicable_(photo_set && session.geodetic_origin.has_value() && !session.ground_truth.has_value()) {
   for (const Frame& f : session.frames) relative_altitude_m_.push_back(f.world_from_camera.translation.z());
 }
 

@@ -61,7 +61,11 @@ struct RealChecks {
 
 class RealChecker {
  public:
-  explicit RealChecker(const Session& session);
+  // Applicable to a geotagged survey without ground truth, its photos paired by the photo-set
+  // front end (`photo_set`): a few dozen photos, each kept whole until the end. A video's frames
+  // are not checked: a check per frame, each holding its pairs' points to the end of the run,
+  // would grow without bound over a long flight.
+  RealChecker(const Session& session, bool photo_set);
   bool applicable() const { return applicable_; }
   void Add(const StereoPair& pair);
   RealChecks Summarise() const;

@@ -52,7 +52,7 @@ StereoPair MadePair(int reference, int current, double gps_m, double true_baseli
 }
 
 TEST(RealChecksTest, TheGroundDistanceIsTheCameraHeightAboveItsPointsOverTheDronesAltitude) {
-  RealChecker checker(Survey(3));
+  RealChecker checker(Survey(3), /*photo_set=*/true);
   ASSERT_TRUE(checker.applicable());
   checker.Add(MadePair(0, 1, 13, 13, 2.0));  // the ground 2 m above the take-off point
   const RealChecks r = checker.Summarise();
@@ -62,7 +62,7 @@ TEST(RealChecksTest, TheGroundDistanceIsTheCameraHeightAboveItsPointsOverTheDron
 }
 
 TEST(RealChecksTest, ABaselineIsCarriedThroughTheSharedPhotoAndJudgedAgainstTheGps) {
-  RealChecker checker(Survey(4));
+  RealChecker checker(Survey(4), /*photo_set=*/true);
   checker.Add(MadePair(0, 1, 13, 13, 0));    // the chain's first: the GPS scale
   checker.Add(MadePair(1, 2, 13, 13, 0));    // agrees with it
   checker.Add(MadePair(2, 3, 14.3, 13, 0));  // the GPS says 10 % longer than the images
@@ -79,14 +79,15 @@ TEST(RealChecksTest, ABaselineIsCarriedThroughTheSharedPhotoAndJudgedAgainstTheG
   EXPECT_NEAR(r.baseline_ratio.worst, 13.0 / 14.3, 1e-9);
 }
 
-TEST(RealChecksTest, ASimulatedFlightIsJudgedByItsTruthInstead) {
+TEST(RealChecksTest, ASimulatedFlightIsJudgedByItsTruthInsteadAndAVideoIsNotChecked) {
   Session session = Survey(2);
   session.ground_truth = GroundTruth{};
-  RealChecker checker(session);
+  RealChecker checker(session, /*photo_set=*/true);
   EXPECT_FALSE(checker.applicable());
   checker.Add(MadePair(0, 1, 13, 13, 0));
   EXPECT_FALSE(checker.Summarise().applicable);
-  EXPECT_FALSE(RealChecker(Session{}).applicable()) << "no geodetic origin: the heights are not the drone's";
+  EXPECT_FALSE(RealChecker(Session{}, true).applicable()) << "no geodetic origin: the heights are not the drone's";
+  EXPECT_FALSE(RealChecker(Survey(2), /*photo_set=*/false).applicable()) << "a video's frames: unbounded, not checked";
 }
 
 // The survey replayed, its photos bundle-adjusted before the dense pass: the bars (14
