@@ -1,7 +1,7 @@
 # Thin mains: the CLI and the GUI both drive the engine's Pipeline.
 add_executable(perch perch_main.cc cli_support.cc config_command.cc validate_command.cc
   simulate_command.cc import_command.cc stereo_command.cc replay_command.cc table2_command.cc
-  plan_command.cc fly_command.cc table1_command.cc vehicle_cli.cc export_command.cc link_commands.cc)
+  plan_command.cc fly_command.cc table1_command.cc vehicle_cli.cc export_command.cc link_commands.cc bench_command.cc)
 target_link_libraries(perch PRIVATE perch::vehicle perch::pipeline perch::session perch::sim perch::stereo CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(perch perch_scenarios)
 perch_set_warnings(perch)

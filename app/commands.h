@@ -36,5 +36,6 @@ Command AddTable1Command(CLI::App& app);
 Command AddExportCommand(CLI::App& app);
 Command AddUploadCommand(CLI::App& app);
 Command AddStreamCommand(CLI::App& app);
+Command AddBenchCommand(CLI::App& app);
 
 }  // namespace perch::cli

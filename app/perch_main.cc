@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
                                          AddStereoCommand(app), AddReplayCommand(app),
                                          AddTable2Command(app), AddPlanCommand(app), AddFlyCommand(app),
                                          AddTable1Command(app), AddExportCommand(app),
-                                         AddUploadCommand(app), AddStreamCommand(app)};
+                                         AddUploadCommand(app), AddStreamCommand(app), AddBenchCommand(app)};
 
   try {
     app.parse(argc, argv);
