@@ -62,6 +62,9 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
     const cv::Rect inner(kMargin, kMargin, target.cols - 2 * kMargin, target.rows - 2 * kMargin);
     t.target_near_border = cv::countNonZero(target(inner)) < t.target_raw_pixels;
   }
+  // A frame that sees nothing safe and, judged by the whole target, none of the target is
+  // visible by neither measure (Add): nothing to project (t.safe stays empty, Add skips it).
+  if (t.safe_raw_pixels == 0 && !(visibility_ == TargetVisibility::kWholeTarget && t.target_raw_pixels > 0)) return t;
   const CameraModel& camera = session_.camera;
   const Eigen::Matrix3d K_inv = camera.K().inverse();
   // Rectified pixel -> ray in the reference camera (z = 1).
@@ -231,15 +234,23 @@ ReportJson CausesJson(const FnCauses& causes) {
 // Distances are the chamfer (3 x 3) distance to the nearest pixel outside the region, so a pixel
 // on the region's edge is 1 px in.
 void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t) {
+  // Only the target's pixels are profiled, and every distance they need lies within its bounding
+  // box and a pixel around it (the ring of non-target pixels that bounds each distance): the
+  // transforms run on that part of the view, with the same result as on the whole.
+  const cv::Mat on_target = t.target == 1;
+  cv::Rect box = cv::boundingRect(on_target);
+  box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect(0, 0, on_target.cols, on_target.rows);
+  if (box.empty()) return;
   cv::Mat to_edge, to_border, to_zone;
-  const cv::Mat zone = (t.safe == 1) & (t.target == 1);
-  cv::distanceTransform(t.target == 1, to_edge, cv::DIST_L2, 3);
+  const cv::Mat zone = (t.safe(box) == 1) & on_target(box);
+  cv::distanceTransform(on_target(box), to_edge, cv::DIST_L2, 3);
   cv::distanceTransform(zone, to_border, cv::DIST_L2, 3);
   cv::distanceTransform(zone == 0, to_zone, cv::DIST_L2, 3);  // outside it: the distance to the zone
   auto bin = [](float distance) { return std::clamp(static_cast<int>(distance), 1, kEdgeProfilePx) - 1; };
-  for (int v = 0; v < to_edge.rows; ++v) {
-    for (int u = 0; u < to_edge.cols; ++u) {
-      const float edge = to_edge.at<float>(v, u);
+  for (int bv = 0; bv < to_edge.rows; ++bv) {
+    for (int bu = 0; bu < to_edge.cols; ++bu) {
+      const int u = bu + box.x, v = bv + box.y;
+      const float edge = to_edge.at<float>(bv, bu);
       if (edge <= 0) continue;
       if (pair.left.at<uint8_t>(v, u) != 0 && RightViewSees(pair, t, u, v)) {
         ++edge_target_[bin(edge)];
@@ -247,12 +258,12 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
       }
       const auto label = static_cast<LandingLabel>(map.labels.at<uint8_t>(v, u));
       if (label == LandingLabel::kNone) continue;
-      const float depth = to_border.at<float>(v, u);
+      const float depth = to_border.at<float>(bv, bu);
       if (depth > 0) {
         ++depth_zone_[bin(depth)];
         depth_zone_not_safe_[bin(depth)] += label != LandingLabel::kSafe;
       } else if (t.safe.at<uint8_t>(v, u) == 0) {  // the border ring (known truth, not safe)
-        const float distance = to_zone.at<float>(v, u);
+        const float distance = to_zone.at<float>(bv, bu);
         ++ring_[bin(distance)];
         ring_safe_[bin(distance)] += label == LandingLabel::kSafe;
       }
