@@ -69,8 +69,9 @@ class WorkerObserver : public PipelineObserver {
 // The run yields to the GUI thread and the renderer's threads when both cores are busy (nice
 // 10: about a tenth of a core against a busy thread of nice 0), so the window is drawn first.
 // On this 2-core machine with software OpenGL the stall test measured 60-100 ms with it and
-// 80-110 ms without, within its run-to-run noise; a replay in the window takes about twice
-// the CLI's time either way (the drawing). Linux applies a nice value to the calling thread.
+// 80-110 ms without, within its run-to-run noise (the replay's time in the window against the
+// CLI's: tests/bench/README.md). Linux applies a nice value to the calling thread, and the
+// threads it starts (the pipeline's later stages) inherit it.
 void LowerThisThreadsPriority() {
   constexpr int kWorkerNice = 10;
   if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice) != 0) {

@@ -33,6 +33,8 @@ namespace {
 // kSettleMs, a refine step every kRefineIntervalMs until every layer is at full detail.
 constexpr int kSettleMs = 300;
 constexpr int kRefineIntervalMs = 40;
+// While a replay runs, the view paints at most this often (RequestRender): 4 a second.
+constexpr int kReplayPaintMs = 250;
 constexpr double kPickTolerance = 0.004;  // of the window's diagonal: about 6 px on a laptop screen
 
 }  // namespace
@@ -106,6 +108,10 @@ VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   d.refine = new QTimer(this);
   d.refine->setInterval(kRefineIntervalMs);
   connect(d.refine, &QTimer::timeout, this, &VtkView::RefineStep);
+  d.replay_paint = new QTimer(this);
+  d.replay_paint->setSingleShot(true);
+  d.replay_paint->setInterval(kReplayPaintMs);
+  connect(d.replay_paint, &QTimer::timeout, this, [this] { surface_->update(); });
   ApplyVisibility();
   ResetView();
 }
@@ -248,6 +254,13 @@ void VtkView::RequestRender() {
   for (const auto& layer : d.layers) layer->ShowCoarse();
   d.settle->start();  // again: kSettleMs after the last change
   d.paint_pending = true;
+  // A replay changes the scene with every frame, and a render in software OpenGL takes tens of
+  // milliseconds on the cores the run needs: while it runs, one paint every kReplayPaintMs takes
+  // in every change since the last (the image dock still shows every frame).
+  if (d.replay_running) {
+    if (!d.replay_paint->isActive()) d.replay_paint->start();
+    return;
+  }
   surface_->update();
 }
 

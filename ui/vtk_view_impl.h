@@ -33,6 +33,7 @@ struct VtkView::Impl {
   QTimer* settle = nullptr;     // single shot, kSettleMs after the last change: then refine
   QTimer* refine = nullptr;     // a refine step per tick
   bool paint_pending = false;   // an update() not yet painted
+  QTimer* replay_paint = nullptr;  // single shot: while a replay runs, the next paint (RequestRender)
   double pixel_ratio = 1.0;     // framebuffer pixels per logical pixel
   QPoint press_position;
   bool dragged = false;
