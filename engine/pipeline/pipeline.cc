@@ -227,17 +227,11 @@ void Pipeline::Complete(Run* run_ptr, const std::shared_ptr<FrameWork>& work) {
     PERCH_LOG(kWarning, "pipeline") << "frame " << index << " skipped: " << work->skipped;
     ++report.frames_skipped;
     if (report.skipped.size() < RunReport::kMaxSkippedListed) report.skipped.push_back({index, work->skipped});
-    ++run.version;
-    timer.Time("observer", [&] {
-      if (!run.observer) return;
-      FrameResult result;
-      result.index = index;
-      result.timestamp_s = work->timestamp_s;
-      result.skipped = work->skipped;
-      run.observer->OnFrame(result);
-      Progress(run, index, kDecode, true);
-    });
-    CloseFrame(&run, *work, &timer);
+    FrameResult result;
+    result.index = index;
+    result.timestamp_s = work->timestamp_s;
+    result.skipped = work->skipped;
+    EndFrame(&run, *work, result, /*mapped=*/false, kDecode, &timer);
     return;
   }
   Progress(run, index, kStereo);
@@ -261,25 +255,31 @@ void Pipeline::Complete(Run* run_ptr, const std::shared_ptr<FrameWork>& work) {
   } else {
     PERCH_LOG(kDebug, "stereo") << "frame " << index << ": no pair: " << pair.reject_reason;
   }
+  FrameResult result;
+  result.index = index;
+  result.timestamp_s = work->timestamp_s;
+  result.stereo = &pair;
+  result.landing = pair.valid ? &run.map : nullptr;
+  EndFrame(&run, *work, result, pair.valid, pair.valid ? kScene : kStereo, &timer);
+}
+
+// A frame's end, whichever way it went: the snapshots every kSnapshotFrames mapped frames, the
+// observer, and the frame's wall.
+void Pipeline::EndFrame(Run* run_ptr, const FrameWork& work, const FrameResult& result, bool mapped, int stage,
+                        FrameTimer* timer) {
+  Run& run = *run_ptr;
   ++run.version;
-  if (pair.valid && ++run.mapped % kSnapshotFrames == 0) {
-    timer.Time("snapshots", [&] {
-      PublishField(run, index);
-      PublishScene(run, index);
+  if (mapped && ++run.mapped % kSnapshotFrames == 0) {
+    timer->Time("snapshots", [&] {
+      PublishField(run, result.index);
+      PublishScene(run, result.index);
     });
   }
-  timer.Time("observer", [&] {
-    if (run.observer) {
-      FrameResult result;
-      result.index = index;
-      result.timestamp_s = work->timestamp_s;
-      result.stereo = &pair;
-      result.landing = pair.valid ? &run.map : nullptr;
-      run.observer->OnFrame(result);
-    }
-    Progress(run, index, pair.valid ? kScene : kStereo, true);
+  timer->Time("observer", [&] {
+    if (run.observer) run.observer->OnFrame(result);
+    Progress(run, result.index, stage, true);
   });
-  CloseFrame(&run, *work, &timer);
+  CloseFrame(&run, work, timer);
 }
 
 void Pipeline::RecordFrontEnd(const StereoPair& pair, FrameTimer* timer) {
@@ -329,23 +329,10 @@ Status Pipeline::ProcessMeasurements(int index, double timestamp_s, const std::v
   for (FieldObservation& o : run.observations) o.frame = index;
   Absorb(&run, index, points_world, &timer);
   run.last = index;
-  ++run.version;
-  if (++run.mapped % kSnapshotFrames == 0) {
-    timer.Time("snapshots", [&] {
-      PublishField(run, index);
-      PublishScene(run, index);
-    });
-  }
-  timer.Time("observer", [&] {
-    if (run.observer) {
-      FrameResult result;
-      result.index = index;
-      result.timestamp_s = timestamp_s;
-      run.observer->OnFrame(result);
-    }
-    Progress(run, index, kScene, true);
-  });
-  CloseFrame(&run, FrameWork(index, timestamp_s, started), &timer);
+  FrameResult result;
+  result.index = index;
+  result.timestamp_s = timestamp_s;
+  EndFrame(&run, FrameWork(index, timestamp_s, started), result, /*mapped=*/true, kScene, &timer);
   return Status::Ok();
 }
 

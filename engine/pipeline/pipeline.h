@@ -103,6 +103,7 @@ class Pipeline {
   void Drain() const;
   void EndRun();  // Drain, then drop the run
   void RecordFrontEnd(const StereoPair& pair, FrameTimer* timer);
+  void EndFrame(Run* run, const FrameWork& work, const FrameResult& result, bool mapped, int stage, FrameTimer* timer);
   void CloseFrame(Run* run, const FrameWork& work, FrameTimer* timer);
   // A mapped frame's observations (run->observations) and points into the field, the
   // exploration accumulator and the scene model.
