@@ -163,7 +163,7 @@ StereoPair StereoFrontEnd::Process(int index, const cv::Mat& image, const Pose& 
 }
 
 void StereoFrontEnd::Remember(int index, const cv::Mat& image, const Pose& world_from_camera) {
-  PendingPair pending = Track(index, image, world_from_camera);
+  PendingPair pending = Track(index, image, world_from_camera, /*dense=*/false);
   pending.densify = false;
   Densify(&pending);
 }
@@ -175,8 +175,23 @@ void StereoFrontEnd::Defer(const Entry& reference, const Entry& current, Pending
   pending->pair.world_from_reference = reference.world_from_camera;
 }
 
-StereoFrontEnd::PendingPair StereoFrontEnd::Track(int index, const cv::Mat& image, const Pose& world_from_camera) {
-  if (surveyed(index)) return SurveyedPair(index);
+StereoFrontEnd::PendingPair StereoFrontEnd::Track(int index, const cv::Mat& image, const Pose& world_from_camera,
+                                                  bool dense) {
+  PendingPair pending = surveyed(index) ? SurveyedPair(index) : TrackFrame(index, image, world_from_camera);
+  // The warp needs only the motion: done here, it leaves the dense part (another thread's, when
+  // the stages are pipelined) the matching alone.
+  if (pending.densify && dense) {
+    const auto start = std::chrono::steady_clock::now();
+    Rectify(pending.reference_image, pending.current_image, &pending.pair);
+    pending.pair.timings.rectify_ms = MillisecondsSince(start);
+    pending.rectified = true;
+    pending.reference_image.release();
+    pending.current_image.release();
+  }
+  return pending;
+}
+
+StereoFrontEnd::PendingPair StereoFrontEnd::TrackFrame(int index, const cv::Mat& image, const Pose& world_from_camera) {
   PendingPair pending;
   StereoPair& pair = pending.pair;
   pair.current = index;
@@ -215,7 +230,14 @@ StereoFrontEnd::PendingPair StereoFrontEnd::Track(int index, const cv::Mat& imag
 }
 
 void StereoFrontEnd::Densify(PendingPair* pending) {
-  if (pending->densify) DensifyPair(pending->reference_image, pending->current_image, &pending->pair);
+  if (pending->densify) {
+    if (!pending->rectified) {
+      const auto start = std::chrono::steady_clock::now();
+      Rectify(pending->reference_image, pending->current_image, &pending->pair);
+      pending->pair.timings.rectify_ms = MillisecondsSince(start);
+    }
+    DensifyPair(&pending->pair);
+  }
   // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.
   if (!pending->pair.valid) fusion_.Clear();
   pending->reference_image.release();
@@ -243,11 +265,8 @@ bool StereoFrontEnd::AcceptMotion(const StatusOr<RelativeMotion>& motion, const 
   return true;
 }
 
-void StereoFrontEnd::DensifyPair(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair) {
+void StereoFrontEnd::DensifyPair(StereoPair* pair) {
   auto start = std::chrono::steady_clock::now();
-  Rectify(reference_image, current_image, pair);
-  pair->timings.rectify_ms = MillisecondsSince(start);
-  start = std::chrono::steady_clock::now();
   pair->min_disparity_px = GroundMinDisparity(*pair);
   if (kind_ == FrontEndKind::kPhotoSet) PhotoSearchRange(pair);
   else pair->num_disparities = SearchRange(*pair);

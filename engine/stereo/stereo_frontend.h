@@ -144,16 +144,17 @@ class StereoFrontEnd {
   StereoPair Process(int index, const cv::Mat& image, const Pose& world_from_camera);
 
   // Process in two parts, for a pipeline that tracks frame k+1 while frame k is matched: Track
-  // does everything but the dense part (the frame list, the reference, the motion, the scale,
-  // the relief) and Densify the dense part (rectify, match, fuse, triangulate). Track(k+1) may run
-  // on one thread while Densify(k) runs on another: they share no state. Densify takes the
-  // frames in their order (the fusion of earlier pairs), one at a time.
+  // does everything but the matching (the frame list, the reference, the motion, the scale,
+  // the relief, and with `dense` the rectified views) and Densify the rest (match, fuse,
+  // triangulate). Track(k+1) may run on one thread while Densify(k) runs on another: they share
+  // no state. Densify takes the frames in their order (the fusion of earlier pairs), one at a time.
   struct PendingPair {
-    StereoPair pair;        // the frame's pair once Densify has run
-    bool densify = false;   // the motion was accepted: Densify makes the pair valid
-    cv::Mat reference_image, current_image;  // undistorted; shared, never written again
+    StereoPair pair;          // the frame's pair once Densify has run
+    bool densify = false;     // the motion was accepted: Densify makes the pair valid
+    bool rectified = false;   // pair.left and pair.right hold the rectified views
+    cv::Mat reference_image, current_image;  // undistorted, until rectified; shared, never written again
   };
-  PendingPair Track(int index, const cv::Mat& image, const Pose& world_from_camera);
+  PendingPair Track(int index, const cv::Mat& image, const Pose& world_from_camera, bool dense = true);
   void Densify(PendingPair* pending);
   // Process without the dense part: undistorts and tracks the frame, selects its reference and
   // estimates the relative motion (so the scale filter and the relief learn as in a whole run),
@@ -208,8 +209,10 @@ class StereoFrontEnd {
                     const Pose& world_from_current, StereoPair* pair) const;
   // Hands a pair whose motion is known to Densify: its views and the reference's pose.
   static void Defer(const Entry& reference, const Entry& current, PendingPair* pending);
-  // Rectifies, matches and triangulates a pair whose motion is known; it is then valid.
-  void DensifyPair(const cv::Mat& reference_image, const cv::Mat& current_image, StereoPair* pair);
+  // Track's part for a frame that is not a surveyed photo.
+  PendingPair TrackFrame(int index, const cv::Mat& image, const Pose& world_from_camera);
+  // Matches and triangulates a rectified pair whose motion is known; it is then valid.
+  void DensifyPair(StereoPair* pair);
   Entry Prepare(int index, const cv::Mat& image, const Pose& world_from_camera, StereoTimings* timings);
   void Keep(Entry entry);  // at the end of the frame list, dropping what falls off its start
   bool SelectReference(const Entry& current, StereoPair* pair, const Entry** reference) const;
