@@ -180,15 +180,17 @@ StereoFrontEnd::PendingPair StereoFrontEnd::Track(int index, const cv::Mat& imag
   PendingPair pending = surveyed(index) ? SurveyedPair(index) : TrackFrame(index, image, world_from_camera);
   // The warp needs only the motion: done here, it leaves the dense part (another thread's, when
   // the stages are pipelined) the matching alone.
-  if (pending.densify && dense) {
-    const auto start = std::chrono::steady_clock::now();
-    Rectify(pending.reference_image, pending.current_image, &pending.pair);
-    pending.pair.timings.rectify_ms = MillisecondsSince(start);
-    pending.rectified = true;
-    pending.reference_image.release();
-    pending.current_image.release();
-  }
+  if (pending.densify && dense) RectifyPending(&pending);
   return pending;
+}
+
+void StereoFrontEnd::RectifyPending(PendingPair* pending) const {
+  const auto start = std::chrono::steady_clock::now();
+  Rectify(pending->reference_image, pending->current_image, &pending->pair);
+  pending->pair.timings.rectify_ms = MillisecondsSince(start);
+  pending->rectified = true;
+  pending->reference_image.release();
+  pending->current_image.release();
 }
 
 StereoFrontEnd::PendingPair StereoFrontEnd::TrackFrame(int index, const cv::Mat& image, const Pose& world_from_camera) {
@@ -231,11 +233,7 @@ StereoFrontEnd::PendingPair StereoFrontEnd::TrackFrame(int index, const cv::Mat&
 
 void StereoFrontEnd::Densify(PendingPair* pending) {
   if (pending->densify) {
-    if (!pending->rectified) {
-      const auto start = std::chrono::steady_clock::now();
-      Rectify(pending->reference_image, pending->current_image, &pending->pair);
-      pending->pair.timings.rectify_ms = MillisecondsSince(start);
-    }
+    if (!pending->rectified) RectifyPending(pending);
     DensifyPair(&pending->pair);
   }
   // The earlier pairs fill holes only in an unbroken run of pairs: after a gap they may be far.

@@ -211,6 +211,8 @@ class StereoFrontEnd {
   static void Defer(const Entry& reference, const Entry& current, PendingPair* pending);
   // Track's part for a frame that is not a surveyed photo.
   PendingPair TrackFrame(int index, const cv::Mat& image, const Pose& world_from_camera);
+  // Warps the pending pair's views (pair.left, pair.right) and lets go of the unrectified ones.
+  void RectifyPending(PendingPair* pending) const;
   // Matches and triangulates a rectified pair whose motion is known; it is then valid.
   void DensifyPair(StereoPair* pair);
   Entry Prepare(int index, const cv::Mat& image, const Pose& world_from_camera, StereoTimings* timings);
