@@ -7,6 +7,8 @@
 #include <limits>
 #include <map>
 
+#include "engine/field/confidence_field_block.h"
+
 namespace perch {
 
 void FieldOptions::VisitFields(OptionsVisitor& v) {
@@ -37,32 +39,7 @@ bool FieldOptions::Check(std::string* error) const {
 
 namespace {
 
-constexpr double kTruncationSigmas = 3.0;
-// Nodes per block: 32 in x, 8 in y, one level in z. The field's data lie on surfaces and its
-// observations' spheres cover them in patches: on the rooftop flight (sigma 0.1 m, cells of 5 cm)
-// 5.9 M nodes hold weight, and blocks of 64 x 64 x 4 nodes were a fifth full (845 MB at 32 bytes
-// a node), of 32 x 8 x 1 three-fifths (239 MB at 24 bytes). Narrower blocks waste less (8 x 8 x 1:
-// three-quarters full) but split more of an observation's rows, which run along x, into pieces.
-constexpr int kBlockX = 32, kBlockY = 8, kBlockZ = 1;
-constexpr int kBlockNodes = kBlockX * kBlockY * kBlockZ;
-// What a block costs beside its nodes (an estimate for memory_bytes): its hash-map node (next,
-// key, shared pointer: 32 bytes), the shared pointer's control block (16) and the two heap
-// allocations' headers (16 each).
-constexpr std::size_t kBlockOverheadBytes = 80;
-
-// floor(a / b) for a block size b that is a power of two: an arithmetic shift (C++20), no branch.
-constexpr int Log2(int b) { return b > 1 ? 1 + Log2(b / 2) : 0; }
-template <int b>
-int FloorDiv(int a) {
-  static_assert((b & (b - 1)) == 0, "block sizes are powers of two");
-  return a >> Log2(b);
-}
-
-uint64_t BlockKey(int bx, int by, int bz) {
-  // 21 bits per axis, offset to be non-negative: +-1M blocks, far past any flight.
-  const auto part = [](int b) { return static_cast<uint64_t>(b + (1 << 20)) & ((1u << 21) - 1); };
-  return part(bx) | part(by) << 21 | part(bz) << 42;
-}
+using namespace field_internal;
 
 // exp(-(a + j c)^2 / (2 s^2)) for j = 0 .. count - 1 by the recurrence of a sampled Gaussian:
 // w_{j+1} = w_j r_j with r_j = exp(-((2 (a + j c) c + c^2) / (2 s^2))) = r_0 q^j, q = exp(-c^2 / s^2).
@@ -80,15 +57,6 @@ void SampledGaussian(double a, double c, double s, double c2, double q, int coun
 }
 
 }  // namespace
-
-struct ConfidenceField::Block {
-  // Per node the three sums, each in its own array (24 bytes a node; a layout of four lanes a
-  // node, one multiply-add each, was a third larger and faster: by 10 % in BM_FieldUpdate, by
-  // 20 % in a replay of the building at 6.51 m): sum k, sum k l, sum k z (z for the surface's
-  // height under the node).
-  double k[kBlockNodes] = {}, kl[kBlockNodes] = {}, kz[kBlockNodes] = {};
-  static int Index(int x, int y, int z) { return (z * kBlockY + y) * kBlockX + x; }
-};
 
 ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigma_m)
     : sigma_m_(kernel_sigma_m),
@@ -392,124 +360,6 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
   }
   if (!(fit.sigma_m > 0)) fit.sigma_m = fit.candidates_m[steps / 2];  // no data: the ladder's middle
   return fit;
-}
-
-namespace {
-
-// field.bin: "PERCHFLD", a format version, the kernel and spacing, the observation count, then
-// per block its key and its nodes with weight (index and the three sums), little-endian as the
-// machines Perch runs on.
-constexpr char kFieldMagic[8] = {'P', 'E', 'R', 'C', 'H', 'F', 'L', 'D'};
-// Version 2: blocks of 32 x 8 x 1 nodes (version 1's were 64 x 64 x 4).
-constexpr uint32_t kFieldFormatVersion = 2;
-
-template <typename T>
-void Put(std::string* out, const T& value) {
-  out->append(reinterpret_cast<const char*>(&value), sizeof value);
-}
-
-// Reads what Put wrote; false once the bytes run out.
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  bool Get(T* value) {
-    if (bytes_.size() - at_ < sizeof(T)) return false;
-    std::memcpy(value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return true;
-  }
-  bool done() const { return at_ == bytes_.size(); }
-
- private:
-  const std::string& bytes_;
-  std::size_t at_ = 0;
-};
-
-}  // namespace
-
-std::string ConfidenceField::Serialise() const {
-  std::string out(kFieldMagic, sizeof kFieldMagic);
-  Put(&out, kFieldFormatVersion);
-  Put(&out, sigma_m_);
-  Put(&out, cell_m_);
-  Put(&out, z_cell_m_);
-  Put(&out, static_cast<int64_t>(observations_));
-  // In key order: the same field always gives the same bytes.
-  std::vector<uint64_t> keys;
-  for (const auto& [key, block] : blocks_) keys.push_back(key);
-  std::sort(keys.begin(), keys.end());
-  Put(&out, static_cast<uint64_t>(keys.size()));
-  for (uint64_t key : keys) {
-    const Block& block = *blocks_.at(key);
-    uint32_t used = 0;
-    for (double k : block.k) used += k > 0;
-    Put(&out, key);
-    Put(&out, used);
-    for (uint32_t i = 0; i < static_cast<uint32_t>(kBlockNodes); ++i) {
-      if (!(block.k[i] > 0)) continue;
-      Put(&out, static_cast<uint16_t>(i));
-      Put(&out, block.k[i]);
-      Put(&out, block.kl[i]);
-      Put(&out, block.kz[i]);
-    }
-  }
-  return out;
-}
-
-StatusOr<ConfidenceField> ConfidenceField::Deserialise(const std::string& bytes, const std::string& source) {
-  const auto bad = [&](const std::string& what) { return InvalidArgument(source + ": " + what); };
-  if (bytes.size() < sizeof kFieldMagic || std::memcmp(bytes.data(), kFieldMagic, sizeof kFieldMagic) != 0) {
-    return bad("not a Perch field file");
-  }
-  const std::string body = bytes.substr(sizeof kFieldMagic);
-  Reader in(body);
-  uint32_t version = 0;
-  double sigma = 0, cell = 0, z_cell = 0;
-  int64_t observations = 0;
-  uint64_t block_count = 0;
-  if (!in.Get(&version)) return bad("truncated header");
-  if (version != kFieldFormatVersion) {
-    return bad("field format version " + std::to_string(version) + ", this build reads " +
-               std::to_string(kFieldFormatVersion));
-  }
-  if (!in.Get(&sigma) || !in.Get(&cell) || !in.Get(&z_cell) || !in.Get(&observations) || !in.Get(&block_count)) {
-    return bad("truncated header");
-  }
-  if (!(sigma > 0 && sigma < 1e3 && cell > 0 && cell < 1e3 && z_cell > 0 && z_cell < 1e4) || observations < 0) {
-    return bad("kernel or spacing out of range");
-  }
-  if (block_count > body.size()) return bad("block count larger than the file");
-  FieldOptions options;
-  options.cell_m = cell;
-  options.z_cell_sigmas = z_cell / sigma;
-  ConfidenceField field(options, sigma);
-  field.observations_ = observations;
-  for (uint64_t b = 0; b < block_count; ++b) {
-    uint64_t key = 0;
-    uint32_t used = 0;
-    if (!in.Get(&key) || !in.Get(&used)) return bad("truncated at block " + std::to_string(b));
-    if (used > static_cast<uint32_t>(kBlockNodes) || field.blocks_.count(key)) {
-      return bad("block " + std::to_string(b) + " is inconsistent");
-    }
-    auto block = std::make_shared<Block>();
-    for (uint32_t i = 0; i < used; ++i) {
-      uint16_t index = 0;
-      double k = 0, kl = 0, kz = 0;
-      if (!in.Get(&index) || !in.Get(&k) || !in.Get(&kl) || !in.Get(&kz)) {
-        return bad("truncated in block " + std::to_string(b));
-      }
-      if (index >= kBlockNodes || !(k > 0) || !std::isfinite(kl) || !std::isfinite(kz)) {
-        return bad("node " + std::to_string(i) + " of block " + std::to_string(b) + " is inconsistent");
-      }
-      block->k[index] = k;
-      block->kl[index] = kl;
-      block->kz[index] = kz;
-    }
-    field.blocks_.emplace(key, std::move(block));
-  }
-  if (!in.done()) return bad("bytes after the last block");
-  return field;
 }
 
 }  // namespace perch
