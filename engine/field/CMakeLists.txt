@@ -5,3 +5,6 @@ perch_engine_module(field
   PUBLIC_DEPS perch::core perch::session perch::landing opencv_core Eigen3::Eigen
   PRIVATE_DEPS perch::sim opencv_imgproc ZLIB::ZLIB ${OCTOMAP_LIBRARIES})
 target_include_directories(perch_field SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# The field update's square roots and exponentials without errno: GCC then vectorises the
+# per-row square roots (the results are the same, correctly rounded either way).
+set_source_files_properties(confidence_field.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
