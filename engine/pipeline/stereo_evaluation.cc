@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "engine/core/statistics.h"
+#include "engine/stereo/local_variance.h"
 
 namespace perch {
 namespace {
@@ -80,10 +80,7 @@ void StereoEvaluator::Add(const StereoPair& pair) {
   }
   // Coverage: rectified-left pixels that are textured, whose true match lies in the right view
   // and the search range, and that the current view is not occluded from.
-  cv::Mat grey, mean, mean_sq;
-  pair.left.convertTo(grey, CV_32F);
-  cv::boxFilter(grey, mean, CV_32F, cv::Size(5, 5));
-  cv::boxFilter(grey.mul(grey), mean_sq, CV_32F, cv::Size(5, 5));
+  const cv::Mat variance = SampledLocalVariance5x5(pair.left, kSampleStridePx);
   const Eigen::Matrix3d rect_to_ideal = camera.K() * pair.rect_from_reference.transpose() * pair.K_rect.inverse();
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
   const Eigen::Matrix3d K_inv = camera.K().inverse();
@@ -94,8 +91,10 @@ void StereoEvaluator::Add(const StereoPair& pair) {
     long long rows_seen = 0, rows_valid = 0;
     for (int v = rows.start * kSampleStridePx; v < rows.end * kSampleStridePx && v < pair.left.rows; v += kSampleStridePx) {
       for (int u = 0; u < pair.left.cols; u += kSampleStridePx) {
-        const double variance = mean_sq.at<float>(v, u) - std::pow(mean.at<float>(v, u), 2);
-        if (variance < kTexturedSigmaDn * kTexturedSigmaDn || pair.left.at<uint8_t>(v, u) == 0) continue;
+        if (variance.at<double>(v / kSampleStridePx, u / kSampleStridePx) < kTexturedSigmaDn * kTexturedSigmaDn ||
+            pair.left.at<uint8_t>(v, u) == 0) {
+          continue;
+        }
         const Eigen::Vector3d ideal = rect_to_ideal * Eigen::Vector3d(u, v, 1);
         const Eigen::Vector3d ray = K_inv * (ideal / ideal.z());  // z = 1
         double z;
