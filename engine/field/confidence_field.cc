@@ -1,11 +1,13 @@
 #include "engine/field/confidence_field.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <thread>
 
 #include "engine/field/confidence_field_block.h"
 
@@ -288,6 +290,60 @@ FieldSample BruteForceField(const std::vector<FieldObservation>& observations, c
   return s;
 }
 
+namespace {
+
+// The smoother's leave-one-frame-out error on the tests for one kernel width: the two classes'
+// mean squared errors, averaged (one alone where the other has no test); NaN without tests.
+double CrossValidationError(const std::vector<const FieldObservation*>& train,
+                            const std::vector<const FieldObservation*>& tests, double sigma) {
+  // Hash the training points into cubes of the truncation's reach: a test's neighbours are in
+  // the 27 cubes around its own.
+  const double reach = kTruncationSigmas * sigma;
+  std::unordered_map<uint64_t, std::vector<const FieldObservation*>> cubes;
+  auto cube_of = [reach](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / reach)), static_cast<int>(std::floor(p.y() / reach)),
+                           static_cast<int>(std::floor(p.z() / reach)));
+  };
+  for (const FieldObservation* o : train) {
+    const Eigen::Vector3i c = cube_of(o->position_m);
+    cubes[BlockKey(c.x(), c.y(), c.z())].push_back(o);
+  }
+  const double inv = 1.0 / (2 * sigma * sigma);
+  double squared[2] = {0, 0};  // per class: unsafe (l = 0), safe (l > 0)
+  int count[2] = {0, 0};
+  for (const FieldObservation* t : tests) {
+    const Eigen::Vector3i c = cube_of(t->position_m);
+    double k_sum = 0, kl_sum = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cubes.find(BlockKey(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it == cubes.end()) continue;
+          for (const FieldObservation* o : it->second) {
+            if (o->frame == t->frame) continue;  // leave the test's whole frame out
+            const Eigen::Vector3d d = o->position_m - t->position_m;
+            if (d.squaredNorm() > reach * reach) continue;
+            const double k = std::exp(-d.squaredNorm() * inv);
+            k_sum += k;
+            kl_sum += k * o->confidence;
+          }
+        }
+    const double e = k_sum > 0 ? kl_sum / k_sum - t->confidence : 1.0;
+    const int safe = t->confidence > 0;
+    squared[safe] += e * e;
+    ++count[safe];
+  }
+  double error = std::numeric_limits<double>::quiet_NaN();
+  if (count[0] > 0 && count[1] > 0) {
+    error = 0.5 * (squared[0] / count[0] + squared[1] / count[1]);
+  } else if (count[0] + count[1] > 0) {
+    error = (squared[0] + squared[1]) / (count[0] + count[1]);
+  }
+  return error;
+}
+
+}  // namespace
+
 KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, const FieldOptions& options,
                          double rooftop_z_m, int max_tests) {
   KernelFit fit;
@@ -306,56 +362,23 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
   }
   const std::size_t test_stride = std::max<std::size_t>(1, rooftop.size() / std::max(1, max_tests));
   for (std::size_t i = 0; i < rooftop.size(); i += test_stride) tests.push_back(rooftop[i]);
+  // The candidates are independent, and the fit stalls the run's dense stage while it lasts:
+  // two threads of its own take them widest (dearest) first — its own, not OpenCV's pool, which
+  // runs a loop serially while another thread of the run has it. The winner is chosen after, in
+  // ladder order.
+  fit.errors.assign(steps, std::numeric_limits<double>::quiet_NaN());
+  std::atomic<int> next{steps - 1};
+  auto work = [&] {
+    for (int i; (i = next--) >= 0;) fit.errors[i] = CrossValidationError(train, tests, fit.candidates_m[i]);
+  };
+  std::thread helper(work);
+  work();
+  helper.join();
   double best_error = std::numeric_limits<double>::infinity();
-  for (double sigma : fit.candidates_m) {
-    // Hash the training points into cubes of the truncation's reach: a test's neighbours are in
-    // the 27 cubes around its own.
-    const double reach = kTruncationSigmas * sigma;
-    std::unordered_map<uint64_t, std::vector<const FieldObservation*>> cubes;
-    auto cube_of = [reach](const Eigen::Vector3d& p) {
-      return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / reach)), static_cast<int>(std::floor(p.y() / reach)),
-                             static_cast<int>(std::floor(p.z() / reach)));
-    };
-    for (const FieldObservation* o : train) {
-      const Eigen::Vector3i c = cube_of(o->position_m);
-      cubes[BlockKey(c.x(), c.y(), c.z())].push_back(o);
-    }
-    const double inv = 1.0 / (2 * sigma * sigma);
-    double squared[2] = {0, 0};  // per class: unsafe (l = 0), safe (l > 0)
-    int count[2] = {0, 0};
-    for (const FieldObservation* t : tests) {
-      const Eigen::Vector3i c = cube_of(t->position_m);
-      double k_sum = 0, kl_sum = 0;
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const auto it = cubes.find(BlockKey(c.x() + dx, c.y() + dy, c.z() + dz));
-            if (it == cubes.end()) continue;
-            for (const FieldObservation* o : it->second) {
-              if (o->frame == t->frame) continue;  // leave the test's whole frame out
-              const Eigen::Vector3d d = o->position_m - t->position_m;
-              if (d.squaredNorm() > reach * reach) continue;
-              const double k = std::exp(-d.squaredNorm() * inv);
-              k_sum += k;
-              kl_sum += k * o->confidence;
-            }
-          }
-      const double e = k_sum > 0 ? kl_sum / k_sum - t->confidence : 1.0;
-      const int safe = t->confidence > 0;
-      squared[safe] += e * e;
-      ++count[safe];
-    }
-    // The two classes' mean squared errors, averaged (one alone where the other has no test).
-    double error = std::numeric_limits<double>::quiet_NaN();
-    if (count[0] > 0 && count[1] > 0) {
-      error = 0.5 * (squared[0] / count[0] + squared[1] / count[1]);
-    } else if (count[0] + count[1] > 0) {
-      error = (squared[0] + squared[1]) / (count[0] + count[1]);
-    }
-    fit.errors.push_back(error);
-    if (error < best_error) {
-      best_error = error;
-      fit.sigma_m = sigma;
+  for (int i = 0; i < steps; ++i) {
+    if (fit.errors[i] < best_error) {
+      best_error = fit.errors[i];
+      fit.sigma_m = fit.candidates_m[i];
     }
   }
   if (!(fit.sigma_m > 0)) fit.sigma_m = fit.candidates_m[steps / 2];  // no data: the ladder's middle
