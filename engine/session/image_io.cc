@@ -1,11 +1,14 @@
 #include "engine/session/image_io.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <vector>
+
+#include <zlib.h>
 
 
 #include "engine/core/file_util.h"
@@ -23,20 +26,17 @@ uint32_t ReadBigEndian32(const unsigned char* p) {
   return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
 }
 
+// zlib's CRC-32, PNG's own (ISO 3309): a table a byte at a time was a third of a session's
+// loading time, which checks every image.
 uint32_t Crc32(const unsigned char* data, std::size_t n) {
-  static uint32_t table[256];
-  static bool ready = false;
-  if (!ready) {
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      table[i] = c;
-    }
-    ready = true;
+  uLong crc = crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes lengths as uInt
+    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = crc32(crc, data, chunk);
+    data += chunk;
+    n -= chunk;
   }
-  uint32_t crc = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
+  return static_cast<uint32_t>(crc);
 }
 
 Status Bad(const std::string& path, const std::string& what) {
