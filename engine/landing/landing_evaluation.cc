@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/json_number.h"
+#include "engine/landing/chamfer_distance.h"
 #include "engine/core/statistics.h"
 
 namespace perch {
@@ -231,8 +232,8 @@ ReportJson CausesJson(const FnCauses& causes) {
 
 }  // namespace
 
-// Distances are the chamfer (3 x 3) distance to the nearest pixel outside the region, so a pixel
-// on the region's edge is 1 px in.
+// Distances are the chamfer (3 x 3) distance to the nearest pixel outside the region
+// (TruncatedChamferDistance, as OpenCV's DIST_L2 mask 3), so a pixel on the region's edge is 1 px in.
 void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t) {
   // Only the target's pixels are profiled, and every distance they need lies within its bounding
   // box and a pixel around it (the ring of non-target pixels that bounds each distance): the
@@ -241,16 +242,17 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
   cv::Rect box = cv::boundingRect(on_target);
   box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect(0, 0, on_target.cols, on_target.rows);
   if (box.empty()) return;
-  cv::Mat to_edge, to_border, to_zone;
+  // Distances binned by whole pixels up to kEdgeProfilePx: the transforms stop beyond.
+  const int cap = (kEdgeProfilePx + 1) * kChamferUnit;
   const cv::Mat zone = (t.safe(box) == 1) & on_target(box);
-  cv::distanceTransform(on_target(box), to_edge, cv::DIST_L2, 3);
-  cv::distanceTransform(zone, to_border, cv::DIST_L2, 3);
-  cv::distanceTransform(zone == 0, to_zone, cv::DIST_L2, 3);  // outside it: the distance to the zone
-  auto bin = [](float distance) { return std::clamp(static_cast<int>(distance), 1, kEdgeProfilePx) - 1; };
+  const cv::Mat to_edge = TruncatedChamferDistance(on_target(box), cap);
+  const cv::Mat to_border = TruncatedChamferDistance(zone, cap);
+  const cv::Mat to_zone = TruncatedChamferDistance(zone == 0, cap);  // outside it: the distance to the zone
+  auto bin = [](int distance) { return std::clamp(distance / kChamferUnit, 1, kEdgeProfilePx) - 1; };
   for (int bv = 0; bv < to_edge.rows; ++bv) {
     for (int bu = 0; bu < to_edge.cols; ++bu) {
       const int u = bu + box.x, v = bv + box.y;
-      const float edge = to_edge.at<float>(bv, bu);
+      const int edge = to_edge.at<int>(bv, bu);
       if (edge <= 0) continue;
       if (pair.left.at<uint8_t>(v, u) != 0 && RightViewSees(pair, t, u, v)) {
         ++edge_target_[bin(edge)];
@@ -258,12 +260,12 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
       }
       const auto label = static_cast<LandingLabel>(map.labels.at<uint8_t>(v, u));
       if (label == LandingLabel::kNone) continue;
-      const float depth = to_border.at<float>(bv, bu);
+      const int depth = to_border.at<int>(bv, bu);
       if (depth > 0) {
         ++depth_zone_[bin(depth)];
         depth_zone_not_safe_[bin(depth)] += label != LandingLabel::kSafe;
       } else if (t.safe.at<uint8_t>(v, u) == 0) {  // the border ring (known truth, not safe)
-        const float distance = to_zone.at<float>(bv, bu);
+        const int distance = to_zone.at<int>(bv, bu);
         ++ring_[bin(distance)];
         ring_safe_[bin(distance)] += label == LandingLabel::kSafe;
       }

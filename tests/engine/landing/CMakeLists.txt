@@ -1,2 +1,2 @@
-perch_test(landing_test SOURCES landing_map_test.cc
+perch_test(landing_test SOURCES landing_map_test.cc chamfer_distance_test.cc
   LIBS perch::landing perch::core opencv_imgproc)
