@@ -52,6 +52,7 @@ class WorkerObserver : public PipelineObserver {
   void OnField(std::shared_ptr<const FieldSnapshot> field) override {
     emit worker_->FieldUpdated(request_.generation, field);
   }
+  bool wants_field() const override { return true; }
   // The reconstruction grows in the view from the first pairs on (the field exists only once
   // its kernel is fitted).
   bool wants_scene() const override { return true; }
@@ -175,6 +176,7 @@ class FlightForwarder : public FlightObserver {
     site_sigma_m_ = field->kernel_sigma_m;
     emit worker_->FieldUpdated(generation_, field);
   }
+  bool wants_field() const override { return true; }
   bool wants_scene() const override { return true; }
   void OnScene(std::shared_ptr<const SceneSnapshot> scene) override { emit worker_->SceneUpdated(generation_, scene); }
 

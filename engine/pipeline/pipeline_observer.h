@@ -60,8 +60,11 @@ struct SceneSnapshot {
 class PipelineObserver : public ProgressObserver {
  public:
   virtual void OnFrame(const FrameResult& frame) {}
-  // Every Pipeline::kSnapshotFrames mapped frames once the field exists, and at the end.
+  // Every Pipeline::kSnapshotFrames mapped frames once the field exists, and at the end; only
+  // to an observer whose wants_field() is true (a snapshot's top surface, candidates and site
+  // cost about 6 ms of the dense stage).
   virtual void OnField(std::shared_ptr<const FieldSnapshot> field) {}
+  virtual bool wants_field() const { return false; }
   // On the same cadence from the first mapped frame on, and at the end; only to an observer
   // whose wants_scene() is true (the display cloud costs a hash lookup per triangulated point).
   virtual void OnScene(std::shared_ptr<const SceneSnapshot> scene) {}

@@ -10,7 +10,7 @@ namespace perch {
 
 void Pipeline::PublishField(Run& run, int frame) {
   const ConfidenceField* field = run.field_builder.field();
-  if (!run.observer || !field) return;
+  if (!run.observer || !run.observer->wants_field() || !field) return;
   auto snapshot = std::make_shared<FieldSnapshot>();
   snapshot->frame = frame;
   snapshot->kernel_sigma_m = field->kernel_sigma_m();
