@@ -9,6 +9,8 @@
 #include <map>
 #include <thread>
 
+#include <opencv2/core/utility.hpp>
+
 #include "engine/field/confidence_field_block.h"
 
 namespace perch {
@@ -363,17 +365,22 @@ KernelFit FitKernelSigma(const std::vector<FieldObservation>& observations, cons
   const std::size_t test_stride = std::max<std::size_t>(1, rooftop.size() / std::max(1, max_tests));
   for (std::size_t i = 0; i < rooftop.size(); i += test_stride) tests.push_back(rooftop[i]);
   // The candidates are independent, and the fit stalls the run's dense stage while it lasts:
-  // two threads of its own take them widest (dearest) first — its own, not OpenCV's pool, which
-  // runs a loop serially while another thread of the run has it. The winner is chosen after, in
-  // ladder order.
+  // unless the run is held to one thread (cv::getNumThreads, which the pipeline sets from
+  // run.threads), two threads of its own take them widest (dearest) first — its own, not
+  // OpenCV's pool, which runs a loop serially while another thread of the run has it. The
+  // winner is chosen after, in ladder order.
   fit.errors.assign(steps, std::numeric_limits<double>::quiet_NaN());
   std::atomic<int> next{steps - 1};
   auto work = [&] {
     for (int i; (i = next--) >= 0;) fit.errors[i] = CrossValidationError(train, tests, fit.candidates_m[i]);
   };
-  std::thread helper(work);
-  work();
-  helper.join();
+  if (cv::getNumThreads() > 1) {
+    std::thread helper(work);
+    work();
+    helper.join();
+  } else {
+    work();
+  }
   double best_error = std::numeric_limits<double>::infinity();
   for (int i = 0; i < steps; ++i) {
     if (fit.errors[i] < best_error) {

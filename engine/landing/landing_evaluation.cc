@@ -8,8 +8,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/json_number.h"
-#include "engine/landing/chamfer_distance.h"
 #include "engine/core/statistics.h"
+#include "engine/landing/chamfer_distance.h"
 
 namespace perch {
 namespace {

@@ -10,7 +10,6 @@
 
 #include <zlib.h>
 
-
 #include "engine/core/file_util.h"
 #include "engine/session/image_codecs.h"
 #include "engine/session/session.h"
@@ -26,8 +25,8 @@ uint32_t ReadBigEndian32(const unsigned char* p) {
   return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
 }
 
-// zlib's CRC-32, PNG's own (ISO 3309): a table a byte at a time was a third of a session's
-// loading time, which checks every image.
+// zlib's CRC-32, PNG's own (ISO 3309): a table a byte at a time was nearly half of a replay's
+// start, as loading a session checks every image.
 uint32_t Crc32(const unsigned char* data, std::size_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
   while (n > 0) {  // zlib takes lengths as uInt
