@@ -67,16 +67,21 @@ TEST_F(PlannerTest, EveryObjectiveMeetsTheConstraintsAndTheLimits) {
   }
 }
 
-// The time cap (the planning thread's CPU time) ends a search that would go on: a huge
-// evaluation budget stops at the cap, with the best plan seen.
+// The time cap (the planning thread's CPU time) ends a search that would go on: with a huge
+// evaluation budget the search ends by itself (NLopt's tolerance) after some hundreds of
+// evaluations, about 10 ms; a 2 ms cap stops it well before, with the best plan seen. (A 30 ms
+// cap never bit: the test passed on the tolerance's end, and failed when a loaded machine's
+// set-up ate the budget before the second evaluation.)
 TEST_F(PlannerTest, TheTimeCapEndsASearchThatWouldGoOn) {
   const PlanRequest request = SiteRequest();
   PlanningOptions planning = planning_;
   planning.max_evaluations = 1000000;
-  planning.max_time_ms = 30;
+  planning.max_time_ms = 0;
+  const Plan uncapped = MakePlan(planning, request);
+  planning.max_time_ms = 2;
   const Plan capped = MakePlan(planning, request);
-  EXPECT_GT(capped.evaluations, 1);
-  EXPECT_LT(capped.evaluations, planning.max_evaluations) << "the cap ended the search";
+  EXPECT_GE(capped.evaluations, 1);
+  EXPECT_LT(capped.evaluations, uncapped.evaluations) << "the cap ended the search";
   ExpectMeetsItsConstraints(capped, request);
 }
 
