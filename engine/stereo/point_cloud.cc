@@ -48,32 +48,29 @@ Eigen::Vector3d PointCloudAccumulator::Corner(uint64_t key) const {
 }
 
 PointCloudAccumulator::Cell& PointCloudAccumulator::Find(uint64_t key) {
-  if (2 * (size_ + 1) > keys_.size()) Grow();  // at most half full: short probes
-  const std::size_t mask = keys_.size() - 1;
+  if (2 * (size_ + 1) > table_.size()) Grow();  // at most half full: short probes
+  const std::size_t mask = table_.size() - 1;
   for (std::size_t i = Slot(key, mask);; i = (i + 1) & mask) {
-    if (keys_[i] == key) return cells_[i];
-    if (keys_[i] == kEmpty) {
-      keys_[i] = key;
-      cells_[i] = Cell{{0, 0, 0}, 0, 0, 0};
+    Entry& entry = table_[i];
+    if (entry.key == key) return entry.cell;
+    if (entry.key == kEmpty) {
+      entry = Entry{key, Cell{{0, 0, 0}, 0, 0, 0}};
       ++size_;
-      return cells_[i];
+      return entry.cell;
     }
   }
 }
 
 void PointCloudAccumulator::Grow() {
-  std::vector<uint64_t> keys(std::max<std::size_t>(1024, 2 * keys_.size()), kEmpty);
-  std::vector<Cell> cells(keys.size());
-  const std::size_t mask = keys.size() - 1;
-  for (std::size_t j = 0; j < keys_.size(); ++j) {
-    if (keys_[j] == kEmpty) continue;
-    std::size_t i = Slot(keys_[j], mask);
-    while (keys[i] != kEmpty) i = (i + 1) & mask;
-    keys[i] = keys_[j];
-    cells[i] = cells_[j];
+  std::vector<Entry> table(std::max<std::size_t>(1024, 2 * table_.size()), Entry{kEmpty, Cell{}});
+  const std::size_t mask = table.size() - 1;
+  for (const Entry& entry : table_) {
+    if (entry.key == kEmpty) continue;
+    std::size_t i = Slot(entry.key, mask);
+    while (table[i].key != kEmpty) i = (i + 1) & mask;
+    table[i] = entry;
   }
-  keys_ = std::move(keys);
-  cells_ = std::move(cells);
+  table_ = std::move(table);
 }
 
 void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& depth_sigma_m) {
@@ -94,11 +91,11 @@ void PointCloudAccumulator::Add(const std::vector<Eigen::Vector3f>& points, cons
 std::vector<PointCloudAccumulator::Point> PointCloudAccumulator::Points() const {
   std::vector<Point> out;
   out.reserve(size_);
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    if (keys_[i] == kEmpty) continue;
-    const Cell& cell = cells_[i];
+  for (const Entry& entry : table_) {
+    if (entry.key == kEmpty) continue;
+    const Cell& cell = entry.cell;
     const Eigen::Vector3d offset(cell.weighted_offset[0], cell.weighted_offset[1], cell.weighted_offset[2]);
-    out.push_back(Point{(Corner(keys_[i]) + offset / cell.weight).cast<float>(), cell.min_sigma, cell.count});
+    out.push_back(Point{(Corner(entry.key) + offset / cell.weight).cast<float>(), cell.min_sigma, cell.count});
   }
   return out;
 }

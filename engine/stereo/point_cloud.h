@@ -49,14 +49,20 @@ class PointCloudAccumulator {
     float min_sigma;
     uint32_t count;
   };
+  // A slot holds its key with its cell, 32 bytes aligned to 32: a lookup touches one cache
+  // line, not one in a key array and another in a cell array (the table is far larger than
+  // the caches, so each Add is a miss or two).
+  struct alignas(32) Entry {
+    uint64_t key;
+    Cell cell;
+  };
   static constexpr uint64_t kEmpty = ~uint64_t{0};  // no cell key has all 64 bits set
   Cell& Find(uint64_t key);  // inserts an empty cell when missing
   void Grow();
   Eigen::Vector3d Corner(uint64_t key) const;
 
   double voxel_m_;
-  std::vector<uint64_t> keys_;  // a power of two long, kEmpty where free
-  std::vector<Cell> cells_;     // index for index with keys_
+  std::vector<Entry> table_;  // a power of two long, key kEmpty where free
   std::size_t size_ = 0;
 };
 
