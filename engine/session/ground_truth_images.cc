@@ -9,29 +9,43 @@
 
 namespace perch {
 
-const GroundTruthImages::Entry& GroundTruthImages::Get(int frame) {
-  for (const Entry& e : entries_) {
+GroundTruthImages::Entry& GroundTruthImages::Get(int frame) {
+  for (Entry& e : entries_) {
     if (e.frame == frame) return e;
   }
   Entry e;
   e.frame = frame;
-  if (session_.ground_truth && frame >= 0 && frame < static_cast<int>(session_.ground_truth->frames.size())) {
-    const GroundTruthFrame& truth = session_.ground_truth->frames[frame];
-    const std::filesystem::path folder(session_.folder);
-    Status s = ReadPfm((folder / truth.depth).string(), &e.depth);
+  if (HasFrame(frame)) {
+    const Status s = ReadPfm((std::filesystem::path(session_.folder) / session_.ground_truth->frames[frame].depth).string(),
+                             &e.depth);
     if (!s.ok()) {
       PERCH_LOG(kWarning, "truth") << s.message();
-    }
-    if (!safe_test_ && !(s = DecodeImage((folder / truth.safe_mask).string(), true, &e.safe)).ok()) {
-      PERCH_LOG(kWarning, "truth") << s.message();
-    }
-    if ((safe_test_ || target_test_) && !e.depth.empty()) {
-      MasksFromDepth(frame, e.depth, safe_test_ ? &e.safe : nullptr, target_test_ ? &e.target : nullptr);
     }
   }
   entries_.push_back(std::move(e));
   if (entries_.size() > capacity_) entries_.pop_front();
   return entries_.back();
+}
+
+GroundTruthImages::Entry& GroundTruthImages::WithMasks(int frame) {
+  Entry& e = Get(frame);
+  if (e.masks_done || !HasFrame(frame)) return e;
+  e.masks_done = true;
+  if (!safe_test_) {
+    const std::filesystem::path mask = std::filesystem::path(session_.folder) / session_.ground_truth->frames[frame].safe_mask;
+    const Status s = DecodeImage(mask.string(), true, &e.safe);
+    if (!s.ok()) {
+      PERCH_LOG(kWarning, "truth") << s.message();
+    }
+  }
+  if ((safe_test_ || target_test_) && !e.depth.empty()) {
+    MasksFromDepth(frame, e.depth, safe_test_ ? &e.safe : nullptr, target_test_ ? &e.target : nullptr);
+  }
+  return e;
+}
+
+bool GroundTruthImages::HasFrame(int frame) const {
+  return session_.ground_truth && frame >= 0 && frame < static_cast<int>(session_.ground_truth->frames.size());
 }
 
 const std::vector<Eigen::Vector3d>& GroundTruthImages::Rays() {

@@ -186,8 +186,9 @@ TEST_P(LandingReplayTest, LandingMapsFindTheBoxTopAndNeverTheGround) {
 INSTANTIATE_TEST_SUITE_P(Poses, LandingReplayTest, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Exact" : "Noisy"; });
 
-// The truth images both evaluators share: each file read once while its frame is kept, and an
-// unreadable or missing file an empty image (the evaluators then skip the pair), not a crash.
+// The truth images both evaluators share: each file read once while its frame is kept, a mask
+// only when asked for, and an unreadable or missing file an empty image (the evaluators then
+// skip the pair), not a crash.
 TEST_F(ReplayTest, GroundTruthImagesAreReadOnceAndMissingOnesAreEmpty) {
   ValidationReport validation;
   std::optional<Session> session = LoadSession(dir_->File("box"), &validation);
@@ -206,6 +207,12 @@ TEST_F(ReplayTest, GroundTruthImagesAreReadOnceAndMissingOnesAreEmpty) {
   session->ground_truth->frames[8].depth = "ground_truth/depth/missing.pfm";
   EXPECT_TRUE(truth.Depth(8).empty());
   EXPECT_FALSE(truth.SafeMask(8).empty());
+  // Frame 9's mask is missing when its depth is read, and back when the mask is asked for.
+  const std::string mask = session->ground_truth->frames[9].safe_mask;
+  session->ground_truth->frames[9].safe_mask = "ground_truth/safe/missing.png";
+  EXPECT_FALSE(truth.Depth(9).empty());
+  session->ground_truth->frames[9].safe_mask = mask;
+  EXPECT_FALSE(truth.SafeMask(9).empty());
 }
 
 TEST_F(ReplayTest, CancelStopsTheRun) {
