@@ -76,7 +76,7 @@ void StereoEvaluator::Add(const StereoPair& pair) {
     const Eigen::Vector3d p = pair.points_reference[i].cast<double>();
     double z;
     if (!true_depth_at(p, &z)) continue;
-    depth_samples_m_.emplace_back(static_cast<float>(p.z()), static_cast<float>(z));
+    depth_samples_m_.Add({static_cast<float>(p.z()), static_cast<float>(z)});
   }
   // Coverage: rectified-left pixels that are textured, whose true match lies in the right view
   // and the search range, and that the current view is not occluded from.
@@ -120,14 +120,18 @@ void StereoEvaluator::Summarise(StereoReport* report) const {
   report->valid_fraction = textured_seen_ ? static_cast<double>(textured_valid_) / textured_seen_ : std::nan("");
   // The depth error, and the shape's apart from the scale: every depth times one global scale
   // (the median ratio of true to estimated depth), against the truth.
+  const auto& samples = depth_samples_m_.values();
   std::vector<double> errors, ratios, scaled_errors;
-  for (const auto& [estimated, truth] : depth_samples_m_) {
+  errors.reserve(samples.size());
+  ratios.reserve(samples.size());
+  scaled_errors.reserve(samples.size());
+  for (const auto& [estimated, truth] : samples) {
     errors.push_back(std::fabs(static_cast<double>(estimated) - truth));
     ratios.push_back(truth / estimated);
   }
   report->depth_error_median_m = Median(std::move(errors));
   const double scale = Median(ratios);
-  for (const auto& [estimated, truth] : depth_samples_m_) scaled_errors.push_back(std::fabs(scale * estimated - truth));
+  for (const auto& [estimated, truth] : samples) scaled_errors.push_back(std::fabs(scale * estimated - truth));
   report->global_depth_scale = scale;
   report->scale_free_depth_error_median_m = Median(std::move(scaled_errors));
   report->expected_depth_accuracy_m = Median(accuracies_m_);

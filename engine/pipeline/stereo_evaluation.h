@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/core/statistics.h"
 #include "engine/session/session.h"
 #include "engine/stereo/stereo_frontend.h"
 #include "engine/stereo/stereo_report.h"
@@ -28,7 +29,10 @@ class StereoEvaluator {
   const Session& session_;
   GroundTruthImages* truth_;
   std::vector<double> accuracies_m_;
-  std::vector<std::pair<float, float>> depth_samples_m_;  // (estimated, true) depth of each point
+  // (estimated, true) depth of every fourth triangulated point of a pair, thinned evenly over
+  // the flight beyond kMaxDepthSamples (8 MB): the three depth medians come from it.
+  static constexpr std::size_t kMaxDepthSamples = std::size_t{1} << 20;
+  EvenSample<std::pair<float, float>> depth_samples_m_{kMaxDepthSamples};
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;
   std::vector<double> baseline_errors_m_, session_baseline_errors_m_;
