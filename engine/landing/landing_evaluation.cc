@@ -37,13 +37,6 @@ LandingEvaluator::LandingEvaluator(const Session& session, GroundTruthImages* tr
     : session_(session), truth_(truth), ground_cutoff_m_(ground_cutoff_m), visibility_(visibility),
       large_target_view_fraction_(large_target_view_fraction) {}
 
-// Whether the current (right) view sees the true point of reference pixel (u, v): at x - d, the
-// true disparity, inside the warped current image.
-bool LandingEvaluator::RightViewSees(const StereoPair& pair, const Truth& t, int u, int v) {
-  const int ur = static_cast<int>(std::lround(u - t.disparity.at<float>(v, u)));
-  return ur >= 0 && ur < pair.right.cols && pair.right.at<uint8_t>(v, ur) != 0;
-}
-
 LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pair) {
   Truth t;
   const GroundTruth& gt = *session_.ground_truth;
@@ -76,11 +69,19 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
   t.safe = cv::Mat(size, CV_8UC1, cv::Scalar(kNoTruth));
   if (!target.empty()) t.target = cv::Mat(size, CV_8UC1, cv::Scalar(0));
   t.height = cv::Mat(size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  t.disparity = cv::Mat(size, CV_32FC1, cv::Scalar(0));
+  t.seen = cv::Mat(size, CV_8UC1, cv::Scalar(0));
   const double fb = pair.K_rect(0, 0) * pair.baseline_m;
-  // Pixels are independent: the rows on both cores when they are free.
+  const double ground_level_m = gt.ground_level_m;
+  const Eigen::Vector3d rect_z_row = pair.rect_from_reference.row(2).transpose();
+  // Pixels are independent: the rows on both cores when they are free. Row pointers, not at():
+  // the loop is a fifth of the evaluation.
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
+      uint8_t* safe_row = t.safe.ptr<uint8_t>(v);
+      uint8_t* target_row = target.empty() ? nullptr : t.target.ptr<uint8_t>(v);
+      float* height_row = t.height.ptr<float>(v);
+      uint8_t* seen_row = t.seen.ptr<uint8_t>(v);
+      const uint8_t* right_row = pair.right.ptr<uint8_t>(v);
       for (int u = 0; u < size.width; ++u) {
         Eigen::Vector3d ray = ray_from_rect * Eigen::Vector3d(u, v, 1);
         if (ray.z() <= 0) continue;
@@ -89,14 +90,19 @@ LandingEvaluator::Truth LandingEvaluator::TruthInRectified(const StereoPair& pai
         if (!camera.Project(ray, &raw)) continue;
         const int x = static_cast<int>(std::lround(raw.x())), y = static_cast<int>(std::lround(raw.y()));
         if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-        const float z = depth.at<float>(y, x);
+        const float z = depth.ptr<float>(y)[x];
         if (!(z > 0)) continue;
-        t.safe.at<uint8_t>(v, u) = mask.at<uint8_t>(y, x) > 0 ? 1 : 0;
-        if (!target.empty()) t.target.at<uint8_t>(v, u) = target.at<uint8_t>(y, x) > 0 ? 1 : 0;
-        const Eigen::Vector3d world = world_rotation * (z * ray) + world_origin;
-        t.height.at<float>(v, u) = static_cast<float>(world.z() - gt.ground_level_m);
-        const double z_rect = (pair.rect_from_reference * (z * ray)).z();
-        if (z_rect > 0) t.disparity.at<float>(v, u) = static_cast<float>(fb / z_rect);
+        safe_row[u] = mask.ptr<uint8_t>(y)[x] > 0 ? 1 : 0;
+        if (target_row) target_row[u] = target.ptr<uint8_t>(y)[x] > 0 ? 1 : 0;
+        const Eigen::Vector3d in_reference = z * ray;
+        const Eigen::Vector3d world = world_rotation * in_reference + world_origin;
+        height_row[u] = static_cast<float>(world.z() - ground_level_m);
+        // The right view sees the true point at u - d, d its disparity (0 behind the rectified
+        // camera), inside the warped current image.
+        const double z_rect = rect_z_row.dot(in_reference);
+        const float disparity = z_rect > 0 ? static_cast<float>(fb / z_rect) : 0.0f;
+        const int ur = static_cast<int>(std::lround(u - disparity));
+        seen_row[u] = ur >= 0 && ur < pair.right.cols && right_row[ur] != 0;
       }
     }
   });
@@ -113,18 +119,23 @@ void LandingEvaluator::Add(const StereoPair& pair, const LandingMap& map) {
   long long safe_in_view = 0, safe_matchable = 0, matchable = 0, safe_with_disparity = 0;
   long long target_in_view = 0, target_matchable = 0, zone_matchable = 0;
   for (int v = 0; v < t.safe.rows; ++v) {
+    const uint8_t* safe_row = t.safe.ptr<uint8_t>(v);
+    const uint8_t* target_row = has_target ? t.target.ptr<uint8_t>(v) : nullptr;
+    const uint8_t* seen_row = t.seen.ptr<uint8_t>(v);
+    const uint8_t* left_row = pair.left.ptr<uint8_t>(v);
+    const float* disparity_row = pair.disparity.ptr<float>(v);
     for (int u = 0; u < t.safe.cols; ++u) {
-      const uint8_t safe = t.safe.at<uint8_t>(v, u);
-      if (safe == kNoTruth || pair.left.at<uint8_t>(v, u) == 0) continue;
-      const bool on_target = has_target && t.target.at<uint8_t>(v, u);
+      const uint8_t safe = safe_row[u];
+      if (safe == kNoTruth || left_row[u] == 0) continue;
+      const bool on_target = target_row && target_row[u];
       safe_in_view += safe;
       target_in_view += on_target;
-      if (!RightViewSees(pair, t, u, v)) continue;
+      if (!seen_row[u]) continue;
       ++matchable;
       safe_matchable += safe;
       target_matchable += on_target;
       zone_matchable += on_target && safe;
-      safe_with_disparity += safe && pair.disparity.at<float>(v, u) > 0;
+      safe_with_disparity += safe && disparity_row[u] > 0;
     }
   }
   // The strict measure's frames: the whole safe zone in view, or a safe zone filling the view.
@@ -254,7 +265,7 @@ void LandingEvaluator::AddEdgeProfile(const StereoPair& pair, const LandingMap& 
       const int u = bu + box.x, v = bv + box.y;
       const int edge = to_edge.at<int>(bv, bu);
       if (edge <= 0) continue;
-      if (pair.left.at<uint8_t>(v, u) != 0 && RightViewSees(pair, t, u, v)) {
+      if (pair.left.at<uint8_t>(v, u) != 0 && t.seen.at<uint8_t>(v, u)) {
         ++edge_target_[bin(edge)];
         edge_target_with_disparity_[bin(edge)] += pair.disparity.at<float>(v, u) > 0;
       }

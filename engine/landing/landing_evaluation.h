@@ -114,7 +114,7 @@ class LandingEvaluator {
     cv::Mat safe;    // CV_8UC1, per rectified pixel: 1 truly safe, 0 not, 255 no truth
     cv::Mat target;  // CV_8UC1, 1 on the target's top, 0 not (empty without a target)
     cv::Mat height;  // CV_32FC1 true height above the ground, NaN where unknown
-    cv::Mat disparity;  // CV_32FC1 the true point's disparity in the pair's rectified geometry
+    cv::Mat seen;    // CV_8UC1, 1 where the current (right) view sees the pixel's true point
     bool safe_touches_border = false, target_near_border = false;
     int safe_raw_pixels = 0, target_raw_pixels = 0;
   };
@@ -129,7 +129,6 @@ class LandingEvaluator {
   };
   Truth TruthInRectified(const StereoPair& pair);
   void AddEdgeProfile(const StereoPair& pair, const LandingMap& map, const Truth& t);
-  static bool RightViewSees(const StereoPair& pair, const Truth& t, int u, int v);
 
   const Session& session_;
   GroundTruthImages* truth_;
