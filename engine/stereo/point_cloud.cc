@@ -25,9 +25,12 @@ bool CellKey(const Eigen::Vector3f& p, double voxel, uint64_t* key) {
   return true;
 }
 
-// Fibonacci hashing: the key's bits spread over the slot index.
+// Fibonacci hashing: the slot is the product's top bits, which every bit of the key reaches
+// (its low bits see only the key's low bits: z and y, never x). `mask`: the table's size - 1,
+// a power of two.
 std::size_t Slot(uint64_t key, std::size_t mask) {
-  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+  const int bits = __builtin_popcountll(mask);
+  return bits == 0 ? 0 : static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
 }
 
 template <typename T>

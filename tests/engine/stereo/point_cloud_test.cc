@@ -32,6 +32,24 @@ TEST(PointCloudTest, OneWeightedPointPerVoxelWithTheSmallestSigma) {
   }
 }
 
+// A flat roof seen twice: 300 x 300 cells at one height, each observed twice, through the
+// table's growth and long runs of cells that differ along one axis only.
+TEST(PointCloudTest, EveryCellOfAFlatRoofIsKeptOnceWithBothObservations) {
+  PointCloudAccumulator cloud(0.05);
+  std::vector<Eigen::Vector3f> points;
+  for (int j = 0; j < 300; ++j) {
+    for (int i = 0; i < 300; ++i) points.emplace_back(0.025f + 0.05f * i, 0.025f + 0.05f * j, 3.01f);
+  }
+  const std::vector<float> sigma(points.size(), 0.01f);
+  cloud.Add(points, sigma);
+  cloud.Add(points, sigma);
+  ASSERT_EQ(cloud.size(), points.size());
+  for (const PointCloudAccumulator::Point& p : cloud.Points()) {
+    EXPECT_EQ(p.observations, 2u);
+    EXPECT_NEAR(p.position.z(), 3.01f, 1e-5);
+  }
+}
+
 TEST(PointCloudTest, PlyCarriesPositionSigmaAndObservations) {
   testing::TempDir dir;
   PointCloudAccumulator cloud(0.02);
