@@ -30,8 +30,10 @@ class StereoEvaluator {
   GroundTruthImages* truth_;
   std::vector<double> accuracies_m_;
   // (estimated, true) depth of every fourth triangulated point of a pair, thinned evenly over
-  // the flight beyond kMaxDepthSamples (8 MB): the three depth medians come from it.
-  static constexpr std::size_t kMaxDepthSamples = std::size_t{1} << 20;
+  // the flight beyond kMaxDepthSamples (2 MB): the three depth medians come from it. A median of
+  // n samples is off by about 1.25 / sqrt(n) of the errors' spread: 0.25 % here, a twentieth of
+  // a millimetre for the centimetre errors the report gives to a tenth.
+  static constexpr std::size_t kMaxDepthSamples = std::size_t{1} << 18;
   EvenSample<std::pair<float, float>> depth_samples_m_{kMaxDepthSamples};
   std::vector<double> rotation_errors_deg_, direction_errors_deg_;
   std::vector<double> session_rotation_errors_deg_, session_direction_errors_deg_;

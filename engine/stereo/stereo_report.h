@@ -36,7 +36,7 @@ struct StereoReport {
   double fused_share = 0;           // of fused pairs' valid disparities, those earlier pairs filled (0 without)
   bool has_ground_truth = false;
   // |estimated - true depth| of every fourth triangulated point of each pair (evenly thinned
-  // over the flight to at most 2^20 points: StereoEvaluator), median.
+  // over the flight to at most 2^18 points: StereoEvaluator), median.
   double depth_error_median_m = 0;
   // The same after one global scale fit (every depth times global_depth_scale, the median ratio
   // of true to estimated depth): the shape's error apart from the scale's.
