@@ -1,6 +1,8 @@
 #include "engine/session/image_codecs.h"
 
 #include <csetjmp>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -46,7 +48,8 @@ void ChooseOutput(png_structp png, png_infop info, bool grayscale) {
   const int colour = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);
   if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
-  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  const bool transparent = png_get_valid(png, info, PNG_INFO_tRNS) != 0;
+  if (transparent) png_set_tRNS_to_alpha(png);
   if (grayscale) {
     if (depth == 16) png_set_strip_16(png);
     png_set_strip_alpha(png);
@@ -54,7 +57,8 @@ void ChooseOutput(png_structp png, png_infop info, bool grayscale) {
     return;
   }
   if (depth == 16) png_set_swap(png);  // PNG is big-endian, cv::Mat holds the machine's order
-  if (colour == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);  // no two-channel image: BGRA
+  // No two-channel image: grey with alpha (stored, or from a tRNS chunk) as BGRA.
+  if (colour == PNG_COLOR_TYPE_GRAY_ALPHA || (colour == PNG_COLOR_TYPE_GRAY && transparent)) png_set_gray_to_rgb(png);
   png_set_bgr(png);
 }
 
@@ -85,9 +89,170 @@ struct PngWrite {
   std::vector<png_bytep> rows;
 };
 
+uint32_t BigEndian32(const unsigned char* p) {
+  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | p[3];
+}
+
+// PNG's Paeth predictor (ISO/IEC 15948, 9.4) of a pixel from its left, upper and upper-left
+// neighbours: the one nearest a + b - c, ties to a, then b. Chosen by masks, not branches: on
+// a camera's noise the choice is a coin toss, and each mispredicted branch costs more than
+// the whole pixel.
+inline int Paeth(int a, int b, int c) {
+  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+  const int take_b = -static_cast<int>(pb <= pc);                // all ones when b beats c
+  const int b_or_c = (b & take_b) | (c & ~take_b);
+  const int take_a = -static_cast<int>((pa <= pb) & (pa <= pc));  // all ones when a wins
+  return (a & take_a) | (b_or_c & ~take_a);
+}
+
+// Undoes one row's filter (type `filter`, one byte a pixel) into `out`; `up` is the row above
+// (zeros above the first). False for a filter type PNG does not define. The left pixel is
+// carried in a register: through memory, each pixel would wait for the last one's store.
+bool Unfilter(int filter, const unsigned char* __restrict raw, const unsigned char* __restrict up,
+              unsigned char* __restrict out, int n) {
+  switch (filter) {
+    case 0:
+      std::memcpy(out, raw, static_cast<std::size_t>(n));
+      return true;
+    case 1:
+      for (int x = 0, a = 0; x < n; ++x) out[x] = static_cast<unsigned char>(a = (raw[x] + a) & 0xFF);
+      return true;
+    case 2:
+      for (int x = 0; x < n; ++x) out[x] = static_cast<unsigned char>(raw[x] + up[x]);
+      return true;
+    case 3:
+      for (int x = 0, a = 0; x < n; ++x) out[x] = static_cast<unsigned char>(a = (raw[x] + ((a + up[x]) >> 1)) & 0xFF);
+      return true;
+    case 4:
+      // Left of the first pixel a and c are 0: Paeth(0, b, 0) is b.
+      for (int x = 0, a = 0, c = 0; x < n; ++x) {
+        const int b = up[x];
+        out[x] = static_cast<unsigned char>(a = (raw[x] + Paeth(a, b, c)) & 0xFF);
+        c = b;
+      }
+      return true;
+  }
+  return false;
+}
+
+// kLanes Paeth rows at once (`raw` and `out` their rows, `up` the row above the first), as a
+// wavefront: row j a pixel behind row j - 1, whose pixels it reads. Each row's chain of left
+// neighbours is a dozen cycles a pixel long; side by side, the processor runs the rows' chains
+// at the same time.
+constexpr int kLanes = 2;
+void UnfilterPaethLanes(const unsigned char* const* raw, const unsigned char* up, unsigned char* const* out, int n) {
+  const unsigned char* above[kLanes] = {up};
+  for (int j = 1; j < kLanes; ++j) above[j] = out[j - 1];
+  int a[kLanes] = {}, c[kLanes] = {};
+  for (int t = 0; t < n + kLanes - 1; ++t) {
+#pragma GCC unroll 2
+    for (int j = 0; j < kLanes; ++j) {
+      const int x = t - j;
+      if (x < 0 || x >= n) continue;
+      const int b = above[j][x];
+      out[j][x] = static_cast<unsigned char>(a[j] = (raw[j][x] + Paeth(a[j], b, c[j])) & 0xFF);
+      c[j] = b;
+    }
+  }
+}
+
+// The common case without libpng: 8-bit grey, not interlaced, without transparency (what
+// cameras' grey frames and Perch's own sessions are), whose output is the stored bytes either
+// way `grayscale` asks. libpng decodes a 752 x 480 frame in 4.0 ms, most of it in its Paeth
+// filter's one pixel at a time; this takes about 2. Anything else, and anything wrong (a
+// chunk's CRC, the compressed data, a filter type, too much or too little data), returns false
+// and goes to libpng, which then decodes it or says what is wrong, as before.
+bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::size_t size = bytes.size();
+  constexpr std::size_t kSignature = 8, kChunkOverhead = 12;  // length, type, CRC
+  if (size < kSignature + kChunkOverhead + 13 || std::memcmp(data, "\x89PNG\r\n\x1a\n", kSignature) != 0) return false;
+  int width = 0, height = 0;
+  std::unique_ptr<unsigned char[]> filtered;  // per row: its filter type, then its pixels
+  std::size_t stride = 0, filtered_size = 0;
+  z_stream inflater{};
+  struct InflaterEnd {
+    z_stream* z;
+    bool started = false;
+    ~InflaterEnd() {
+      if (started) inflateEnd(z);
+    }
+  } end{&inflater};
+  bool ended = false, stream_ended = false;
+  for (std::size_t at = kSignature; !ended;) {
+    if (size - at < kChunkOverhead) return false;
+    const uint32_t length = BigEndian32(data + at);
+    if (length > size - at - kChunkOverhead) return false;
+    const unsigned char* type = data + at + 4;
+    const unsigned char* body = type + 4;
+    if (crc32(crc32(0L, Z_NULL, 0), type, length + 4) != BigEndian32(body + length)) return false;
+    if (at == kSignature) {  // IHDR: 8-bit grey (0), deflate, adaptive filters, not interlaced
+      if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
+      const uint32_t w = BigEndian32(body), h = BigEndian32(body + 4);
+      if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) return false;
+      if (body[8] != 8 || body[9] != 0 || body[10] != 0 || body[11] != 0 || body[12] != 0) return false;
+      width = static_cast<int>(w);
+      height = static_cast<int>(h);
+      stride = w + 1;
+      filtered_size = stride * h;
+      filtered.reset(new unsigned char[filtered_size]);
+      if (inflateInit(&inflater) != Z_OK) return false;
+      end.started = true;
+      inflater.next_out = filtered.get();
+      inflater.avail_out = static_cast<uInt>(filtered_size);
+    } else if (std::memcmp(type, "IDAT", 4) == 0) {
+      // The chunks' data is one zlib stream: fed to it chunk by chunk, without a copy.
+      if (length > 0) {
+        if (stream_ended) return false;  // data after the stream's end
+        inflater.next_in = const_cast<Bytef*>(body);
+        inflater.avail_in = length;
+        const int z = inflate(&inflater, Z_NO_FLUSH);
+        if (z == Z_STREAM_END) {
+          stream_ended = true;
+        } else if (z != Z_OK) {
+          return false;
+        }
+        if (inflater.avail_in != 0) return false;  // more data than the image holds
+      }
+    } else if (std::memcmp(type, "tRNS", 4) == 0) {
+      return false;  // transparency: libpng makes an alpha channel of it
+    } else if (std::memcmp(type, "IEND", 4) == 0) {
+      ended = true;
+    } else if (!(type[0] & 0x20)) {
+      return false;  // a critical chunk this path does not know
+    }
+    at += kChunkOverhead + length;
+  }
+  if (!stream_ended || inflater.total_out != filtered_size) return false;
+  cv::Mat out(height, width, CV_8UC1);
+  const std::vector<unsigned char> zeros(static_cast<std::size_t>(width), 0);
+  auto row = [&](int y) { return filtered.get() + stride * static_cast<std::size_t>(y); };
+  for (int y = 0; y < height;) {
+    const unsigned char* up = y > 0 ? out.ptr<unsigned char>(y - 1) : zeros.data();
+    bool lanes = y + kLanes <= height;
+    for (int j = 0; lanes && j < kLanes; ++j) lanes = row(y + j)[0] == 4;
+    if (lanes) {
+      const unsigned char* raw[kLanes];
+      unsigned char* rows_out[kLanes];
+      for (int j = 0; j < kLanes; ++j) {
+        raw[j] = row(y + j) + 1;
+        rows_out[j] = out.ptr<unsigned char>(y + j);
+      }
+      UnfilterPaethLanes(raw, up, rows_out, width);
+      y += kLanes;
+      continue;
+    }
+    if (!Unfilter(row(y)[0], row(y) + 1, up, out.ptr<unsigned char>(y), width)) return false;
+    ++y;
+  }
+  *image = out;
+  return true;
+}
+
 }  // namespace
 
 Status DecodePngBytes(const std::string& path, const std::string& bytes, bool grayscale, cv::Mat* image) {
+  if (DecodeGreyPng(bytes, image)) return Status::Ok();
   const auto read = std::make_unique<PngRead>();
   read->data = reinterpret_cast<const unsigned char*>(bytes.data());
   read->size = bytes.size();
