@@ -159,7 +159,7 @@ void UnfilterPaethLanes(const unsigned char* const* raw, const unsigned char* up
 // The common case without libpng: 8-bit grey, not interlaced, without transparency (what
 // cameras' grey frames and Perch's own sessions are), whose output is the stored bytes either
 // way `grayscale` asks. libpng decodes a 752 x 480 frame in 4.0 ms, most of it in its Paeth
-// filter's one pixel at a time; this takes about 2. Anything else, and anything wrong (a
+// filter's one pixel at a time; this about 2.5. Anything else, and anything wrong (a
 // chunk's CRC, the compressed data, a filter type, too much or too little data), returns false
 // and goes to libpng, which then decodes it or says what is wrong, as before.
 bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
