@@ -6,11 +6,14 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <jpeglib.h>
 #include <png.h>
 #include <zlib.h>
+
+#include "engine/session/session.h"
 
 namespace perch {
 namespace {
@@ -156,80 +159,89 @@ void UnfilterPaethLanes(const unsigned char* const* raw, const unsigned char* up
   }
 }
 
-// The common case without libpng: 8-bit grey, not interlaced, without transparency (what
-// cameras' grey frames and Perch's own sessions are), whose output is the stored bytes either
-// way `grayscale` asks. libpng decodes a 752 x 480 frame in 4.0 ms, most of it in its Paeth
-// filter's one pixel at a time; this about 2.5. Anything else, and anything wrong (a
-// chunk's CRC, the compressed data, a filter type, too much or too little data), returns false
-// and goes to libpng, which then decodes it or says what is wrong, as before.
-bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
+// An 8-bit grey PNG's structure, checked (signature, chunk lengths and CRCs): its size and the
+// pieces of its zlib stream, one per IDAT chunk, in order.
+struct GreyPng {
+  int width = 0, height = 0;
+  std::vector<std::pair<const unsigned char*, uint32_t>> stream;
+  std::size_t stream_bytes = 0;
+};
+
+// False for anything but 8-bit grey, deflate, adaptive filters, not interlaced, without
+// transparency (libpng makes an alpha channel of tRNS), and for any critical chunk not known here.
+bool ScanGreyPng(const std::string& bytes, GreyPng* png) {
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   const std::size_t size = bytes.size();
   constexpr std::size_t kSignature = 8, kChunkOverhead = 12;  // length, type, CRC
   if (size < kSignature + kChunkOverhead + 13 || std::memcmp(data, "\x89PNG\r\n\x1a\n", kSignature) != 0) return false;
-  int width = 0, height = 0;
-  std::unique_ptr<unsigned char[]> filtered;  // per row: its filter type, then its pixels
-  std::size_t stride = 0, filtered_size = 0;
-  z_stream inflater{};
-  struct InflaterEnd {
-    z_stream* z;
-    bool started = false;
-    ~InflaterEnd() {
-      if (started) inflateEnd(z);
-    }
-  } end{&inflater};
-  bool ended = false, stream_ended = false;
-  for (std::size_t at = kSignature; !ended;) {
+  for (std::size_t at = kSignature;;) {
     if (size - at < kChunkOverhead) return false;
     const uint32_t length = BigEndian32(data + at);
     if (length > size - at - kChunkOverhead) return false;
     const unsigned char* type = data + at + 4;
     const unsigned char* body = type + 4;
     if (crc32(crc32(0L, Z_NULL, 0), type, length + 4) != BigEndian32(body + length)) return false;
-    if (at == kSignature) {  // IHDR: 8-bit grey (0), deflate, adaptive filters, not interlaced
+    at += kChunkOverhead + length;
+    if (png->width == 0) {  // the first chunk: IHDR
       if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
       const uint32_t w = BigEndian32(body), h = BigEndian32(body + 4);
-      if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) return false;
+      if (w == 0 || h == 0 || static_cast<uint64_t>(w) * h > static_cast<uint64_t>(kMaxImagePixels)) return false;
       if (body[8] != 8 || body[9] != 0 || body[10] != 0 || body[11] != 0 || body[12] != 0) return false;
-      width = static_cast<int>(w);
-      height = static_cast<int>(h);
-      stride = w + 1;
-      filtered_size = stride * h;
-      filtered.reset(new unsigned char[filtered_size]);
-      if (inflateInit(&inflater) != Z_OK) return false;
-      end.started = true;
-      inflater.next_out = filtered.get();
-      inflater.avail_out = static_cast<uInt>(filtered_size);
+      png->width = static_cast<int>(w);
+      png->height = static_cast<int>(h);
     } else if (std::memcmp(type, "IDAT", 4) == 0) {
-      // The chunks' data is one zlib stream: fed to it chunk by chunk, without a copy.
-      if (length > 0) {
-        if (stream_ended) return false;  // data after the stream's end
-        inflater.next_in = const_cast<Bytef*>(body);
-        inflater.avail_in = length;
-        const int z = inflate(&inflater, Z_NO_FLUSH);
-        if (z == Z_STREAM_END) {
-          stream_ended = true;
-        } else if (z != Z_OK) {
-          return false;
-        }
-        if (inflater.avail_in != 0) return false;  // more data than the image holds
-      }
-    } else if (std::memcmp(type, "tRNS", 4) == 0) {
-      return false;  // transparency: libpng makes an alpha channel of it
+      if (length > 0) png->stream.emplace_back(body, length);
+      png->stream_bytes += length;
     } else if (std::memcmp(type, "IEND", 4) == 0) {
-      ended = true;
-    } else if (!(type[0] & 0x20)) {
-      return false;  // a critical chunk this path does not know
+      return !png->stream.empty();
+    } else if (std::memcmp(type, "tRNS", 4) == 0 || !(type[0] & 0x20)) {
+      return false;
     }
-    at += kChunkOverhead + length;
   }
-  if (!stream_ended || inflater.total_out != filtered_size) return false;
-  cv::Mat out(height, width, CV_8UC1);
-  const std::vector<unsigned char> zeros(static_cast<std::size_t>(width), 0);
+}
+
+// Inflates the stream into exactly `size` bytes: false when it is broken, shorter, or longer.
+bool InflateExactly(const GreyPng& png, unsigned char* out, std::size_t size) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return false;
+  z.next_out = out;
+  z.avail_out = static_cast<uInt>(size);
+  int result = Z_OK;
+  for (std::size_t i = 0; i < png.stream.size() && result == Z_OK; ++i) {
+    z.next_in = const_cast<Bytef*>(png.stream[i].first);
+    z.avail_in = png.stream[i].second;
+    result = inflate(&z, Z_NO_FLUSH);
+    // The stream's end must come with the last piece's last byte, and fill the image.
+    if (z.avail_in != 0 || (result == Z_STREAM_END && i + 1 != png.stream.size())) result = Z_DATA_ERROR;
+  }
+  const bool whole = result == Z_STREAM_END && z.total_out == size;
+  inflateEnd(&z);
+  return whole;
+}
+
+// The common case without libpng: 8-bit grey, not interlaced, without transparency (what
+// cameras' grey frames and Perch's own sessions are), whose output is the stored bytes either
+// way `grayscale` asks. libpng decodes a 752 x 480 frame in 4.0 ms, most of it in its Paeth
+// filter's one pixel at a time; this about 2.5. Anything else, and anything wrong (a chunk's
+// CRC, the compressed data, a filter type, too much or too little data), returns false and goes
+// to libpng, which then decodes it or says what is wrong, as before.
+bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
+  GreyPng png;
+  if (!ScanGreyPng(bytes, &png)) return false;
+  // One filter byte and the row's pixels per row. Deflate expands at most 1032 times (RFC
+  // 1951's longest match, 258 bytes, in 2 bits): a header promising more than its stream can
+  // hold is refused before its buffer is made.
+  const std::size_t stride = static_cast<std::size_t>(png.width) + 1;
+  const std::size_t size = stride * static_cast<std::size_t>(png.height);
+  if (size / 1032 > png.stream_bytes) return false;
+  const std::unique_ptr<unsigned char[]> filtered(new unsigned char[size]);
+  if (!InflateExactly(png, filtered.get(), size)) return false;
+  cv::Mat out(png.height, png.width, CV_8UC1);
+  const std::vector<unsigned char> zeros(stride, 0);
   auto row = [&](int y) { return filtered.get() + stride * static_cast<std::size_t>(y); };
-  for (int y = 0; y < height;) {
+  for (int y = 0; y < png.height;) {
     const unsigned char* up = y > 0 ? out.ptr<unsigned char>(y - 1) : zeros.data();
-    bool lanes = y + kLanes <= height;
+    bool lanes = y + kLanes <= png.height;
     for (int j = 0; lanes && j < kLanes; ++j) lanes = row(y + j)[0] == 4;
     if (lanes) {
       const unsigned char* raw[kLanes];
@@ -238,11 +250,11 @@ bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
         raw[j] = row(y + j) + 1;
         rows_out[j] = out.ptr<unsigned char>(y + j);
       }
-      UnfilterPaethLanes(raw, up, rows_out, width);
+      UnfilterPaethLanes(raw, up, rows_out, png.width);
       y += kLanes;
       continue;
     }
-    if (!Unfilter(row(y)[0], row(y) + 1, up, out.ptr<unsigned char>(y), width)) return false;
+    if (!Unfilter(row(y)[0], row(y) + 1, up, out.ptr<unsigned char>(y), png.width)) return false;
     ++y;
   }
   *image = out;
@@ -270,6 +282,12 @@ Status DecodePngBytes(const std::string& path, const std::string& bytes, bool gr
   png_read_info(png, info);
   ChooseOutput(png, info, grayscale);
   png_read_update_info(png, info);
+  // The probe (ProbeBytes) holds images to kMaxImagePixels; so does this, for callers without it:
+  // a header alone must not make a buffer of gigabytes.
+  if (uint64_t{png_get_image_width(png, info)} * png_get_image_height(png, info) > static_cast<uint64_t>(kMaxImagePixels)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return Bad(path, "png image larger than 2^28 pixels");
+  }
   const int width = static_cast<int>(png_get_image_width(png, info));
   const int height = static_cast<int>(png_get_image_height(png, info));
   const int channels = png_get_channels(png, info);

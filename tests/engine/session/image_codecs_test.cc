@@ -130,8 +130,8 @@ TEST(ImageCodecsTest, GreyPngsDecodeAsOpenCvDoesWhateverTheirFilters) {
 }
 
 // What the fast path refuses goes to libpng, which names the file: a filter type PNG does not
-// define, a stream too short for the image, a chunk's CRC. A stream too long is libpng's to
-// forgive (a warning), as before: the rows the header counts.
+// define, a stream too short for the image, a chunk's CRC, a header of billions of pixels. A
+// stream too long is libpng's to forgive (a warning), as before: the rows the header counts.
 TEST(ImageCodecsTest, BrokenGreyPngsAreRefusedByName) {
   cv::Mat image(8, 8, CV_8UC1);
   cv::RNG(3).fill(image, cv::RNG::UNIFORM, 0, 256);
@@ -152,6 +152,17 @@ TEST(ImageCodecsTest, BrokenGreyPngsAreRefusedByName) {
     const Status s = DecodePngBytes("frames/000002.png", *png, true, &out);
     EXPECT_FALSE(s.ok());
     EXPECT_THAT(s.message(), HasSubstr("frames/000002.png: cannot decode the png data"));
+  }
+  // A header promising 2^32 pixels (grey, and colour for libpng's path): refused, not allocated.
+  for (char colour : {'\0', '\2'}) {
+    std::string huge = HandMadeGreyPng(image, {0}, 1 << 20);
+    for (int i = 0; i < 8; ++i) huge[16 + i] = i % 4 == 1 ? '\1' : '\0';  // 65536 x 65536
+    huge[25] = colour;
+    const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(huge.data()) + 12, 17);
+    for (int i = 0; i < 4; ++i) huge[29 + i] = static_cast<char>(crc >> (24 - 8 * i));
+    const Status s = DecodePngBytes("huge.png", huge, true, &out);
+    EXPECT_FALSE(s.ok());
+    EXPECT_THAT(s.message(), HasSubstr("huge.png: png image larger than 2^28 pixels"));
   }
   ASSERT_TRUE(DecodePngBytes("frames/000002.png", long_stream, true, &out).ok());
   EXPECT_EQ(Difference(out, cv::imdecode(std::vector<uchar>(long_stream.begin(), long_stream.end()), cv::IMREAD_UNCHANGED)), 0);
