@@ -57,25 +57,41 @@ SceneModel& SceneModel::operator=(SceneModel&&) noexcept = default;
 double SceneModel::resolution_m() const { return impl_->tree.getResolution(); }
 
 void SceneModel::Add(const std::vector<Eigen::Vector3f>& points_world) {
-  // The frame's points per voxel, and per column the fullest voxel's count.
-  std::unordered_map<octomap::OcTreeKey, int, octomap::OcTreeKey::KeyHash> counts;
-  counts.reserve(points_world.size() / 4);
+  // The frame's voxels as packed keys (x, y, z from the top bits down), sorted: a voxel's points
+  // are then a run, and a column's voxels a run of runs, without a hash map's allocations; and
+  // the tree is updated in key order, neighbours after neighbours. Each voxel is updated once
+  // and the tops kept by their maximum, so the order changes nothing.
+  std::vector<uint64_t> keys;
+  keys.reserve(points_world.size());
   for (const Eigen::Vector3f& p : points_world) {
-    if (!p.allFinite()) continue;
     octomap::OcTreeKey key;
-    if (impl_->tree.coordToKeyChecked(p.x(), p.y(), p.z(), key)) ++counts[key];
+    if (p.allFinite() && impl_->tree.coordToKeyChecked(p.x(), p.y(), p.z(), key)) {
+      keys.push_back(ColumnKey(key) << 16 | key[2]);
+    }
   }
-  std::unordered_map<uint64_t, int> fullest;
-  for (const auto& [key, n] : counts) {
-    int& most = fullest[ColumnKey(key)];
-    most = std::max(most, n);
-  }
-  for (const auto& [key, n] : counts) {
-    if (2 * n < fullest[ColumnKey(key)]) continue;  // the stereo's scatter about the column's surface
-    octomap::OcTreeNode* node = impl_->tree.updateNode(key, true);
-    if (!node || !impl_->tree.isNodeOccupied(node)) continue;
-    auto [it, inserted] = impl_->top.try_emplace(ColumnKey(key), key[2]);
-    if (!inserted && key[2] > it->second) it->second = key[2];
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t column = 0; column < keys.size();) {
+    std::size_t column_end = column;
+    int fullest = 0;  // the column's fullest voxel's points
+    while (column_end < keys.size() && keys[column_end] >> 16 == keys[column] >> 16) {
+      const std::size_t voxel_end = std::upper_bound(keys.begin() + column_end, keys.end(), keys[column_end]) - keys.begin();
+      fullest = std::max(fullest, static_cast<int>(voxel_end - column_end));
+      column_end = voxel_end;
+    }
+    for (std::size_t voxel = column; voxel < column_end;) {
+      const std::size_t voxel_end = std::upper_bound(keys.begin() + voxel, keys.begin() + column_end, keys[voxel]) - keys.begin();
+      const int n = static_cast<int>(voxel_end - voxel);
+      const uint64_t packed = keys[voxel];
+      voxel = voxel_end;
+      if (2 * n < fullest) continue;  // the stereo's scatter about the column's surface
+      const octomap::OcTreeKey key(static_cast<uint16_t>(packed >> 32), static_cast<uint16_t>(packed >> 16),
+                                   static_cast<uint16_t>(packed));
+      octomap::OcTreeNode* node = impl_->tree.updateNode(key, true);
+      if (!node || !impl_->tree.isNodeOccupied(node)) continue;
+      auto [it, inserted] = impl_->top.try_emplace(packed >> 16, key[2]);
+      if (!inserted && key[2] > it->second) it->second = key[2];
+    }
+    column = column_end;
   }
 }
 
