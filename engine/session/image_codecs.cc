@@ -101,7 +101,8 @@ uint32_t BigEndian32(const unsigned char* p) {
 // a camera's noise the choice is a coin toss, and each mispredicted branch costs more than
 // the whole pixel.
 inline int Paeth(int a, int b, int c) {
-  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+  const int to_a = b - c, to_b = a - c;  // p - a and p - b, with p = a + b - c
+  const int pa = std::abs(to_a), pb = std::abs(to_b), pc = std::abs(to_a + to_b);
   const int take_b = -static_cast<int>(pb <= pc);                // all ones when b beats c
   const int b_or_c = (b & take_b) | (c & ~take_b);
   const int take_a = -static_cast<int>((pa <= pb) & (pa <= pc));  // all ones when a wins
