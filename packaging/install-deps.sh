@@ -20,7 +20,8 @@ packages=(
   # formats, CLI, geodesy and photo metadata (session importers)
   nlohmann-json3-dev libcli11-dev libgeographiclib-dev libexiv2-dev libyaml-cpp-dev
   zlib1g-dev libpng-dev libjpeg62-turbo-dev  # the field as compressed VTK XML, PNG and JPEG images
-  # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for the MAVLink parser's fuzz target
+  libdeflate-dev  # inflating the frames' grey PNGs
+  # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for the fuzz targets
   libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
   # headless GUI tests: a virtual X server with Mesa's software OpenGL
   xvfb xauth libgl1-mesa-dri libglx-mesa0 mesa-utils

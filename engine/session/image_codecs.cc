@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <jpeglib.h>
+#include <libdeflate.h>
 #include <png.h>
 #include <zlib.h>
 
@@ -201,31 +202,51 @@ bool ScanGreyPng(const std::string& bytes, GreyPng* png) {
   }
 }
 
-// Inflates the stream into exactly `size` bytes: false when it is broken, shorter, or longer.
+// A buffer of at least `size` bytes for one decode. Up to 16 MB (a 4000 x 4000 frame) it is
+// the calling thread's, kept between calls: a new one each frame is fresh pages each frame,
+// whose faults cost about as much as the inflating. Larger ones are `*large`, freed after.
+// `second`: another of the thread's buffers, for a second use within the same decode.
+std::vector<unsigned char>& ScratchBuffer(std::size_t size, std::vector<unsigned char>* large, bool second = false) {
+  constexpr std::size_t kKeptBytes = std::size_t{16} << 20;
+  thread_local std::vector<unsigned char> kept[2];
+  std::vector<unsigned char>& buffer = size <= kKeptBytes ? kept[second ? 1 : 0] : *large;
+  if (buffer.size() < size) buffer.resize(size);
+  return buffer;
+}
+
+// Inflates the stream into exactly `size` bytes, with libdeflate (whole buffers: a stream in
+// several IDAT chunks is put together first): false when it is broken, shorter, or longer, or
+// when anything follows its end.
 bool InflateExactly(const GreyPng& png, unsigned char* out, std::size_t size) {
-  z_stream z{};
-  if (inflateInit(&z) != Z_OK) return false;
-  z.next_out = out;
-  z.avail_out = static_cast<uInt>(size);
-  int result = Z_OK;
-  for (std::size_t i = 0; i < png.stream.size() && result == Z_OK; ++i) {
-    z.next_in = const_cast<Bytef*>(png.stream[i].first);
-    z.avail_in = png.stream[i].second;
-    result = inflate(&z, Z_NO_FLUSH);
-    // The stream's end must come with the last piece's last byte, and fill the image.
-    if (z.avail_in != 0 || (result == Z_STREAM_END && i + 1 != png.stream.size())) result = Z_DATA_ERROR;
+  struct FreeDecompressor {
+    void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+  };
+  thread_local std::unique_ptr<libdeflate_decompressor, FreeDecompressor> decompressor(libdeflate_alloc_decompressor());
+  if (!decompressor) return false;
+  const unsigned char* stream = png.stream.front().first;
+  std::vector<unsigned char> large;
+  if (png.stream.size() > 1) {
+    std::vector<unsigned char>& joined = ScratchBuffer(png.stream_bytes, &large, /*second=*/true);
+    std::size_t at = 0;
+    for (const auto& [piece, length] : png.stream) {
+      std::memcpy(joined.data() + at, piece, length);
+      at += length;
+    }
+    stream = joined.data();
   }
-  const bool whole = result == Z_STREAM_END && z.total_out == size;
-  inflateEnd(&z);
-  return whole;
+  std::size_t used = 0, produced = 0;
+  return libdeflate_zlib_decompress_ex(decompressor.get(), stream, png.stream_bytes, out, size, &used, &produced) ==
+             LIBDEFLATE_SUCCESS &&
+         used == png.stream_bytes && produced == size;
 }
 
 // The common case without libpng: 8-bit grey, not interlaced, without transparency (what
 // cameras' grey frames and Perch's own sessions are), whose output is the stored bytes either
 // way `grayscale` asks. libpng decodes a 752 x 480 frame in 4.0 ms, most of it in its Paeth
-// filter's one pixel at a time; this about 2.5. Anything else, and anything wrong (a chunk's
-// CRC, the compressed data, a filter type, too much or too little data), returns false and goes
-// to libpng, which then decodes it or says what is wrong, as before.
+// filter's one pixel at a time; this in about 2.3, of which libdeflate's inflating is 0.75.
+// Anything else, and anything wrong (a chunk's CRC, the compressed data, a filter type, too
+// much or too little data), returns false and goes to libpng, which then decodes it or says
+// what is wrong, as before.
 bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
   GreyPng png;
   if (!ScanGreyPng(bytes, &png)) return false;
@@ -235,11 +256,12 @@ bool DecodeGreyPng(const std::string& bytes, cv::Mat* image) {
   const std::size_t stride = static_cast<std::size_t>(png.width) + 1;
   const std::size_t size = stride * static_cast<std::size_t>(png.height);
   if (size / 1032 > png.stream_bytes) return false;
-  const std::unique_ptr<unsigned char[]> filtered(new unsigned char[size]);
-  if (!InflateExactly(png, filtered.get(), size)) return false;
+  std::vector<unsigned char> large;
+  std::vector<unsigned char>& filtered = ScratchBuffer(size, &large);
+  if (!InflateExactly(png, filtered.data(), size)) return false;
   cv::Mat out(png.height, png.width, CV_8UC1);
   const std::vector<unsigned char> zeros(stride, 0);
-  auto row = [&](int y) { return filtered.get() + stride * static_cast<std::size_t>(y); };
+  auto row = [&](int y) { return filtered.data() + stride * static_cast<std::size_t>(y); };
   for (int y = 0; y < png.height;) {
     const unsigned char* up = y > 0 ? out.ptr<unsigned char>(y - 1) : zeros.data();
     bool lanes = y + kLanes <= png.height;
