@@ -28,11 +28,11 @@ bool CellKey(const Eigen::Vector3f& p, double voxel, uint64_t* key) {
 // Fibonacci hashing of the key without the lowest bit of x and of y, which then pick the slot
 // in a run of four: the 2 x 2 cells of a square share 128 bytes of the table (two cache lines,
 // which the processor fetches together), so a row of points touches fewer lines. The hash is
-// the product's top bits, which every bit of the key reaches. `mask`: the table's size - 1, a
-// power of two, at least 3.
-std::size_t Slot(uint64_t key, std::size_t mask) {
+// the product's top bits, which every bit of the key reaches. `slots`: the table's size, a
+// power of two, at least 4.
+std::size_t Slot(uint64_t key, std::size_t slots) {
   constexpr uint64_t kXLow = uint64_t{1} << (2 * kAxisBits), kYLow = uint64_t{1} << kAxisBits;
-  const int bits = __builtin_popcountll(mask);
+  const int bits = __builtin_ctzll(slots);  // one instruction, where a popcount is a call
   const uint64_t square = ((key & kXLow) ? 2 : 0) | ((key & kYLow) ? 1 : 0);
   const uint64_t hash = ((key & ~(kXLow | kYLow)) * 0x9E3779B97F4A7C15ull) >> (64 - (bits - 2));
   return static_cast<std::size_t>(hash << 2 | square);
@@ -58,7 +58,7 @@ Eigen::Vector3d PointCloudAccumulator::Corner(uint64_t key) const {
 PointCloudAccumulator::Cell& PointCloudAccumulator::Find(uint64_t key) {
   if (2 * (size_ + 1) > table_.size()) Grow();  // at most half full: short probes
   const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = Slot(key, mask);; i = (i + 1) & mask) {
+  for (std::size_t i = Slot(key, table_.size());; i = (i + 1) & mask) {
     Entry& entry = table_[i];
     if (entry.key == key) return entry.cell;
     if (entry.key == kEmpty) {
@@ -74,7 +74,7 @@ void PointCloudAccumulator::Grow() {
   const std::size_t mask = table.size() - 1;
   for (const Entry& entry : table_) {
     if (entry.key == kEmpty) continue;
-    std::size_t i = Slot(entry.key, mask);
+    std::size_t i = Slot(entry.key, table.size());
     while (table[i].key != kEmpty) i = (i + 1) & mask;
     table[i] = entry;
   }
