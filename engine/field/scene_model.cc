@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include <octomap/OcTree.h>
 
@@ -70,19 +72,20 @@ void SceneModel::Add(const std::vector<Eigen::Vector3f>& points_world) {
     }
   }
   std::sort(keys.begin(), keys.end());
-  for (std::size_t column = 0; column < keys.size();) {
-    std::size_t column_end = column;
+  // Each voxel's packed key and its points, in key order.
+  std::vector<std::pair<uint64_t, int>> voxels;
+  for (const uint64_t key : keys) {
+    if (voxels.empty() || voxels.back().first != key) voxels.emplace_back(key, 0);
+    ++voxels.back().second;
+  }
+  for (std::size_t column = 0; column < voxels.size();) {
+    std::size_t end = column;
     int fullest = 0;  // the column's fullest voxel's points
-    while (column_end < keys.size() && keys[column_end] >> 16 == keys[column] >> 16) {
-      const std::size_t voxel_end = std::upper_bound(keys.begin() + column_end, keys.end(), keys[column_end]) - keys.begin();
-      fullest = std::max(fullest, static_cast<int>(voxel_end - column_end));
-      column_end = voxel_end;
+    for (; end < voxels.size() && voxels[end].first >> 16 == voxels[column].first >> 16; ++end) {
+      fullest = std::max(fullest, voxels[end].second);
     }
-    for (std::size_t voxel = column; voxel < column_end;) {
-      const std::size_t voxel_end = std::upper_bound(keys.begin() + voxel, keys.begin() + column_end, keys[voxel]) - keys.begin();
-      const int n = static_cast<int>(voxel_end - voxel);
-      const uint64_t packed = keys[voxel];
-      voxel = voxel_end;
+    for (std::size_t v = column; v < end; ++v) {
+      const auto [packed, n] = voxels[v];
       if (2 * n < fullest) continue;  // the stereo's scatter about the column's surface
       const octomap::OcTreeKey key(static_cast<uint16_t>(packed >> 32), static_cast<uint16_t>(packed >> 16),
                                    static_cast<uint16_t>(packed));
@@ -91,7 +94,7 @@ void SceneModel::Add(const std::vector<Eigen::Vector3f>& points_world) {
       auto [it, inserted] = impl_->top.try_emplace(packed >> 16, key[2]);
       if (!inserted && key[2] > it->second) it->second = key[2];
     }
-    column = column_end;
+    column = end;
   }
 }
 
