@@ -3,6 +3,15 @@
 # packaging/install-deps.sh). Each target is built with AddressSanitizer and
 # UndefinedBehaviorSanitizer, replays its regression inputs, then fuzzes.
 
+# fuzz_begin NAME SECONDS WORK_DIR: the script's two arguments checked, into $seconds and $work,
+# and WORK_DIR's corpus and seeds folders made.
+fuzz_begin() {
+  local name=$1
+  seconds=${2:?usage: $name.sh SECONDS WORK_DIR}
+  work=${3:?usage: $name.sh SECONDS WORK_DIR}
+  mkdir -p "$work/corpus" "$work/seeds"
+}
+
 # fuzz_build NAME BINARY SOURCES... [-- EXTRA_FLAGS...]: (re)builds BINARY when a source or a
 # header beside one is newer.
 fuzz_build() {

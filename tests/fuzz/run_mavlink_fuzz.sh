@@ -8,11 +8,9 @@
 # Prints libFuzzer's final statistics (executions, coverage); exits non-zero on any crash, whose
 # input libFuzzer writes into WORK_DIR as crash-<hash> (add it to the regressions folder).
 set -euo pipefail
-seconds=${1:?usage: run_mavlink_fuzz.sh SECONDS WORK_DIR}
-work=${2:?usage: run_mavlink_fuzz.sh SECONDS WORK_DIR}
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 source "$root/tests/fuzz/fuzz_lib.sh"
-mkdir -p "$work/corpus" "$work/seeds"
+fuzz_begin run_mavlink_fuzz "$@"
 binary="$work/mavlink_parser_fuzz"
 fuzz_build run_mavlink_fuzz "$binary" "$root/tests/fuzz/mavlink_parser_fuzz.cc" "$root/engine/vehicle/mavlink_frame.cc" \
   "$root/engine/vehicle/mavlink_messages.cc"

@@ -9,11 +9,9 @@
 # Exits non-zero on any crash, whose input libFuzzer writes into WORK_DIR as crash-<hash> (add
 # it to the regressions folder once fixed).
 set -euo pipefail
-seconds=${1:?usage: run_png_fuzz.sh SECONDS WORK_DIR}
-work=${2:?usage: run_png_fuzz.sh SECONDS WORK_DIR}
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 source "$root/tests/fuzz/fuzz_lib.sh"
-mkdir -p "$work/corpus" "$work/seeds"
+fuzz_begin run_png_fuzz "$@"
 binary="$work/png_decode_fuzz"
 fuzz_build run_png_fuzz "$binary" "$root/tests/fuzz/png_decode_fuzz.cc" "$root/engine/session/image_codecs.cc" \
   "$root/engine/core/status.cc" -- -I/usr/include/opencv4 -I/usr/include/eigen3 -lopencv_core -lpng -ljpeg -lz -ldeflate
