@@ -14,6 +14,7 @@
 #include <png.h>
 #include <zlib.h>
 
+#include "engine/session/png_chunks.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -93,10 +94,6 @@ struct PngWrite {
   std::vector<png_bytep> rows;
 };
 
-uint32_t BigEndian32(const unsigned char* p) {
-  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | p[3];
-}
-
 // PNG's Paeth predictor (ISO/IEC 15948, 9.4) of a pixel from its left, upper and upper-left
 // neighbours: the one nearest a + b - c, ties to a, then b. Chosen by masks, not branches: on
 // a camera's noise the choice is a coin toss, and each mispredicted branch costs more than
@@ -170,36 +167,34 @@ struct GreyPng {
 };
 
 // False for anything but 8-bit grey, deflate, adaptive filters, not interlaced, without
-// transparency (libpng makes an alpha channel of tRNS), and for any critical chunk not known here.
+// transparency (libpng makes an alpha channel of tRNS), for any critical chunk not known here,
+// and for a broken structure (png::WalkChunks).
 bool ScanGreyPng(const std::string& bytes, GreyPng* png) {
-  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const std::size_t size = bytes.size();
-  constexpr std::size_t kSignature = 8, kChunkOverhead = 12;  // length, type, CRC
-  if (size < kSignature + kChunkOverhead + 13 || std::memcmp(data, "\x89PNG\r\n\x1a\n", kSignature) != 0) return false;
-  for (std::size_t at = kSignature;;) {
-    if (size - at < kChunkOverhead) return false;
-    const uint32_t length = BigEndian32(data + at);
-    if (length > size - at - kChunkOverhead) return false;
-    const unsigned char* type = data + at + 4;
-    const unsigned char* body = type + 4;
-    if (crc32(crc32(0L, Z_NULL, 0), type, length + 4) != BigEndian32(body + length)) return false;
-    at += kChunkOverhead + length;
+  if (bytes.size() < png::kSignatureBytes || std::memcmp(bytes.data(), "\x89PNG\r\n\x1a\n", png::kSignatureBytes) != 0) {
+    return false;
+  }
+  bool grey = true, ended = false;
+  png::WalkChunks(bytes, [&](const png::Chunk& chunk) {
+    const unsigned char* body = chunk.data;
     if (png->width == 0) {  // the first chunk: IHDR
-      if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
-      const uint32_t w = BigEndian32(body), h = BigEndian32(body + 4);
-      if (w == 0 || h == 0 || static_cast<uint64_t>(w) * h > static_cast<uint64_t>(kMaxImagePixels)) return false;
-      if (body[8] != 8 || body[9] != 0 || body[10] != 0 || body[11] != 0 || body[12] != 0) return false;
+      const uint32_t w = chunk.length == 13 ? png::BigEndian32(body) : 0, h = w ? png::BigEndian32(body + 4) : 0;
+      grey = chunk.type == "IHDR" && w > 0 && h > 0 &&
+             static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(kMaxImagePixels) && body[8] == 8 && body[9] == 0 &&
+             body[10] == 0 && body[11] == 0 && body[12] == 0;
       png->width = static_cast<int>(w);
       png->height = static_cast<int>(h);
-    } else if (std::memcmp(type, "IDAT", 4) == 0) {
-      if (length > 0) png->stream.emplace_back(body, length);
-      png->stream_bytes += length;
-    } else if (std::memcmp(type, "IEND", 4) == 0) {
-      return !png->stream.empty();
-    } else if (std::memcmp(type, "tRNS", 4) == 0 || !(type[0] & 0x20)) {
-      return false;
+      return grey;
     }
-  }
+    if (chunk.type == "IDAT") {
+      if (chunk.length > 0) png->stream.emplace_back(body, chunk.length);
+      png->stream_bytes += chunk.length;
+      return true;
+    }
+    ended = chunk.type == "IEND";
+    grey = ended || (chunk.type != "tRNS" && (chunk.type[0] & 0x20));
+    return grey && !ended;
+  });
+  return grey && ended && !png->stream.empty();
 }
 
 // A buffer of at least `size` bytes for one decode. Up to 16 MB (a 4000 x 4000 frame) it is

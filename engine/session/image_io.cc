@@ -8,10 +8,9 @@
 #include <fstream>
 #include <vector>
 
-#include <zlib.h>
-
 #include "engine/core/file_util.h"
 #include "engine/session/image_codecs.h"
+#include "engine/session/png_chunks.h"
 #include "engine/session/session.h"
 
 namespace perch {
@@ -21,53 +20,34 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t kMaxImageFileBytes = std::size_t{1} << 30;  // 1 GiB
 
-uint32_t ReadBigEndian32(const unsigned char* p) {
-  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
-}
-
-// zlib's CRC-32, PNG's own (ISO 3309): a table a byte at a time was nearly half of a replay's
-// start, as loading a session checks every image.
-uint32_t Crc32(const unsigned char* data, std::size_t n) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  while (n > 0) {  // zlib takes lengths as uInt
-    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = crc32(crc, data, chunk);
-    data += chunk;
-    n -= chunk;
-  }
-  return static_cast<uint32_t>(crc);
-}
-
 Status Bad(const std::string& path, const std::string& what) {
   return DataLoss(path + ": " + what);
 }
 
 Status ProbePng(const std::string& path, const std::string& bytes, ImageInfo* info) {
-  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
-  std::size_t pos = 8;
-  bool seen_header = false, seen_end = false;
-  while (pos + 12 <= bytes.size()) {
-    const uint32_t length = ReadBigEndian32(p + pos);
-    if (length > bytes.size() - pos - 12) return Bad(path, "PNG truncated inside a chunk");
-    const std::string type(bytes.data() + pos + 4, 4);
-    const uint32_t stored_crc = ReadBigEndian32(p + pos + 8 + length);
-    if (Crc32(p + pos + 4, length + 4) != stored_crc) {
-      return Bad(path, "PNG chunk " + type + " is corrupt (CRC mismatch)");
-    }
-    if (!seen_header) {
-      if (type != "IHDR" || length != 13) return Bad(path, "PNG without an IHDR header chunk");
-      info->width = static_cast<int>(ReadBigEndian32(p + pos + 8));
-      info->height = static_cast<int>(ReadBigEndian32(p + pos + 12));
-      const int colour = p[pos + 17];
-      info->channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
-      seen_header = true;
-    }
-    pos += 12 + length;
-    if (type == "IEND") {
-      seen_end = true;
-      break;
-    }
-  }
+  bool seen_header = false, header_bad = false, seen_end = false;
+  std::string corrupt;
+  const png::WalkEnd end = png::WalkChunks(
+      bytes,
+      [&](const png::Chunk& chunk) {
+        if (!seen_header) {
+          if (chunk.type != "IHDR" || chunk.length != 13) {
+            header_bad = true;
+            return false;
+          }
+          info->width = static_cast<int>(png::BigEndian32(chunk.data));
+          info->height = static_cast<int>(png::BigEndian32(chunk.data + 4));
+          const int colour = chunk.data[9];
+          info->channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+          seen_header = true;
+        }
+        seen_end = chunk.type == "IEND";
+        return !seen_end;
+      },
+      &corrupt);
+  if (end == png::WalkEnd::kTruncated) return Bad(path, "PNG truncated inside a chunk");
+  if (end == png::WalkEnd::kCorrupt) return Bad(path, "PNG chunk " + corrupt + " is corrupt (CRC mismatch)");
+  if (header_bad) return Bad(path, "PNG without an IHDR header chunk");
   if (!seen_header) return Bad(path, "PNG truncated before its header");
   if (!seen_end) return Bad(path, "PNG truncated (no IEND chunk)");
   info->format = "png";

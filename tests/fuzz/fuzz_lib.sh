@@ -12,8 +12,8 @@ fuzz_begin() {
   mkdir -p "$work/corpus" "$work/seeds"
 }
 
-# fuzz_build NAME BINARY SOURCES... [-- EXTRA_FLAGS...]: (re)builds BINARY when a source or a
-# header beside one is newer.
+# fuzz_build NAME BINARY SOURCES... [-- EXTRA_FLAGS...]: (re)builds BINARY when a source, or a
+# header in a source's folder, is newer.
 fuzz_build() {
   local name=$1 binary=$2
   shift 2
@@ -26,9 +26,10 @@ fuzz_build() {
     echo "$name: no clang++ (packaging/install-deps.sh installs clang-14 and libclang-rt-14-dev)" >&2
     exit 1
   fi
-  local headers=()
-  for s in "${sources[@]}"; do [[ -f "${s%.cc}.h" ]] && headers+=("${s%.cc}.h"); done
-  if [[ ! -x "$binary" ]] || [[ -n "$(find "${sources[@]}" "${headers[@]}" -newer "$binary")" ]]; then
+  local dirs=()
+  for s in "${sources[@]}"; do dirs+=("$(dirname "$s")"); done
+  if [[ ! -x "$binary" ]] || [[ -n "$(find "${sources[@]}" "${dirs[@]}" -maxdepth 1 -name '*.h' -newer "$binary")" ]] ||
+     [[ -n "$(find "${sources[@]}" -newer "$binary")" ]]; then
     "$clang" -std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined \
       -fno-sanitize-recover=undefined -I"$root" "${sources[@]}" "${flags[@]}" -o "$binary"
   fi
