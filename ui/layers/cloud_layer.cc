@@ -1,6 +1,9 @@
 // The reconstruction's display cloud, grey by its intensity or coloured by height (viridis), in
-// chunks: one per scene update, at most kChunkPoints each, so an update uploads only its own
-// points (replacing one big data set stalled the GUI thread for 100s of ms in software OpenGL).
+// chunks of at most kChunkPoints. A scene update fills the last chunk up before it starts another,
+// and rebuilds only the chunks it touched: an update uploads little (replacing one big data set
+// stalled the GUI thread for 100s of ms in software OpenGL), and the chunks stay few (each is an
+// actor, and in software OpenGL each actor costs about half a millisecond a repaint however few
+// its points: a chunk per update made 45 actors and 30 ms a repaint on the building flight).
 // Two levels of detail: while anything changes every kCoarseStride-th point (in software OpenGL
 // half a million points take 60-80 ms a repaint, an eighth of them about 20); once the view is
 // still, all of them, a chunk per refine step the first time (its points are uploaded once), all
@@ -55,14 +58,27 @@ class CloudLayer : public SceneLayer {
     if (!scene) return;
     if (scene->first_point == 0 && points_ > 0) OnClearScene();  // a new run starts over
     if (scene->first_point != points_) return;  // not the continuation of what is shown
+    if (scene->points.empty()) return;
     const bool first = chunks_.empty();
-    const std::size_t from = chunks_.size();
-    for (std::size_t begin = 0; begin < scene->points.size(); begin += kChunkPoints) {
-      chunks_.push_back({nullptr, nullptr, nullptr, scene, begin, std::min(begin + kChunkPoints, scene->points.size()), false});
+    // The last chunk takes what it has room for; new chunks take the rest.
+    std::size_t touched = chunks_.empty() || chunks_.back().points == kChunkPoints ? chunks_.size() : chunks_.size() - 1;
+    for (std::size_t begin = 0; begin < scene->points.size();) {
+      if (chunks_.empty() || chunks_.back().points == kChunkPoints) chunks_.emplace_back();
+      Chunk& c = chunks_.back();
+      const std::size_t end = std::min(begin + (kChunkPoints - c.points), scene->points.size());
+      c.segments.push_back({scene, begin, end});
+      c.points += end - begin;
+      begin = end;
     }
     points_ += scene->points.size();
     if (first) UpdateHeightScale();  // later updates keep the first one's scale
-    for (std::size_t i = from; i < chunks_.size(); ++i) MakeActor(&chunks_[i]);
+    for (std::size_t i = touched; i < chunks_.size(); ++i) {
+      if (chunks_[i].actor) {
+        MakeCoarseMapper(&chunks_[i]);
+      } else {
+        MakeActor(&chunks_[i]);
+      }
+    }
   }
   void OnClearScene() override {
     for (Chunk& c : chunks_) renderer_->RemoveActor(c.actor);
@@ -74,11 +90,9 @@ class CloudLayer : public SceneLayer {
   // shrink the scene to a dot), estimated on every 16th point.
   bool Bounds(double b[6]) const override {
     std::vector<float> axis[3];
-    for (const Chunk& c : chunks_) {
-      for (std::size_t i = c.begin; i < c.end; i += 16) {
-        for (int k = 0; k < 3; ++k) axis[k].push_back(c.scene->points[i][k]);
-      }
-    }
+    ForEachPoint(16, [&](const SceneSnapshot& scene, std::size_t i) {
+      for (int k = 0; k < 3; ++k) axis[k].push_back(scene.points[i][k]);
+    });
     if (axis[0].empty()) return false;
     for (int k = 0; k < 3; ++k) {
       std::vector<float>& v = axis[k];
@@ -145,13 +159,34 @@ class CloudLayer : public SceneLayer {
   }
 
  private:
+  // Points [begin, end) of one scene update (shared with the worker: no copy).
+  struct Segment {
+    std::shared_ptr<const SceneSnapshot> scene;
+    std::size_t begin = 0, end = 0;
+  };
   struct Chunk {
     vtkSmartPointer<vtkActor> actor;
     vtkSmartPointer<vtkPolyDataMapper> coarse, fine;  // fine: built when first shown
-    std::shared_ptr<const SceneSnapshot> scene;       // its points (shared with the worker: no copy)
-    std::size_t begin = 0, end = 0;                   // the scene's points it draws
+    std::vector<Segment> segments;                    // the points it draws, in the run's order
+    std::size_t points = 0;                           // in all its segments
     bool fine_shown = false;
   };
+
+  // f(scene, i) for every stride-th point of the chunk, counted over its segments.
+  template <typename F>
+  static void ForEachPoint(const Chunk& chunk, std::size_t stride, F&& f) {
+    std::size_t skip = 0;  // of the next segment's first points, to keep the stride across segments
+    for (const Segment& s : chunk.segments) {
+      std::size_t i = s.begin + skip;
+      for (; i < s.end; i += stride) f(*s.scene, i);
+      skip = i - s.end;
+    }
+  }
+  // f(scene, i) for every stride-th point of every chunk (each chunk counted from its first).
+  template <typename F>
+  void ForEachPoint(std::size_t stride, F&& f) const {
+    for (const Chunk& c : chunks_) ForEachPoint(c, stride, f);
+  }
 
   void MakeActor(Chunk* chunk) {
     chunk->actor = vtkSmartPointer<vtkActor>::New();
@@ -170,22 +205,21 @@ class CloudLayer : public SceneLayer {
   }
   vtkSmartPointer<vtkPolyDataMapper> Mapper(const Chunk& chunk, std::size_t stride) const {
     std::vector<Eigen::Vector3f> drawn;
-    drawn.reserve((chunk.end - chunk.begin) / stride + 1);
-    for (std::size_t i = chunk.begin; i < chunk.end; i += stride) drawn.push_back(chunk.scene->points[i]);
+    std::vector<cv::Vec3b> rgb;
+    drawn.reserve(chunk.points / stride + chunk.segments.size());
+    rgb.reserve(drawn.capacity());
+    ForEachPoint(chunk, stride, [&](const SceneSnapshot& scene, std::size_t i) {
+      drawn.push_back(scene.points[i]);
+      if (colouring_ == kIntensity) {
+        const uint8_t grey = i < scene.intensity.size() ? scene.intensity[i] : 128;
+        rgb.emplace_back(grey, grey, grey);
+      } else {
+        rgb.push_back(Viridis((scene.points[i].z() - height_low_) / (height_high_ - height_low_)));
+      }
+    });
     vtkSmartPointer<vtkPolyData> data = PointsPolyData(drawn);
     auto colours = Colours(drawn.size());
-    unsigned char* rgb = colours->GetPointer(0);
-    const SceneSnapshot& scene = *chunk.scene;
-    for (std::size_t i = chunk.begin; i < chunk.end; i += stride, rgb += 3) {
-      if (colouring_ == kIntensity) {
-        rgb[0] = rgb[1] = rgb[2] = i < scene.intensity.size() ? scene.intensity[i] : 128;
-        continue;
-      }
-      const cv::Vec3b c = Viridis((scene.points[i].z() - height_low_) / (height_high_ - height_low_));
-      rgb[0] = c[0];
-      rgb[1] = c[1];
-      rgb[2] = c[2];
-    }
+    std::copy_n(&rgb[0][0], 3 * rgb.size(), colours->GetPointer(0));
     data->GetPointData()->SetScalars(colours);
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     mapper->SetInputData(data);
@@ -196,9 +230,7 @@ class CloudLayer : public SceneLayer {
   // it), estimated on every 16th point.
   void UpdateHeightScale() {
     std::vector<float> sample;
-    for (const Chunk& c : chunks_) {
-      for (std::size_t i = c.begin; i < c.end; i += 16) sample.push_back(c.scene->points[i].z());
-    }
+    ForEachPoint(16, [&](const SceneSnapshot& scene, std::size_t i) { sample.push_back(scene.points[i].z()); });
     if (sample.empty()) return;
     const std::size_t a = sample.size() / 100, b = sample.size() - 1 - sample.size() / 100;
     std::nth_element(sample.begin(), sample.begin() + a, sample.end());
