@@ -1,7 +1,5 @@
 #include "ui/frame_record.h"
 
-#include <cmath>
-
 #include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline_observer.h"
 #include "engine/stereo/stereo_frontend.h"
@@ -10,7 +8,7 @@ namespace perch::ui {
 
 std::size_t FrameRecord::bytes() const {
   std::size_t total = sizeof(FrameRecord) + reject_reason.size();
-  for (const cv::Mat* m : {&image, &labels, &reasons, &confidence, &disparity, &height_cm}) {
+  for (const cv::Mat* m : {&image, &reasons, &confidence, &disparity}) {
     total += m->total() * m->elemSize();
   }
   return total;
@@ -18,15 +16,14 @@ std::size_t FrameRecord::bytes() const {
 
 PixelReading ReadPixel(const FrameRecord& record, int u, int v) {
   PixelReading r;
-  if (record.labels.empty() || u < 0 || v < 0 || u >= record.labels.cols || v >= record.labels.rows) return r;
+  if (record.reasons.empty() || u < 0 || v < 0 || u >= record.reasons.cols || v >= record.reasons.rows) return r;
   r.valid = true;
-  r.label = static_cast<LandingLabel>(record.labels.at<uint8_t>(v, u));
   r.reason = static_cast<LandingReason>(record.reasons.at<uint8_t>(v, u));
+  r.label = LabelOfReason(r.reason);
   r.confidence = record.confidence.at<uint8_t>(v, u) / 255.0;
   r.disparity_px = record.disparity.at<uint16_t>(v, u) / static_cast<double>(FrameRecord::kDisparityScale);
-  const int16_t h = record.height_cm.at<int16_t>(v, u);
-  r.has_height = h != FrameRecord::kNoHeight;
-  r.height_m = r.has_height ? h / 100.0 : 0.0;
+  r.has_height = r.disparity_px > 0;
+  if (r.has_height) r.height_m = record.height_offset_m + record.height_numerator.dot(Eigen::Vector3d(u, v, 1)) / r.disparity_px;
   return r;
 }
 
@@ -44,20 +41,15 @@ std::shared_ptr<const FrameRecord> MakeFrameRecord(const FrameResult& frame, dou
   const LandingMap& map = *frame.landing;
   record->reference = pair->reference;
   record->image = pair->left.clone();
-  record->labels = map.labels.clone();
   record->reasons = map.reasons.clone();
   map.confidence.convertTo(record->confidence, CV_8UC1, 255.0);
-  // 1/16 px: the matcher's sub-pixel steps are coarser; 16 x the 112 px search fits in 16 bits.
   pair->disparity.convertTo(record->disparity, CV_16UC1, FrameRecord::kDisparityScale);
-  record->height_cm.create(map.world.size(), CV_16SC1);
-  for (int v = 0; v < map.world.rows; ++v) {
-    const cv::Vec3f* p = map.world.ptr<cv::Vec3f>(v);
-    int16_t* h = record->height_cm.ptr<int16_t>(v);
-    for (int u = 0; u < map.world.cols; ++u) {
-      const double cm = (p[u][2] - ground_level_m) * 100.0;
-      h[u] = std::isfinite(cm) && std::abs(cm) < 32000 ? static_cast<int16_t>(std::lround(cm)) : FrameRecord::kNoHeight;
-    }
-  }
+  // The world point at disparity d is t + (f b / d) R (reference_from_rect) K_rect^-1 (u, v, 1):
+  // its height is linear in (u, v, 1) over d.
+  const Eigen::Matrix3d world_from_rect =
+      pair->world_from_reference.rotation.toRotationMatrix() * pair->rect_from_reference.transpose();
+  record->height_offset_m = pair->world_from_reference.translation.z() - ground_level_m;
+  record->height_numerator = pair->K_rect(0, 0) * pair->baseline_m * (pair->K_rect.inverse().transpose() * world_from_rect.row(2).transpose());
   record->has_best = map.has_best;
   record->best_px = map.best_px;
   record->best_confidence = map.best_confidence;

@@ -1,7 +1,9 @@
 // What the GUI keeps of one processed frame: compact copies of the landing map's layers (the
 // engine's FrameResult lives only during the observer's call), so that scrubbing back to a frame
 // shows it at once without running anything again. FrameCache holds them, oldest-used evicted
-// first beyond a byte budget.
+// first beyond a byte budget. Five bytes a pixel (1.8 MB at 752 x 480): what follows from
+// another layer is not kept (the labels from the reasons, the heights from the disparities), since
+// every kept byte is a fresh page the replay has to fault in.
 //
 //   auto record = MakeFrameRecord(frame_result);   // on the worker's thread
 //   cache.Insert(record);                          // on the GUI's
@@ -34,18 +36,22 @@ struct FrameRecord {
   std::string reject_reason;  // why there is no pair
   int reference = -1;         // the pair's reference frame: the view the maps are drawn in
   cv::Mat image;              // CV_8UC1 rectified reference view
-  cv::Mat labels, reasons;    // CV_8UC1 LandingLabel / LandingReason
+  cv::Mat reasons;            // CV_8UC1 LandingReason (the label is LabelOfReason's)
   cv::Mat confidence;         // CV_8UC1, confidence x 255
-  cv::Mat disparity;          // CV_16UC1, disparity x kDisparityScale; 0 invalid
-  cv::Mat height_cm;          // CV_16SC1, height above the ground in cm; kNoHeight where unknown
+  cv::Mat disparity;          // CV_16UC1, disparity x kDisparityScale, saturated; 0 unmeasured
+  // A measured pixel's height above the ground, metres, as the landing map computed its world
+  // point (landing_map.h): height_offset_m + height_per_inverse_disparity(u, v) / disparity.
+  double height_offset_m = 0;        // the reference camera's height above the ground
+  Eigen::Vector3d height_numerator;  // (per u, per v, constant), m px
   bool has_best = false;
   cv::Point best_px;
   double best_confidence = 0;
   Pose world_from_camera;  // the reference camera (the frustum in the 3D view)
   double focal_px = 0;     // of the rectified view
 
-  static constexpr int kDisparityScale = 16;
-  static constexpr int16_t kNoHeight = INT16_MIN;
+  // 1/64 px (a height 3 mm off at 10 m and 30 px), up to 1023.98 px.
+  static constexpr int kDisparityScale = 64;
+  LandingLabel label(int u, int v) const { return LabelOfReason(static_cast<LandingReason>(reasons.at<uint8_t>(v, u))); }
   std::size_t bytes() const;
 };
 

@@ -113,18 +113,24 @@ void ImageView::Render() {
   cv::Mat rgb;
   cv::cvtColor(grey_, rgb, cv::COLOR_GRAY2RGB);
   const FrameRecord* r = record_.get();
-  const bool maps = r && r->has_pair && r->labels.size() == grey_.size();
+  const bool maps = r && r->has_pair && r->reasons.size() == grey_.size();
+  // Each reason's label once per frame, not per pixel (a frame is 360 k pixels).
+  LandingLabel label_of[kLandingReasonCount];
+  for (int k = 0; k < kLandingReasonCount; ++k) label_of[k] = LabelOfReason(static_cast<LandingReason>(k));
+  auto label_at = [&](const uint8_t* reasons, int u) {
+    return reasons[u] < kLandingReasonCount ? label_of[reasons[u]] : LandingLabel::kNone;
+  };
   if (maps && overlay_ == Overlay::kLanding) {
-    // The colours by label once per frame, not per pixel (a frame is 360 k pixels).
     QColor colour_of[static_cast<int>(LandingLabel::kSafe) + 1];
     for (int l = 0; l <= static_cast<int>(LandingLabel::kSafe); ++l) colour_of[l] = LabelColour(static_cast<LandingLabel>(l));
     const double a = kLabelOpacity;
     for (int v = 0; v < rgb.rows; ++v) {
-      const uint8_t* label = r->labels.ptr<uint8_t>(v);
+      const uint8_t* reasons = r->reasons.ptr<uint8_t>(v);
       cv::Vec3b* o = rgb.ptr<cv::Vec3b>(v);
       for (int u = 0; u < rgb.cols; ++u) {
-        if (label[u] == 0 || label[u] > static_cast<int>(LandingLabel::kSafe)) continue;
-        const QColor& c = colour_of[label[u]];
+        const LandingLabel l = label_at(reasons, u);
+        if (l == LandingLabel::kNone) continue;
+        const QColor& c = colour_of[static_cast<int>(l)];
         o[u] = cv::Vec3b(static_cast<uint8_t>(o[u][0] * (1 - a) + c.red() * a),
                          static_cast<uint8_t>(o[u][1] * (1 - a) + c.green() * a),
                          static_cast<uint8_t>(o[u][2] * (1 - a) + c.blue() * a));
@@ -133,10 +139,10 @@ void ImageView::Render() {
   } else if (maps && overlay_ == Overlay::kConfidence) {
     rgb = ColourMapped(r->confidence, cv::COLORMAP_VIRIDIS);
     for (int v = 0; v < rgb.rows; ++v) {  // black where no rooftop statistic exists
-      const uint8_t* label = r->labels.ptr<uint8_t>(v);
+      const uint8_t* reasons = r->reasons.ptr<uint8_t>(v);
       cv::Vec3b* o = rgb.ptr<cv::Vec3b>(v);
       for (int u = 0; u < rgb.cols; ++u) {
-        const auto l = static_cast<LandingLabel>(label[u]);
+        const LandingLabel l = label_at(reasons, u);
         if (l == LandingLabel::kNone || l == LandingLabel::kBelowRooftop) o[u] = cv::Vec3b(0, 0, 0);
       }
     }

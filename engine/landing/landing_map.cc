@@ -90,23 +90,7 @@ inline float ExpNegative(float x) {
   return p * __builtin_bit_cast(float, (127 - k) << 23);  // 2^-k
 }
 
-// The label each reason gives.
-constexpr LandingLabel LabelOfReason(LandingReason reason) {
-  switch (reason) {
-    case LandingReason::kNoDisparity: return LandingLabel::kNone;
-    case LandingReason::kGround: return LandingLabel::kBelowRooftop;
-    case LandingReason::kImageBorder:
-    case LandingReason::kOutsideView:
-    case LandingReason::kMissingData:
-    case LandingReason::kRoofEdge: return LandingLabel::kInsufficientSpace;
-    case LandingReason::kObstacle:
-    case LandingReason::kNotPlanar: return LandingLabel::kUnsafe;
-    case LandingReason::kSafe: return LandingLabel::kSafe;
-  }
-  return LandingLabel::kNone;
-}
-
-// The same as a table of three bits per reason: a shift and a mask vectorise where a chain of
+// LabelOfReason as a table of three bits per reason: a shift and a mask vectorise where a chain of
 // comparisons leaves the loop scalar.
 constexpr int kLabelBits = 3;
 constexpr uint32_t kLabelOfReason = [] {

@@ -124,6 +124,22 @@ enum class LandingReason : uint8_t {
 constexpr int kLandingReasonCount = 9;
 const char* ReasonName(LandingReason reason);  // snake_case, as the reports write it
 
+// The label each reason gives: a map's labels follow from its reasons.
+constexpr LandingLabel LabelOfReason(LandingReason reason) {
+  switch (reason) {
+    case LandingReason::kNoDisparity: return LandingLabel::kNone;
+    case LandingReason::kGround: return LandingLabel::kBelowRooftop;
+    case LandingReason::kImageBorder:
+    case LandingReason::kOutsideView:
+    case LandingReason::kMissingData:
+    case LandingReason::kRoofEdge: return LandingLabel::kInsufficientSpace;
+    case LandingReason::kObstacle:
+    case LandingReason::kNotPlanar: return LandingLabel::kUnsafe;
+    case LandingReason::kSafe: return LandingLabel::kSafe;
+  }
+  return LandingLabel::kNone;
+}
+
 // The paper's Fig. 2 colours (BGR, as OpenCV writes them).
 cv::Vec3b LabelColourBgr(LandingLabel label);
 const char* LabelName(LandingLabel label);

@@ -90,3 +90,10 @@ target_compile_definitions(export_window_test PRIVATE
   PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions"
   PERCH_PEER_VEHICLE_JS="${PROJECT_SOURCE_DIR}/tests/peers/mavlink-vehicle/vehicle.js"
   PERCH_PEER_NODE_MODULES="${CMAKE_BINARY_DIR}/peers/mavlink-vehicle/node_modules")
+
+# The frame records the replay window caches, against the landing maps they were made of (no
+# window: a plain unit test).
+perch_test(frame_record_test SOURCES frame_record_test.cc LIBS perch_ui perch::sim)
+target_compile_definitions(frame_record_test PRIVATE
+  PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios"
+  PERCH_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/sessions")

@@ -117,7 +117,7 @@ TEST_F(ReplayWindowTest, ScrubbingBackShowsCachedFramesWithTheirMaps) {
   EXPECT_TRUE(window_->image_view()->record()->has_pair);
   // The pixel inspector reads the cached maps, with the reason a pixel was refused.
   const FrameRecord& r = *window_->image_view()->record();
-  const QString text = window_->image_view()->InspectPixel(r.labels.cols / 2, r.labels.rows / 2);
+  const QString text = window_->image_view()->InspectPixel(r.reasons.cols / 2, r.reasons.rows / 2);
   EXPECT_FALSE(text.isEmpty());
   // The first frame never has a pair: the image alone, and the record says why.
   window_->timeline()->SetCurrentFrame(0);
