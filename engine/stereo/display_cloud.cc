@@ -1,6 +1,6 @@
 #include "engine/stereo/display_cloud.h"
 
-#include <cmath>
+#include <algorithm>
 
 namespace perch {
 namespace {
@@ -11,25 +11,56 @@ uint8_t IntensityOf(const StereoPair& pair, const Eigen::Matrix3d& rect_from_ref
   if (i >= pair.points_reference.size() || pair.left.empty()) return 128;
   const Eigen::Vector3d q = rect_from_reference_pixels * pair.points_reference[i].cast<double>();
   if (q.z() <= 0) return 128;
-  const int u = static_cast<int>(std::lround(q.x() / q.z())), v = static_cast<int>(std::lround(q.y() / q.z()));
-  if (u < 0 || v < 0 || u >= pair.left.cols || v >= pair.left.rows) return 128;
-  return pair.left.at<uint8_t>(v, u);
+  // The nearest pixel: x + 0.5 truncated, once x is known to be at or over -0.5.
+  const double x = q.x() / q.z() + 0.5, y = q.y() / q.z() + 0.5;
+  if (!(x >= 0 && y >= 0 && x < pair.left.cols && y < pair.left.rows)) return 128;
+  return pair.left.at<uint8_t>(static_cast<int>(y), static_cast<int>(x));
 }
 
 }  // namespace
 
-uint64_t DisplayCloud::Key(const Eigen::Vector3f& p) const {
-  // 21 bits per axis: +-1 million voxels, +-50 km at 5 cm.
-  auto axis = [&](float x) { return static_cast<uint64_t>(std::llround(x / voxel_m_) + (1 << 20)) & 0x1FFFFF; };
-  return axis(p.x()) | axis(p.y()) << 21 | axis(p.z()) << 42;
+bool DisplayCloud::Key(const Eigen::Vector3f& p, uint64_t* key) const {
+  // 21 bits per axis: +-1 million voxels, +-50 km at 5 cm. The nearest voxel centre, offset to
+  // be positive so that truncating is rounding down (NaN fails the comparisons).
+  constexpr double kOffset = 0.5 + (1 << 20), kEnd = 1 << 21;
+  uint64_t k = 0;
+  for (int a = 2; a >= 0; --a) {
+    const double c = p[a] * inverse_voxel_ + kOffset;
+    if (!(c >= 0 && c < kEnd)) return false;
+    k = k << 21 | static_cast<uint64_t>(c);
+  }
+  *key = k;
+  return true;
+}
+
+bool DisplayCloud::Insert(uint64_t key) {
+  if (2 * (taken_ + 1) > voxels_.size()) {  // grow: twice the slots, every key again
+    std::vector<uint64_t> old(std::max<std::size_t>(4096, 2 * voxels_.size()), kFree);
+    old.swap(voxels_);
+    taken_ = 0;
+    for (uint64_t k : old) {
+      if (k != kFree) Insert(k);
+    }
+  }
+  // Fibonacci hashing: the product's top bits, which every bit of the key reaches.
+  const int bits = __builtin_ctzll(voxels_.size());
+  const std::size_t mask = voxels_.size() - 1;
+  for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> (64 - bits);; i = (i + 1) & mask) {
+    if (voxels_[i] == key) return false;
+    if (voxels_[i] == kFree) {
+      voxels_[i] = key;
+      ++taken_;
+      return true;
+    }
+  }
 }
 
 void DisplayCloud::Add(const StereoPair& pair) {
   const Eigen::Matrix3d project = pair.K_rect * pair.rect_from_reference;
   for (std::size_t i = 0; i < pair.points_world.size() && points_.size() < budget_; ++i) {
     const Eigen::Vector3f& p = pair.points_world[i];
-    if (!p.allFinite()) continue;
-    if (!voxels_.insert(Key(p)).second) continue;
+    uint64_t key;
+    if (!Key(p, &key) || !Insert(key)) continue;
     points_.push_back(p);
     intensity_.push_back(IntensityOf(pair, project, i));
   }

@@ -10,7 +10,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,18 +31,26 @@ class DisplayCloud {
   static constexpr double kDefaultVoxelM = 0.05;
   static constexpr std::size_t kDefaultPointBudget = 1500000;
   explicit DisplayCloud(double voxel_m = kDefaultVoxelM, std::size_t point_budget = kDefaultPointBudget)
-      : voxel_m_(voxel_m), budget_(point_budget) {}
+      : voxel_m_(voxel_m), inverse_voxel_(1.0 / voxel_m), budget_(point_budget) {}
 
   void Add(const StereoPair& pair);
   // The points added since the previous call.
   DisplayPoints TakeNew();
+  std::size_t size() const { return points_.size(); }
 
  private:
-  uint64_t Key(const Eigen::Vector3f& p) const;
+  // False for a point more than 50 km from the origin, or not finite: it is not shown.
+  bool Key(const Eigen::Vector3f& p, uint64_t* key) const;
+  // Whether the voxel is new (and now taken).
+  bool Insert(uint64_t key);
 
-  double voxel_m_;
+  double voxel_m_, inverse_voxel_;
   std::size_t budget_;
-  std::unordered_set<uint64_t> voxels_;
+  // The voxels taken: open addressing, at most half full (a hash set's node per voxel cost 2 ms
+  // a frame of the dense stage). Empty slots hold kFree, which no voxel's key is.
+  static constexpr uint64_t kFree = ~uint64_t{0};
+  std::vector<uint64_t> voxels_;
+  std::size_t taken_ = 0;
   std::vector<Eigen::Vector3f> points_;
   std::vector<uint8_t> intensity_;
   std::size_t published_ = 0;
