@@ -1,10 +1,55 @@
 #include "ui/frame_record.h"
 
+#include <sys/mman.h>
+
+#include <new>
+
 #include "engine/landing/landing_map.h"
 #include "engine/pipeline/pipeline_observer.h"
 #include "engine/stereo/stereo_frontend.h"
 
 namespace perch::ui {
+namespace {
+
+// The records' planes, each mapped whole from the kernel with its pages populated: a replay keeps
+// every frame's record, so each of its pages is fresh memory, and one populating mmap costs less
+// than a page fault per 4 KiB (on this machine class's virtual CPUs a fault costs several
+// microseconds; the GUI replay of the building session took 18.0 s with faulted pages, 17.3 s
+// with populated ones). The planes are ordinary reference-counted cv::Mats.
+class PopulatedAllocator : public cv::MatAllocator {
+ public:
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag,
+                         cv::UMatUsageFlags) const override {
+    CV_Assert(data == nullptr);  // only for the planes MakeFrameRecord creates
+    std::size_t total = CV_ELEM_SIZE(type);
+    for (int i = dims - 1; i >= 0; --i) {
+      if (step) step[i] = total;
+      total *= static_cast<std::size_t>(sizes[i]);
+    }
+    void* mapped = total > 0 ? mmap(nullptr, total, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0)
+                             : MAP_FAILED;
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    auto* u = new cv::UMatData(this);
+    u->data = u->origdata = static_cast<uchar*>(mapped);
+    u->size = total;
+    return u;
+  }
+  bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override { return u != nullptr; }
+  void deallocate(cv::UMatData* u) const override {
+    if (!u) return;
+    munmap(u->origdata, u->size);
+    delete u;
+  }
+};
+
+// `plane` allocated by the populated allocator, `size` and `type`.
+void CreatePopulated(cv::Mat* plane, cv::Size size, int type) {
+  static PopulatedAllocator allocator;
+  plane->allocator = &allocator;
+  plane->create(size, type);
+}
+
+}  // namespace
 
 std::size_t FrameRecord::bytes() const {
   std::size_t total = sizeof(FrameRecord) + reject_reason.size();
@@ -40,8 +85,12 @@ std::shared_ptr<const FrameRecord> MakeFrameRecord(const FrameResult& frame, dou
   }
   const LandingMap& map = *frame.landing;
   record->reference = pair->reference;
-  record->image = pair->left.clone();
-  record->reasons = map.reasons.clone();
+  CreatePopulated(&record->image, pair->left.size(), CV_8UC1);
+  CreatePopulated(&record->reasons, map.reasons.size(), CV_8UC1);
+  CreatePopulated(&record->confidence, map.confidence.size(), CV_8UC1);
+  CreatePopulated(&record->disparity, pair->disparity.size(), CV_16UC1);
+  pair->left.copyTo(record->image);
+  map.reasons.copyTo(record->reasons);
   map.confidence.convertTo(record->confidence, CV_8UC1, 255.0);
   pair->disparity.convertTo(record->disparity, CV_16UC1, FrameRecord::kDisparityScale);
   // The world point at disparity d is t + (f b / d) R (reference_from_rect) K_rect^-1 (u, v, 1):
