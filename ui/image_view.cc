@@ -1,7 +1,10 @@
 #include "ui/image_view.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <QGraphicsPathItem>
 #include <QGraphicsPixmapItem>
@@ -108,52 +111,91 @@ void ImageView::SetOverlay(Overlay overlay) {
   Render();
 }
 
+// The overlays as lookup tables into 0xffRRGGBB (QImage::Format_RGB32): a frame is 360 k pixels,
+// and a table per frame costs less than a colour computed per pixel.
+namespace {
+
+uint32_t Rgb32(int r, int g, int b) { return 0xff000000u | static_cast<uint32_t>(r) << 16 | g << 8 | b; }
+
+// Entry 256 l + g: grey g under label l's colour at kLabelOpacity (kNone: the grey alone).
+std::vector<uint32_t> BlendedLabelTable() {
+  std::vector<uint32_t> table(256 * (static_cast<int>(LandingLabel::kSafe) + 1));
+  for (int l = 0; l <= static_cast<int>(LandingLabel::kSafe); ++l) {
+    const QColor c = LabelColour(static_cast<LandingLabel>(l));
+    const double a = l == 0 ? 0.0 : kLabelOpacity;
+    for (int g = 0; g < 256; ++g) {
+      auto mix = [&](int channel) { return static_cast<int>(g * (1 - a) + channel * a); };
+      table[256 * l + g] = Rgb32(mix(c.red()), mix(c.green()), mix(c.blue()));
+    }
+  }
+  return table;
+}
+
+// OpenCV's colour map as 256 entries.
+std::vector<uint32_t> ColourMapTable(int colormap) {
+  cv::Mat ramp(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+  const cv::Mat rgb = ColourMapped(ramp, colormap);
+  std::vector<uint32_t> table(256);
+  for (int i = 0; i < 256; ++i) {
+    const cv::Vec3b c = rgb.at<cv::Vec3b>(0, i);
+    table[i] = Rgb32(c[0], c[1], c[2]);
+  }
+  return table;
+}
+
+// The label of each reason byte (0 beyond the reasons).
+std::array<uint8_t, 256> LabelOfReasonTable() {
+  std::array<uint8_t, 256> table{};
+  for (int r = 0; r < kLandingReasonCount; ++r) {
+    table[r] = static_cast<uint8_t>(LabelOfReason(static_cast<LandingReason>(r)));
+  }
+  return table;
+}
+
+}  // namespace
+
 void ImageView::Render() {
   if (grey_.empty()) return Clear();
-  cv::Mat rgb;
-  cv::cvtColor(grey_, rgb, cv::COLOR_GRAY2RGB);
+  static const std::vector<uint32_t> blended = BlendedLabelTable();
+  static const std::vector<uint32_t> viridis = ColourMapTable(cv::COLORMAP_VIRIDIS);
+  static const std::vector<uint32_t> inferno = ColourMapTable(cv::COLORMAP_INFERNO);
+  static const std::array<uint8_t, 256> label_of = LabelOfReasonTable();
   const FrameRecord* r = record_.get();
   const bool maps = r && r->has_pair && r->reasons.size() == grey_.size();
-  // Each reason's label once per frame, not per pixel (a frame is 360 k pixels).
-  LandingLabel label_of[kLandingReasonCount];
-  for (int k = 0; k < kLandingReasonCount; ++k) label_of[k] = LabelOfReason(static_cast<LandingReason>(k));
-  auto label_at = [&](const uint8_t* reasons, int u) {
-    return reasons[u] < kLandingReasonCount ? label_of[reasons[u]] : LandingLabel::kNone;
-  };
-  if (maps && overlay_ == Overlay::kLanding) {
-    QColor colour_of[static_cast<int>(LandingLabel::kSafe) + 1];
-    for (int l = 0; l <= static_cast<int>(LandingLabel::kSafe); ++l) colour_of[l] = LabelColour(static_cast<LandingLabel>(l));
-    const double a = kLabelOpacity;
-    for (int v = 0; v < rgb.rows; ++v) {
-      const uint8_t* reasons = r->reasons.ptr<uint8_t>(v);
-      cv::Vec3b* o = rgb.ptr<cv::Vec3b>(v);
-      for (int u = 0; u < rgb.cols; ++u) {
-        const LandingLabel l = label_at(reasons, u);
-        if (l == LandingLabel::kNone) continue;
-        const QColor& c = colour_of[static_cast<int>(l)];
-        o[u] = cv::Vec3b(static_cast<uint8_t>(o[u][0] * (1 - a) + c.red() * a),
-                         static_cast<uint8_t>(o[u][1] * (1 - a) + c.green() * a),
-                         static_cast<uint8_t>(o[u][2] * (1 - a) + c.blue() * a));
+  const Overlay overlay = maps ? overlay_ : Overlay::kNone;
+  constexpr uint8_t kBelow = static_cast<uint8_t>(LandingLabel::kBelowRooftop);
+  // 1/64 px steps to the colour scale's 256 steps over kMaxDisparityShownPx.
+  const double disparity_step = 255.0 / (kMaxDisparityShownPx * FrameRecord::kDisparityScale);
+  QImage image(grey_.cols, grey_.rows, QImage::Format_RGB32);
+  for (int v = 0; v < grey_.rows; ++v) {
+    const uint8_t* g = grey_.ptr<uint8_t>(v);
+    auto* o = reinterpret_cast<uint32_t*>(image.scanLine(v));
+    switch (overlay) {
+      case Overlay::kLanding: {
+        const uint8_t* reason = r->reasons.ptr<uint8_t>(v);
+        for (int u = 0; u < grey_.cols; ++u) o[u] = blended[256 * label_of[reason[u]] + g[u]];
+        break;
       }
-    }
-  } else if (maps && overlay_ == Overlay::kConfidence) {
-    rgb = ColourMapped(r->confidence, cv::COLORMAP_VIRIDIS);
-    for (int v = 0; v < rgb.rows; ++v) {  // black where no rooftop statistic exists
-      const uint8_t* reasons = r->reasons.ptr<uint8_t>(v);
-      cv::Vec3b* o = rgb.ptr<cv::Vec3b>(v);
-      for (int u = 0; u < rgb.cols; ++u) {
-        const LandingLabel l = label_at(reasons, u);
-        if (l == LandingLabel::kNone || l == LandingLabel::kBelowRooftop) o[u] = cv::Vec3b(0, 0, 0);
+      case Overlay::kConfidence: {  // black where no rooftop statistic exists
+        const uint8_t* reason = r->reasons.ptr<uint8_t>(v);
+        const uint8_t* c = r->confidence.ptr<uint8_t>(v);
+        for (int u = 0; u < grey_.cols; ++u) o[u] = label_of[reason[u]] > kBelow ? viridis[c[u]] : Rgb32(0, 0, 0);
+        break;
       }
+      case Overlay::kDisparity: {  // black where nothing was measured
+        const uint16_t* d = r->disparity.ptr<uint16_t>(v);
+        for (int u = 0; u < grey_.cols; ++u) {
+          o[u] = d[u] == 0 ? Rgb32(0, 0, 0) : inferno[std::min(255, static_cast<int>(d[u] * disparity_step + 0.5))];
+        }
+        break;
+      }
+      case Overlay::kNone:
+        for (int u = 0; u < grey_.cols; ++u) o[u] = 0xff000000u | 0x010101u * g[u];
+        break;
     }
-  } else if (maps && overlay_ == Overlay::kDisparity) {
-    cv::Mat scaled;
-    r->disparity.convertTo(scaled, CV_8UC1, 255.0 / (kMaxDisparityShownPx * FrameRecord::kDisparityScale));
-    rgb = ColourMapped(scaled, cv::COLORMAP_INFERNO);
-    rgb.setTo(cv::Scalar(0, 0, 0), r->disparity == 0);
   }
-  const QImage image(rgb.data, rgb.cols, rgb.rows, static_cast<int>(rgb.step), QImage::Format_RGB888);
-  SetImage(image.copy());
+  SetImage(image);
   best_marker_->setVisible(maps && r->has_best && overlay_ != Overlay::kDisparity);
   if (maps) best_marker_->setPos(r->best_px.x + 0.5, r->best_px.y + 0.5);
 }
