@@ -33,8 +33,12 @@ namespace {
 // kSettleMs, a refine step every kRefineIntervalMs until every layer is at full detail.
 constexpr int kSettleMs = 300;
 constexpr int kRefineIntervalMs = 40;
-// While a replay runs, the view paints at most this often (RequestRender): 4 a second.
-constexpr int kReplayPaintMs = 250;
+// While a replay runs, the view paints at most once in kReplayPaintFactor times its last
+// paint's time (RequestRender), within [kMinReplayPaintMs, kMaxReplayPaintMs]: the 3D view then
+// takes at most an eighth of the GUI thread from the run. With a GPU (a few ms a paint) that is 10
+// a second; in software OpenGL (30-40 ms on this machine class) 2 to 3.
+constexpr double kReplayPaintFactor = 8;
+constexpr int kMinReplayPaintMs = 100, kMaxReplayPaintMs = 1000;
 constexpr double kPickTolerance = 0.004;  // of the window's diagonal: about 6 px on a laptop screen
 
 }  // namespace
@@ -110,8 +114,10 @@ VtkView::VtkView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl
   connect(d.refine, &QTimer::timeout, this, &VtkView::RefineStep);
   d.replay_paint = new QTimer(this);
   d.replay_paint->setSingleShot(true);
-  d.replay_paint->setInterval(kReplayPaintMs);
   connect(d.replay_paint, &QTimer::timeout, this, [this] { surface_->update(); });
+  connect(surface_, &QOpenGLWindow::frameSwapped, this, [this] {
+    impl_->last_paint_ms = impl_->paint_clock.nsecsElapsed() / 1e6;  // the render and the swap
+  });
   ApplyVisibility();
   ResetView();
 }
@@ -255,10 +261,13 @@ void VtkView::RequestRender() {
   d.settle->start();  // again: kSettleMs after the last change
   d.paint_pending = true;
   // A replay changes the scene with every frame, and a render in software OpenGL takes tens of
-  // milliseconds on the cores the run needs: while it runs, one paint every kReplayPaintMs takes
-  // in every change since the last (the image dock still shows every frame).
+  // milliseconds on the cores the run needs: while it runs, one paint at the interval the last
+  // paint's time sets takes in every change since the last (the image dock still follows the frames).
   if (d.replay_running) {
-    if (!d.replay_paint->isActive()) d.replay_paint->start();
+    if (!d.replay_paint->isActive()) {
+      d.replay_paint->start(std::clamp(static_cast<int>(kReplayPaintFactor * d.last_paint_ms), kMinReplayPaintMs,
+                                       kMaxReplayPaintMs));
+    }
     return;
   }
   surface_->update();
@@ -412,6 +421,7 @@ void VtkView::ResizeGl(int width, int height) {
 }
 
 void VtkView::PaintGl() {
+  impl_->paint_clock.start();
   vtkGenericOpenGLRenderWindow* w = impl_->window;
   w->SetIsCurrent(true);
   // Qt and VTK share the context: VTK's cached state must be re-read and Qt's restored.

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include <QElapsedTimer>
 #include <QPoint>
 #include <QTimer>
 
@@ -34,6 +35,8 @@ struct VtkView::Impl {
   QTimer* refine = nullptr;     // a refine step per tick
   bool paint_pending = false;   // an update() not yet painted
   QTimer* replay_paint = nullptr;  // single shot: while a replay runs, the next paint (RequestRender)
+  QElapsedTimer paint_clock;       // from the last paint's start
+  double last_paint_ms = 0;        // its render and swap, milliseconds
   double pixel_ratio = 1.0;     // framebuffer pixels per logical pixel
   QPoint press_position;
   bool dragged = false;
