@@ -17,7 +17,7 @@
 namespace perch::ui {
 namespace {
 constexpr int kDisplayIntervalMs = 30;  // one view update per tick: at most 33 a second
-// The frame cache's budget: about 2.9 MB a frame at 752 x 480, so some 700 frames.
+// The frame cache's budget: about 1.8 MB a frame at 752 x 480 (FrameRecord), so some 1,100 frames.
 constexpr std::size_t kFrameCacheBytes = std::size_t{2} << 30;
 // A flight keeps the images of its last frames (0.36 MB each at 752 x 480): the whole flight is
 // on disk once it has ended.
@@ -90,6 +90,7 @@ bool ReplayController::Start(PipelineOptions options, int first_frame) {
   cancel_ = CancelToken();
   request.cancel = cancel_;
   running_ = true;
+  run_clock_.start();
   processed_ = first_frame;
   current_options_from_ = first_frame;
   cache_.EraseFrom(first_frame);  // no stale maps when the analyst scrubs ahead of the new run
@@ -351,8 +352,11 @@ void ReplayController::FinishRun(std::shared_ptr<const RunOutcome> outcome) {
     const RunReport& r = outcome->report;
     const QString from = r.first_frame > 0 ? tr(" from frame %1 on (the earlier frames keep their results)").arg(r.first_frame) : QString();
     const QString skipped = r.frames_skipped > 0 ? tr(", %1 frames skipped (see the log)").arg(r.frames_skipped) : QString();
-    emit StatusMessage(tr("Replayed%1: %2 stereo pairs of %3 frames%4, %5 candidate sites")
-                           .arg(from).arg(r.stereo.pairs_used).arg(r.stereo.frames).arg(skipped).arg(r.field.candidates.size()));
+    const double seconds = run_clock_.elapsed() / 1000.0;
+    emit StatusMessage(tr("Replayed%1 in %2 s: %3 stereo pairs of %4 frames%5, %6 candidate sites")
+                           .arg(from).arg(seconds, 0, 'f', 1).arg(r.stereo.pairs_used).arg(r.stereo.frames).arg(skipped)
+                           .arg(r.field.candidates.size()));
+    PERCH_LOG(kInfo, "gui") << "replayed " << processed_ - r.first_frame << " frames in " << seconds << " s";
   }
   emit Finished(outcome->ok);
 }

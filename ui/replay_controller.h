@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QThread>
@@ -121,6 +122,7 @@ class ReplayController : public QObject {
   bool flown_session_ = false;  // the session is a flight's (AdoptSession), not replayed yet
   FrameCache cache_;
   int processed_ = 0;
+  QElapsedTimer run_clock_;  // from the run's start: the status line says how long it took
   int current_options_from_ = 0;  // the frames before it were processed with earlier options
   std::shared_ptr<const FieldSnapshot> field_;
   std::shared_ptr<const RunOutcome> last_result_;

@@ -57,10 +57,13 @@ bool DisplayCloud::Insert(uint64_t key) {
 
 void DisplayCloud::Add(const StereoPair& pair) {
   const Eigen::Matrix3d project = pair.K_rect * pair.rect_from_reference;
+  uint64_t previous = kFree;  // neighbouring pixels' points share a voxel more often than not
   for (std::size_t i = 0; i < pair.points_world.size() && points_.size() < budget_; ++i) {
     const Eigen::Vector3f& p = pair.points_world[i];
     uint64_t key;
-    if (!Key(p, &key) || !Insert(key)) continue;
+    if (!Key(p, &key) || key == previous) continue;
+    previous = key;
+    if (!Insert(key)) continue;
     points_.push_back(p);
     intensity_.push_back(IntensityOf(pair, project, i));
   }
