@@ -59,6 +59,12 @@ class CloudLayer : public SceneLayer {
     if (scene->first_point == 0 && points_ > 0) OnClearScene();  // a new run starts over
     if (scene->first_point != points_) return;  // not the continuation of what is shown
     if (scene->points.empty()) return;
+    // Its points alone: the update also carries every occupied voxel of the scene so far, which
+    // the chunks would otherwise keep for each update.
+    auto own = std::make_shared<SceneSnapshot>();
+    own->first_point = scene->first_point;
+    own->points = scene->points;
+    own->intensity = scene->intensity;
     const bool first = chunks_.empty();
     // The last chunk takes what it has room for; new chunks take the rest.
     std::size_t touched = chunks_.empty() || chunks_.back().points == kChunkPoints ? chunks_.size() : chunks_.size() - 1;
@@ -66,7 +72,7 @@ class CloudLayer : public SceneLayer {
       if (chunks_.empty() || chunks_.back().points == kChunkPoints) chunks_.emplace_back();
       Chunk& c = chunks_.back();
       const std::size_t end = std::min(begin + (kChunkPoints - c.points), scene->points.size());
-      c.segments.push_back({scene, begin, end});
+      c.segments.push_back({own, begin, end});
       c.points += end - begin;
       begin = end;
     }
@@ -159,7 +165,7 @@ class CloudLayer : public SceneLayer {
   }
 
  private:
-  // Points [begin, end) of one scene update (shared with the worker: no copy).
+  // Points [begin, end) of one scene update (a copy of its points, without its voxels).
   struct Segment {
     std::shared_ptr<const SceneSnapshot> scene;
     std::size_t begin = 0, end = 0;

@@ -24,20 +24,20 @@ class VoxelLayer : public SceneLayer {
     ScaleForPixelRatio(1.0);
     renderer->AddActor(voxels_);
   }
-  bool has_content() const override { return !centres_.empty(); }
+  bool has_content() const override { return count() > 0; }
   void SetVisible(bool visible) override {
     if (visible && stale_) Build();
     voxels_->SetVisibility(visible);
   }
-  int count() const override { return static_cast<int>(centres_.size()); }
+  int count() const override { return scene_ ? static_cast<int>(scene_->voxels.size()) : 0; }
   void OnScene(const std::shared_ptr<const SceneSnapshot>& scene) override {
     if (!scene) return;
-    centres_ = scene->voxels;
+    scene_ = scene;
     stale_ = true;
     if (voxels_->GetVisibility()) Build();
   }
   void OnClearScene() override {
-    centres_.clear();
+    scene_.reset();
     stale_ = true;
   }
   int pick_rank() const override { return 1; }
@@ -48,12 +48,12 @@ class VoxelLayer : public SceneLayer {
 
  private:
   void Build() {
-    SetMapperInput(voxels_, PointsPolyData(centres_));
+    SetMapperInput(voxels_, PointsPolyData(scene_ ? scene_->voxels : std::vector<Eigen::Vector3f>{}));
     voxels_->GetMapper()->ScalarVisibilityOff();
     stale_ = false;
   }
   vtkNew<vtkActor> voxels_;
-  std::vector<Eigen::Vector3f> centres_;
+  std::shared_ptr<const SceneSnapshot> scene_;  // the newest update: every occupied voxel (no copy)
   bool stale_ = true;
 };
 
