@@ -53,6 +53,8 @@ perch_gui_test(main_window_test SOURCES main_window_test.cc gui_test_main.cc
 target_compile_definitions(main_window_test PRIVATE
   PERCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sessions/scenarios")
 
+perch_gui_test(image_view_test SOURCES image_view_test.cc gui_test_main.cc LIBS perch_ui Qt6::Test)
+
 perch_gui_test(replay_window_test SOURCES replay_window_test.cc gui_test_main.cc
   LIBS perch_ui perch::sim Qt6::Test SERIAL_FILTER "*NeverStalls*")
 target_compile_definitions(replay_window_test PRIVATE
