@@ -68,7 +68,7 @@ ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigm
       z_cell_m_(options.z_cell_sigmas * kernel_sigma_m) {
   reach_xy_ = static_cast<int>(std::ceil(kTruncationSigmas * sigma_m_ / cell_m_)) + 1;
   reach_z_ = static_cast<int>(std::ceil(kTruncationSigmas * sigma_m_ / z_cell_m_)) + 1;
-  wx_.resize(2 * reach_xy_ + 1);
+  wx_.resize(2 * reach_xy_ + 1 + Block::kLanePad);  // the last step of a run reads past it
   wy_.resize(2 * reach_xy_ + 1);
   wz_.resize(2 * reach_z_ + 1);
   row_rest2_.resize(wy_.size() * wz_.size());
@@ -108,6 +108,11 @@ Eigen::Vector3d ConfidenceField::NodePosition(int ix, int iy, int iz) const {
 }
 
 // (An AVX2 clone: the node loops are double multiply-adds, four lanes instead of two.)
+// Four nodes to a step (GCC's vector extension; unaligned, as a run starts anywhere in a block's
+// row), and the lanes to keep when n of them are left: kLanesBefore[n], 1 in the first n.
+using Lanes = double __attribute__((vector_size(32), aligned(8)));
+constexpr Lanes kLanesBefore[5] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {1, 1, 0, 0}, {1, 1, 1, 0}, {1, 1, 1, 1}};
+
 __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(const std::vector<FieldObservation>& observations) {
   const double reach_m = kTruncationSigmas * sigma_m_;
   const double inv_cell = 1.0 / cell_m_, inv_z_cell = 1.0 / z_cell_m_;
@@ -160,9 +165,7 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
         const int row_x1 = std::min(x1, static_cast<int>(std::floor((p.x() + rest) * inv_cell)));
         const int by = FloorDiv<kBlockY>(iy), ly = iy - by * kBlockY;
         const double w_yz = wy_[iy - y0] * wz_[iz - z0];
-        // The node's three sums take w_x times (w_yz, w_yz l, w_yz z), four nodes to a step
-        // (GCC's vector extension; unaligned, as a run starts anywhere in a block's row).
-        using Lanes = double __attribute__((vector_size(32), aligned(8)));
+        // The node's three sums take w_x times (w_yz, w_yz l, w_yz z).
         const Lanes add_k = {w_yz, w_yz, w_yz, w_yz}, add_kl = add_k * l, add_kz = add_k * z;
         // The row's run of x in each block it crosses.
         for (int xs = row_x0; xs <= row_x1;) {
@@ -174,17 +177,14 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
           double* __restrict kl = block->kl + at;
           double* __restrict kz = block->kz + at;
           const double* __restrict w = wx_.data() + (xs - x0);
-          int j = 0;
-          for (; j + 4 <= n; j += 4) {
-            const Lanes wj = *reinterpret_cast<const Lanes*>(w + j);
+          // The last step's lanes past the run weigh 0 (w there is a finite weight of another
+          // node, or padding, times 0): they add exact zeros, where a scalar tail cost up to
+          // three more steps a run.
+          for (int j = 0; j < n; j += 4) {
+            const Lanes wj = *reinterpret_cast<const Lanes*>(w + j) * kLanesBefore[std::min(n - j, 4)];
             *reinterpret_cast<Lanes*>(k + j) += wj * add_k;
             *reinterpret_cast<Lanes*>(kl + j) += wj * add_kl;
             *reinterpret_cast<Lanes*>(kz + j) += wj * add_kz;
-          }
-          for (; j < n; ++j) {
-            k[j] += w[j] * add_k[0];
-            kl[j] += w[j] * add_kl[0];
-            kz[j] += w[j] * add_kz[0];
           }
           xs = xe + 1;
         }

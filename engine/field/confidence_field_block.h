@@ -45,7 +45,10 @@ struct ConfidenceField::Block {
   // 20 % in a replay of the building at 6.51 m): sum k, sum k l, sum k z (z for the surface's
   // height under the node).
   static constexpr int kNodes = field_internal::kBlockNodes;
-  double k[kNodes] = {}, kl[kNodes] = {}, kz[kNodes] = {};
+  // Each array runs kLanePad past its nodes: Add ends a row's run with one whole step of four
+  // lanes, the lanes past the run adding exact zeros (to the next nodes, or to this padding).
+  static constexpr int kLanePad = 3;
+  double k[kNodes + kLanePad] = {}, kl[kNodes + kLanePad] = {}, kz[kNodes + kLanePad] = {};
   static int Index(int x, int y, int z) { return (z * field_internal::kBlockY + y) * field_internal::kBlockX + x; }
 };
 
