@@ -3,7 +3,7 @@
 // shows it at once without running anything again. FrameCache holds them, oldest-used evicted
 // first beyond a byte budget. Five bytes a pixel (1.8 MB at 752 x 480): what follows from
 // another layer is not kept (the labels from the reasons, the heights from the disparities), since
-// every kept byte is a fresh page the replay has to fault in.
+// every kept byte is fresh memory the replay has to take from the kernel.
 //
 //   auto record = MakeFrameRecord(frame_result);   // on the worker's thread
 //   cache.Insert(record);                          // on the GUI's
@@ -40,9 +40,9 @@ struct FrameRecord {
   cv::Mat confidence;         // CV_8UC1, confidence x 255
   cv::Mat disparity;          // CV_16UC1, disparity x kDisparityScale, saturated; 0 unmeasured
   // A measured pixel's height above the ground, metres, as the landing map computed its world
-  // point (landing_map.h): height_offset_m + height_per_inverse_disparity(u, v) / disparity.
-  double height_offset_m = 0;        // the reference camera's height above the ground
-  Eigen::Vector3d height_numerator;  // (per u, per v, constant), m px
+  // point (landing_map.h): height_offset_m + height_numerator . (u, v, 1) / disparity_px.
+  double height_offset_m = 0;  // the reference camera's height above the ground
+  Eigen::Vector3d height_numerator = Eigen::Vector3d::Zero();  // per u, per v, constant: m px
   bool has_best = false;
   cv::Point best_px;
   double best_confidence = 0;
@@ -51,7 +51,6 @@ struct FrameRecord {
 
   // 1/64 px (a height 3 mm off at 10 m and 30 px), up to 1023.98 px.
   static constexpr int kDisparityScale = 64;
-  LandingLabel label(int u, int v) const { return LabelOfReason(static_cast<LandingReason>(reasons.at<uint8_t>(v, u))); }
   std::size_t bytes() const;
 };
 

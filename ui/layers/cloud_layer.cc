@@ -67,7 +67,7 @@ class CloudLayer : public SceneLayer {
     own->intensity = scene->intensity;
     const bool first = chunks_.empty();
     // The last chunk takes what it has room for; new chunks take the rest.
-    std::size_t touched = chunks_.empty() || chunks_.back().points == kChunkPoints ? chunks_.size() : chunks_.size() - 1;
+    const std::size_t touched = chunks_.empty() || chunks_.back().points == kChunkPoints ? chunks_.size() : chunks_.size() - 1;
     for (std::size_t begin = 0; begin < scene->points.size();) {
       if (chunks_.empty() || chunks_.back().points == kChunkPoints) chunks_.emplace_back();
       Chunk& c = chunks_.back();
@@ -225,7 +225,7 @@ class CloudLayer : public SceneLayer {
     });
     vtkSmartPointer<vtkPolyData> data = PointsPolyData(drawn);
     auto colours = Colours(drawn.size());
-    std::copy_n(&rgb[0][0], 3 * rgb.size(), colours->GetPointer(0));
+    if (!rgb.empty()) std::copy_n(&rgb[0][0], 3 * rgb.size(), colours->GetPointer(0));
     data->GetPointData()->SetScalars(colours);
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     mapper->SetInputData(data);
