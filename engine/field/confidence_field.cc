@@ -74,7 +74,8 @@ ConfidenceField::ConfidenceField(const FieldOptions& options, double kernel_sigm
   row_rest2_.resize(wy_.size() * wz_.size());
   step_xy_ = std::exp(-cell_m_ * cell_m_ / (2 * sigma_m_ * sigma_m_));
   step_z_ = std::exp(-z_cell_m_ * z_cell_m_ / (2 * sigma_m_ * sigma_m_));
-  row_rest_.resize(row_rest2_.size());
+  row_first_.resize(row_rest2_.size());
+  row_last_.resize(row_rest2_.size());
 }
 
 ConfidenceField::~ConfidenceField() = default;
@@ -155,14 +156,19 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
         ++rows;
       }
     }
-    for (int r = 0; r < rows; ++r) row_rest_[r] = std::sqrt(std::max(row_rest2_[r], 0.0));
+    // Their first and last x, in one loop over all rows that vectorises (a row outside the
+    // sphere runs from x0 to x0 - 1: nothing).
+    for (int r = 0; r < rows; ++r) {
+      const double rest = std::sqrt(std::max(row_rest2_[r], 0.0));
+      row_first_[r] = std::max(x0, static_cast<int>(std::ceil((p.x() - rest) * inv_cell)));
+      const int last = std::min(x1, static_cast<int>(std::floor((p.x() + rest) * inv_cell)));
+      row_last_[r] = row_rest2_[r] < 0 ? row_first_[r] - 1 : last;
+    }
     for (int iz = z0, r = 0; iz <= z1; ++iz) {
       const int bz = FloorDiv<kBlockZ>(iz), lz = iz - bz * kBlockZ;
       for (int iy = y0; iy <= y1; ++iy, ++r) {
-        if (row_rest2_[r] < 0) continue;
-        const double rest = row_rest_[r];
-        const int row_x0 = std::max(x0, static_cast<int>(std::ceil((p.x() - rest) * inv_cell)));
-        const int row_x1 = std::min(x1, static_cast<int>(std::floor((p.x() + rest) * inv_cell)));
+        const int row_x0 = row_first_[r], row_x1 = row_last_[r];
+        if (row_x1 < row_x0) continue;
         const int by = FloorDiv<kBlockY>(iy), ly = iy - by * kBlockY;
         const double w_yz = wy_[iy - y0] * wz_[iz - z0];
         // The node's three sums take w_x times (w_yz, w_yz l, w_yz z).

@@ -137,7 +137,8 @@ class ConfidenceField {
   std::unordered_map<uint64_t, std::shared_ptr<Block>> blocks_;
   long long observations_ = 0;
   std::vector<double> wx_, wy_, wz_;  // one observation's kernel factors per axis (scratch)
-  std::vector<double> row_rest2_, row_rest_;  // its rows' squared and plain half-extents in x
+  std::vector<double> row_rest2_;             // its rows' squared half-extents in x
+  std::vector<int> row_first_, row_last_;      // and their first and last nodes in x
 };
 
 // Eq. 2 by brute force over every observation at one test point, with the same truncated kernel
