@@ -13,6 +13,7 @@
 #include <octomap/OcTree.h>
 
 #include "engine/core/file_util.h"
+#include "engine/core/radix_sort.h"
 
 namespace perch {
 
@@ -71,7 +72,8 @@ void SceneModel::Add(const std::vector<Eigen::Vector3f>& points_world) {
       keys.push_back(ColumnKey(key) << 16 | key[2]);
     }
   }
-  std::sort(keys.begin(), keys.end());
+  std::vector<uint64_t> scratch;
+  RadixSort48(&keys, &scratch);  // 48 bits: three 16-bit axes
   // Each voxel's packed key and its points, in key order.
   std::vector<std::pair<uint64_t, int>> voxels;
   for (const uint64_t key : keys) {
