@@ -157,7 +157,7 @@ __attribute__((target_clones("avx2", "default"))) void ConfidenceField::Add(cons
       }
     }
     // Their first and last x, in one loop over all rows that vectorises (a row outside the
-    // sphere runs from x0 to x0 - 1: nothing).
+    // sphere ends one node before it starts: nothing).
     for (int r = 0; r < rows; ++r) {
       const double rest = std::sqrt(std::max(row_rest2_[r], 0.0));
       row_first_[r] = std::max(x0, static_cast<int>(std::ceil((p.x() - rest) * inv_cell)));
