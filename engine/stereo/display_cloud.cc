@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/core/fibonacci_hash.h"
+
 namespace perch {
 namespace {
 
@@ -42,10 +44,8 @@ bool DisplayCloud::Insert(uint64_t key) {
       if (k != kFree) Insert(k);
     }
   }
-  // Fibonacci hashing: the product's top bits, which every bit of the key reaches.
-  const int bits = __builtin_ctzll(voxels_.size());
   const std::size_t mask = voxels_.size() - 1;
-  for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> (64 - bits);; i = (i + 1) & mask) {
+  for (std::size_t i = FibonacciHash(key, __builtin_ctzll(voxels_.size()));; i = (i + 1) & mask) {
     if (voxels_[i] == key) return false;
     if (voxels_[i] == kFree) {
       voxels_[i] = key;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/core/fibonacci_hash.h"
 #include "engine/core/file_util.h"
 
 namespace perch {
@@ -27,15 +28,13 @@ bool CellKey(const Eigen::Vector3f& p, double voxel, uint64_t* key) {
 
 // Fibonacci hashing of the key without the lowest bit of x and of y, which then pick the slot
 // in a run of four: the 2 x 2 cells of a square share 128 bytes of the table (two cache lines,
-// which the processor fetches together), so a row of points touches fewer lines. The hash is
-// the product's top bits, which every bit of the key reaches. `slots`: the table's size, a
-// power of two, at least 4.
+// which the processor fetches together), so a row of points touches fewer lines. `slots`: the
+// table's size, a power of two, at least 8.
 std::size_t Slot(uint64_t key, std::size_t slots) {
   constexpr uint64_t kXLow = uint64_t{1} << (2 * kAxisBits), kYLow = uint64_t{1} << kAxisBits;
   const int bits = __builtin_ctzll(slots);  // one instruction, where a popcount is a call
   const uint64_t square = ((key & kXLow) ? 2 : 0) | ((key & kYLow) ? 1 : 0);
-  const uint64_t hash = ((key & ~(kXLow | kYLow)) * 0x9E3779B97F4A7C15ull) >> (64 - (bits - 2));
-  return static_cast<std::size_t>(hash << 2 | square);
+  return FibonacciHash(key & ~(kXLow | kYLow), bits - 2) << 2 | square;
 }
 
 template <typename T>
